@@ -1,0 +1,105 @@
+//! Errors of the 1-D model: bad parameters, impossible spans, missing gyro data.
+
+use crate::propagation::Propagation;
+
+/// What can go wrong when building a model or asking it for residuals.
+///
+/// Every variant names the parameter at fault and carries its value (as `f64`, whatever the
+/// float type of the model). Constructors validate once; after construction, computing cannot
+/// fail.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter was NaN or infinite.
+    #[error("`{parameter}` must be finite, got {value}")]
+    NonFinite {
+        /// The parameter's name.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A parameter that must be strictly positive was zero or negative.
+    #[error("`{parameter}` must be positive, got {value}")]
+    NonPositive {
+        /// The parameter's name.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A parameter that must not be negative was negative.
+    #[error("`{parameter}` must not be negative, got {value}")]
+    Negative {
+        /// The parameter's name.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A sample or time-tag resolution coarser than the sample interval: consecutive samples could
+    /// share a time tag, and no rate could be computed from them.
+    #[error("time-tag resolution {resolution} s exceeds the sample interval {interval} s")]
+    ResolutionTooCoarse {
+        /// The clock resolution in seconds.
+        resolution: f64,
+        /// The sample interval in seconds.
+        interval: f64,
+    },
+    /// A residual span with no measurement in it.
+    #[error("the span contains no measurement")]
+    EmptySpan,
+    /// A time window whose end is not after its start.
+    #[error("span end {end} s is not after its start {start} s")]
+    InvertedSpan {
+        /// Start of the window in seconds.
+        start: f64,
+        /// End of the window in seconds.
+        end: f64,
+    },
+    /// The span asks for a measurement index the sensor's schedule does not have.
+    #[error("measurement index {index} is outside the sensor schedule (0..{count})")]
+    OutsideSchedule {
+        /// The index asked for.
+        index: i64,
+        /// The number of samples in the schedule.
+        count: u64,
+    },
+    /// The gyro schedule does not cover a measurement with the samples its propagation needs.
+    #[error("{mode:?} needs gyro samples around t = {time} s that the gyro schedule does not have")]
+    InsufficientGyroData {
+        /// The propagation mode that needed them.
+        mode: Propagation,
+        /// Time tag of the first measurement that could not be propagated, in seconds.
+        time: f64,
+    },
+    /// A multi-tone vibration with no tone.
+    #[error("a multi-tone vibration needs at least one tone")]
+    NoTones,
+}
+
+/// Checks that `value` is finite, naming `parameter` otherwise.
+pub(crate) fn finite<T: crate::Real>(parameter: &'static str, value: T) -> Result<T, Error> {
+    if value.finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { parameter, value: value.as_f64() })
+    }
+}
+
+/// Checks that `value` is finite and strictly positive (NaN fails).
+pub(crate) fn positive<T: crate::Real>(parameter: &'static str, value: T) -> Result<T, Error> {
+    let value = finite(parameter, value)?;
+    if value > T::zero() {
+        Ok(value)
+    } else {
+        Err(Error::NonPositive { parameter, value: value.as_f64() })
+    }
+}
+
+/// Checks that `value` is finite and not negative (NaN fails).
+pub(crate) fn non_negative<T: crate::Real>(parameter: &'static str, value: T) -> Result<T, Error> {
+    let value = finite(parameter, value)?;
+    if value >= T::zero() {
+        Ok(value)
+    } else {
+        Err(Error::Negative { parameter, value: value.as_f64() })
+    }
+}

@@ -1,0 +1,31 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("pseudonoise needs float math: enable the `std` (default) or the `libm` feature");
+
+pub mod error;
+mod noise;
+pub mod propagation;
+pub mod real;
+pub mod residual;
+pub mod sensor;
+pub mod stats;
+pub mod time;
+pub mod vibration;
+
+pub use error::Error;
+pub use propagation::{propagate, Propagation};
+pub use real::Real;
+pub use residual::{residuals, Residual, Residuals, Span};
+pub use sensor::{AttitudeSensor, DisplacementSensor, Gyro, GyroSample, Measurement, RateSensor, Schedule};
+pub use stats::{Statistics, Summary};
+pub use time::Time;
+#[cfg(feature = "alloc")]
+pub use vibration::MultiTone;
+pub use vibration::{cadence, Sinusoid, Vibration};

@@ -1,0 +1,74 @@
+//! Propagating gyro data to a measurement time with a rate held constant between samples.
+
+use crate::real::Real;
+use crate::sensor::{GyroSample, Schedule};
+use crate::time::Time;
+
+/// How the attitude between gyro samples is estimated (the paper's eq. 4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Propagation {
+    /// Linear interpolation between the gyro samples at or before and after the measurement:
+    /// post-processing, the paper's batch-least-squares case. `u = (t − t₀)/(t₁ − t₀) ∈ [0, 1]`.
+    Interpolate,
+    /// Linear extrapolation from the two most recent gyro samples (a sample whose tag equals the
+    /// measurement time counts as available): real time, the paper's EKF case. `u ∈ [1, 2]`.
+    Extrapolate,
+}
+
+impl Propagation {
+    /// The indices `(k₀, k₁)`, `k₁ = k₀ + 1`, of the two gyro samples this mode uses at time `t`.
+    ///
+    /// Interpolation takes the last sample at or before `t` and the next one (at a sample's own
+    /// tag the result does not depend on the other sample; at the end of a bounded schedule the
+    /// previous one is taken instead). Extrapolation takes the last sample at or before `t` and
+    /// the one before it.
+    #[inline]
+    pub fn sample_indices<T: Real>(self, gyro: &Schedule<T>, t: Time<T>) -> (i64, i64) {
+        let k = gyro.last_tag_at_or_before(t);
+        match self {
+            Propagation::Interpolate => {
+                if gyro.tag(k) == t && !gyro.contains(k + 1) {
+                    (k - 1, k)
+                } else {
+                    (k, k + 1)
+                }
+            }
+            Propagation::Extrapolate => (k - 1, k),
+        }
+    }
+
+    /// Lower-case name (`"interpolate"` / `"extrapolate"`), as the examples spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Propagation::Interpolate => "interpolate",
+            Propagation::Extrapolate => "extrapolate",
+        }
+    }
+}
+
+/// The angle at time `t` on the straight line through two gyro samples (the paper's eq. 4):
+/// `θ₁ + (θ₁ − θ₀)/(t₁ − t₀) · (t − t₁)`.
+///
+/// Evaluated from whichever sample is nearer `t`, so the result is exact at both sample times.
+/// The samples must have distinct tags (schedules guarantee it).
+///
+/// # Example
+/// ```
+/// use pseudonoise::{propagate, GyroSample, Time};
+/// let s0 = GyroSample { index: 0, time: Time::new(0.0_f64), angle: 1.0 };
+/// let s1 = GyroSample { index: 1, time: Time::new(1.0), angle: 3.0 };
+/// assert_eq!(propagate(&s0, &s1, Time::new(0.5)), 2.0);  // interpolation
+/// assert_eq!(propagate(&s0, &s1, Time::new(1.5)), 4.0);  // extrapolation
+/// ```
+#[inline]
+pub fn propagate<T: Real>(s0: &GyroSample<T>, s1: &GyroSample<T>, t: Time<T>) -> T {
+    let dt = s1.time.since(s0.time);
+    let a = t.since(s0.time);
+    let b = t.since(s1.time);
+    let slope = (s1.angle - s0.angle) / dt;
+    if a.abs() <= b.abs() {
+        s0.angle + slope * a
+    } else {
+        s1.angle + slope * b
+    }
+}

@@ -1,0 +1,480 @@
+//! Sampling schedules and the sensor traits, with the 1-D gyro and displacement sensor.
+//!
+//! The traits are generic over the *truth* they observe, so the same abstractions serve the 1-D
+//! model (truth: a [`Vibration`]) and the 3-axis model (truth: an attitude motion, in
+//! `three_axis`). A sensor is immutable and its `k`-th output is a pure function of `k`
+//! (noise included, see the crate docs on reproducibility), so samples can be drawn in any order
+//! and from any thread.
+
+use crate::error::{self, Error};
+use crate::noise;
+use crate::real::Real;
+use crate::time::Time;
+use crate::vibration::Vibration;
+
+/// Uniform sample times `t_k = start + k · interval`, with optional quantized time tags.
+///
+/// By default the schedule is unbounded in both directions (every integer `k`), which is what the
+/// paper's long-span model needs; [`with_count`](Schedule::with_count) limits it to
+/// `k = 0 … n−1`.
+///
+/// Two distinct clock effects are modelled:
+/// - [`with_tag_resolution`](Schedule::with_tag_resolution): samples are taken at the exact
+///   instants `t_k` but *reported* with tags rounded to the clock resolution (a tag error of at
+///   most half a tick, no drift);
+/// - [`on_clock`](Schedule::on_clock): the sampler itself runs on the clock, so the start and the
+///   interval are whole numbers of ticks. This changes the effective cadence, and is what turns a
+///   nominally exact resonance into a near one.
+///
+/// # Example
+/// ```
+/// use pseudonoise::Schedule;
+/// let s = Schedule::new(0.0_f64, 0.25)?.with_tag_resolution(0.1)?;
+/// assert_eq!(s.time(3).value(), 0.75);
+/// assert!((s.tag(3).value() - 0.8).abs() < 1e-15);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Schedule<T> {
+    start: T,
+    interval: T,
+    count: Option<u64>,
+    tag_resolution: Option<T>,
+}
+
+impl<T: Real> Schedule<T> {
+    /// Samples at `start + k·interval` (seconds) for every integer `k`.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite `start` or `interval`, [`Error::NonPositive`] for an
+    /// interval ≤ 0.
+    pub fn new(start: T, interval: T) -> Result<Self, Error> {
+        let start = error::finite("start", start)?;
+        let interval = error::positive("interval", interval)?;
+        Ok(Self { start, interval, count: None, tag_resolution: None })
+    }
+
+    /// A schedule driven by a clock of resolution `resolution` seconds: `start` and `interval` are
+    /// rounded to whole ticks (the interval to at least one tick).
+    ///
+    /// # Errors
+    /// As [`Schedule::new`], and [`Error::NonPositive`] / [`Error::NonFinite`] naming
+    /// `resolution`.
+    pub fn on_clock(start: T, interval: T, resolution: T) -> Result<Self, Error> {
+        let q = error::positive("resolution", resolution)?;
+        let s = Self::new(start, interval)?;
+        let ticks = (s.interval / q).round().max(T::one());
+        let start = (s.start / q).round() * q;
+        Self::new(start, ticks * q)
+    }
+
+    /// Restricts the schedule to the `count` samples `k = 0 … count−1`.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] naming `count` when it is zero.
+    pub fn with_count(mut self, count: u64) -> Result<Self, Error> {
+        if count == 0 {
+            return Err(Error::NonPositive { parameter: "count", value: 0.0 });
+        }
+        self.count = Some(count);
+        Ok(self)
+    }
+
+    /// Reports time tags rounded to the nearest multiple of `resolution` seconds.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `resolution`;
+    /// [`Error::ResolutionTooCoarse`] when it exceeds the interval (two samples could then share a
+    /// tag).
+    pub fn with_tag_resolution(mut self, resolution: T) -> Result<Self, Error> {
+        let q = error::positive("resolution", resolution)?;
+        if q > self.interval {
+            return Err(Error::ResolutionTooCoarse {
+                resolution: q.as_f64(),
+                interval: self.interval.as_f64(),
+            });
+        }
+        self.tag_resolution = Some(q);
+        Ok(self)
+    }
+
+    /// Time of sample 0, in seconds.
+    #[inline]
+    pub fn start(&self) -> T {
+        self.start
+    }
+    /// Sample interval in seconds.
+    #[inline]
+    pub fn interval(&self) -> T {
+        self.interval
+    }
+    /// Number of samples, `None` when unbounded.
+    #[inline]
+    pub fn count(&self) -> Option<u64> {
+        self.count
+    }
+    /// Time-tag resolution in seconds, `None` when tags are exact.
+    #[inline]
+    pub fn tag_resolution(&self) -> Option<T> {
+        self.tag_resolution
+    }
+
+    /// `true` when sample `k` exists.
+    #[inline]
+    pub fn contains(&self, k: i64) -> bool {
+        match self.count {
+            None => true,
+            Some(n) => k >= 0 && (k as u64) < n,
+        }
+    }
+
+    /// The instant sample `k` is actually taken: `start + k·interval`.
+    #[inline]
+    pub fn time(&self, k: i64) -> Time<T> {
+        Time::on_grid(self.start, self.interval, k)
+    }
+
+    /// The time tag sample `k` reports: its instant, rounded to the tag resolution if any.
+    #[inline]
+    pub fn tag(&self, k: i64) -> Time<T> {
+        let t = self.time(k);
+        match self.tag_resolution {
+            None => t,
+            Some(q) => t.quantized(q),
+        }
+    }
+
+    /// The largest `k` whose tag is at or before `t` (bounds of the schedule ignored).
+    pub fn last_tag_at_or_before(&self, t: Time<T>) -> i64 {
+        let guess = (t.since(Time::new(self.start)) / self.interval).floor();
+        let mut k = clamp_index(guess);
+        // Tags differ from the grid by at most half an interval, so a few steps always suffice;
+        // the bound only guards against pathological float input.
+        for _ in 0..4 {
+            if !self.tag(k).le(t) {
+                k -= 1;
+            } else if self.tag(k + 1).le(t) {
+                k += 1;
+            } else {
+                break;
+            }
+        }
+        k
+    }
+}
+
+/// Converts a float index estimate to `i64`, saturating.
+#[inline]
+fn clamp_index<T: Real>(x: T) -> i64 {
+    let x = x.as_f64();
+    if x.is_nan() {
+        0
+    } else if x >= i64::MAX as f64 {
+        i64::MAX - 2
+    } else if x <= i64::MIN as f64 {
+        i64::MIN + 2
+    } else {
+        x as i64
+    }
+}
+
+/// A rate sensor: a gyro whose `k`-th sample integrates the motion of `Truth`.
+///
+/// `Truth` is a [`Vibration`] for the 1-D model and an attitude motion for the 3-axis model.
+pub trait RateSensor<T: Real, Truth: ?Sized> {
+    /// What one sample reports.
+    type Sample;
+    /// When samples are taken and how they are tagged.
+    fn schedule(&self) -> &Schedule<T>;
+    /// Sample `k` (a pure function of `k`: same `k`, same sample).
+    fn sample(&self, truth: &Truth, k: i64) -> Self::Sample;
+}
+
+/// An attitude sensor: its `j`-th measurement observes `Truth` at one time tag.
+pub trait AttitudeSensor<T: Real, Truth: ?Sized> {
+    /// What one measurement reports.
+    type Measurement;
+    /// When measurements are taken and how they are tagged.
+    fn schedule(&self) -> &Schedule<T>;
+    /// Measurement `j` (a pure function of `j`).
+    fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement;
+}
+
+impl<T: Real, Truth: ?Sized, G: RateSensor<T, Truth> + ?Sized> RateSensor<T, Truth> for &G {
+    type Sample = G::Sample;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        (**self).schedule()
+    }
+    #[inline]
+    fn sample(&self, truth: &Truth, k: i64) -> Self::Sample {
+        (**self).sample(truth, k)
+    }
+}
+
+impl<T: Real, Truth: ?Sized, S: AttitudeSensor<T, Truth> + ?Sized> AttitudeSensor<T, Truth> for &S {
+    type Measurement = S::Measurement;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        (**self).schedule()
+    }
+    #[inline]
+    fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement {
+        (**self).measure(truth, j)
+    }
+}
+
+/// One 1-D gyro sample: the accumulated angle (rad) reported with its time tag.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroSample<T> {
+    /// Sample index `k` in the gyro schedule.
+    pub index: i64,
+    /// Reported time tag (seconds).
+    pub time: Time<T>,
+    /// Accumulated angle in radians; equal to θ(t_k) for an ideal gyro.
+    pub angle: T,
+}
+
+/// One 1-D displacement measurement (rad) with its time tag.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement<T> {
+    /// Measurement index `j` in the sensor schedule.
+    pub index: i64,
+    /// Reported time tag (seconds).
+    pub time: Time<T>,
+    /// Measured displacement in radians; equal to θ(t_j) for an exact sensor.
+    pub value: T,
+}
+
+/// Noise stream identifiers, so a gyro and a sensor sharing a seed draw independent noise.
+const GYRO_STREAM: u64 = 0x6779_726f; // "gyro"
+const SENSOR_STREAM: u64 = 0x7365_6e73; // "sens"
+
+/// The 1-D integrating gyro: sample `k` reports the accumulated angle at instant `t_k`.
+///
+/// Ideal by default (the paper's assumption: the angle equals the true displacement θ(t_k));
+/// optional errors, applied in this order:
+/// `angle = quantize(θ(t_k) + bias·t_k + σ·n_k)` with `n_k` standard normal from the seed.
+///
+/// # Example
+/// ```
+/// use pseudonoise::{Gyro, RateSensor, Schedule, Sinusoid};
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let g = Gyro::ideal(Schedule::new(0.0, 0.25)?);
+/// let s = g.sample(&v, 1);
+/// assert!((s.angle - 1.0).abs() < 1e-15); // θ at a quarter period
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gyro<T> {
+    schedule: Schedule<T>,
+    bias: T,
+    angle_noise: T,
+    angle_quantum: Option<T>,
+    seed: u64,
+}
+
+impl<T: Real> Gyro<T> {
+    /// An exact gyro on `schedule`.
+    pub fn ideal(schedule: Schedule<T>) -> Self {
+        Self { schedule, bias: T::zero(), angle_noise: T::zero(), angle_quantum: None, seed: 0 }
+    }
+
+    /// Adds a constant rate bias in rad/s (the angle drifts by `bias · t_k`).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] naming `bias`.
+    pub fn with_bias(mut self, bias: T) -> Result<Self, Error> {
+        self.bias = error::finite("bias", bias)?;
+        Ok(self)
+    }
+
+    /// Adds white angle noise of standard deviation `sigma` rad per sample, drawn from `seed`.
+    ///
+    /// # Errors
+    /// [`Error::Negative`] / [`Error::NonFinite`] naming `sigma`.
+    pub fn with_angle_noise(mut self, sigma: T, seed: u64) -> Result<Self, Error> {
+        self.angle_noise = error::non_negative("sigma", sigma)?;
+        self.seed = seed;
+        Ok(self)
+    }
+
+    /// Rounds reported angles to multiples of `quantum` rad.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `quantum`.
+    pub fn with_angle_quantum(mut self, quantum: T) -> Result<Self, Error> {
+        self.angle_quantum = Some(error::positive("quantum", quantum)?);
+        Ok(self)
+    }
+
+    /// The sampling schedule (also available through [`RateSensor::schedule`], which needs the
+    /// truth type spelled out).
+    #[inline]
+    pub fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    /// Rate bias in rad/s.
+    pub fn bias(&self) -> T {
+        self.bias
+    }
+    /// White angle noise (1σ) in rad.
+    pub fn angle_noise(&self) -> T {
+        self.angle_noise
+    }
+    /// Angle quantum in rad, if any.
+    pub fn angle_quantum(&self) -> Option<T> {
+        self.angle_quantum
+    }
+    /// `true` when the gyro adds no error of its own (tags may still be quantized).
+    pub fn is_ideal(&self) -> bool {
+        self.bias == T::zero() && self.angle_noise == T::zero() && self.angle_quantum.is_none()
+    }
+
+    /// The error-free accumulated angle plus this gyro's errors, for a true angle `angle` at
+    /// sample `k`. Shared with the 3-axis gyro, which applies it per axis.
+    #[inline]
+    pub(crate) fn corrupt(&self, angle: T, k: i64, stream: u64) -> T {
+        let mut a = angle;
+        if self.bias != T::zero() {
+            a += self.bias * self.schedule.time(k).value();
+        }
+        if self.angle_noise != T::zero() {
+            a += self.angle_noise * noise::standard_normal::<T>(self.seed, GYRO_STREAM ^ stream, k);
+        }
+        if let Some(q) = self.angle_quantum {
+            a = (a / q).round() * q;
+        }
+        a
+    }
+}
+
+impl<T: Real, V: Vibration<T> + ?Sized> RateSensor<T, V> for Gyro<T> {
+    type Sample = GyroSample<T>;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    #[inline]
+    fn sample(&self, truth: &V, k: i64) -> GyroSample<T> {
+        let theta = truth.displacement_at(self.schedule.time(k));
+        let angle = if self.is_ideal() { theta } else { self.corrupt(theta, k, 0) };
+        GyroSample { index: k, time: self.schedule.tag(k), angle }
+    }
+}
+
+/// The 1-D attitude sensor: measurement `j` reports θ(t_j), plus optional white noise.
+///
+/// # Example
+/// ```
+/// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
+/// assert_eq!(s.measure(&v, 0).value, 0.0);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DisplacementSensor<T> {
+    schedule: Schedule<T>,
+    noise: T,
+    seed: u64,
+}
+
+impl<T: Real> DisplacementSensor<T> {
+    /// An exact sensor on `schedule` (the paper's assumption).
+    pub fn exact(schedule: Schedule<T>) -> Self {
+        Self { schedule, noise: T::zero(), seed: 0 }
+    }
+
+    /// Adds white measurement noise of standard deviation `sigma` rad, drawn from `seed`.
+    ///
+    /// # Errors
+    /// [`Error::Negative`] / [`Error::NonFinite`] naming `sigma`.
+    pub fn with_noise(mut self, sigma: T, seed: u64) -> Result<Self, Error> {
+        self.noise = error::non_negative("sigma", sigma)?;
+        self.seed = seed;
+        Ok(self)
+    }
+
+    /// The sampling schedule (also available through [`AttitudeSensor::schedule`]).
+    #[inline]
+    pub fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    /// Measurement noise (1σ) in rad.
+    pub fn noise(&self) -> T {
+        self.noise
+    }
+}
+
+impl<T: Real, V: Vibration<T> + ?Sized> AttitudeSensor<T, V> for DisplacementSensor<T> {
+    type Measurement = Measurement<T>;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    #[inline]
+    fn measure(&self, truth: &V, j: i64) -> Measurement<T> {
+        let mut value = truth.displacement_at(self.schedule.time(j));
+        if self.noise != T::zero() {
+            value += self.noise * noise::standard_normal::<T>(self.seed, SENSOR_STREAM, j);
+        }
+        Measurement { index: j, time: self.schedule.tag(j), value }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Sinusoid;
+
+    #[test]
+    fn schedule_errors() {
+        assert!(matches!(Schedule::new(0.0_f64, 0.0), Err(Error::NonPositive { parameter: "interval", .. })));
+        assert!(matches!(Schedule::new(f64::NAN, 1.0), Err(Error::NonFinite { parameter: "start", .. })));
+        assert!(matches!(
+            Schedule::new(0.0_f64, 1.0).unwrap().with_tag_resolution(2.0),
+            Err(Error::ResolutionTooCoarse { .. })
+        ));
+        assert!(matches!(
+            Schedule::new(0.0_f64, 1.0).unwrap().with_count(0),
+            Err(Error::NonPositive { parameter: "count", .. })
+        ));
+        assert!(matches!(
+            Schedule::on_clock(0.0_f64, 1.0, -1.0),
+            Err(Error::NonPositive { parameter: "resolution", .. })
+        ));
+    }
+
+    #[test]
+    fn on_clock_snaps_interval() {
+        let s = Schedule::on_clock(0.0004_f64, 0.47746, 0.001).unwrap();
+        assert!((s.interval() - 0.477).abs() < 1e-15);
+        assert_eq!(s.start(), 0.0);
+    }
+
+    #[test]
+    fn last_tag_at_or_before_with_quantized_tags() {
+        let s = Schedule::new(0.03_f64, 0.25).unwrap().with_tag_resolution(0.1).unwrap();
+        for i in -200..200 {
+            let t = Time::new(i as f64 * 0.0173);
+            let k = s.last_tag_at_or_before(t);
+            assert!(s.tag(k).le(t));
+            assert!(!s.tag(k + 1).le(t));
+        }
+    }
+
+    #[test]
+    fn gyro_errors_apply() {
+        let v = Sinusoid::unit(0.0_f64).unwrap();
+        let sched = Schedule::new(0.0, 0.25).unwrap();
+        let g = Gyro::ideal(sched).with_bias(0.1).unwrap();
+        // Sample 4 at t = 1 s: θ = 0, bias contributes 0.1 rad.
+        assert!((g.sample(&v, 4).angle - 0.1).abs() < 1e-15);
+        let g = Gyro::ideal(sched).with_angle_quantum(0.3).unwrap();
+        assert!((g.sample(&v, 1).angle - 0.9).abs() < 1e-15);
+        let g = Gyro::ideal(sched).with_angle_noise(0.01, 3).unwrap();
+        assert_eq!(g.sample(&v, 7), g.sample(&v, 7));
+        assert_ne!(g.sample(&v, 7).angle, Gyro::ideal(sched).sample(&v, 7).angle);
+    }
+}

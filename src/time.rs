@@ -1,0 +1,215 @@
+//! Compensated time tags.
+//!
+//! A spacecraft clock runs for days while the vibration completes millions of cycles; a plain
+//! float time `t` then carries a rounding error of `ulp(t)/2`, and the product `f·t` another, which
+//! after 10⁹ samples costs several digits of the vibration phase. [`Time`] stores a time as an
+//! unevaluated sum `hi + lo` (a "double-word" number), built with error-free transformations, so
+//! that grid times `start + k·interval` and the phase `frac(f·t)` are exact to about one ulp of
+//! the *phase* rather than of the time.
+
+use crate::real::Real;
+
+/// A time in seconds, held as the unevaluated sum `hi + lo` with `|lo| ≤ ulp(hi)/2`.
+///
+/// Most users never build one by hand: schedules produce them. `Time::new(t)` wraps a plain
+/// float exactly.
+///
+/// # Example
+/// ```
+/// use pseudonoise::Time;
+/// let t = Time::on_grid(0.25_f64, 0.1, 1_000_000_000);
+/// // 0.25 + 1e9·0.1 is not representable; the compensated sum keeps the lost part.
+/// assert_eq!(t.value(), 0.25 + 0.1 * 1e9);
+/// assert!(t.lo() != 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Time<T> {
+    hi: T,
+    lo: T,
+}
+
+/// Error-free sum: `a + b = s + e` exactly (Knuth's TwoSum).
+#[inline]
+pub(crate) fn two_sum<T: Real>(a: T, b: T) -> (T, T) {
+    let s = a + b;
+    let bb = s - a;
+    let e = (a - (s - bb)) + (b - bb);
+    (s, e)
+}
+
+/// Error-free product: `a · b = p + e` exactly (Dekker's TwoProduct, no FMA required).
+///
+/// Falls back to `(a·b, 0)` when the splitting would overflow.
+#[inline]
+pub(crate) fn two_prod<T: Real>(a: T, b: T) -> (T, T) {
+    let p = a * b;
+    let split = T::split_factor();
+    let ca = split * a;
+    let cb = split * b;
+    if !(ca.finite() && cb.finite() && p.finite()) {
+        return (p, T::zero());
+    }
+    let a_hi = ca - (ca - a);
+    let a_lo = a - a_hi;
+    let b_hi = cb - (cb - b);
+    let b_lo = b - b_hi;
+    let e = ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo;
+    (p, e)
+}
+
+impl<T: Real> Time<T> {
+    /// Wraps a plain time in seconds (exact).
+    #[inline]
+    pub fn new(t: T) -> Self {
+        Self { hi: t, lo: T::zero() }
+    }
+
+    /// The grid time `start + index · interval`, rounded once instead of twice.
+    ///
+    /// `index` is converted to `T`, exactly while `|index|` is below `2^53` (`f64`) or `2^24`
+    /// (`f32`).
+    #[inline]
+    pub fn on_grid(start: T, interval: T, index: i64) -> Self {
+        let k = T::of(index as f64);
+        let (p, ep) = two_prod(interval, k);
+        let (s, es) = two_sum(start, p);
+        Self::normalized(s, es + ep)
+    }
+
+    #[inline]
+    fn normalized(hi: T, lo: T) -> Self {
+        let s = hi + lo;
+        let e = lo - (s - hi);
+        Self { hi: s, lo: e }
+    }
+
+    /// The leading part, the nearest float to the time.
+    #[inline]
+    pub fn hi(self) -> T {
+        self.hi
+    }
+
+    /// The trailing correction (`value() = hi()` exactly; `lo` is what rounding dropped).
+    #[inline]
+    pub fn lo(self) -> T {
+        self.lo
+    }
+
+    /// The time rounded to one float.
+    #[inline]
+    pub fn value(self) -> T {
+        self.hi + self.lo
+    }
+
+    /// `self − earlier` in seconds, computed without cancelling the trailing parts.
+    #[inline]
+    pub fn since(self, earlier: Self) -> T {
+        let (d, e) = two_sum(self.hi, -earlier.hi);
+        d + (e + (self.lo - earlier.lo))
+    }
+
+    /// `self + dt` for a small offset `dt`.
+    #[inline]
+    pub fn offset(self, dt: T) -> Self {
+        let (s, e) = two_sum(self.hi, dt);
+        Self::normalized(s, e + self.lo)
+    }
+
+    /// The fractional part of `f · self`, in `[0, 1)`: the number of cycles of a frequency `f` (Hz)
+    /// elapsed since `t = 0`, reduced exactly before any rounding of the large product.
+    #[inline]
+    pub fn cycles_fraction(self, f: T) -> T {
+        let (p, e) = two_prod(f, self.hi);
+        let frac_p = p - p.floor();
+        wrap_unit(frac_p + (e + f * self.lo))
+    }
+
+    /// Rounds the time to the nearest multiple of `resolution` (a clock tick), exactly.
+    #[inline]
+    pub fn quantized(self, resolution: T) -> Self {
+        let n = (self.hi / resolution).round();
+        let mut q = Self::on_grid(T::zero(), resolution, n.as_f64() as i64);
+        // Correct a tie misjudged by the rounding of hi/resolution.
+        let r = self.since(q) / resolution;
+        let half = T::of(0.5);
+        if r > half {
+            q = q.offset(resolution);
+        } else if r < -half {
+            q = q.offset(-resolution);
+        }
+        q
+    }
+
+    /// `true` when `self ≤ other`.
+    #[inline]
+    pub fn le(self, other: Self) -> bool {
+        other.since(self) >= T::zero()
+    }
+}
+
+/// Maps `x` (within a few units of `[0, 1)`) into `[0, 1)`.
+#[inline]
+pub(crate) fn wrap_unit<T: Real>(x: T) -> T {
+    let y = x - x.floor();
+    // `x - floor(x)` can round up to exactly 1 for tiny negative `x`.
+    if y >= T::one() {
+        T::zero()
+    } else {
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_prod_is_exact() {
+        // 0.1·3 = 0.30000000000000004 in f64; the error term recovers what rounding lost.
+        let (p, e) = two_prod(0.1_f64, 3.0);
+        assert_eq!(p, 0.1 * 3.0);
+        // Exact product of the binary value of 0.1 (0x3FB999999999999A) and 3: computed by hand
+        // as p + e must equal 3·0.1000000000000000055511151231257827 = 0.3000000000000000166533...
+        assert!((e - (-2.7755575615628914e-17)).abs() < 1e-30);
+    }
+
+    #[test]
+    fn grid_time_keeps_lost_digits() {
+        let t = Time::on_grid(0.0_f64, 0.1, 1_000_000_001);
+        // 0.1 (binary) · 1000000001 = 100000000.1000000055511151... exactly; hi+lo must hold it
+        // to about 1e-16 relative of the *difference* from the nearest grid point.
+        let exact_frac = 0.1000000055511151_f64; // decimal expansion of the exact product's fraction
+        let frac = (t.hi() - 100_000_000.0) + t.lo();
+        assert!((frac - exact_frac).abs() < 1e-15, "{frac}");
+    }
+
+    #[test]
+    fn cycles_fraction_of_huge_time() {
+        // f = 0.75 Hz at t = 4e9 + 1/3 s: 0.75·(4e9) is an integer, so the fraction is 0.75/3.
+        let t = Time::new(4.0e9_f64).offset(1.0 / 3.0);
+        let c = t.cycles_fraction(0.75);
+        assert!((c - 0.25).abs() < 1e-14, "{c}");
+    }
+
+    #[test]
+    fn quantized_rounds_to_ticks() {
+        let t = Time::new(1.2345_f64);
+        let q = t.quantized(0.001);
+        assert!((q.value() - 1.234).abs() < 1e-12 || (q.value() - 1.235).abs() < 1e-12);
+        let q = Time::new(7.0004_f64).quantized(0.001);
+        assert!((q.value() - 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_unit_stays_in_range() {
+        assert_eq!(wrap_unit(-1e-300_f64), 0.0);
+        assert_eq!(wrap_unit(1.0_f64), 0.0);
+        assert!((wrap_unit(-0.25_f64) - 0.75).abs() < 1e-16);
+    }
+
+    #[test]
+    fn split_factors() {
+        assert_eq!(f64::split_factor(), 134_217_729.0);
+        assert_eq!(f32::split_factor(), 4097.0);
+    }
+}
