@@ -16,6 +16,7 @@ pub mod real;
 pub mod residual;
 pub mod sensor;
 pub mod stats;
+pub mod three_axis;
 pub mod time;
 pub mod vibration;
 

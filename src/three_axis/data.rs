@@ -1,0 +1,37 @@
+//! The data that cross the boundary between the 3-axis simulator and the estimators (and a
+//! user's own telemetry): gyro samples and star observations.
+
+use crate::real::Real;
+use crate::time::Time;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+/// One 3-axis integrating-gyro sample.
+///
+/// `rotation` is the accumulated rotation since the gyro's reference epoch `t_ref`: the map from
+/// body-frame coordinates at `t_ref` to body-frame coordinates at this sample's instant. If
+/// `M(t)` maps GCI vectors to body vectors, an ideal gyro reports `M(t_k) · M(t_ref)ᵀ`, so the
+/// attitude at the sample is `rotation · M(t_ref)`. (See `docs/conventions.md`.)
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroSample3<T: Real> {
+    /// Sample index `k` in the gyro schedule.
+    pub index: i64,
+    /// Reported time tag (seconds).
+    pub time: Time<T>,
+    /// Accumulated rotation, body(t_ref) → body(t_k).
+    pub rotation: UnitQuaternion<T>,
+}
+
+/// One star observation: a unit vector measured by a star tracker, with its catalogue direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StarObservation<T: Real> {
+    /// Time tag of the exposure (seconds).
+    pub time: Time<T>,
+    /// Which tracker observed it (index into the user's list of trackers).
+    pub tracker: usize,
+    /// Which star of that tracker's catalogue.
+    pub star: usize,
+    /// The measured direction in the tracker frame (boresight = +z).
+    pub measured: Unit<Vector3<T>>,
+    /// The star's reference direction in GCI.
+    pub reference: Unit<Vector3<T>>,
+}
