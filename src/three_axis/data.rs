@@ -11,6 +11,15 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// body-frame coordinates at `t_ref` to body-frame coordinates at this sample's instant. If
 /// `M(t)` maps GCI vectors to body vectors, an ideal gyro reports `M(t_k) · M(t_ref)ᵀ`, so the
 /// attitude at the sample is `rotation · M(t_ref)`. (See `docs/conventions.md`.)
+///
+/// Rotations are stored as nalgebra unit quaternions acting on vectors (`q * v`), so the
+/// quaternion of a passive rotation by θ about `x` (the paper's eq. 9) is
+/// `UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -θ)`. A body turning at body rate ω
+/// (rad/s) for `dt` has the increment `from_scaled_axis(-ω·dt)`.
+///
+/// **Bias model.** A gyro with constant rate bias `b` (rad/s, body axes) reports
+/// `from_scaled_axis(-b·(t_k − t_ref)) · R_true,k`; an estimator removes a bias estimate `b̂` with
+/// the exact inverse `from_scaled_axis(b̂·(t_k − t_ref)) · rotation`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GyroSample3<T: Real> {
     /// Sample index `k` in the gyro schedule.
