@@ -139,7 +139,9 @@ pub struct Residuals<T, V, G, S> {
 /// let stream = residuals(&v, &gyro, &sensor, Propagation::Interpolate, Span::first(10_000))?;
 /// let stats = stream.summary().statistics().unwrap();
 /// assert_eq!(stats.count, 10_000);
-/// assert!(stats.std > 0.0 && stats.std < 0.2);
+/// // Closed form for incommensurate cadences (docs/theory.md): std = 0.2121 at c = 0.3; the
+/// // sampling error of 10⁴ residuals is a few 1e-3.
+/// assert!((stats.std - 0.2121).abs() < 0.01);
 /// # Ok::<(), pseudonoise::Error>(())
 /// ```
 pub fn residuals<T, V, G, S>(

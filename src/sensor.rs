@@ -29,8 +29,8 @@ use crate::vibration::Vibration;
 /// # Example
 /// ```
 /// use pseudonoise::Schedule;
-/// let s = Schedule::new(0.0_f64, 0.25)?.with_tag_resolution(0.1)?;
-/// assert_eq!(s.time(3).value(), 0.75);
+/// let s = Schedule::new(0.0_f64, 0.26)?.with_tag_resolution(0.1)?;
+/// assert!((s.time(3).value() - 0.78).abs() < 1e-15);
 /// assert!((s.tag(3).value() - 0.8).abs() < 1e-15);
 /// # Ok::<(), pseudonoise::Error>(())
 /// ```
