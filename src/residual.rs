@@ -35,7 +35,7 @@ impl<T: Real> Span<T> {
     }
 
     /// Resolves the span to an index range `[first, last]` of `schedule`.
-    fn resolve(self, schedule: &Schedule<T>) -> Result<(i64, i64), Error> {
+    pub(crate) fn resolve(self, schedule: &Schedule<T>) -> Result<(i64, i64), Error> {
         let (first, last) = match self {
             Span::Indices { first, count } => {
                 if count == 0 {

@@ -1,0 +1,229 @@
+//! The 3-axis integrating gyro.
+
+use super::data::GyroSample3;
+use super::error::ThreeAxisError;
+use super::motion::AttitudeMotion;
+use crate::error;
+use crate::noise;
+use crate::real::Real;
+use crate::sensor::{RateSensor, Schedule};
+use crate::time::Time;
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// Noise stream of the 3-axis gyro (distinct from the 1-D sensors' streams); axis `i` uses
+/// `GYRO3_STREAM + i`.
+const GYRO3_STREAM: u64 = 0x6779_7233_0000_0000; // "gyr3"
+
+/// A 3-axis integrating gyro: sample `k` reports the rotation accumulated from the reference
+/// epoch `t_ref` to the sampling instant `t_k` of its [`Schedule`] (tag quantization included).
+///
+/// Exact by default: the rotation is `R_k = M(t_k) · M(t_ref)ᵀ` (body(t_ref) → body(t_k), see
+/// [`GyroSample3`]), so the attitude at a sample is `R_k · M(t_ref)`. Optional errors, applied in
+/// this order, body axes, radians:
+/// 1. constant rate bias `b` (rad/s): `R ← exp(−b·(t_k − t_ref)) · R` — exactly the model
+///    documented on [`GyroSample3`];
+/// 2. white angle noise `σ` per axis: `R ← exp(−σ·n_k) · R`, `n_k` three independent standard
+///    normals drawn from the seed (the gyro reports a body rotation too large by `σ·n_k`);
+/// 3. angle quantization `q`: the accumulated body rotation vector `φ = −log R` is rounded
+///    component-wise to multiples of `q` and `R ← exp(−φ)`.
+///
+/// (`exp(v)` is `UnitQuaternion::from_scaled_axis(v)`; a body turning by the rotation vector `φ`
+/// has the passive increment `exp(−φ)`.)
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation};
+/// use pseudonoise::{RateSensor, Schedule, Sinusoid, Time};
+/// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::unit(0.0)?)?;
+/// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+/// let s = g.sample(&m, 1); // a quarter period: the body has turned by +1 rad about x
+/// assert!((s.rotation.scaled_axis() + Vector3::x()).norm() < 1e-15);
+/// assert!(s.rotation.angle_to(&m.attitude(s.time)) < 1e-15);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gyro3<T: Real> {
+    schedule: Schedule<T>,
+    reference: Time<T>,
+    bias: Vector3<T>,
+    angle_noise: T,
+    angle_quantum: Option<T>,
+    seed: u64,
+}
+
+impl<T: Real> Gyro3<T> {
+    /// An exact gyro on `schedule` whose rotations accumulate from the epoch `reference`
+    /// (seconds).
+    ///
+    /// # Errors
+    /// [`crate::Error::NonFinite`] naming `reference`.
+    pub fn ideal(schedule: Schedule<T>, reference: T) -> Result<Self, ThreeAxisError> {
+        let reference = Time::new(error::finite("reference", reference)?);
+        Ok(Self { schedule, reference, bias: Vector3::zeros(), angle_noise: T::zero(), angle_quantum: None, seed: 0 })
+    }
+
+    /// Adds a constant rate bias `bias` (rad/s, body axes).
+    ///
+    /// # Errors
+    /// [`crate::Error::NonFinite`] naming `bias` when a component is not finite.
+    pub fn with_bias(mut self, bias: Vector3<T>) -> Result<Self, ThreeAxisError> {
+        for &b in bias.iter() {
+            error::finite("bias", b)?;
+        }
+        self.bias = bias;
+        Ok(self)
+    }
+
+    /// Adds white angle noise of standard deviation `sigma` rad per body axis per sample, drawn
+    /// from `seed`.
+    ///
+    /// # Errors
+    /// [`crate::Error::Negative`] / [`crate::Error::NonFinite`] naming `sigma`.
+    pub fn with_angle_noise(mut self, sigma: T, seed: u64) -> Result<Self, ThreeAxisError> {
+        self.angle_noise = error::non_negative("sigma", sigma)?;
+        self.seed = seed;
+        Ok(self)
+    }
+
+    /// Rounds the accumulated rotation vector to multiples of `quantum` rad per body axis.
+    ///
+    /// # Errors
+    /// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] naming `quantum`.
+    pub fn with_angle_quantum(mut self, quantum: T) -> Result<Self, ThreeAxisError> {
+        self.angle_quantum = Some(error::positive("quantum", quantum)?);
+        Ok(self)
+    }
+
+    /// The sampling schedule (also available through [`RateSensor::schedule`]).
+    #[inline]
+    pub fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    /// The reference epoch `t_ref` the rotations accumulate from.
+    #[inline]
+    pub fn reference(&self) -> Time<T> {
+        self.reference
+    }
+    /// The true attitude at the reference epoch, `M(t_ref)`: the exact initial attitude a
+    /// gyro-propagated estimate starts from.
+    #[inline]
+    pub fn reference_attitude<M: AttitudeMotion<T> + ?Sized>(&self, motion: &M) -> UnitQuaternion<T> {
+        motion.attitude(self.reference)
+    }
+    /// Rate bias in rad/s, body axes.
+    pub fn bias(&self) -> Vector3<T> {
+        self.bias
+    }
+    /// White angle noise (1σ per axis) in rad.
+    pub fn angle_noise(&self) -> T {
+        self.angle_noise
+    }
+    /// Angle quantum in rad, if any.
+    pub fn angle_quantum(&self) -> Option<T> {
+        self.angle_quantum
+    }
+    /// `true` when the gyro adds no error of its own (tags may still be quantized).
+    pub fn is_ideal(&self) -> bool {
+        self.bias == Vector3::zeros() && self.angle_noise == T::zero() && self.angle_quantum.is_none()
+    }
+
+    /// Applies the bias, noise and quantization to the exact accumulated rotation of sample `k`.
+    fn corrupt(&self, exact: UnitQuaternion<T>, k: i64) -> UnitQuaternion<T> {
+        let mut r = exact;
+        if self.bias != Vector3::zeros() {
+            let dt = self.schedule.time(k).since(self.reference);
+            r = UnitQuaternion::from_scaled_axis(-self.bias * dt) * r;
+        }
+        if self.angle_noise != T::zero() {
+            let n = Vector3::from_fn(|i, _| {
+                noise::standard_normal::<T>(self.seed, GYRO3_STREAM + i as u64, k)
+            });
+            r = UnitQuaternion::from_scaled_axis(-n * self.angle_noise) * r;
+        }
+        if let Some(q) = self.angle_quantum {
+            let phi = (-r.scaled_axis()).map(|x| (x / q).round() * q);
+            r = UnitQuaternion::from_scaled_axis(-phi);
+        }
+        r
+    }
+}
+
+impl<T: Real, M: AttitudeMotion<T> + ?Sized> RateSensor<T, M> for Gyro3<T> {
+    type Sample = GyroSample3<T>;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    #[inline]
+    fn sample(&self, truth: &M, k: i64) -> GyroSample3<T> {
+        let exact = truth.attitude(self.schedule.time(k)) * truth.attitude(self.reference).inverse();
+        let rotation = if self.is_ideal() { exact } else { self.corrupt(exact, k) };
+        GyroSample3 { index: k, time: self.schedule.tag(k), rotation }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::three_axis::SingleAxisOscillation;
+    use crate::Sinusoid;
+
+    fn motion() -> SingleAxisOscillation<f64, Sinusoid<f64>> {
+        let base = UnitQuaternion::from_euler_angles(0.1, 0.7, -0.4);
+        let axis = Vector3::new(1.0, 2.0, -0.5).normalize();
+        SingleAxisOscillation::new(base, axis, Sinusoid::new(0.01, 0.3, 0.2).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn ideal_reports_exact_rotation_since_reference() {
+        let m = motion();
+        let g = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap(), 2.0).unwrap();
+        let m_ref = g.reference_attitude(&m);
+        for k in [-3, 0, 5, 40] {
+            let s = g.sample(&m, k);
+            assert!((s.rotation * m_ref).angle_to(&m.attitude(s.time)) < 1e-15);
+        }
+    }
+
+    #[test]
+    fn bias_follows_the_data_model() {
+        let m = motion();
+        let b = Vector3::new(1e-5, -2e-5, 3e-6);
+        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 1.0).unwrap();
+        let g = ideal.with_bias(b).unwrap();
+        let k = 9; // t_k = 4.5 s, t_k − t_ref = 3.5 s
+        let s = g.sample(&m, k);
+        // The estimator-side inverse documented in data.rs recovers the exact rotation.
+        let undone = UnitQuaternion::from_scaled_axis(b * 3.5) * s.rotation;
+        assert!(undone.angle_to(&ideal.sample(&m, k).rotation) < 1e-15);
+        assert!(matches!(
+            ideal.with_bias(Vector3::new(0.0, f64::NAN, 0.0)),
+            Err(ThreeAxisError::Model(crate::Error::NonFinite { parameter: "bias", .. }))
+        ));
+    }
+
+    #[test]
+    fn noise_and_quantum() {
+        let m = motion();
+        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 0.0).unwrap();
+        let g = ideal.with_angle_noise(1e-6, 11).unwrap();
+        assert_eq!(g.sample(&m, 3), g.sample(&m, 3));
+        let e = g.sample(&m, 3).rotation.angle_to(&ideal.sample(&m, 3).rotation);
+        assert!(e > 0.0 && e < 1e-5, "{e}");
+        let q = 1e-4;
+        let g = ideal.with_angle_quantum(q).unwrap();
+        let phi = -g.sample(&m, 3).rotation.scaled_axis();
+        for x in phi.iter() {
+            assert!(((x / q) - (x / q).round()).abs() < 1e-6, "{x}");
+        }
+        assert!(matches!(
+            ideal.with_angle_noise(-1.0, 0),
+            Err(ThreeAxisError::Model(crate::Error::Negative { parameter: "sigma", .. }))
+        ));
+        assert!(matches!(
+            ideal.with_angle_quantum(0.0),
+            Err(ThreeAxisError::Model(crate::Error::NonPositive { parameter: "quantum", .. }))
+        ));
+    }
+}

@@ -1,0 +1,177 @@
+//! True attitude motion: the [`AttitudeMotion`] trait and the paper's single-axis oscillation.
+
+use super::error::{self, ThreeAxisError};
+use crate::real::Real;
+use crate::time::Time;
+use crate::vibration::Vibration;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+/// The true attitude of the spacecraft as a function of time: the truth the 3-axis gyro and the
+/// star trackers observe.
+///
+/// [`attitude`](AttitudeMotion::attitude) returns `M(t)`, the passive rotation that maps a vector's
+/// GCI coordinates to its body coordinates (`v_body = M(t) * v_gci`), as an nalgebra unit
+/// quaternion (see `docs/conventions.md`, "3-axis frames and rotations").
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::AttitudeMotion;
+/// use pseudonoise::Time;
+///
+/// /// A spacecraft spinning about body z at `rate` rad/s.
+/// struct Spin { rate: f64 }
+/// impl AttitudeMotion<f64> for Spin {
+///     fn attitude(&self, t: Time<f64>) -> UnitQuaternion<f64> {
+///         // A body turning by +α about z sees GCI vectors turn by −α.
+///         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -self.rate * t.value())
+///     }
+/// }
+/// let m = Spin { rate: 0.1 }.attitude(Time::new(10.0));
+/// let x_body = m * Vector3::x(); // GCI x seen from the body after turning 1 rad
+/// assert!((x_body.y + 1.0_f64.sin()).abs() < 1e-15);
+/// ```
+pub trait AttitudeMotion<T: Real> {
+    /// `M(t)`: GCI → body, passive, at time `t` (seconds).
+    fn attitude(&self, t: Time<T>) -> UnitQuaternion<T>;
+}
+
+impl<T: Real, M: AttitudeMotion<T> + ?Sized> AttitudeMotion<T> for &M {
+    #[inline]
+    fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
+        (**self).attitude(t)
+    }
+}
+
+/// A constant base attitude with a single-axis oscillation θ(t) about a body axis (the paper's
+/// "Simulations" model, eqs. 8–9).
+///
+/// `M(t) = M_osc(θ(t)) · M_base`, where `M_base` maps GCI to the (unperturbed) body frame and
+/// `M_osc(θ)` is the passive rotation by θ about the body axis `a`: the body turns by +θ
+/// (right-handed about `a`), so vectors' body coordinates turn by −θ. As a quaternion,
+/// `M_osc(θ) = UnitQuaternion::from_axis_angle(a, −θ)`; for `a = x` its matrix is exactly eq. 9.
+/// The oscillation θ(t) is any [`Vibration`], in radians.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation};
+/// use pseudonoise::{Sinusoid, Time};
+/// let theta = Sinusoid::new(1e-4_f64, 0.5, 0.0)?; // 0.1 mrad at 0.5 Hz
+/// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), theta)?;
+/// // At a quarter period θ = A: eq. 9's (2,3) entry is sin θ.
+/// let r = m.attitude(Time::new(0.5)).to_rotation_matrix();
+/// assert!((r[(1, 2)] - 1e-4_f64.sin()).abs() < 1e-18);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SingleAxisOscillation<T: Real, V> {
+    base: UnitQuaternion<T>,
+    axis: Unit<Vector3<T>>,
+    vibration: V,
+}
+
+impl<T: Real, V: Vibration<T>> SingleAxisOscillation<T, V> {
+    /// The oscillation `vibration` (rad) about the body axis `axis` (a unit vector in body
+    /// coordinates) superposed on the base attitude `base` (GCI → body, passive).
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis` when it is
+    /// not a finite unit vector (tolerance `√ε`; it is then renormalised);
+    /// [`ThreeAxisError::NonUnitQuaternion`] naming `base` for a non-finite or non-unit base.
+    pub fn new(base: UnitQuaternion<T>, axis: Vector3<T>, vibration: V) -> Result<Self, ThreeAxisError> {
+        let base = error::unit_quaternion("base", base)?;
+        let axis = error::unit_vector("axis", axis)?;
+        Ok(Self { base, axis, vibration })
+    }
+
+    /// The base attitude `M_base` (GCI → body, passive).
+    #[inline]
+    pub fn base(&self) -> &UnitQuaternion<T> {
+        &self.base
+    }
+    /// The oscillation axis in body coordinates.
+    #[inline]
+    pub fn axis(&self) -> &Unit<Vector3<T>> {
+        &self.axis
+    }
+    /// The oscillation θ(t).
+    #[inline]
+    pub fn vibration(&self) -> &V {
+        &self.vibration
+    }
+    /// θ(t) in radians: the body's rotation about [`axis`](Self::axis) away from the base attitude.
+    #[inline]
+    pub fn angle(&self, t: Time<T>) -> T {
+        self.vibration.displacement_at(t)
+    }
+}
+
+impl<T: Real, V: Vibration<T>> AttitudeMotion<T> for SingleAxisOscillation<T, V> {
+    #[inline]
+    fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
+        UnitQuaternion::from_axis_angle(&self.axis, -self.angle(t)) * self.base
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Sinusoid;
+    use nalgebra::Matrix3;
+
+    #[test]
+    fn x_axis_is_eq9_literally() {
+        // Eq. 9 typed in from the paper, against the quaternion's matrix, identity base.
+        let v = Sinusoid::new(0.3_f64, 0.17, 0.4).unwrap();
+        let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).unwrap();
+        for t in [0.0, 0.7, 2.9, 13.1] {
+            let th = v.displacement(t);
+            #[rustfmt::skip]
+            let eq9 = Matrix3::new(
+                1.0, 0.0, 0.0,
+                0.0, th.cos(), th.sin(),
+                0.0, -th.sin(), th.cos(),
+            );
+            let got = m.attitude(Time::new(t)).to_rotation_matrix().into_inner();
+            assert!((got - eq9).abs().max() < 1e-15, "t={t}");
+        }
+    }
+
+    #[test]
+    fn composition_order_with_a_base() {
+        // M(t) = M_osc · M_base: a GCI vector first goes to the base body frame, then turns.
+        let base = UnitQuaternion::from_euler_angles(0.4_f64, -1.2, 2.5);
+        let v = Sinusoid::new(0.2_f64, 1.0, 0.0).unwrap();
+        let m = SingleAxisOscillation::new(base, Vector3::x(), v).unwrap();
+        let t = Time::new(0.25); // θ = 0.2
+        let r = Vector3::new(0.3, -0.5, 0.81).normalize();
+        let vb = base * r;
+        #[rustfmt::skip]
+        let eq9 = Matrix3::new(
+            1.0, 0.0, 0.0,
+            0.0, 0.2_f64.cos(), 0.2_f64.sin(),
+            0.0, -0.2_f64.sin(), 0.2_f64.cos(),
+        );
+        assert!((m.attitude(t) * r - eq9 * vb).norm() < 1e-15);
+    }
+
+    #[test]
+    fn bad_axis_and_base() {
+        let v = Sinusoid::unit(0.0_f64).unwrap();
+        let id = UnitQuaternion::identity();
+        assert!(matches!(
+            SingleAxisOscillation::new(id, Vector3::zeros(), v),
+            Err(ThreeAxisError::ZeroVector { parameter: "axis", .. })
+        ));
+        assert!(matches!(
+            SingleAxisOscillation::new(id, Vector3::new(1.0, 1.0, 0.0), v),
+            Err(ThreeAxisError::NonUnitVector { parameter: "axis", .. })
+        ));
+        let bad = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(2.0, 0.0, 0.0, 0.0));
+        assert!(matches!(
+            SingleAxisOscillation::new(bad, Vector3::x(), v),
+            Err(ThreeAxisError::NonUnitQuaternion { parameter: "base", .. })
+        ));
+    }
+}

@@ -1,0 +1,500 @@
+//! Star trackers: alignment, field of view, catalog, exposures and star observations.
+
+use super::data::StarObservation;
+use super::error::{self, ThreeAxisError};
+use super::motion::AttitudeMotion;
+use crate::noise;
+use crate::real::Real;
+use crate::sensor::{AttitudeSensor, Schedule};
+use crate::time::Time;
+use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
+
+/// Noise stream of the star trackers; star `s`, focal-plane axis `i` of tracker `id` uses
+/// `TRACKER_STREAM ^ (id << 32) + 2s + i`.
+const TRACKER_STREAM: u64 = 0x7374_6172_0000_0000; // "star"
+
+/// Arcseconds per radian, `180 · 3600 / π`.
+#[inline]
+pub(crate) fn arcsec_per_rad<T: Real>() -> T {
+    T::of(648_000.0) / T::pi()
+}
+
+/// The two focal-plane angles of a tracker-frame direction `v` (boresight +z), radians:
+/// `(atan2(x, z), atan2(y, z))`. The first is the angle of the projection on the x–z plane,
+/// measured from +z towards +x; the second that of the projection on the y–z plane, from +z
+/// towards +y (`docs/conventions.md`). Both are zero on the boresight.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use pseudonoise::three_axis::focal_plane_angles;
+/// let a = focal_plane_angles(&Vector3::new(1.0_f64, 0.0, 1.0));
+/// assert!((a.x - core::f64::consts::FRAC_PI_4).abs() < 1e-15 && a.y == 0.0);
+/// ```
+#[inline]
+pub fn focal_plane_angles<T: Real>(v: &Vector3<T>) -> Vector2<T> {
+    Vector2::new(v.x.atan2(v.z), v.y.atan2(v.z))
+}
+
+/// The unit direction whose [`focal_plane_angles`] are `(a, b)`, for `|a|, |b| < π/2`.
+#[inline]
+fn from_focal_plane_angles<T: Real>(a: T, b: T) -> Unit<Vector3<T>> {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    Unit::new_normalize(Vector3::new(sa * cb, ca * sb, ca * cb))
+}
+
+/// One star-tracker exposure: its index and time tag and the true attitude at its instant.
+///
+/// The star observations are computed from it on demand ([`StarTracker::observations`]), so a
+/// tracker's [`AttitudeSensor::measure`] never allocates whatever the size of its catalog.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exposure<T: Real> {
+    /// Exposure index `j` in the tracker schedule.
+    pub index: i64,
+    /// Reported time tag (seconds).
+    pub time: Time<T>,
+    /// True attitude `M(t_j)` (GCI → body, passive) at the exposure instant.
+    pub attitude: UnitQuaternion<T>,
+}
+
+/// A star tracker: a [`Schedule`] of exposures, an alignment to the body, a circular field of
+/// view about the boresight (+z of the tracker frame) and a catalog of reference stars.
+///
+/// The catalog `C` is any slice-like container of GCI unit vectors (`[Unit<Vector3<T>>; N]`
+/// without allocation, `Vec<_>` with `alloc`). At each exposure the tracker observes every
+/// catalog star inside its field of view at the true attitude of that instant, measuring the
+/// tracker-frame direction `A · M(t) · r` (`A` the alignment); with noise, each focal-plane angle
+/// ([`focal_plane_angles`]) gets independent white noise of the configured standard deviation.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::{StarTracker, Exposure};
+/// use pseudonoise::{Schedule, Time};
+/// let base = UnitQuaternion::identity();
+/// // Boresight along body +z; two stars within 2° of it.
+/// let stars = [Vector3::z_axis(), nalgebra::Unit::new_normalize(Vector3::new(0.03, 0.0, 1.0))];
+/// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, stars, &base)?;
+/// let e = Exposure { index: 0, time: Time::new(0.0), attitude: base };
+/// assert_eq!(tracker.observations(&e).count(), 2);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StarTracker<T: Real, C> {
+    schedule: Schedule<T>,
+    alignment: UnitQuaternion<T>,
+    half_fov: T,
+    cos_half_fov: T,
+    catalog: C,
+    noise: T,
+    seed: u64,
+    id: usize,
+}
+
+impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
+    /// A noise-free tracker with id 0.
+    ///
+    /// - `schedule`: exposure times;
+    /// - `alignment`: the rotation matrix mapping body coordinates to tracker coordinates (its
+    ///   third row is the boresight in body coordinates);
+    /// - `half_fov`: the field-of-view half-angle about the boresight, radians, in `(0, π/2)`;
+    /// - `catalog`: reference directions in GCI, each inside the field of view at `base`, the
+    ///   base attitude (GCI → body) the catalog was chosen for.
+    ///
+    /// Unit vectors and the alignment are checked to `√ε` and renormalised.
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::NonOrthonormal`] naming `alignment`; [`ThreeAxisError::FieldOfView`];
+    /// [`ThreeAxisError::NoStars`] for an empty catalog; [`ThreeAxisError::ZeroVector`] /
+    /// [`ThreeAxisError::NonUnitVector`] naming `catalog` for a bad star direction;
+    /// [`ThreeAxisError::StarOutsideFieldOfView`]; [`ThreeAxisError::NonUnitQuaternion`] naming
+    /// `base`.
+    pub fn new(
+        schedule: Schedule<T>,
+        alignment: Matrix3<T>,
+        half_fov: T,
+        catalog: C,
+        base: &UnitQuaternion<T>,
+    ) -> Result<Self, ThreeAxisError> {
+        let alignment = error::rotation_matrix("alignment", alignment)?;
+        if !(half_fov > T::zero() && half_fov < T::frac_pi_2()) {
+            return Err(ThreeAxisError::FieldOfView { half_angle: half_fov.as_f64() });
+        }
+        let base = error::unit_quaternion("base", *base)?;
+        let stars = catalog.as_ref();
+        if stars.is_empty() {
+            return Err(ThreeAxisError::NoStars);
+        }
+        let to_tracker = alignment * base;
+        for (star, r) in stars.iter().enumerate() {
+            let r = error::unit_vector("catalog", r.into_inner())?;
+            let v = to_tracker * r;
+            let angle = v.xy().norm().atan2(v.z);
+            if !(angle <= half_fov) {
+                return Err(ThreeAxisError::StarOutsideFieldOfView {
+                    star,
+                    angle: angle.as_f64(),
+                    half_angle: half_fov.as_f64(),
+                });
+            }
+        }
+        Ok(Self {
+            schedule,
+            alignment,
+            half_fov,
+            cos_half_fov: half_fov.cos(),
+            catalog,
+            noise: T::zero(),
+            seed: 0,
+            id: 0,
+        })
+    }
+
+    /// Adds white noise of standard deviation `sigma_arcsec` (arcseconds) to each focal-plane
+    /// angle of each observation, drawn from `seed`.
+    ///
+    /// # Errors
+    /// [`crate::Error::Negative`] / [`crate::Error::NonFinite`] naming `sigma_arcsec`.
+    pub fn with_noise_arcsec(mut self, sigma_arcsec: T, seed: u64) -> Result<Self, ThreeAxisError> {
+        let s = crate::error::non_negative("sigma_arcsec", sigma_arcsec)?;
+        self.noise = s / arcsec_per_rad::<T>();
+        self.seed = seed;
+        Ok(self)
+    }
+
+    /// Sets the tracker's id: the `tracker` field of its [`StarObservation`]s (the index of this
+    /// tracker in the caller's list) and part of its noise stream.
+    pub fn with_id(mut self, id: usize) -> Self {
+        self.id = id;
+        self
+    }
+
+    /// The exposure schedule (also available through [`AttitudeSensor::schedule`]).
+    #[inline]
+    pub fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    /// The alignment, body → tracker (passive).
+    #[inline]
+    pub fn alignment(&self) -> &UnitQuaternion<T> {
+        &self.alignment
+    }
+    /// The boresight in body coordinates.
+    pub fn boresight(&self) -> Unit<Vector3<T>> {
+        Unit::new_unchecked(self.alignment.inverse() * Vector3::z())
+    }
+    /// The field-of-view half-angle in radians.
+    #[inline]
+    pub fn half_fov(&self) -> T {
+        self.half_fov
+    }
+    /// The catalog of reference directions (GCI).
+    #[inline]
+    pub fn catalog(&self) -> &[Unit<Vector3<T>>] {
+        self.catalog.as_ref()
+    }
+    /// Noise (1σ per focal-plane angle) in radians.
+    pub fn noise(&self) -> T {
+        self.noise
+    }
+    /// The tracker id (see [`with_id`](Self::with_id)).
+    pub fn id(&self) -> usize {
+        self.id
+    }
+
+    /// The focal-plane motion, to first order, of a star on the boresight when the body turns by
+    /// a small angle δ about the body axis `axis`: `δ · (−a_y, a_x)` radians, with `a` the axis in
+    /// tracker coordinates. Zero when the boresight is parallel to the axis.
+    ///
+    /// Its larger component names the tracker's *perturbed axis* for an oscillation about `axis`.
+    pub fn focal_plane_motion(&self, axis: &Unit<Vector3<T>>) -> Vector2<T> {
+        let a = self.alignment * axis.into_inner();
+        Vector2::new(-a.y, a.x)
+    }
+
+    /// The direction of `reference` (GCI) in the tracker frame at attitude `attitude`.
+    #[inline]
+    pub fn tracker_direction(&self, attitude: &UnitQuaternion<T>, reference: &Unit<Vector3<T>>) -> Vector3<T> {
+        (self.alignment * attitude) * reference.into_inner()
+    }
+
+    /// The star observations of one exposure: every catalog star inside the field of view at the
+    /// exposure's true attitude, in catalog order, with noise if configured. No allocation.
+    pub fn observations<'a>(&'a self, exposure: &Exposure<T>) -> Observations<'a, T> {
+        Observations {
+            stars: self.catalog.as_ref(),
+            next: 0,
+            to_tracker: self.alignment * exposure.attitude,
+            time: exposure.time,
+            index: exposure.index,
+            cos_half_fov: self.cos_half_fov,
+            noise: self.noise,
+            seed: self.seed,
+            id: self.id,
+        }
+    }
+}
+
+impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>, M: AttitudeMotion<T> + ?Sized> AttitudeSensor<T, M>
+    for StarTracker<T, C>
+{
+    type Measurement = Exposure<T>;
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        &self.schedule
+    }
+    #[inline]
+    fn measure(&self, truth: &M, j: i64) -> Exposure<T> {
+        Exposure { index: j, time: self.schedule.tag(j), attitude: truth.attitude(self.schedule.time(j)) }
+    }
+}
+
+/// The star observations of one exposure (see [`StarTracker::observations`]).
+#[derive(Clone, Debug)]
+pub struct Observations<'a, T: Real> {
+    stars: &'a [Unit<Vector3<T>>],
+    next: usize,
+    to_tracker: UnitQuaternion<T>,
+    time: Time<T>,
+    index: i64,
+    cos_half_fov: T,
+    noise: T,
+    seed: u64,
+    id: usize,
+}
+
+impl<T: Real> Iterator for Observations<'_, T> {
+    type Item = StarObservation<T>;
+
+    fn next(&mut self) -> Option<StarObservation<T>> {
+        while let Some(reference) = self.stars.get(self.next) {
+            let star = self.next;
+            self.next += 1;
+            let v = self.to_tracker * reference.into_inner();
+            if !(v.z >= self.cos_half_fov * v.norm()) {
+                continue;
+            }
+            let measured = if self.noise == T::zero() {
+                Unit::new_normalize(v)
+            } else {
+                let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
+                let a = focal_plane_angles(&v);
+                let na = noise::standard_normal::<T>(self.seed, stream, self.index);
+                let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
+                from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
+            };
+            return Some(StarObservation { time: self.time, tracker: self.id, star, measured, reference: *reference });
+        }
+        None
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (0, Some(self.stars.len() - self.next))
+    }
+}
+
+/// Star directions of the paper's layout, tracker frame: `(off-boresight angle, azimuth)` as
+/// fractions of the spread and of a turn. One star on the boresight, four around it.
+const PAPER_PATTERN: [(f64, f64); 5] = [(0.0, 0.0), (1.0, 0.08), (0.6, 0.36), (0.85, 0.61), (0.4, 0.86)];
+
+/// The paper's sensor layout ("Simulations"): two trackers with boresights perpendicular to the
+/// oscillation axis and to each other, five stars each within `spread` radians of the boresight.
+///
+/// `axis` is the oscillation axis in body coordinates. Tracker 0 (id 0) looks along
+/// `b₀ = normalise(e − (e·a)a)`, `e` the body basis vector least aligned with `a` (for `a = x`,
+/// `b₀ = y`), with its tracker x axis along `a`; tracker 1 (id 1) looks along `b₁ = a × b₀` (for
+/// `a = x`, `b₁ = z`) with its tracker y axis along `a`. So the oscillation moves stars along the
+/// tracker y axis of tracker 0 and the tracker x axis of tracker 1. The stars sit at fixed
+/// fractions of `spread` and azimuths (one on the boresight); their GCI directions are those
+/// tracker-frame directions at the base attitude `base`.
+///
+/// # Errors
+/// [`ThreeAxisError::FieldOfView`]; [`ThreeAxisError::SpreadTooWide`] unless
+/// `0 < spread < half_fov`; errors of [`StarTracker::new`] for a bad `axis` or `base`.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::paper_trackers;
+/// use pseudonoise::Schedule;
+/// let deg = core::f64::consts::PI / 180.0;
+/// let [t0, t1] = paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0)?, 4.0 * deg, 3.0 * deg)?;
+/// assert!((t0.boresight().into_inner() - Vector3::y()).norm() < 1e-15);
+/// assert!((t1.boresight().into_inner() - Vector3::z()).norm() < 1e-15);
+/// assert_eq!(t1.catalog().len(), 5);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[allow(clippy::type_complexity)]
+pub fn paper_trackers<T: Real>(
+    base: &UnitQuaternion<T>,
+    axis: &Vector3<T>,
+    schedule: Schedule<T>,
+    half_fov: T,
+    spread: T,
+) -> Result<[StarTracker<T, [Unit<Vector3<T>>; 5]>; 2], ThreeAxisError> {
+    let a = error::unit_vector("axis", *axis)?.into_inner();
+    let base = error::unit_quaternion("base", *base)?;
+    if !(half_fov > T::zero() && half_fov < T::frac_pi_2()) {
+        return Err(ThreeAxisError::FieldOfView { half_angle: half_fov.as_f64() });
+    }
+    if !(spread > T::zero() && spread < half_fov) {
+        return Err(ThreeAxisError::SpreadTooWide { spread: spread.as_f64(), half_angle: half_fov.as_f64() });
+    }
+    let mut least = 0;
+    for i in 1..3 {
+        if a[i].abs() < a[least].abs() {
+            least = i;
+        }
+    }
+    let e = Vector3::ith(least, T::one());
+    let b0 = (e - a * e.dot(&a)).normalize();
+    let b1 = a.cross(&b0);
+    // Rows of the alignment = tracker axes in body coordinates (x, y, z).
+    let align0 = Matrix3::from_rows(&[a.transpose(), b0.cross(&a).transpose(), b0.transpose()]);
+    let align1 = Matrix3::from_rows(&[a.cross(&b1).transpose(), a.transpose(), b1.transpose()]);
+    let mut out = [None, None];
+    for (id, align) in [align0, align1].into_iter().enumerate() {
+        let to_gci = (error::rotation_matrix("alignment", align)? * base).inverse();
+        let stars = PAPER_PATTERN.map(|(rho, psi)| {
+            let rho = spread * T::of(rho);
+            let psi = T::two_pi() * T::of(psi);
+            let (sr, cr) = rho.sin_cos();
+            let (sp, cp) = psi.sin_cos();
+            Unit::new_normalize(to_gci * Vector3::new(sr * cp, sr * sp, cr))
+        });
+        out[id] = Some(StarTracker::new(schedule, align, half_fov, stars, &base)?.with_id(id));
+    }
+    let [t0, t1] = out;
+    Ok([t0.expect("both trackers were built above"), t1.expect("both trackers were built above")])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::three_axis::SingleAxisOscillation;
+    use crate::Sinusoid;
+
+    const DEG: f64 = core::f64::consts::PI / 180.0;
+
+    fn layout(base: UnitQuaternion<f64>, axis: Vector3<f64>) -> [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2] {
+        paper_trackers(&base, &axis, Schedule::new(0.0, 2.0).unwrap(), 4.0 * DEG, 3.0 * DEG).unwrap()
+    }
+
+    #[test]
+    fn paper_layout_geometry() {
+        let base = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
+        for axis in [Vector3::x(), Vector3::new(0.2, -0.9, 0.4).normalize()] {
+            let [t0, t1] = layout(base, axis);
+            let (b0, b1) = (t0.boresight(), t1.boresight());
+            assert!(b0.dot(&axis).abs() < 1e-15 && b1.dot(&axis).abs() < 1e-15 && b0.dot(&b1).abs() < 1e-15);
+            let a = Unit::new_normalize(axis);
+            // Tracker 0 moves along its y axis, tracker 1 along its x axis, with unit gain.
+            assert!((t0.focal_plane_motion(&a) - Vector2::new(0.0, 1.0)).norm() < 1e-15);
+            assert!((t1.focal_plane_motion(&a) - Vector2::new(-1.0, 0.0)).norm() < 1e-15);
+            for t in [&t0, &t1] {
+                let e = Exposure { index: 0, time: Time::new(0.0), attitude: base };
+                let obs: Vec<_> = t.observations(&e).collect();
+                assert_eq!(obs.len(), 5);
+                assert!((obs[0].measured.into_inner() - Vector3::z()).norm() < 1e-15);
+                for o in &obs[1..] {
+                    let off = o.measured.xy().norm().atan2(o.measured.z);
+                    assert!(off > 1.1 * DEG && off < 3.0 * DEG + 1e-12, "{}", off / DEG);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn catalog_errors() {
+        let base = UnitQuaternion::identity();
+        let s = Schedule::new(0.0, 1.0).unwrap();
+        let id = Matrix3::identity();
+        let empty: [Unit<Vector3<f64>>; 0] = [];
+        assert_eq!(StarTracker::new(s, id, 0.1, empty, &base).err(), Some(ThreeAxisError::NoStars));
+        let outside = [Vector3::z_axis(), Unit::new_normalize(Vector3::new(1.0, 0.0, 1.0))];
+        assert!(matches!(
+            StarTracker::new(s, id, 0.1, outside, &base),
+            Err(ThreeAxisError::StarOutsideFieldOfView { star: 1, .. })
+        ));
+        let zero = [Unit::new_unchecked(Vector3::zeros())];
+        assert!(matches!(
+            StarTracker::new(s, id, 0.1, zero, &base),
+            Err(ThreeAxisError::ZeroVector { parameter: "catalog", .. })
+        ));
+        let long = [Unit::new_unchecked(Vector3::new(0.0, 0.0, 1.5))];
+        assert!(matches!(
+            StarTracker::new(s, id, 0.1, long, &base),
+            Err(ThreeAxisError::NonUnitVector { parameter: "catalog", .. })
+        ));
+        let skew = Matrix3::new(1.0, 0.2, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(matches!(
+            StarTracker::new(s, skew, 0.1, [Vector3::z_axis()], &base),
+            Err(ThreeAxisError::NonOrthonormal { parameter: "alignment", .. })
+        ));
+        for fov in [0.0, -0.1, 2.0, f64::NAN] {
+            assert!(matches!(
+                StarTracker::new(s, id, fov, [Vector3::z_axis()], &base),
+                Err(ThreeAxisError::FieldOfView { .. })
+            ));
+        }
+        assert!(matches!(
+            paper_trackers(&base, &Vector3::x(), s, 0.05, 0.05),
+            Err(ThreeAxisError::SpreadTooWide { .. })
+        ));
+        assert!(matches!(
+            paper_trackers(&base, &Vector3::zeros(), s, 0.05, 0.01),
+            Err(ThreeAxisError::ZeroVector { parameter: "axis", .. })
+        ));
+    }
+
+    #[test]
+    fn stars_leaving_the_field_are_not_observed() {
+        // Oscillation of 5° about body x; tracker looking along body z with a 6° half-angle; one
+        // star on the boresight, one 2.5° off it along y: the motion along y pushes it out.
+        let base = UnitQuaternion::identity();
+        let v = Sinusoid::new(5.0 * DEG, 0.25, 0.0).unwrap();
+        let m = SingleAxisOscillation::new(base, Vector3::x(), v).unwrap();
+        let stars = [Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.0, (2.5 * DEG).tan(), 1.0))];
+        let t = StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 6.0 * DEG, stars, &base)
+            .unwrap();
+        let seen = |j: i64| {
+            let e = AttitudeSensor::<f64, _>::measure(&t, &m, j);
+            t.observations(&e).map(|o| o.star).collect::<Vec<_>>()
+        };
+        assert_eq!(seen(0), vec![0, 1]); // θ = 0
+        // t = 1 s: θ = +5°, body turned about +x, a star at +y goes to +y + 5° → 7.5° off.
+        assert_eq!(seen(1), vec![0]); // the boresight star is 5° off, still inside
+        assert_eq!(seen(3), vec![0, 1]); // θ = −5°: the star is 2.5° off on the other side
+    }
+
+    #[test]
+    fn noise_is_per_axis_and_reproducible() {
+        let base = UnitQuaternion::identity();
+        let stars = [Vector3::z_axis(); 1];
+        let t = StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 0.1, stars, &base)
+            .unwrap()
+            .with_noise_arcsec(10.0, 5)
+            .unwrap();
+        let n = 20_000;
+        let (mut sa, mut sb, mut sab) = (0.0, 0.0, 0.0);
+        for j in 0..n {
+            let e = Exposure { index: j, time: Time::new(j as f64), attitude: base };
+            let o = t.observations(&e).next().unwrap();
+            let a = focal_plane_angles(&o.measured.into_inner()) * arcsec_per_rad::<f64>();
+            sa += a.x * a.x;
+            sb += a.y * a.y;
+            sab += a.x * a.y;
+        }
+        let nf = n as f64;
+        // Var estimate of a normal sample: relative se sqrt(2/n) = 1%; allow 5 se.
+        assert!(((sa / nf).sqrt() / 10.0 - 1.0).abs() < 0.05);
+        assert!(((sb / nf).sqrt() / 10.0 - 1.0).abs() < 0.05);
+        // Correlation se 1/sqrt(n) = 0.7%; allow 5 se.
+        assert!((sab / nf / 100.0).abs() < 0.035);
+        assert!(matches!(
+            t.with_noise_arcsec(-1.0, 0),
+            Err(ThreeAxisError::Model(crate::Error::Negative { parameter: "sigma_arcsec", .. }))
+        ));
+    }
+}
