@@ -1,0 +1,192 @@
+//! The paper's 3-axis simulation (section "Simulations"): star-tracker residuals against the
+//! gyro-propagated attitude, as one JSON object on stdout.
+//!
+//! ```text
+//! cargo run --release --example three_axis -- --rate-cadence C --mode interpolate|extrapolate
+//!     [--hours H (3)] [--star-interval SECONDS (2)] [--amplitude-arcsec A (15)]
+//!     [--frequency-hz F (π/3)] [--rate-phase DEG (0)] [--seed N (0)] [--star-noise-arcsec S (0)]
+//! ```
+//!
+//! Configuration: θ(t) = A sin(ωt) about body x on the identity base attitude; an exact 3-axis
+//! gyro sampling at every t = t₀ + k·C·P (all integers k, P = 1/F the vibration period, t₀ the
+//! time at which the vibration phase ωt equals the rate phase) with its reference epoch at t₀;
+//! two trackers from `paper_trackers` (boresights along body y and z, five stars each within 3°
+//! of the boresight, 8° field-of-view half-angle) exposing at t = 0, Δ, 2Δ, … below H hours; no
+//! estimator: predictions use the gyro-propagated attitude from the exact attitude at t₀. With
+//! `--star-noise-arcsec` the trackers add white noise per focal-plane axis drawn from `--seed`
+//! (the paper's configuration, and the default, has exact sensors, so the seed then has no effect).
+//!
+//! Output: `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
+//! "perturbed_std_over_amplitude": r, "offaxis_ratio": q}` — per tracker the statistics of the
+//! two focal-plane residual angles (arcsec; std about the mean with n − 1) and the number of star
+//! residuals; `r` the mean over trackers of the perturbed axis's std divided by A; `q` the largest
+//! ratio over trackers of the other axis's std to the perturbed one's. Bad input: exit status 2,
+//! one line on stderr, nothing on stdout.
+
+#[path = "common/args.rs"]
+mod args;
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::three_axis::{
+    paper_trackers, star_residuals, AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, StarTracker,
+};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Time};
+use serde_json::json;
+
+const KNOWN: &[&str] = &[
+    "rate-cadence",
+    "mode",
+    "hours",
+    "star-interval",
+    "amplitude-arcsec",
+    "frequency-hz",
+    "rate-phase",
+    "seed",
+    "star-noise-arcsec",
+];
+
+const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+/// Field-of-view half-angle and star spread of the paper layout used here.
+const HALF_FOV: f64 = 8.0 * DEG;
+const SPREAD: f64 = 3.0 * DEG;
+/// Refuse runs that would take hours even in release mode.
+const MAX_EXPOSURES: u64 = 200_000_000;
+
+/// The command line, validated.
+struct Config {
+    rate_cadence: f64,
+    mode: Propagation,
+    hours: f64,
+    star_interval: f64,
+    amplitude_arcsec: f64,
+    frequency_hz: f64,
+    rate_phase_deg: f64,
+    seed: u64,
+    star_noise_arcsec: f64,
+}
+
+impl Config {
+    fn parse() -> Result<Self, String> {
+        let a = args::Args::from_env(KNOWN)?;
+        let mode = match a.choice("mode", &["interpolate", "extrapolate"])? {
+            Some("interpolate") => Propagation::Interpolate,
+            Some(_) => Propagation::Extrapolate,
+            None => return Err("missing required argument `--mode`".into()),
+        };
+        let amplitude_arcsec = a.positive_f64("amplitude-arcsec")?.unwrap_or(15.0);
+        // Consecutive gyro samples may differ by up to 2A; the rotation between them must stay
+        // below π for the rate to be defined (docs/conventions.md).
+        if amplitude_arcsec >= 90.0 * 3600.0 {
+            return Err(format!("argument `--amplitude-arcsec` must be below 324000 (90°), got {amplitude_arcsec}"));
+        }
+        let star_noise_arcsec = a.f64("star-noise-arcsec")?.unwrap_or(0.0);
+        if star_noise_arcsec < 0.0 {
+            return Err(format!("argument `--star-noise-arcsec` must not be negative, got {star_noise_arcsec}"));
+        }
+        Ok(Self {
+            rate_cadence: a.required_positive_f64("rate-cadence")?,
+            mode,
+            hours: a.positive_f64("hours")?.unwrap_or(3.0),
+            star_interval: a.positive_f64("star-interval")?.unwrap_or(2.0),
+            amplitude_arcsec,
+            frequency_hz: a.positive_f64("frequency-hz")?.unwrap_or(std::f64::consts::PI / 3.0),
+            rate_phase_deg: a.f64("rate-phase")?.unwrap_or(0.0),
+            seed: a.u64("seed")?.unwrap_or(0),
+            star_noise_arcsec,
+        })
+    }
+
+    /// The number of exposures t = jΔ strictly below the span's end.
+    fn exposures(&self) -> Result<u64, String> {
+        let end = self.hours * 3600.0;
+        let estimate = (end / self.star_interval).ceil();
+        if !(estimate <= MAX_EXPOSURES as f64) {
+            return Err(format!("{estimate} exposures requested, at most {MAX_EXPOSURES} supported"));
+        }
+        let below = |j: u64| Time::on_grid(0.0, self.star_interval, j as i64).value() < end;
+        let mut n = estimate as u64;
+        while n > 0 && !below(n - 1) {
+            n -= 1;
+        }
+        while below(n) {
+            n += 1;
+        }
+        Ok(n.max(1))
+    }
+}
+
+/// Statistics of one tracker: `(std, mean)` per focal-plane axis (arcsec) and the count.
+struct TrackerStats {
+    std: [f64; 2],
+    mean: [f64; 2],
+    count: u64,
+    perturbed: usize,
+}
+
+/// Residual statistics of one tracker against an attitude estimate. Any [`AttitudeEstimate`]
+/// plugs in here: the gyro-propagated one today, an estimator's solution later.
+fn tracker_statistics<M, C, E>(
+    motion: &M,
+    tracker: &StarTracker<f64, C>,
+    estimate: E,
+    exposures: u64,
+    axis: &Unit<Vector3<f64>>,
+) -> Result<TrackerStats, String>
+where
+    M: AttitudeMotion<f64>,
+    C: AsRef<[Unit<Vector3<f64>>]>,
+    E: AttitudeEstimate<f64>,
+{
+    let summary =
+        star_residuals(motion, tracker, estimate, Span::first(exposures)).map_err(|e| e.to_string())?.summary();
+    let mut std = [0.0; 2];
+    let mut mean = [0.0; 2];
+    for i in 0..2 {
+        let s = summary.focal_plane[i]
+            .statistics()
+            .ok_or_else(|| format!("tracker {} observed no star", tracker.id()))?;
+        std[i] = s.std;
+        mean[i] = s.mean;
+    }
+    let gain = tracker.focal_plane_motion(axis);
+    let perturbed = if gain.x.abs() > gain.y.abs() { 0 } else { 1 };
+    Ok(TrackerStats { std, mean, count: summary.count(), perturbed })
+}
+
+fn run(cfg: &Config) -> Result<serde_json::Value, String> {
+    let err = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
+    let vibration = Sinusoid::new(cfg.amplitude_arcsec * ARCSEC, cfg.frequency_hz, 0.0).map_err(|e| e.to_string())?;
+    let base = UnitQuaternion::identity();
+    let axis = Vector3::x_axis();
+    let motion = pseudonoise::three_axis::SingleAxisOscillation::new(base, axis.into_inner(), vibration).map_err(err)?;
+    // The vibration phase ωt equals the rate phase at t₀ = phase/ω.
+    let t0 = (cfg.rate_phase_deg * DEG) / vibration.angular_frequency();
+    let gyro_schedule =
+        Schedule::new(t0, cfg.rate_cadence * vibration.period()).map_err(|e| format!("gyro schedule: {e}"))?;
+    let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
+    let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
+    let exposures = cfg.exposures()?;
+    let mut out = Vec::new();
+    let mut ratio_sum = 0.0;
+    let mut offaxis: f64 = 0.0;
+    for tracker in paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(err)? {
+        let tracker = tracker.with_noise_arcsec(cfg.star_noise_arcsec, cfg.seed).map_err(err)?;
+        // The paper's "perfect filter with zero sensor weight": no estimator.
+        let estimate = GyroPropagated::exact(&motion, gyro, cfg.mode);
+        let s = tracker_statistics(&motion, &tracker, estimate, exposures, &axis)?;
+        let (p, o) = (s.perturbed, 1 - s.perturbed);
+        ratio_sum += s.std[p] / cfg.amplitude_arcsec;
+        let q = if s.std[p] > 0.0 { s.std[o] / s.std[p] } else { 0.0 };
+        offaxis = offaxis.max(q);
+        out.push(json!({"std_arcsec": s.std, "mean_arcsec": s.mean, "count": s.count}));
+    }
+    let r = ratio_sum / out.len() as f64;
+    Ok(json!({"trackers": out, "perturbed_std_over_amplitude": r, "offaxis_ratio": offaxis}))
+}
+
+fn main() {
+    let cfg = Config::parse().unwrap_or_else(|e| args::fail(e));
+    let value = run(&cfg).unwrap_or_else(|e| args::fail(e));
+    println!("{value}");
+}
