@@ -78,11 +78,15 @@ impl Config {
         // Consecutive gyro samples may differ by up to 2A; the rotation between them must stay
         // below π for the rate to be defined (docs/conventions.md).
         if amplitude_arcsec >= 90.0 * 3600.0 {
-            return Err(format!("argument `--amplitude-arcsec` must be below 324000 (90°), got {amplitude_arcsec}"));
+            return Err(format!(
+                "argument `--amplitude-arcsec` must be below 324000 (90°), got {amplitude_arcsec}"
+            ));
         }
         let star_noise_arcsec = a.f64("star-noise-arcsec")?.unwrap_or(0.0);
         if star_noise_arcsec < 0.0 {
-            return Err(format!("argument `--star-noise-arcsec` must not be negative, got {star_noise_arcsec}"));
+            return Err(format!(
+                "argument `--star-noise-arcsec` must not be negative, got {star_noise_arcsec}"
+            ));
         }
         Ok(Self {
             rate_cadence: a.required_positive_f64("rate-cadence")?,
@@ -101,7 +105,7 @@ impl Config {
     fn exposures(&self) -> Result<u64, String> {
         let end = self.hours * 3600.0;
         let estimate = (end / self.star_interval).ceil();
-        if !(estimate <= MAX_EXPOSURES as f64) {
+        if estimate.is_nan() || estimate > MAX_EXPOSURES as f64 {
             return Err(format!("{estimate} exposures requested, at most {MAX_EXPOSURES} supported"));
         }
         let below = |j: u64| Time::on_grid(0.0, self.star_interval, j as i64).value() < end;
@@ -138,8 +142,9 @@ where
     C: AsRef<[Unit<Vector3<f64>>]>,
     E: AttitudeEstimate<f64>,
 {
-    let summary =
-        star_residuals(motion, tracker, estimate, Span::first(exposures)).map_err(|e| e.to_string())?.summary();
+    let summary = star_residuals(motion, tracker, estimate, Span::first(exposures))
+        .map_err(|e| e.to_string())?
+        .summary();
     let mut std = [0.0; 2];
     let mut mean = [0.0; 2];
     for i in 0..2 {
@@ -156,14 +161,16 @@ where
 
 fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let err = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
-    let vibration = Sinusoid::new(cfg.amplitude_arcsec * ARCSEC, cfg.frequency_hz, 0.0).map_err(|e| e.to_string())?;
+    let vibration =
+        Sinusoid::new(cfg.amplitude_arcsec * ARCSEC, cfg.frequency_hz, 0.0).map_err(|e| e.to_string())?;
     let base = UnitQuaternion::identity();
     let axis = Vector3::x_axis();
-    let motion = pseudonoise::three_axis::SingleAxisOscillation::new(base, axis.into_inner(), vibration).map_err(err)?;
+    let motion = pseudonoise::three_axis::SingleAxisOscillation::new(base, axis.into_inner(), vibration)
+        .map_err(err)?;
     // The vibration phase ωt equals the rate phase at t₀ = phase/ω.
     let t0 = (cfg.rate_phase_deg * DEG) / vibration.angular_frequency();
-    let gyro_schedule =
-        Schedule::new(t0, cfg.rate_cadence * vibration.period()).map_err(|e| format!("gyro schedule: {e}"))?;
+    let gyro_schedule = Schedule::new(t0, cfg.rate_cadence * vibration.period())
+        .map_err(|e| format!("gyro schedule: {e}"))?;
     let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
     let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
     let exposures = cfg.exposures()?;

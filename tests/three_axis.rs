@@ -14,7 +14,13 @@ const F: f64 = std::f64::consts::PI / 3.0;
 const MODES: [Propagation; 2] = [Propagation::Interpolate, Propagation::Extrapolate];
 
 /// The 1-D pseudonoise series (rad) for the same vibration, gyro and star schedules.
-fn pseudonoise_1d(v: &Sinusoid<f64>, gyro: Schedule<f64>, stars: Schedule<f64>, mode: Propagation, n: u64) -> Vec<f64> {
+fn pseudonoise_1d(
+    v: &Sinusoid<f64>,
+    gyro: Schedule<f64>,
+    stars: Schedule<f64>,
+    mode: Propagation,
+    n: u64,
+) -> Vec<f64> {
     residuals(v, Gyro::ideal(gyro), DisplacementSensor::exact(stars), mode, Span::first(n))
         .expect("valid span")
         .map(|r| r.pseudonoise)
@@ -41,7 +47,9 @@ fn rolled_tracker(
         .iter()
         .map(|&(rho, psi): &(f64, f64)| {
             let (rho, psi) = (rho * DEG, psi * DEG);
-            Unit::new_normalize(to_gci * Vector3::new(rho.sin() * psi.cos(), rho.sin() * psi.sin(), rho.cos()))
+            Unit::new_normalize(
+                to_gci * Vector3::new(rho.sin() * psi.cos(), rho.sin() * psi.sin(), rho.cos()),
+            )
         })
         .collect();
     StarTracker::new(schedule, alignment, 4.0 * DEG, stars, base).expect("valid tracker")
@@ -168,13 +176,22 @@ fn paper_layout_perturbed_axis_is_the_1d_series() {
             for r in star_residuals(&motion, tracker, est, Span::first(3000)).unwrap() {
                 let pj = p[r.exposure as usize] / ARCSEC;
                 // Rounding: quaternion products and atan2 at ~1e-16 rad ≈ 2e-11″, times a few.
-                assert!((r.residual_arcsec[k] - gain[k] * pj).abs() < 1e-8, "{} vs {}", r.residual_arcsec[k], pj);
+                assert!(
+                    (r.residual_arcsec[k] - gain[k] * pj).abs() < 1e-8,
+                    "{} vs {}",
+                    r.residual_arcsec[k],
+                    pj
+                );
                 on.push(r.residual_arcsec[k]);
                 off.push(r.residual_arcsec[other]);
                 // Cross term, plus 1e-3″ for the second-order terms (A_rad · 2A ≈ 2e-3″ at most).
                 let v0 = tracker.tracker_direction(&base, &r.observation.reference);
                 let cross = (v0.x * v0.y).abs() / (v0[other] * v0[other] + v0.z * v0.z);
-                assert!(r.residual_arcsec[other].abs() <= cross * pj.abs() + 1e-3, "{}", r.residual_arcsec[other]);
+                assert!(
+                    r.residual_arcsec[other].abs() <= cross * pj.abs() + 1e-3,
+                    "{}",
+                    r.residual_arcsec[other]
+                );
                 if r.observation.star == 0 {
                     // On the boresight the cross term vanishes: second order only.
                     assert!(r.residual_arcsec[other].abs() < 1e-3);
@@ -193,7 +210,8 @@ fn closed_form_std(mode: Propagation, c: f64) -> f64 {
     let var = match mode {
         Propagation::Interpolate => 0.5 * (5.0 / 3.0 + d.cos() / 3.0 - 4.0 * (1.0 - d.cos()) / (d * d)),
         Propagation::Extrapolate => {
-            0.5 * (11.0 / 3.0 - 5.0 / 3.0 * d.cos() + (2.0 * (2.0 * d).sin() - 4.0 * d.sin()) / d
+            0.5 * (11.0 / 3.0 - 5.0 / 3.0 * d.cos()
+                + (2.0 * (2.0 * d).sin() - 4.0 * d.sin()) / d
                 + (2.0 - 4.0 * d.cos() + 2.0 * (2.0 * d).cos()) / (d * d))
         }
     };
@@ -218,12 +236,14 @@ fn perturbed_std_matches_closed_form() {
     for mode in MODES {
         for c in [0.2317, 0.57, 1.3711, 3.3] {
             let gyro = Gyro3::ideal(Schedule::new(0.0, c * v.period()).unwrap(), 0.0).unwrap();
-            let s0 = star_residuals(&motion, &t0, GyroPropagated::exact(&motion, gyro, mode), Span::first(20_000))
-                .unwrap()
-                .summary();
-            let s1 = star_residuals(&motion, &t1, GyroPropagated::exact(&motion, gyro, mode), Span::first(20_000))
-                .unwrap()
-                .summary();
+            let s0 =
+                star_residuals(&motion, &t0, GyroPropagated::exact(&motion, gyro, mode), Span::first(20_000))
+                    .unwrap()
+                    .summary();
+            let s1 =
+                star_residuals(&motion, &t1, GyroPropagated::exact(&motion, gyro, mode), Span::first(20_000))
+                    .unwrap()
+                    .summary();
             let expected = closed_form_std(mode, c);
             for got in [s0.focal_plane[1].std().unwrap(), s1.focal_plane[0].std().unwrap()] {
                 let r = got / 15.0;
@@ -331,7 +351,10 @@ fn bad_input_errors() {
     let base = UnitQuaternion::identity();
     let s = Schedule::new(0.0, 2.0).unwrap();
     let none: Vec<Unit<Vector3<f64>>> = vec![];
-    assert_eq!(StarTracker::new(s, Matrix3::identity(), 0.1, none, &base).err(), Some(ThreeAxisError::NoStars));
+    assert_eq!(
+        StarTracker::new(s, Matrix3::identity(), 0.1, none, &base).err(),
+        Some(ThreeAxisError::NoStars)
+    );
     let outside = vec![Unit::new_normalize(Vector3::new(0.0, 0.5, 1.0))];
     assert!(matches!(
         StarTracker::new(s, Matrix3::identity(), 0.1, outside, &base),
@@ -374,20 +397,31 @@ fn runs_in_f32() {
     let run = |mode| -> (f64, f64) {
         let v32 = Sinusoid::new(a as f32, F as f32, 0.0).unwrap();
         let m32 = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v32).unwrap();
-        let [t32, _] =
-            paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0f32, 2.0).unwrap(), 0.07, 0.05)
-                .unwrap();
+        let [t32, _] = paper_trackers(
+            &UnitQuaternion::identity(),
+            &Vector3::x(),
+            Schedule::new(0.0f32, 2.0).unwrap(),
+            0.07,
+            0.05,
+        )
+        .unwrap();
         let g32 = Gyro3::ideal(Schedule::new(0.0f32, 0.37 * v32.period()).unwrap(), 0.0).unwrap();
         let s32 = star_residuals(&m32, &t32, GyroPropagated::exact(&m32, g32, mode), Span::first(2000))
             .unwrap()
             .summary();
         let v = Sinusoid::new(a, F, 0.0).unwrap();
         let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).unwrap();
-        let [t, _] =
-            paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 0.07, 0.05)
-                .unwrap();
+        let [t, _] = paper_trackers(
+            &UnitQuaternion::identity(),
+            &Vector3::x(),
+            Schedule::new(0.0, 2.0).unwrap(),
+            0.07,
+            0.05,
+        )
+        .unwrap();
         let g = Gyro3::ideal(Schedule::new(0.0, 0.37 * v.period()).unwrap(), 0.0).unwrap();
-        let s = star_residuals(&m, &t, GyroPropagated::exact(&m, g, mode), Span::first(2000)).unwrap().summary();
+        let s =
+            star_residuals(&m, &t, GyroPropagated::exact(&m, g, mode), Span::first(2000)).unwrap().summary();
         (s32.focal_plane[1].std().unwrap() as f64, s.focal_plane[1].std().unwrap())
     };
     for mode in MODES {

@@ -96,7 +96,7 @@ pub(crate) fn unit_vector<T: Real>(
     if !(norm.finite() && norm > T::zero()) {
         return Err(ThreeAxisError::ZeroVector { parameter, norm: norm.as_f64() });
     }
-    if !((norm - T::one()).abs() <= unit_tolerance::<T>()) {
+    if (norm - T::one()).abs() > unit_tolerance::<T>() {
         return Err(ThreeAxisError::NonUnitVector { parameter, norm: norm.as_f64() });
     }
     Ok(Unit::new_normalize(v))

@@ -60,7 +60,14 @@ impl<T: Real> Gyro3<T> {
     /// [`crate::Error::NonFinite`] naming `reference`.
     pub fn ideal(schedule: Schedule<T>, reference: T) -> Result<Self, ThreeAxisError> {
         let reference = Time::new(error::finite("reference", reference)?);
-        Ok(Self { schedule, reference, bias: Vector3::zeros(), angle_noise: T::zero(), angle_quantum: None, seed: 0 })
+        Ok(Self {
+            schedule,
+            reference,
+            bias: Vector3::zeros(),
+            angle_noise: T::zero(),
+            angle_quantum: None,
+            seed: 0,
+        })
     }
 
     /// Adds a constant rate bias `bias` (rad/s, body axes).
@@ -136,9 +143,8 @@ impl<T: Real> Gyro3<T> {
             r = UnitQuaternion::from_scaled_axis(-self.bias * dt) * r;
         }
         if self.angle_noise != T::zero() {
-            let n = Vector3::from_fn(|i, _| {
-                noise::standard_normal::<T>(self.seed, GYRO3_STREAM + i as u64, k)
-            });
+            let n =
+                Vector3::from_fn(|i, _| noise::standard_normal::<T>(self.seed, GYRO3_STREAM + i as u64, k));
             r = UnitQuaternion::from_scaled_axis(-n * self.angle_noise) * r;
         }
         if let Some(q) = self.angle_quantum {

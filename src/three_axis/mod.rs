@@ -51,5 +51,7 @@ pub use error::ThreeAxisError;
 pub use gyro::Gyro3;
 pub use motion::{AttitudeMotion, SingleAxisOscillation};
 pub use propagation::propagate_rotation;
-pub use residual::{star_residuals, AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals};
+pub use residual::{
+    star_residuals, AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals,
+};
 pub use tracker::{focal_plane_angles, paper_trackers, Exposure, Observations, StarTracker};

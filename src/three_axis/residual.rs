@@ -87,7 +87,12 @@ where
     ///
     /// # Errors
     /// [`ThreeAxisError::NonUnitQuaternion`] naming `initial`.
-    pub fn new(motion: M, gyro: G, mode: Propagation, initial: UnitQuaternion<T>) -> Result<Self, ThreeAxisError> {
+    pub fn new(
+        motion: M,
+        gyro: G,
+        mode: Propagation,
+        initial: UnitQuaternion<T>,
+    ) -> Result<Self, ThreeAxisError> {
         let initial = error::unit_quaternion("initial", initial)?;
         Ok(Self { motion, gyro, mode, initial, cache: None })
     }
@@ -142,7 +147,9 @@ where
             for t in [first, last] {
                 let (k0, k1) = self.mode.sample_indices(gs, t);
                 if !(gs.contains(k0) && gs.contains(k1)) {
-                    return Err(Error::InsufficientGyroData { mode: self.mode, time: t.value().as_f64() }.into());
+                    return Err(
+                        Error::InsufficientGyroData { mode: self.mode, time: t.value().as_f64() }.into()
+                    );
                 }
             }
         }
@@ -287,8 +294,9 @@ where
         loop {
             if let Some(cur) = self.current.as_mut() {
                 if let Some(observation) = cur.observations.next() {
-                    let predicted =
-                        Unit::new_normalize(self.tracker.tracker_direction(&cur.estimated, &observation.reference));
+                    let predicted = Unit::new_normalize(
+                        self.tracker.tracker_direction(&cur.estimated, &observation.reference),
+                    );
                     let residual = focal_plane_angles(&observation.measured.into_inner())
                         - focal_plane_angles(&predicted.into_inner());
                     return Some(StarResidual {
@@ -395,8 +403,10 @@ mod tests {
     #[test]
     fn coverage_errors_of_a_bounded_gyro() {
         let base = UnitQuaternion::identity();
-        let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
-        let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0).unwrap(), 0.07, 0.05).unwrap();
+        let m =
+            SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
+        let [t0, _] =
+            paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0).unwrap(), 0.07, 0.05).unwrap();
         let g = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap().with_count(21).unwrap(), 0.0).unwrap();
         let est = |mode| GyroPropagated::exact(&m, g, mode);
         assert!(matches!(
@@ -418,7 +428,8 @@ mod tests {
     #[test]
     fn cache_matches_fresh_evaluation() {
         let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
-        let m = SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
+        let m =
+            SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
         let g = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap(), 0.0).unwrap();
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
             let mut streamed = GyroPropagated::exact(&m, g, mode);

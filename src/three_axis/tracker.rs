@@ -131,7 +131,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
             let r = error::unit_vector("catalog", r.into_inner())?;
             let v = to_tracker * r;
             let angle = v.xy().norm().atan2(v.z);
-            if !(angle <= half_fov) {
+            if angle > half_fov {
                 return Err(ThreeAxisError::StarOutsideFieldOfView {
                     star,
                     angle: angle.as_f64(),
@@ -215,7 +215,11 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
 
     /// The direction of `reference` (GCI) in the tracker frame at attitude `attitude`.
     #[inline]
-    pub fn tracker_direction(&self, attitude: &UnitQuaternion<T>, reference: &Unit<Vector3<T>>) -> Vector3<T> {
+    pub fn tracker_direction(
+        &self,
+        attitude: &UnitQuaternion<T>,
+        reference: &Unit<Vector3<T>>,
+    ) -> Vector3<T> {
         (self.alignment * attitude) * reference.into_inner()
     }
 
@@ -272,7 +276,7 @@ impl<T: Real> Iterator for Observations<'_, T> {
             let star = self.next;
             self.next += 1;
             let v = self.to_tracker * reference.into_inner();
-            if !(v.z >= self.cos_half_fov * v.norm()) {
+            if v.z < self.cos_half_fov * v.norm() {
                 continue;
             }
             let measured = if self.noise == T::zero() {
@@ -284,7 +288,13 @@ impl<T: Real> Iterator for Observations<'_, T> {
                 let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
                 from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
             };
-            return Some(StarObservation { time: self.time, tracker: self.id, star, measured, reference: *reference });
+            return Some(StarObservation {
+                time: self.time,
+                tracker: self.id,
+                star,
+                measured,
+                reference: *reference,
+            });
         }
         None
     }
@@ -377,7 +387,10 @@ mod tests {
 
     const DEG: f64 = core::f64::consts::PI / 180.0;
 
-    fn layout(base: UnitQuaternion<f64>, axis: Vector3<f64>) -> [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2] {
+    fn layout(
+        base: UnitQuaternion<f64>,
+        axis: Vector3<f64>,
+    ) -> [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2] {
         paper_trackers(&base, &axis, Schedule::new(0.0, 2.0).unwrap(), 4.0 * DEG, 3.0 * DEG).unwrap()
     }
 
@@ -456,14 +469,15 @@ mod tests {
         let v = Sinusoid::new(5.0 * DEG, 0.25, 0.0).unwrap();
         let m = SingleAxisOscillation::new(base, Vector3::x(), v).unwrap();
         let stars = [Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.0, (2.5 * DEG).tan(), 1.0))];
-        let t = StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 6.0 * DEG, stars, &base)
-            .unwrap();
+        let t =
+            StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 6.0 * DEG, stars, &base)
+                .unwrap();
         let seen = |j: i64| {
             let e = AttitudeSensor::<f64, _>::measure(&t, &m, j);
             t.observations(&e).map(|o| o.star).collect::<Vec<_>>()
         };
         assert_eq!(seen(0), vec![0, 1]); // θ = 0
-        // t = 1 s: θ = +5°, body turned about +x, a star at +y goes to +y + 5° → 7.5° off.
+                                         // t = 1 s: θ = +5°, body turned about +x, a star at +y goes to +y + 5° → 7.5° off.
         assert_eq!(seen(1), vec![0]); // the boresight star is 5° off, still inside
         assert_eq!(seen(3), vec![0, 1]); // θ = −5°: the star is 2.5° off on the other side
     }
