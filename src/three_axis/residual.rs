@@ -167,7 +167,7 @@ pub struct StarResidual<T: Real> {
     pub exposure: i64,
     /// The predicted tracker-frame direction `A · M̂(t) · r`.
     pub predicted: Unit<Vector3<T>>,
-    /// Observed minus predicted [`focal_plane_angles`](super::focal_plane_angles), arcseconds:
+    /// Observed minus predicted [`focal_plane_angles`], arcseconds:
     /// `(atan2(x, z)_obs − atan2(x, z)_pred, atan2(y, z)_obs − atan2(y, z)_pred)`.
     pub residual_arcsec: Vector2<T>,
     /// The attitude error of the exposure in body axes, arcseconds: the body rotation vector `e`
@@ -222,9 +222,11 @@ struct Current<'a, T: Real> {
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// let s = star_residuals(&m, &tracker, est, Span::first(1000))?.summary();
 /// assert_eq!(s.focal_plane[1].count(), 5000);
-/// // The motion is along tracker y (axis 1); the other axis sees only second-order terms.
-/// assert!(s.focal_plane[1].std().unwrap() > 5.0);
-/// assert!(s.focal_plane[0].std().unwrap() < 1e-3);
+/// // Cadence 1.37 s / 6 s ≈ 0.23: the closed form (docs/theory.md) gives std ≈ 0.126 A ≈ 1.9″ on
+/// // tracker y (axis 1), the direction of motion; the other axis gets ≲ ρ²/2 of it.
+/// let (on, off) = (s.focal_plane[1].std().unwrap(), s.focal_plane[0].std().unwrap());
+/// assert!(on > 1.7 && on < 2.1, "{on}");
+/// assert!(off < 2e-3 * on);
 /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
 /// ```
 pub fn star_residuals<'a, T, M, C, E>(
