@@ -5,7 +5,7 @@ use super::error::{self, ThreeAxisError};
 use super::gyro::Gyro3;
 use super::motion::AttitudeMotion;
 use super::propagation::propagate_rotation;
-use super::tracker::{arcsec_per_rad, focal_plane_angles, Observations, StarTracker};
+use super::tracker::{arcsec_per_rad, Observations, StarTracker};
 use crate::error::Error;
 use crate::propagation::Propagation;
 use crate::real::Real;
@@ -167,13 +167,26 @@ pub struct StarResidual<T: Real> {
     pub exposure: i64,
     /// The predicted tracker-frame direction `A · M̂(t) · r`.
     pub predicted: Unit<Vector3<T>>,
-    /// Observed minus predicted [`focal_plane_angles`], arcseconds:
-    /// `(atan2(x, z)_obs − atan2(x, z)_pred, atan2(y, z)_obs − atan2(y, z)_pred)`.
+    /// Observed minus predicted [`focal_plane_angles`](super::focal_plane_angles), arcseconds:
+    /// `(atan2(x, z)_obs − atan2(x, z)_pred, atan2(y, z)_obs − atan2(y, z)_pred)` (wrapped to
+    /// `(−π, π]` rad should a prediction fall behind the tracker, `z ≤ 0`).
     pub residual_arcsec: Vector2<T>,
     /// The attitude error of the exposure in body axes, arcseconds: the body rotation vector `e`
     /// that turns the estimated attitude into the true one, `M(t) = exp(−e) · M̂(t)`, i.e.
     /// `e = −log(M(t) · M̂(t)ᵀ)`. For an oscillation about body x, `e_x` is the 1-D pseudonoise.
     pub attitude_error_arcsec: Vector3<T>,
+}
+
+/// `focal_plane_angles(m) − focal_plane_angles(p)`, each component computed as one `atan2` of
+/// the two directions' projections (the argument of `(z_m + i x_m)·conj(z_p + i x_p)`), which
+/// avoids cancelling two large angles and halves the `atan2` calls. Equal to the plain difference
+/// whenever both directions are in front of the tracker (`z > 0`), wrapped to `(−π, π]` otherwise.
+#[inline]
+fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T> {
+    Vector2::new(
+        (m.x * p.z - m.z * p.x).atan2(m.z * p.z + m.x * p.x),
+        (m.y * p.z - m.z * p.y).atan2(m.z * p.z + m.y * p.y),
+    )
 }
 
 /// An iterator over the star residuals of one tracker's exposures in a span: every observed star
@@ -196,7 +209,8 @@ pub struct StarResiduals<'a, T: Real, M, C, E> {
 struct Current<'a, T: Real> {
     observations: Observations<'a, T>,
     exposure: i64,
-    estimated: UnitQuaternion<T>,
+    /// `A · M̂(t)`: GCI → tracker at the estimated attitude.
+    to_tracker: UnitQuaternion<T>,
     attitude_error_arcsec: Vector3<T>,
 }
 
@@ -276,7 +290,7 @@ where
         self.current = Some(Current {
             observations: self.tracker.observations(&exposure),
             exposure: j,
-            estimated,
+            to_tracker: self.tracker.alignment() * estimated,
             attitude_error_arcsec: error,
         });
         true
@@ -296,11 +310,8 @@ where
         loop {
             if let Some(cur) = self.current.as_mut() {
                 if let Some(observation) = cur.observations.next() {
-                    let predicted = Unit::new_normalize(
-                        self.tracker.tracker_direction(&cur.estimated, &observation.reference),
-                    );
-                    let residual = focal_plane_angles(&observation.measured.into_inner())
-                        - focal_plane_angles(&predicted.into_inner());
+                    let predicted = Unit::new_normalize(cur.to_tracker * observation.reference.into_inner());
+                    let residual = focal_plane_difference(&observation.measured, &predicted);
                     return Some(StarResidual {
                         observation,
                         exposure: cur.exposure,
@@ -425,6 +436,23 @@ mod tests {
             star_residuals(&m, &t0, est(Propagation::Interpolate), Span::first(0)),
             Err(ThreeAxisError::Model(Error::EmptySpan))
         ));
+    }
+
+    #[test]
+    fn focal_plane_difference_is_the_angle_difference() {
+        use crate::three_axis::focal_plane_angles;
+        let dirs = [
+            Vector3::new(0.01, -0.02, 1.0),
+            Vector3::new(-0.3, 0.2, 0.9),
+            Vector3::new(0.5, 0.5, 0.2),
+            Vector3::new(-1e-9, 3e-9, 1.0),
+        ];
+        for m in &dirs {
+            for p in &dirs {
+                let plain = focal_plane_angles(m) - focal_plane_angles(p);
+                assert!((focal_plane_difference(m, p) - plain).amax() < 1e-15, "{m} {p}");
+            }
+        }
     }
 
     #[test]
