@@ -133,8 +133,10 @@ fn first_order_equivalence_with_the_1d_model() {
 
 /// How the first-order equivalence degrades at large amplitude: prints the largest deviation
 /// from the first-order prediction relative to the amplitude, for A from 15″ to 1° (stars 2.5°
-/// off a 4° half-angle boresight stay in view up to 1.5°), tracker
-/// rolled 30° so both axes carry motion.
+/// off a 4° half-angle boresight stay in view up to 1.5°), tracker rolled 30° so both axes carry
+/// motion. Measured (cadence 0.37, 2000 exposures): interpolation 1.08e-6 at 15″, 4.3e-6 at 60″,
+/// 2.6e-5 at 360″, 1.4e-4 at 0.5°, 3.0e-4 at 1°; extrapolation 9.7e-6, 3.9e-5, 2.4e-4, 1.4e-3,
+/// 3.1e-3 — linear in A (the deviation itself ∝ A²), about 0.02·A_rad and 0.18·A_rad.
 /// Run with `cargo test --test three_axis -- --ignored --nocapture degradation`.
 #[test]
 #[ignore]
@@ -165,8 +167,13 @@ fn paper_layout_perturbed_axis_is_the_1d_series() {
     let motion = SingleAxisOscillation::new(base, axis, v).unwrap();
     let stars = Schedule::new(0.0, 2.0).unwrap();
     let trackers = paper_trackers(&base, &axis, stars, 4.0 * DEG, 3.0 * DEG).unwrap();
-    for mode in MODES {
-        let gyro_schedule = Schedule::new(0.0, 0.57 * v.period()).unwrap();
+    // Exact tags, and tags rounded to a 10 ms clock (the propagation then uses the tags, not the
+    // sampling instants, in both models).
+    let exact = Schedule::new(0.0, 0.57 * v.period()).unwrap();
+    let ticked = exact.with_tag_resolution(0.01).unwrap();
+    for (mode, gyro_schedule) in
+        [(MODES[0], exact), (MODES[1], exact), (MODES[0], ticked), (MODES[1], ticked)]
+    {
         let p = pseudonoise_1d(&v, gyro_schedule, stars, mode, 3000);
         for tracker in &trackers {
             let gain = tracker.focal_plane_motion(&Unit::new_normalize(axis));
