@@ -22,6 +22,22 @@
 //! residuals; `r` the mean over trackers of the perturbed axis's std divided by A; `q` the largest
 //! ratio over trackers of the other axis's std to the perturbed one's. Bad input: exit status 2,
 //! one line on stderr, nothing on stdout.
+//!
+//! Measured with the defaults (3 h, 27 000 residuals per tracker, release build, 0.01–0.08 s per
+//! run), `r` against the 1-D closed form for incommensurate cadences (docs/theory.md):
+//!
+//! | C | interpolate r | closed form | extrapolate r | closed form |
+//! |---|---|---|---|---|
+//! | 0.1 | 0.02527 | 0.02526 | 0.13797 | 0.13812 |
+//! | 0.37 | 0.30960 | 0.30962 | 1.33288 | 1.33195 |
+//! | 0.57 | 0.62083 | 0.62090 | 1.81877 | 1.81907 |
+//! | 1.53 | 0.79166 | 0.79166 | 1.66440 | 1.66473 |
+//! | 3.3 | 0.88056 | 0.88076 | 1.40342 | 1.40451 |
+//!
+//! At exact resonances the 1-D resonance results hold: C = 1, 2.5 and 10 give r = 0.70704
+//! (1/√2) in both modes at rate phase 0, and C = 2.5 at `--rate-phase 90` gives 0.89488 against
+//! √(½ + 1/3 − 8/Δ²) = 0.89494. `q` is 7.17e-4 throughout: the cross term of the off-boresight
+//! stars (docs/conventions.md, "Perturbed axis"), independent of cadence and mode.
 
 #[path = "common/args.rs"]
 mod args;
