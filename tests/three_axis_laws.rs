@@ -50,7 +50,7 @@ proptest! {
     #[test]
     fn oscillation_error_is_the_1d_pseudonoise(base in attitude(), axis in direction(),
                                                cadence in 0.05..3.0f64, t in 0.0..30.0f64,
-                                               phase in 0.0..6.28f64) {
+                                               phase in 0.0..std::f64::consts::TAU) {
         let v = Sinusoid::new(1e-4, 0.7, phase).unwrap();
         let m = SingleAxisOscillation::new(base, axis, v).unwrap();
         let interval = cadence * v.period();
