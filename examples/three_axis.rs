@@ -9,7 +9,8 @@
 //!
 //! Configuration: θ(t) = A sin(ωt) about body x on the identity base attitude; an exact 3-axis
 //! gyro sampling at every t = t₀ + k·C·P (all integers k, P = 1/F the vibration period, t₀ the
-//! time at which the vibration phase ωt equals the rate phase) with its reference epoch at t₀;
+//! first time t ≥ 0 at which the vibration phase ωt equals the rate phase) with its reference
+//! epoch at t₀;
 //! two trackers from `paper_trackers` (boresights along body y and z, five stars each within 3°
 //! of the boresight, 8° field-of-view half-angle) exposing at t = 0, Δ, 2Δ, … below H hours; no
 //! estimator: predictions use the gyro-propagated attitude from the exact attitude at t₀. With
@@ -91,6 +92,13 @@ impl Config {
             None => return Err("missing required argument `--mode`".into()),
         };
         let amplitude_arcsec = a.positive_f64("amplitude-arcsec")?.unwrap_or(15.0);
+        // Unit vectors resolve directions to ~1e-16 rad ≈ 2e-11″: far smaller amplitudes would
+        // report rounding, not pseudonoise.
+        if amplitude_arcsec < 1e-6 {
+            return Err(format!(
+                "argument `--amplitude-arcsec` must be at least 1e-6, got {amplitude_arcsec:?}"
+            ));
+        }
         // Consecutive gyro samples may differ by up to 2A; the rotation between them must stay
         // below π for the rate to be defined (docs/conventions.md).
         if amplitude_arcsec >= 90.0 * 3600.0 {
@@ -183,10 +191,18 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let axis = Vector3::x_axis();
     let motion = pseudonoise::three_axis::SingleAxisOscillation::new(base, axis.into_inner(), vibration)
         .map_err(err)?;
-    // The vibration phase ωt equals the rate phase at t₀ = phase/ω.
-    let t0 = (cfg.rate_phase_deg * DEG) / vibration.angular_frequency();
-    let gyro_schedule = Schedule::new(t0, cfg.rate_cadence * vibration.period())
-        .map_err(|e| format!("gyro schedule: {e}"))?;
+    // The vibration phase ωt equals the rate phase (mod 360°) at t₀ = (phase/360°)·P, the first
+    // such instant at or after t = 0.
+    let t0 = cfg.rate_phase_deg.rem_euclid(360.0) / 360.0 * vibration.period();
+    let gyro_interval = cfg.rate_cadence * vibration.period();
+    // Gyro sample indices must stay exact in f64 over the span.
+    if !((cfg.hours * 3600.0 + t0) / gyro_interval < 2f64.powi(52)) {
+        return Err(format!(
+            "--rate-cadence {:?} is too small for a {:?} h span",
+            cfg.rate_cadence, cfg.hours
+        ));
+    }
+    let gyro_schedule = Schedule::new(t0, gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
     let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
     let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
     let exposures = cfg.exposures()?;
