@@ -196,7 +196,8 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let t0 = cfg.rate_phase_deg.rem_euclid(360.0) / 360.0 * vibration.period();
     let gyro_interval = cfg.rate_cadence * vibration.period();
     // Gyro sample indices must stay exact in f64 over the span.
-    if !((cfg.hours * 3600.0 + t0) / gyro_interval < 2f64.powi(52)) {
+    let gyro_samples = (cfg.hours * 3600.0 + t0) / gyro_interval;
+    if gyro_samples.is_nan() || gyro_samples >= 2f64.powi(52) {
         return Err(format!(
             "--rate-cadence {:?} is too small for a {:?} h span",
             cfg.rate_cadence, cfg.hours
