@@ -191,6 +191,7 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let axis = Vector3::x_axis();
     let motion = pseudonoise::three_axis::SingleAxisOscillation::new(base, axis.into_inner(), vibration)
         .map_err(err)?;
+    let exposures = cfg.exposures()?;
     // The vibration phase ωt equals the rate phase (mod 360°) at t₀ = (phase/360°)·P, the first
     // such instant at or after t = 0.
     let t0 = cfg.rate_phase_deg.rem_euclid(360.0) / 360.0 * vibration.period();
@@ -206,7 +207,6 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let gyro_schedule = Schedule::new(t0, gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
     let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
     let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
-    let exposures = cfg.exposures()?;
     let mut out = Vec::new();
     let mut ratio_sum = 0.0;
     let mut offaxis: f64 = 0.0;
