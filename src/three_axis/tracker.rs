@@ -213,6 +213,13 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         Vector2::new(-a.y, a.x)
     }
 
+    /// A tracker-frame direction (e.g. [`StarObservation::measured`]) in body coordinates,
+    /// `Aᵀ · v`.
+    #[inline]
+    pub fn to_body(&self, v: &Unit<Vector3<T>>) -> Unit<Vector3<T>> {
+        Unit::new_unchecked(self.alignment.inverse_transform_vector(&v.into_inner()))
+    }
+
     /// The direction of `reference` (GCI) in the tracker frame at attitude `attitude`.
     #[inline]
     pub fn tracker_direction(
@@ -410,6 +417,17 @@ mod tests {
                 let obs: Vec<_> = t.observations(&e).collect();
                 assert_eq!(obs.len(), 5);
                 assert!((obs[0].measured.into_inner() - Vector3::z()).norm() < 1e-15);
+                // In body coordinates the boresight star is along the boresight.
+                assert!(
+                    (t.to_body(&obs[0].measured).into_inner() - t.boresight().into_inner()).norm() < 1e-15
+                );
+                // ... and every observation is M(t)·r (exact sensors).
+                for o in &obs {
+                    assert!(
+                        (t.to_body(&o.measured).into_inner() - base * o.reference.into_inner()).norm()
+                            < 1e-15
+                    );
+                }
                 for o in &obs[1..] {
                     let off = o.measured.xy().norm().atan2(o.measured.z);
                     assert!(off > 1.1 * DEG && off < 3.0 * DEG + 1e-12, "{}", off / DEG);
