@@ -27,13 +27,15 @@ impl Propagation {
         let k = gyro.last_tag_at_or_before(t);
         match self {
             Propagation::Interpolate => {
-                if gyro.tag(k) == t && !gyro.contains(k + 1) {
-                    (k - 1, k)
+                // Saturating: indices near ±2⁶³ only arise from absurd intervals, and must not
+                // overflow there.
+                if gyro.tag(k) == t && !gyro.contains(k.saturating_add(1)) {
+                    (k.saturating_sub(1), k)
                 } else {
-                    (k, k + 1)
+                    (k, k.saturating_add(1))
                 }
             }
-            Propagation::Extrapolate => (k - 1, k),
+            Propagation::Extrapolate => (k.saturating_sub(1), k),
         }
     }
 

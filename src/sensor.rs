@@ -152,9 +152,9 @@ impl<T: Real> Schedule<T> {
         // the bound only guards against pathological float input.
         for _ in 0..4 {
             if !self.tag(k).le(t) {
-                k -= 1;
-            } else if self.tag(k + 1).le(t) {
-                k += 1;
+                k = k.saturating_sub(1);
+            } else if self.tag(k.saturating_add(1)).le(t) {
+                k = k.saturating_add(1);
             } else {
                 break;
             }

@@ -111,8 +111,8 @@ where
     fn samples(&mut self, k0: i64) -> (GyroSample3<T>, GyroSample3<T>) {
         let pair = match self.cache {
             Some((a, b)) if a.index == k0 => (a, b),
-            Some((_, b)) if b.index == k0 => (b, self.gyro.sample(&self.motion, k0 + 1)),
-            _ => (self.gyro.sample(&self.motion, k0), self.gyro.sample(&self.motion, k0 + 1)),
+            Some((_, b)) if b.index == k0 => (b, self.gyro.sample(&self.motion, k0.saturating_add(1))),
+            _ => (self.gyro.sample(&self.motion, k0), self.gyro.sample(&self.motion, k0.saturating_add(1))),
         };
         self.cache = Some(pair);
         pair
