@@ -1,0 +1,207 @@
+//! Pseudonoise statistics of the deterministic 1-D model, as one JSON object.
+//!
+//! ```text
+//! cargo run --release --example simulate -- --rate-cadence C --sensor-cadence S \
+//!     [--rate-phase DEG] [--sensor-phase DEG] --mode interpolate|extrapolate --count N
+//! ```
+//!
+//! The model is the paper's unit vibration θ = sin φ (eq. 1), everything in units of the
+//! vibration amplitude. Gyro samples are taken at the phases `rate_phase + 2π·C·k` for every
+//! integer `k` (so samples exist before and after the measurements, and every measurement has
+//! the ones its propagation needs); the measurements are taken at the phases
+//! `sensor_phase + 2π·S·j`, `j = 0 … N−1`. Both phases are given in degrees and default to 0, so
+//! by default measurement 0 coincides with gyro sample 0: it then counts as available, and both
+//! interpolation and extrapolation reproduce that measurement exactly (p = 0).
+//!
+//! Output, on one line of stdout:
+//! `{"count":N,"mean":…,"std":…,"rms":…,"min":…,"max":…}` — the pseudonoise p = θ_m − θ_expected
+//! (eqs. 2–4); `std` is about the mean with N−1 (reported as 0 when N = 1), `rms = √(Σp²/N)`.
+//!
+//! Coincident samples are decided exactly. Extrapolated pseudonoise jumps at every gyro sample
+//! time, so a measurement that falls exactly on a gyro sample must not be pushed to one side by
+//! the rounding of `0.3` or `0.1` to binary. When every number on the command line is a decimal
+//! with few enough digits, the example therefore measures time in exact integer units of
+//! `1/(360·10^m)` vibration period (`m` = the largest number of decimals given), in which all
+//! sample times are exact integers; otherwise (or when the span would exceed 2⁵³ units) it
+//! measures time in vibration periods. The two agree except at such coincidences.
+//!
+//! Bad arguments (missing, unknown, repeated, unparsable, non-finite, a cadence ≤ 0, an unknown
+//! mode, a count of 0) print one line on stderr naming the argument and exit with status 2;
+//! nothing is written on stdout.
+
+#[path = "common/args.rs"]
+mod args;
+
+use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span};
+use serde::Serialize;
+
+/// The JSON object printed on stdout (field order is the contract's).
+#[derive(Serialize)]
+struct Output {
+    count: u64,
+    mean: f64,
+    std: f64,
+    rms: f64,
+    min: f64,
+    max: f64,
+}
+
+/// A decimal number `mantissa · 10^exponent`, read exactly from its spelling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Decimal {
+    mantissa: i128,
+    exponent: i32,
+}
+
+/// Reads `[+-]digits[.digits][e[+-]digits]` exactly; `None` for anything else (or too long).
+fn parse_decimal(s: &str) -> Option<Decimal> {
+    let s = s.trim();
+    let (negative, rest) = match s.as_bytes().first()? {
+        b'-' => (true, &s[1..]),
+        b'+' => (false, &s[1..]),
+        _ => (false, s),
+    };
+    let (number, exp) = match rest.find(['e', 'E']) {
+        Some(i) => (&rest[..i], rest[i + 1..].parse::<i32>().ok()?),
+        None => (rest, 0),
+    };
+    let (int, frac) = number.split_once('.').unwrap_or((number, ""));
+    if (int.is_empty() && frac.is_empty()) || !int.bytes().chain(frac.bytes()).all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let digits = format!("{int}{frac}");
+    let digits = digits.trim_start_matches('0');
+    if digits.len() > 30 {
+        return None;
+    }
+    let mut mantissa: i128 = if digits.is_empty() { 0 } else { digits.parse().ok()? };
+    let mut exponent = exp.checked_sub(i32::try_from(frac.len()).ok()?)?;
+    if mantissa == 0 {
+        exponent = 0;
+    } else {
+        while mantissa % 10 == 0 {
+            mantissa /= 10;
+            exponent += 1;
+        }
+    }
+    Some(Decimal { mantissa: if negative { -mantissa } else { mantissa }, exponent })
+}
+
+/// `d · 10^shift · factor` as an integer, `None` on overflow or when not an integer.
+fn scaled(d: Decimal, shift: i32, factor: i128) -> Option<i128> {
+    let e = u32::try_from(d.exponent.checked_add(shift)?).ok()?;
+    d.mantissa.checked_mul(10_i128.checked_pow(e)?)?.checked_mul(factor)
+}
+
+/// The vibration frequency and the two schedules' start and interval, in one time unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Setup {
+    /// Vibration frequency in cycles per time unit.
+    frequency: f64,
+    rate_start: f64,
+    rate_interval: f64,
+    sensor_start: f64,
+    sensor_interval: f64,
+}
+
+/// Largest integer below which every integer is an exact `f64`.
+const EXACT_INTEGERS: i128 = 1 << 53;
+
+/// Time in exact integer units of `1/(360·10^m)` period, when the numbers allow it.
+fn exact_setup(texts: [&str; 4], count: u64) -> Option<Setup> {
+    let [rc, sc, rp, sp] = texts.map(parse_decimal);
+    let (rc, sc, rp, sp) = (rc?, sc?, rp?, sp?);
+    let m = [rc, sc, rp, sp].iter().map(|d| -d.exponent).max().unwrap_or(0).max(0);
+    // One period = 360·10^m units: a cadence C is C·360·10^m units, a phase of D degrees is
+    // D/360 period = D·10^m units.
+    let per_period = scaled(Decimal { mantissa: 360, exponent: 0 }, m, 1)?;
+    let rate_interval = scaled(rc, m, 360)?;
+    let sensor_interval = scaled(sc, m, 360)?;
+    let rate_start = scaled(rp, m, 1)?;
+    let sensor_start = scaled(sp, m, 1)?;
+    // Every time the run touches: measurements up to start + (N−1)·S, gyro samples one interval
+    // beyond (interpolation) and two before (extrapolation).
+    let span = i128::from(count - 1).checked_mul(sensor_interval)?;
+    let bound = sensor_start
+        .checked_abs()?
+        .checked_add(span)?
+        .checked_add(rate_start.checked_abs()?)?
+        .checked_add(rate_interval.checked_mul(2)?)?;
+    if bound >= EXACT_INTEGERS || per_period >= EXACT_INTEGERS {
+        return None;
+    }
+    Some(Setup {
+        frequency: 1.0 / per_period as f64,
+        rate_start: rate_start as f64,
+        rate_interval: rate_interval as f64,
+        sensor_start: sensor_start as f64,
+        sensor_interval: sensor_interval as f64,
+    })
+}
+
+fn run() -> Result<String, String> {
+    let args = args::Args::from_env(&[
+        "rate-cadence",
+        "sensor-cadence",
+        "rate-phase",
+        "sensor-phase",
+        "mode",
+        "count",
+    ])?;
+    let rate_cadence = args.required_positive_f64("rate-cadence")?;
+    let sensor_cadence = args.required_positive_f64("sensor-cadence")?;
+    let rate_phase = args.f64("rate-phase")?.unwrap_or(0.0);
+    let sensor_phase = args.f64("sensor-phase")?.unwrap_or(0.0);
+    let mode = match args.choice("mode", &["interpolate", "extrapolate"])? {
+        Some("interpolate") => Propagation::Interpolate,
+        Some(_) => Propagation::Extrapolate,
+        None => return Err("missing required argument `--mode`".into()),
+    };
+    let count = args.u64("count")?.ok_or("missing required argument `--count`")?;
+    if count == 0 {
+        return Err("argument `--count` must be at least 1, got 0".into());
+    }
+
+    let texts = [
+        args.raw("rate-cadence").unwrap_or("1"),
+        args.raw("sensor-cadence").unwrap_or("1"),
+        args.raw("rate-phase").unwrap_or("0"),
+        args.raw("sensor-phase").unwrap_or("0"),
+    ];
+    let setup = exact_setup(texts, count).unwrap_or(Setup {
+        frequency: 1.0,
+        rate_start: rate_phase / 360.0,
+        rate_interval: rate_cadence,
+        sensor_start: sensor_phase / 360.0,
+        sensor_interval: sensor_cadence,
+    });
+
+    let vibration = Sinusoid::new(1.0, setup.frequency, 0.0).map_err(|e| format!("vibration: {e}"))?;
+    let gyro = Schedule::new(setup.rate_start, setup.rate_interval)
+        .map(Gyro::ideal)
+        .map_err(|e| format!("argument `--rate-cadence`/`--rate-phase`: {e}"))?;
+    let sensor = Schedule::new(setup.sensor_start, setup.sensor_interval)
+        .map(DisplacementSensor::exact)
+        .map_err(|e| format!("argument `--sensor-cadence`/`--sensor-phase`: {e}"))?;
+    let stats = residuals(&vibration, &gyro, &sensor, mode, Span::first(count))
+        .map_err(|e| format!("argument `--count`: {e}"))?
+        .summary()
+        .statistics()
+        .ok_or("argument `--count`: no measurement was simulated")?;
+    let out = Output {
+        count: stats.count,
+        mean: stats.mean,
+        std: stats.std,
+        rms: stats.rms,
+        min: stats.min,
+        max: stats.max,
+    };
+    serde_json::to_string(&out).map_err(|e| format!("cannot format the result: {e}"))
+}
+
+fn main() {
+    match run() {
+        Ok(json) => println!("{json}"),
+        Err(message) => args::fail(message),
+    }
+}
