@@ -1,0 +1,190 @@
+//! Figure 5: pseudonoise standard deviation against rate cadence, 0.1 … 10, for interpolated and
+//! extrapolated gyro data, by time-domain simulation of the 1-D model.
+//!
+//! Setup (time in vibration periods, the paper's unit vibration θ = sin 2πt):
+//! - rate cadences: `--points` log-spaced values from 0.1 to 10, plus 0.57 (the paper's
+//!   extrapolation peak), leaving out the exact resonances `c = k/2`; those twenty are simulated
+//!   separately, with the first gyro sample at phase 0, and drawn as markers;
+//! - gyro: ideal, samples at `t = k·c` for every integer `k` (phase 0 at `k = 0`);
+//! - sensor: exact, cadence [`SENSOR_CADENCE`], first measurement at `t = 0`, as many
+//!   measurements as span `--cycles` vibration periods (about 16 per period).
+
+use crate::{plot, Options};
+use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Statistics};
+
+/// Sensor cadence `(√5 − 1)/20 ≈ 0.0618` vibration period, about 16 measurements per period.
+///
+/// A tenth of the golden ratio's reciprocal: its continued fraction has the smallest possible
+/// partial quotients, so no multiple of it comes close to a whole number of periods, and the
+/// measurement phases fill the vibration cycle as evenly as any uniformly spaced sequence can.
+/// Being irrational it is also incommensurate with every rate cadence used here, so the
+/// measurements sweep every position inside the gyro intervals.
+pub const SENSOR_CADENCE: f64 = 0.061_803_398_874_989_485;
+
+/// The statistics of one rate cadence, for both propagation modes.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    /// Rate cadence `c` (gyro interval / vibration period).
+    pub cadence: f64,
+    /// Interpolated (post-processing, BLS) pseudonoise statistics.
+    pub interpolate: Statistics<f64>,
+    /// Extrapolated (real-time, EKF) pseudonoise statistics.
+    pub extrapolate: Statistics<f64>,
+}
+
+/// Simulates one rate cadence over `cycles` vibration periods.
+pub fn simulate(cadence: f64, cycles: f64) -> Result<Point, String> {
+    let vibration = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
+    let gyro = Gyro::ideal(Schedule::new(0.0, cadence).map_err(|e| format!("rate cadence: {e}"))?);
+    let sensor = DisplacementSensor::exact(Schedule::new(0.0, SENSOR_CADENCE).map_err(|e| e.to_string())?);
+    let count = (cycles / SENSOR_CADENCE).ceil().max(2.0) as u64;
+    let stats = |mode| -> Result<Statistics<f64>, String> {
+        residuals(&vibration, &gyro, &sensor, mode, Span::first(count))
+            .map_err(|e| e.to_string())?
+            .summary()
+            .statistics()
+            .ok_or_else(|| "no measurement".to_string())
+    };
+    Ok(Point { cadence, interpolate: stats(Propagation::Interpolate)?, extrapolate: stats(Propagation::Extrapolate)? })
+}
+
+/// Simulates every cadence, spread over the available cores, in the order given.
+fn sweep(cadences: &[f64], cycles: f64) -> Result<Vec<Point>, String> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let chunk = cadences.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = cadences
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(|&c| simulate(c, cycles)).collect::<Result<Vec<_>, _>>()))
+            .collect();
+        let mut out = Vec::with_capacity(cadences.len());
+        for h in handles {
+            out.extend(h.join().map_err(|_| "a simulation thread panicked".to_string())??);
+        }
+        Ok(out)
+    })
+}
+
+/// `true` when `2c` is a whole number: an exact rate-cadence resonance.
+fn is_half_integer(c: f64) -> bool {
+    let twice = 2.0 * c;
+    (twice - twice.round()).abs() <= 1e-12 * twice
+}
+
+/// The log-spaced sweep cadences (without the exact resonances) plus the paper's 0.57.
+pub fn sweep_cadences(points: usize) -> Vec<f64> {
+    let n = points.max(2);
+    let mut c: Vec<f64> = (0..n)
+        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / (n - 1) as f64))
+        .chain([0.57])
+        .filter(|&c| !is_half_integer(c))
+        .collect();
+    c.sort_by(f64::total_cmp);
+    c.dedup();
+    c
+}
+
+/// The exact resonances `c = k/2`, `k = 1 … 20`.
+pub fn resonant_cadences() -> Vec<f64> {
+    (1..=20).map(|k| k as f64 / 2.0).collect()
+}
+
+/// Smallest and largest std of the points with cadence in `[lo, hi]`.
+fn range_of(points: &[Point], lo: f64, hi: f64, pick: fn(&Point) -> f64) -> (f64, f64) {
+    points
+        .iter()
+        .filter(|p| p.cadence >= lo && p.cadence <= hi)
+        .map(pick)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)))
+}
+
+/// The point whose cadence is nearest `c` (in ratio).
+fn nearest(points: &[Point], c: f64) -> &Point {
+    points
+        .iter()
+        .min_by(|a, b| (a.cadence / c).ln().abs().total_cmp(&(b.cadence / c).ln().abs()))
+        .expect("the sweep has at least two points")
+}
+
+/// Makes `figure5.csv` and `figure5.svg` and prints the table and the curve's features.
+pub fn run(options: &Options) -> Result<(), String> {
+    let smooth = sweep(&sweep_cadences(options.points), options.cycles)?;
+    let resonant = sweep(&resonant_cadences(), options.cycles)?;
+    let count = smooth[0].interpolate.count;
+
+    let mut table = plot::Table::new(&[
+        "set",
+        "rate_cadence",
+        "interpolate_std",
+        "extrapolate_std",
+        "interpolate_mean",
+        "extrapolate_mean",
+        "measurements",
+    ]);
+    for (set, points) in [("sweep", &smooth), ("resonant", &resonant)] {
+        for p in points.iter() {
+            table.push(vec![
+                set.to_string(),
+                plot::num(p.cadence),
+                plot::num(p.interpolate.std),
+                plot::num(p.extrapolate.std),
+                plot::num(p.interpolate.mean),
+                plot::num(p.extrapolate.mean),
+                p.interpolate.count.to_string(),
+            ])?;
+        }
+    }
+    table.write_csv(&options.out.join("figure5.csv"))?;
+
+    let curve = |pts: &[Point], pick: fn(&Point) -> f64| pts.iter().map(|p| (p.cadence, pick(p))).collect();
+    let interp = |p: &Point| p.interpolate.std;
+    let extrap = |p: &Point| p.extrapolate.std;
+    let figure = plot::LinePlot::new(
+        "Figure 5: pseudonoise vs rate cadence (1-D model, simulated)",
+        "rate cadence c = gyro interval / vibration period",
+        "pseudonoise std / vibration amplitude",
+    )
+    .log_x()
+    .x_range(0.1, 10.0)
+    .y_range(0.0, 2.0)
+    .series(plot::Series::line("interpolation (post-processing, BLS)", curve(&smooth, interp)))
+    .series(plot::Series::line("extrapolation (real time, EKF)", curve(&smooth, extrap)))
+    .series(plot::Series::open_points("interpolation, c = k/2, gyro phase 0", curve(&resonant, interp)))
+    .series(plot::Series::points("extrapolation, c = k/2, gyro phase 0", curve(&resonant, extrap)));
+    figure.write_svg(&options.out.join("figure5.svg"))?;
+
+    println!(
+        "Figure 5 — pseudonoise std (units of the amplitude) vs rate cadence, {} cycles, \
+         {count} measurements per point, sensor cadence {SENSOR_CADENCE:.6}",
+        options.cycles
+    );
+    println!("{:>10}  {:>12}  {:>12}", "cadence", "interpolate", "extrapolate");
+    for target in [0.1, 0.2, 0.3, 0.4, 0.57, 0.7, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 5.0, 7.5, 10.0] {
+        let p = nearest(&smooth, target);
+        println!("{:>10.4}  {:>12.4}  {:>12.4}", p.cadence, p.interpolate.std, p.extrapolate.std);
+    }
+    let (peak_c, peak) = smooth
+        .iter()
+        .map(|p| (p.cadence, p.extrapolate.std))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("the sweep has points");
+    let (ilo, ihi) = range_of(&smooth, 1.0, 10.0, interp);
+    let (elo, ehi) = range_of(&smooth, 1.0, 10.0, extrap);
+    let below = smooth.iter().filter(|p| p.cadence < 1.0).last().expect("cadences below 1");
+    let above = smooth.iter().find(|p| p.cadence > 1.0).expect("cadences above 1");
+    let (rlo, rhi) = resonant
+        .iter()
+        .flat_map(|p| [p.interpolate.std, p.extrapolate.std])
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    println!("features (paper's values in brackets):");
+    println!(
+        "  interpolation next to c = 1: {:.4} at c = {:.4}, {:.4} at c = {:.4}   [1]",
+        below.interpolate.std, below.cadence, above.interpolate.std, above.cadence
+    );
+    println!("  interpolation for 1 < c ≤ 10: between {ilo:.4} and {ihi:.4}   [≈0.8 and 1]");
+    println!("  extrapolation peak: {peak:.4} at c = {peak_c:.4}   [≈1.82 at 0.57]");
+    println!("  extrapolation for 1 < c ≤ 10: between {elo:.4} and {ehi:.4}   [1 and ≈1.7]");
+    println!("  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]");
+    println!("  wrote {} and {}", options.out.join("figure5.csv").display(), options.out.join("figure5.svg").display());
+    Ok(())
+}

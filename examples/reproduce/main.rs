@@ -1,0 +1,66 @@
+//! Reproduces the paper's figures by time-domain simulation.
+//!
+//! ```text
+//! cargo run --release --example reproduce -- [--out DIR] [--cycles N] [--points N]
+//! ```
+//!
+//! Each figure is a module with a `run(&Options)` function that writes its CSV and SVG files into
+//! `--out` (default `figures/`, created if missing) and prints a short table; `main` runs them in
+//! turn and prints the total wall time. See `docs/reproduction.md` for what each figure shows and
+//! how it compares with the paper.
+
+#[path = "../common/args.rs"]
+mod args;
+#[path = "../common/plot.rs"]
+mod plot;
+
+mod figure5;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Settings shared by every figure.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Directory the figures are written to.
+    pub out: PathBuf,
+    /// Vibration cycles simulated per point (the paper used about 1000).
+    pub cycles: f64,
+    /// Number of log-spaced rate cadences on a sweep's axis.
+    pub points: usize,
+}
+
+impl Options {
+    fn from_args() -> Result<Self, String> {
+        let args = args::Args::from_env(&["out", "cycles", "points"])?;
+        let out = PathBuf::from(args.raw("out").unwrap_or("figures"));
+        let cycles = args.positive_f64("cycles")?.unwrap_or(1000.0);
+        let points = args.u64("points")?.unwrap_or(301);
+        if points < 2 {
+            return Err(format!("argument `--points` must be at least 2, got {points}"));
+        }
+        let points = usize::try_from(points).map_err(|_| format!("argument `--points` is too large: {points}"))?;
+        Ok(Self { out, cycles, points })
+    }
+}
+
+/// A figure: its name and the function that makes it.
+type Figure = (&'static str, fn(&Options) -> Result<(), String>);
+
+const FIGURES: &[Figure] = &[("figure 5", figure5::run)];
+
+fn main() {
+    let options = Options::from_args().unwrap_or_else(|e| args::fail(e));
+    if let Err(e) = std::fs::create_dir_all(&options.out) {
+        args::fail(format!("cannot create `{}`: {e}", options.out.display()));
+    }
+    let start = Instant::now();
+    for (name, run) in FIGURES {
+        let t = Instant::now();
+        if let Err(e) = run(&options) {
+            args::fail(format!("{name}: {e}"));
+        }
+        println!("{name}: done in {:.2} s\n", t.elapsed().as_secs_f64());
+    }
+    println!("total wall time: {:.2} s", start.elapsed().as_secs_f64());
+}
