@@ -150,7 +150,13 @@ impl LinePlot {
     }
 
     /// The range to draw along one axis: the given one, or the data's, padded.
-    fn range(&self, given: Option<(f64, f64)>, log: bool, pick: fn((f64, f64)) -> f64, is_y: bool) -> (f64, f64) {
+    fn range(
+        &self,
+        given: Option<(f64, f64)>,
+        log: bool,
+        pick: fn((f64, f64)) -> f64,
+        is_y: bool,
+    ) -> (f64, f64) {
         if let Some(r) = given {
             return r;
         }
@@ -195,7 +201,12 @@ impl LinePlot {
         Ok(svg)
     }
 
-    fn draw<X, Y>(&self, root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>, x: X, y: Y) -> Result<(), String>
+    fn draw<X, Y>(
+        &self,
+        root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+        x: X,
+        y: Y,
+    ) -> Result<(), String>
     where
         X: AsRangedCoord<Value = f64>,
         Y: AsRangedCoord<Value = f64>,
@@ -236,13 +247,17 @@ impl LinePlot {
                     .map_err(err("drawing points"))?,
             };
             let style = s.style;
-            anno.label(s.name.as_str()).legend(move |(lx, ly)| -> DynElement<'static, SVGBackend<'_>, (i32, i32)> {
-                match style {
-                    Style::Line => PathElement::new(vec![(lx, ly), (lx + 24, ly)], color.stroke_width(2)).into_dyn(),
-                    Style::Points => Circle::new((lx + 12, ly), 3, color.filled()).into_dyn(),
-                    Style::OpenPoints => Circle::new((lx + 12, ly), 6, color.stroke_width(2)).into_dyn(),
-                }
-            });
+            anno.label(s.name.as_str()).legend(
+                move |(lx, ly)| -> DynElement<'static, SVGBackend<'_>, (i32, i32)> {
+                    match style {
+                        Style::Line => {
+                            PathElement::new(vec![(lx, ly), (lx + 24, ly)], color.stroke_width(2)).into_dyn()
+                        }
+                        Style::Points => Circle::new((lx + 12, ly), 3, color.filled()).into_dyn(),
+                        Style::OpenPoints => Circle::new((lx + 12, ly), 6, color.stroke_width(2)).into_dyn(),
+                    }
+                },
+            );
         }
         chart
             .configure_series_labels()

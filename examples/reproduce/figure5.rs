@@ -45,7 +45,11 @@ pub fn simulate(cadence: f64, cycles: f64) -> Result<Point, String> {
             .statistics()
             .ok_or_else(|| "no measurement".to_string())
     };
-    Ok(Point { cadence, interpolate: stats(Propagation::Interpolate)?, extrapolate: stats(Propagation::Extrapolate)? })
+    Ok(Point {
+        cadence,
+        interpolate: stats(Propagation::Interpolate)?,
+        extrapolate: stats(Propagation::Extrapolate)?,
+    })
 }
 
 /// Simulates every cadence, spread over the available cores, in the order given.
@@ -55,7 +59,9 @@ fn sweep(cadences: &[f64], cycles: f64) -> Result<Vec<Point>, String> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = cadences
             .chunks(chunk)
-            .map(|part| scope.spawn(move || part.iter().map(|&c| simulate(c, cycles)).collect::<Result<Vec<_>, _>>()))
+            .map(|part| {
+                scope.spawn(move || part.iter().map(|&c| simulate(c, cycles)).collect::<Result<Vec<_>, _>>())
+            })
             .collect();
         let mut out = Vec::with_capacity(cadences.len());
         for h in handles {
@@ -185,6 +191,10 @@ pub fn run(options: &Options) -> Result<(), String> {
     println!("  extrapolation peak: {peak:.4} at c = {peak_c:.4}   [≈1.82 at 0.57]");
     println!("  extrapolation for 1 < c ≤ 10: between {elo:.4} and {ehi:.4}   [1 and ≈1.7]");
     println!("  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]");
-    println!("  wrote {} and {}", options.out.join("figure5.csv").display(), options.out.join("figure5.svg").display());
+    println!(
+        "  wrote {} and {}",
+        options.out.join("figure5.csv").display(),
+        options.out.join("figure5.svg").display()
+    );
     Ok(())
 }

@@ -39,7 +39,8 @@ impl Options {
         if points < 2 {
             return Err(format!("argument `--points` must be at least 2, got {points}"));
         }
-        let points = usize::try_from(points).map_err(|_| format!("argument `--points` is too large: {points}"))?;
+        let points =
+            usize::try_from(points).map_err(|_| format!("argument `--points` is too large: {points}"))?;
         Ok(Self { out, cycles, points })
     }
 }
