@@ -139,7 +139,8 @@ pub struct Residuals<T, V, G, S> {
 /// let stream = residuals(&v, &gyro, &sensor, Propagation::Interpolate, Span::first(10_000))?;
 /// let stats = stream.summary().statistics().unwrap();
 /// assert_eq!(stats.count, 10_000);
-/// assert!(stats.std > 0.0 && stats.std < 0.2);
+/// // The closed form for interpolation at cadence 0.3 gives 0.2121 (docs/theory.md).
+/// assert!((stats.std - 0.2121).abs() < 0.002);
 /// # Ok::<(), pseudonoise::Error>(())
 /// ```
 pub fn residuals<T, V, G, S>(

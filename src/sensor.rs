@@ -29,9 +29,9 @@ use crate::vibration::Vibration;
 /// # Example
 /// ```
 /// use pseudonoise::Schedule;
-/// let s = Schedule::new(0.0_f64, 0.25)?.with_tag_resolution(0.1)?;
-/// assert_eq!(s.time(3).value(), 0.75);
-/// assert!((s.tag(3).value() - 0.8).abs() < 1e-15);
+/// let s = Schedule::new(0.0_f64, 0.3)?.with_tag_resolution(0.25)?;
+/// assert!((s.time(3).value() - 0.9).abs() < 1e-15);
+/// assert_eq!(s.tag(3).value(), 1.0); // 0.9 s reported on the quarter-second clock
 /// # Ok::<(), pseudonoise::Error>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]

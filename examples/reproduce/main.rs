@@ -35,7 +35,7 @@ impl Options {
         let args = args::Args::from_env(&["out", "cycles", "points"])?;
         let out = PathBuf::from(args.raw("out").unwrap_or("figures"));
         let cycles = args.positive_f64("cycles")?.unwrap_or(1000.0);
-        let points = args.u64("points")?.unwrap_or(301);
+        let points = args.u64("points")?.unwrap_or(601);
         if points < 2 {
             return Err(format!("argument `--points` must be at least 2, got {points}"));
         }
