@@ -18,6 +18,7 @@
 
 #![allow(dead_code)] // each example uses part of it
 
+use plotters::coord::combinators::BindKeyPoints;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use std::io::Write;
@@ -190,11 +191,12 @@ impl LinePlot {
             root.fill(&WHITE).map_err(|e| format!("drawing the background: {e}"))?;
             let (x0, x1) = self.range(self.x_range, self.log_x, |p| p.0, false);
             let (y0, y1) = self.range(self.y_range, self.log_y, |p| p.1, true);
+            let log = |lo: f64, hi: f64| (lo..hi).log_scale().with_key_points(log_ticks(lo, hi));
             match (self.log_x, self.log_y) {
                 (false, false) => self.draw(&root, x0..x1, y0..y1),
-                (true, false) => self.draw(&root, (x0..x1).log_scale(), y0..y1),
-                (false, true) => self.draw(&root, x0..x1, (y0..y1).log_scale()),
-                (true, true) => self.draw(&root, (x0..x1).log_scale(), (y0..y1).log_scale()),
+                (true, false) => self.draw(&root, log(x0, x1), y0..y1),
+                (false, true) => self.draw(&root, x0..x1, log(y0, y1)),
+                (true, true) => self.draw(&root, log(x0, x1), log(y0, y1)),
             }?;
             root.present().map_err(|e| format!("finishing the SVG: {e}"))?;
         }
@@ -230,6 +232,7 @@ impl LinePlot {
             .y_desc(self.y_label.as_str())
             .axis_desc_style(("sans-serif", 18))
             .label_style(("sans-serif", 14))
+            .y_labels(11)
             .draw()
             .map_err(err("drawing the axes"))?;
         for (i, s) in self.series.iter().enumerate() {
@@ -278,6 +281,15 @@ impl LinePlot {
         let svg = self.to_svg().map_err(|e| format!("{}: {e}", path.display()))?;
         write_atomically(path, svg.as_bytes())
     }
+}
+
+/// Tick positions for a logarithmic axis: 1, 2 and 5 times the powers of ten within `[lo, hi]`.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    (first..=last)
+        .flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(e)))
+        .filter(|&t| t >= lo * (1.0 - 1e-9) && t <= hi * (1.0 + 1e-9))
+        .collect()
 }
 
 /// A table of text cells with a header, written as CSV (RFC 4180 quoting).

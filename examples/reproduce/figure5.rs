@@ -6,20 +6,25 @@
 //!   extrapolation peak), leaving out the exact resonances `c = k/2`; those twenty are simulated
 //!   separately, with the first gyro sample at phase 0, and drawn as markers;
 //! - gyro: ideal, samples at `t = k·c` for every integer `k` (phase 0 at `k = 0`);
-//! - sensor: exact, cadence [`SENSOR_CADENCE`], first measurement at `t = 0`, as many
-//!   measurements as span `--cycles` vibration periods (about 16 per period).
+//! - sensor: exact, interval [`SENSOR_RATIO`] times the gyro interval (about 16 measurements per
+//!   gyro interval), first measurement at `t = 0`, as many measurements as span `--cycles`
+//!   vibration periods.
 
 use crate::{plot, Options};
 use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Statistics};
 
-/// Sensor cadence `(√5 − 1)/20 ≈ 0.0618` vibration period, about 16 measurements per period.
+/// Sensor interval / gyro interval: `(√5 − 1)/20 ≈ 0.0618`, about 16 measurements per gyro
+/// interval, so the sensor cadence is `0.0618·c`.
 ///
-/// A tenth of the golden ratio's reciprocal: its continued fraction has the smallest possible
-/// partial quotients, so no multiple of it comes close to a whole number of periods, and the
-/// measurement phases fill the vibration cycle as evenly as any uniformly spaced sequence can.
-/// Being irrational it is also incommensurate with every rate cadence used here, so the
-/// measurements sweep every position inside the gyro intervals.
-pub const SENSOR_CADENCE: f64 = 0.061_803_398_874_989_485;
+/// The pseudonoise of a measurement depends on the gyro phase and on the measurement's position
+/// `u` inside its gyro interval. An irrational ratio makes the sensor incommensurate with the gyro
+/// at every rate cadence, and this one (a tenth of the golden ratio's reciprocal, whose continued
+/// fraction has the smallest possible terms) spreads the positions `u` over the interval as evenly
+/// as any uniformly spaced sequence can. A *fixed* sensor cadence would not do: wherever the rate
+/// cadence comes close to a small multiple of it (for 0.0618: c ≈ 0.124, 0.185, 0.247, 0.309, …)
+/// the measurements would sit at only a few positions inside each gyro interval and the curve
+/// would show spikes that are sensor–gyro resonances, not features of Figure 5.
+pub const SENSOR_RATIO: f64 = 0.061_803_398_874_989_485;
 
 /// The statistics of one rate cadence, for both propagation modes.
 #[derive(Clone, Copy, Debug)]
@@ -36,8 +41,9 @@ pub struct Point {
 pub fn simulate(cadence: f64, cycles: f64) -> Result<Point, String> {
     let vibration = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
     let gyro = Gyro::ideal(Schedule::new(0.0, cadence).map_err(|e| format!("rate cadence: {e}"))?);
-    let sensor = DisplacementSensor::exact(Schedule::new(0.0, SENSOR_CADENCE).map_err(|e| e.to_string())?);
-    let count = (cycles / SENSOR_CADENCE).ceil().max(2.0) as u64;
+    let interval = SENSOR_RATIO * cadence;
+    let sensor = DisplacementSensor::exact(Schedule::new(0.0, interval).map_err(|e| e.to_string())?);
+    let count = (cycles / interval).ceil().max(2.0) as u64;
     let stats = |mode| -> Result<Statistics<f64>, String> {
         residuals(&vibration, &gyro, &sensor, mode, Span::first(count))
             .map_err(|e| e.to_string())?
@@ -116,7 +122,7 @@ fn nearest(points: &[Point], c: f64) -> &Point {
 pub fn run(options: &Options) -> Result<(), String> {
     let smooth = sweep(&sweep_cadences(options.points), options.cycles)?;
     let resonant = sweep(&resonant_cadences(), options.cycles)?;
-    let count = smooth[0].interpolate.count;
+    let total: u64 = smooth.iter().chain(&resonant).map(|p| 2 * p.interpolate.count).sum();
 
     let mut table = plot::Table::new(&[
         "set",
@@ -160,8 +166,9 @@ pub fn run(options: &Options) -> Result<(), String> {
     figure.write_svg(&options.out.join("figure5.svg"))?;
 
     println!(
-        "Figure 5 — pseudonoise std (units of the amplitude) vs rate cadence, {} cycles, \
-         {count} measurements per point, sensor cadence {SENSOR_CADENCE:.6}",
+        "Figure 5 — pseudonoise std (units of the amplitude) vs rate cadence: {} cadences, {} cycles \
+         each, sensor interval {SENSOR_RATIO:.6} × gyro interval, {total} residuals",
+        smooth.len() + resonant.len(),
         options.cycles
     );
     println!("{:>10}  {:>12}  {:>12}", "cadence", "interpolate", "extrapolate");
