@@ -183,7 +183,7 @@ pub fn run(options: &Options) -> Result<(), String> {
         .expect("the sweep has points");
     let (ilo, ihi) = range_of(&smooth, 1.0, 10.0, interp);
     let (elo, ehi) = range_of(&smooth, 1.0, 10.0, extrap);
-    let below = smooth.iter().filter(|p| p.cadence < 1.0).last().expect("cadences below 1");
+    let below = smooth.iter().rfind(|p| p.cadence < 1.0).expect("cadences below 1");
     let above = smooth.iter().find(|p| p.cadence > 1.0).expect("cadences above 1");
     let (rlo, rhi) = resonant
         .iter()
