@@ -26,8 +26,9 @@
 //! measures time in vibration periods. The two agree except at such coincidences.
 //!
 //! Bad arguments (missing, unknown, repeated, unparsable, non-finite, a cadence ≤ 0, an unknown
-//! mode, a count of 0) print one line on stderr naming the argument and exit with status 2;
-//! nothing is written on stdout.
+//! mode, a count of 0, or a span the library cannot index exactly: phases beyond 2⁵² periods,
+//! more than 2⁵² gyro samples) print one line on stderr naming the argument and exit with
+//! status 2; nothing is written on stdout.
 
 #[path = "common/args.rs"]
 mod args;
@@ -160,6 +161,25 @@ fn run() -> Result<String, String> {
     let count = args.u64("count")?.ok_or("missing required argument `--count`")?;
     if count == 0 {
         return Err("argument `--count` must be at least 1, got 0".into());
+    }
+
+    // The library indexes samples with i64 and converts indices to floats: keep the span where
+    // both are exact, and say which argument put it out of reach.
+    const LIMIT: f64 = (1u64 << 52) as f64;
+    for name in ["rate-phase", "sensor-phase"] {
+        let deg = args.f64(name)?.unwrap_or(0.0);
+        if (deg / 360.0).abs() > LIMIT {
+            let text = args.raw(name).unwrap_or_default();
+            return Err(format!("argument `--{name}` is too large: `{text}` degrees exceeds 2^52 periods"));
+        }
+    }
+    let span = (sensor_phase - rate_phase).abs() / 360.0 + count as f64 * sensor_cadence;
+    if span / rate_cadence > LIMIT {
+        return Err(format!(
+            "arguments `--rate-cadence` and `--count`: a rate cadence of `{}` over {count} measurements \
+             would need more than 2^52 gyro samples",
+            args.raw("rate-cadence").unwrap_or_default()
+        ));
     }
 
     let texts = [

@@ -276,4 +276,10 @@ fn bad_arguments_are_refused() {
     refuse(with("--count", "0"), "--count");
     // Unknown mode.
     refuse(with("--mode", "spline"), "--mode");
+    // Spans the library cannot index exactly (more than 2^52 gyro samples or periods).
+    refuse(with("--rate-cadence", "1e-300"), "--rate-cadence");
+    refuse(
+        ok.iter().copied().chain(["--sensor-phase", "1e300"]).map(String::from).collect(),
+        "--sensor-phase",
+    );
 }
