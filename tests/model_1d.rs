@@ -403,7 +403,7 @@ fn residual_at_a_billionth_measurement() {
 /// Midpoint design at c = 19/64 with n = 64 (exact sensor cadence), 15 625 000 gyro intervals, so
 /// the design bound is ~1e-7 relative; allowed 1e-6.
 ///
-/// Slow (about 20 s with `--release`); run with
+/// Slow (137 s with `--release` on the shared 2-core development machine); run with
 /// `cargo test --release --test model_1d -- --ignored --nocapture streaming_a_billion_residuals`.
 #[test]
 #[ignore = "10⁹ residuals; see the doc comment for the command"]
