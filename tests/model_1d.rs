@@ -139,7 +139,7 @@ fn closed_forms_match_quadrature_and_limits() {
             assert!((q - closed).abs() <= tol::midpoint(c, n), "{mode:?} c={c}: {q} vs {closed}");
         }
     }
-    // The paper's landmarks (common.md): 1 at integer c, 1.819 peak of extrapolation at 0.57
+    // The paper's landmarks (docs/theory.md): 1 at integer c, 1.819 peak of extrapolation at 0.57
     // (paper: "roughly 1.82"), √(2/3) = 0.816 and √(8/3) = 1.633 at large half-integers.
     assert!((r::variance_interpolate(3.0) - 1.0).abs() < 1e-15);
     assert!((r::variance_extrapolate(0.57).sqrt() - 1.819).abs() < 5e-4);
@@ -241,27 +241,17 @@ proptest! {
 
     /// Integer rate cadence: every gyro sample sees the same displacement, so the rates are zero,
     /// θ_expected = sin φ_g for every measurement, and std p = std θ_m = 1/√2 whatever the phases;
-    /// the mean is −sin φ_g (common.md).
+    /// the mean is −sin φ_g (docs/theory.md).
     #[test]
     fn integer_cadence_is_one_over_root_two(
         k in 1u32..=10,
         rate_deg in 0.0_f64..360.0,
-        sensor_deg in 0.0..360.0,
+        sensor_deg in 0.0_f64..360.0,
         sensor in 0.05..0.2,
         mode in mode(),
     ) {
-        let c = f64::from(k);
-        let count = 4096;
-        let run = simulate::<f64>(c, rate_deg / 360.0, sensor, sensor_deg / 360.0, count, mode);
-        let phi_g = rate_deg.to_radians();
-        // The rates are zero: the expected displacement is constant (to rounding).
-        prop_assert!(run.expected.max - run.expected.min <= 4.0 * f64::EPSILON);
-        prop_assert!((run.expected.mean - phi_g.sin()).abs() <= 4.0 * f64::EPSILON);
-        let bessel = count as f64 / (count as f64 - 1.0);
-        let d1 = tol::dirichlet(count, sensor);
-        let bound = bessel * (0.5 * tol::dirichlet(count, 2.0 * sensor) + d1 * d1) + 1e-12;
-        prop_assert!((run.p.std.powi(2) - 0.5 * bessel).abs() <= bound, "std {}", run.p.std);
-        prop_assert!((run.p.mean + phi_g.sin()).abs() <= d1 + 1e-12, "mean {}", run.p.mean);
+        integer_cadence::<f64>(k, rate_deg, sensor_deg, sensor, mode);
+        integer_cadence::<f32>(k, rate_deg, sensor_deg, sensor, mode);
     }
 
     /// Cadence 0.5: the std depends on the phase of the gyro samples and is 1/√2 at phase 0
@@ -282,6 +272,26 @@ proptest! {
         prop_assert!(run.p.mean.abs() < 1e-12);
         prop_assert!((run.p.std.powi(2) - closed * count / (count - 1.0)).abs() <= bound);
     }
+}
+
+fn integer_cadence<T: Real>(k: u32, rate_deg: f64, sensor_deg: f64, sensor: f64, mode: Propagation) {
+    let c = f64::from(k);
+    let count = 4096;
+    let run = simulate::<T>(c, rate_deg / 360.0, sensor, sensor_deg / 360.0, count, mode);
+    let phi_g = rate_deg.to_radians();
+    let eps = T::epsilon().as_f64();
+    // The rates are zero: the expected displacement is constant, to the rounding of the gyro
+    // phase reduction (a few ulps; 4 allowed, plus the f32 rounding of the phase itself).
+    assert!(run.expected.max - run.expected.min <= 4.0 * eps, "{:?}", run.expected);
+    assert!((run.expected.mean - phi_g.sin()).abs() <= 8.0 * eps, "{}", run.expected.mean);
+    let bessel = count as f64 / (count as f64 - 1.0);
+    let d1 = tol::dirichlet(count, sensor);
+    let delta = tol::rounding::<T>();
+    let bound =
+        bessel * (0.5 * tol::dirichlet(count, 2.0 * sensor) + d1 * d1) + tol::variance_shift(0.5, delta);
+    assert!((run.p.std.powi(2) - 0.5 * bessel).abs() <= bound, "std {}", run.p.std);
+    // The mean also inherits the single-precision rounding of φ_g's sine (≤ 8 ε).
+    assert!((run.p.mean + phi_g.sin()).abs() <= d1 + delta + 8.0 * eps, "mean {}", run.p.mean);
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Independent reference values for the 1-D model, computed without the crate.
 //!
-//! Provenance: the closed forms are the integrator's derivation for the 1-D model (see
-//! `/work/briefs/common.md`, "Key facts", to be moved into `docs/theory.md`). With
+//! Provenance: the closed forms are the project's derivation for the 1-D model
+//! (`docs/theory.md`); the cadence-0.5 extrapolation form is derived below. With
 //! `Δ = 2πc`, `φ0` the phase of the older gyro sample used and `u = (φ_m − φ0)/Δ`, the pseudonoise
 //! of eqs. 2–4 is `p = Im(e^{iφ0} g(u))`, `g(u) = e^{iuΔ} − (1 − u) − u e^{iΔ}`; averaging over a
 //! uniformly distributed `φ0` gives `E[p] = 0`, `E[p²] = ½|g(u)|²`. The tests check these
@@ -19,8 +19,8 @@ pub fn g(u: f64, delta: f64) -> (f64, f64) {
     (re, im)
 }
 
-/// `|g(u)|²`, expanded (common.md):
-/// `1 + (1−u)² + u² − 2(1−u)cos(uΔ) − 2u cos((1−u)Δ) + 2u(1−u)cos Δ`.
+/// `|g(u)|²`, expanded:
+/// `1 + (1−u)² + u² − 2(1−u)cos(uΔ) − 2u cos((1−u)Δ) + 2u(1−u)cos Δ` (docs/theory.md).
 pub fn g_squared(u: f64, delta: f64) -> f64 {
     1.0 + (1.0 - u).powi(2) + u * u
         - 2.0 * (1.0 - u) * (u * delta).cos()
@@ -78,7 +78,7 @@ pub fn small_cadence_extrapolate(c: f64) -> f64 {
 }
 
 /// Cadence 0.5, interpolation, first gyro sample at phase `phi_g`: `E[p²] = ½ + sin²φ_g(1/3 − 8/π²)`
-/// (common.md; `p = ±[sin(φ_g + uπ) + (2u − 1) sin φ_g]`, integrated over `u ∈ [0, 1]`).
+/// (docs/theory.md; `p = ±[sin(φ_g + uπ) + (2u − 1) sin φ_g]`, integrated over `u ∈ [0, 1]`).
 pub fn half_cadence_interpolate_ms(phi_g: f64) -> f64 {
     let s = phi_g.sin();
     0.5 + s * s * (1.0 / 3.0 - 8.0 / (PI * PI))
