@@ -166,8 +166,7 @@ fn run() -> Result<String, String> {
     // The library indexes samples with i64 and converts indices to floats: keep the span where
     // both are exact, and say which argument put it out of reach.
     const LIMIT: f64 = (1u64 << 52) as f64;
-    for name in ["rate-phase", "sensor-phase"] {
-        let deg = args.f64(name)?.unwrap_or(0.0);
+    for (name, deg) in [("rate-phase", rate_phase), ("sensor-phase", sensor_phase)] {
         if (deg / 360.0).abs() > LIMIT {
             let text = args.raw(name).unwrap_or_default();
             return Err(format!("argument `--{name}` is too large: `{text}` degrees exceeds 2^52 periods"));
