@@ -10,6 +10,8 @@ extern crate alloc;
 compile_error!("pseudonoise needs float math: enable the `std` (default) or the `libm` feature");
 
 pub mod error;
+#[cfg(feature = "alloc")]
+pub mod estimation;
 mod noise;
 pub mod propagation;
 pub mod real;

@@ -1,0 +1,342 @@
+//! Batch least squares: the attitude at an epoch (and optionally a constant gyro bias) from all
+//! star observations over a span, by Gauss–Newton on the rotation group.
+
+use super::error::EstimationError;
+use super::problem::{summarize, AxisSummaries, Epoch, MeasurementNoise, Problem, StarResidual};
+use crate::error::{self, Error};
+use crate::real::Real;
+use crate::time::Time;
+use alloc::vec::Vec;
+use nalgebra::{Cholesky, Matrix3, Matrix6, SMatrix, SymmetricEigen, UnitQuaternion, Vector3, Vector6};
+
+/// Batch least-squares estimator settings (validated at construction).
+///
+/// Parameters: the attitude at the epoch (an error angle `φ`, rad, with the multiplicative update
+/// `A_e ← exp(φ) A_e`) and, when enabled, a constant gyro bias `b` (rad/s). Each star observation
+/// contributes two scalar measurements, its focal-plane angles, weighted by `1/σ²` with the
+/// [`MeasurementNoise`] σ.
+///
+/// Iteration stops when the step satisfies `max(|Δφ|, |Δb|·T) ≤ tolerance`, with `T` the largest
+/// `|t − t_e|` of the observations (so both parts are measured in radians of attitude); it fails
+/// with [`EstimationError::NotConverged`] after `max_iterations` steps.
+///
+/// # Example
+/// ```
+/// use pseudonoise::estimation::{Bls, MeasurementNoise};
+/// let bls = Bls::<f64>::new(MeasurementNoise::new(2.0)?).with_bias(true).with_max_iterations(10);
+/// assert!(bls.estimates_bias());
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bls<T> {
+    noise: MeasurementNoise<T>,
+    bias: bool,
+    epoch: Option<Time<T>>,
+    max_iterations: usize,
+    tolerance: T,
+    max_condition: T,
+}
+
+/// A converged batch least-squares solution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlsSolution<T: Real> {
+    /// The epoch `t_e` of the attitude.
+    pub epoch: Time<T>,
+    /// Attitude at the epoch: GCI → body, passive (`v_body = attitude * v_gci`).
+    pub attitude: UnitQuaternion<T>,
+    /// Gyro bias estimate, rad/s, body axes (the initial value when the bias is not estimated).
+    pub bias: Vector3<T>,
+    /// Covariance of `(φ, b)` (rad², rad²/s, rad²/s²) for the stated measurement noise: the inverse
+    /// of the normal matrix `Σ Hᵀ H / σ²` at the solution. `φ` is the body-frame error angle at
+    /// the epoch (`A_true = exp(φ) A`). The bias rows and columns are zero when it is not
+    /// estimated.
+    pub covariance: Matrix6<T>,
+    /// Gauss–Newton iterations performed.
+    pub iterations: usize,
+    /// Condition number of the Jacobi-scaled normal matrix at the last iteration.
+    pub condition: T,
+    /// Number of parameters estimated (3 or 6).
+    pub parameters: usize,
+    /// Post-fit residuals, one per observation, in time order.
+    pub residuals: Vec<StarResidual<T>>,
+    /// Post-fit residual statistics per tracker and axis (arcsec).
+    pub statistics: Vec<AxisSummaries<T>>,
+}
+
+impl<T: Real> BlsSolution<T> {
+    /// Number of scalar measurements (two per observation).
+    pub fn measurements(&self) -> usize {
+        2 * self.residuals.len()
+    }
+}
+
+impl<T: Real> Default for Bls<T> {
+    fn default() -> Self {
+        Self::new(MeasurementNoise::default())
+    }
+}
+
+impl<T: Real> Bls<T> {
+    /// Attitude only, epoch at the first observation, at most 20 iterations, tolerance
+    /// `10⁴ ε` rad (2·10⁻¹² rad in `f64`), condition limit 10¹⁰.
+    pub fn new(noise: MeasurementNoise<T>) -> Self {
+        Self {
+            noise,
+            bias: false,
+            epoch: None,
+            max_iterations: 20,
+            tolerance: T::of(1e4) * T::epsilon(),
+            max_condition: T::of(1e10),
+        }
+    }
+
+    /// Also estimate a constant gyro bias.
+    pub fn with_bias(mut self, estimate: bool) -> Self {
+        self.bias = estimate;
+        self
+    }
+
+    /// The epoch of the estimated attitude (default: the first observation's time tag). It must
+    /// be inside the gyro coverage the propagation mode needs.
+    pub fn with_epoch(mut self, epoch: Time<T>) -> Self {
+        self.epoch = Some(epoch);
+        self
+    }
+
+    /// The iteration limit (at least 1).
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n.max(1);
+        self
+    }
+
+    /// The convergence tolerance, radians.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::NonPositive`] unless finite and > 0.
+    pub fn with_tolerance(mut self, tolerance: T) -> Result<Self, Error> {
+        self.tolerance = error::positive("tolerance", tolerance)?;
+        Ok(self)
+    }
+
+    /// The largest acceptable condition number of the Jacobi-scaled normal matrix.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::NonPositive`] unless finite and > 0.
+    pub fn with_max_condition(mut self, limit: T) -> Result<Self, Error> {
+        self.max_condition = error::positive("max_condition", limit)?;
+        Ok(self)
+    }
+
+    /// `true` when the gyro bias is estimated.
+    pub fn estimates_bias(&self) -> bool {
+        self.bias
+    }
+
+    /// The measurement noise.
+    pub fn noise(&self) -> MeasurementNoise<T> {
+        self.noise
+    }
+
+    /// Solves the problem from an initial attitude at the epoch (GCI → body) and initial bias
+    /// (rad/s; held fixed when the bias is not estimated).
+    ///
+    /// # Errors
+    /// - [`EstimationError::TooFewObservations`] with fewer scalar measurements than parameters;
+    /// - [`EstimationError::TooFewEpochs`] when estimating a bias from a single time;
+    /// - [`EstimationError::CollinearStars`] when all reference directions are parallel;
+    /// - [`EstimationError::IllConditioned`] when the normal matrix is singular or its scaled
+    ///   condition number exceeds the limit;
+    /// - [`EstimationError::NotConverged`] after the iteration limit;
+    /// - [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) for an epoch outside the
+    ///   gyro coverage.
+    pub fn solve(
+        &self,
+        problem: &Problem<'_, T>,
+        initial_attitude: UnitQuaternion<T>,
+        initial_bias: Vector3<T>,
+    ) -> Result<BlsSolution<T>, EstimationError> {
+        let parameters = if self.bias { 6 } else { 3 };
+        let measurements = 2 * problem.observation_count();
+        if measurements < parameters {
+            return Err(EstimationError::TooFewObservations { measurements, parameters });
+        }
+        if self.bias && problem.epoch_count() < 2 {
+            return Err(EstimationError::TooFewEpochs { epochs: problem.epoch_count() });
+        }
+        if problem.references_collinear() {
+            return Err(EstimationError::CollinearStars);
+        }
+        if !initial_bias.iter().all(|x| x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_bias", value: f64::NAN }.into());
+        }
+        let epoch_time = self.epoch.unwrap_or_else(|| problem.first_time());
+        let epoch = problem.epoch_at(epoch_time)?;
+        let span = problem
+            .epochs
+            .iter()
+            .map(|e| e.time.since(epoch_time).abs())
+            .fold(T::zero(), |a, b| a.max(b))
+            .max(T::epsilon());
+
+        let mut attitude = initial_attitude;
+        let mut bias = initial_bias;
+        let mut iterations = 0;
+        loop {
+            iterations += 1;
+            let normal = self.normal_equations(problem, &epoch, &attitude, &bias);
+            let (step, condition) = self.step(&normal, parameters)?;
+            let dphi = Vector3::new(step[0], step[1], step[2]);
+            let db = Vector3::new(step[3], step[4], step[5]);
+            attitude = UnitQuaternion::from_scaled_axis(dphi) * attitude;
+            bias += db;
+            let size = dphi.norm().max(db.norm() * span);
+            if !size.finite() {
+                return Err(EstimationError::NotConverged { iterations, step: size.as_f64() });
+            }
+            if size <= self.tolerance {
+                return self.finish(problem, &epoch, attitude, bias, iterations, parameters, condition);
+            }
+            if iterations >= self.max_iterations {
+                return Err(EstimationError::NotConverged { iterations, step: size.as_f64() });
+            }
+        }
+    }
+
+    /// Accumulates `N = Σ JᵀJ` and `y = Σ Jᵀr` (unweighted; σ is common to all measurements).
+    ///
+    /// Per epoch the information is gathered in body error-angle coordinates `δ(t)` (3×3), then
+    /// mapped once to the parameters with `δ(t) = Φ(t) φ + (G(t) − Φ(t) G(t_e)) δb`.
+    fn normal_equations(
+        &self,
+        problem: &Problem<'_, T>,
+        epoch: &Epoch<T>,
+        attitude: &UnitQuaternion<T>,
+        bias: &Vector3<T>,
+    ) -> (Matrix6<T>, Vector6<T>) {
+        let (re, ge) = problem.propagated(epoch, bias);
+        let re_inv = re.inverse();
+        let mut n = Matrix6::zeros();
+        let mut y = Vector6::zeros();
+        for e in &problem.epochs {
+            let (rt, gt) = problem.propagated(e, bias);
+            let phi_q = rt * re_inv;
+            let phi = phi_q.to_rotation_matrix().into_inner();
+            let c = (phi_q * attitude).to_rotation_matrix().into_inner();
+            let mut nd = Matrix3::zeros();
+            let mut yd = Vector3::zeros();
+            for &i in &problem.order[e.start..e.end] {
+                let (r, h) = problem.measure(i, &c);
+                for a in 0..2 {
+                    nd.ger(T::one(), &h[a], &h[a], T::one());
+                    yd.axpy(r[a], &h[a], T::one());
+                }
+            }
+            let mut m = SMatrix::<T, 3, 6>::zeros();
+            m.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
+            if self.bias {
+                m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gt - phi * ge));
+            }
+            let nm = nd * m;
+            n += m.transpose() * nm;
+            y += m.transpose() * yd;
+        }
+        (n, y)
+    }
+
+    /// The Gauss–Newton step for the active parameters and the scaled condition number.
+    fn step(&self, normal: &(Matrix6<T>, Vector6<T>), p: usize) -> Result<(Vector6<T>, T), EstimationError> {
+        let (n, y) = normal;
+        let limit = self.max_condition;
+        // A singular matrix reports an infinite condition number.
+        let ill = |condition: Option<T>| EstimationError::IllConditioned {
+            condition: condition.map_or(f64::INFINITY, |c| c.as_f64()),
+            limit: limit.as_f64(),
+        };
+        let scale: Vec<T> = (0..p).map(|i| n[(i, i)].sqrt()).collect();
+        if scale.iter().any(|s| !(*s > T::zero()) || !s.finite()) {
+            return Err(ill(None));
+        }
+        let mut ns = nalgebra::DMatrix::<T>::zeros(p, p);
+        for i in 0..p {
+            for j in 0..p {
+                ns[(i, j)] = n[(i, j)] / (scale[i] * scale[j]);
+            }
+        }
+        let eig = SymmetricEigen::new(ns.clone());
+        let max = eig.eigenvalues.iter().fold(T::zero(), |a, &b| a.max(b));
+        let min = eig.eigenvalues.iter().fold(max, |a, &b| a.min(b));
+        let condition = (min > T::zero()).then(|| max / min).filter(|c| c.finite());
+        let condition = match condition {
+            Some(c) if c <= limit => c,
+            other => return Err(ill(other)),
+        };
+        let chol = Cholesky::new(ns).ok_or_else(|| ill(None))?;
+        let ys = nalgebra::DVector::<T>::from_fn(p, |i, _| y[i] / scale[i]);
+        let xs = chol.solve(&ys);
+        let mut step = Vector6::zeros();
+        for i in 0..p {
+            step[i] = xs[i] / scale[i];
+        }
+        Ok((step, condition))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &self,
+        problem: &Problem<'_, T>,
+        epoch: &Epoch<T>,
+        attitude: UnitQuaternion<T>,
+        bias: Vector3<T>,
+        iterations: usize,
+        parameters: usize,
+        condition: T,
+    ) -> Result<BlsSolution<T>, EstimationError> {
+        let (n, _) = self.normal_equations(problem, epoch, &attitude, &bias);
+        let sigma2 = self.noise.sigma_rad() * self.noise.sigma_rad();
+        let mut covariance = Matrix6::zeros();
+        let sub = nalgebra::DMatrix::<T>::from_fn(parameters, parameters, |i, j| n[(i, j)]);
+        let inv = Cholesky::new(sub)
+            .ok_or(EstimationError::IllConditioned { condition: f64::INFINITY, limit: self.max_condition.as_f64() })?
+            .inverse();
+        for i in 0..parameters {
+            for j in 0..parameters {
+                covariance[(i, j)] = inv[(i, j)] * sigma2;
+            }
+        }
+        let residuals = self.residuals(problem, epoch, &attitude, &bias);
+        let statistics = summarize(&residuals, problem.trackers(), None);
+        Ok(BlsSolution {
+            epoch: epoch.time,
+            attitude,
+            bias,
+            covariance,
+            iterations,
+            condition,
+            parameters,
+            residuals,
+            statistics,
+        })
+    }
+
+    /// Residuals of every observation for a given epoch attitude and bias, in time order.
+    fn residuals(
+        &self,
+        problem: &Problem<'_, T>,
+        epoch: &Epoch<T>,
+        attitude: &UnitQuaternion<T>,
+        bias: &Vector3<T>,
+    ) -> Vec<StarResidual<T>> {
+        let (re, _) = problem.propagated(epoch, bias);
+        let re_inv = re.inverse();
+        let mut out = Vec::with_capacity(problem.observation_count());
+        for e in &problem.epochs {
+            let (rt, _) = problem.propagated(e, bias);
+            let c = (rt * re_inv * attitude).to_rotation_matrix().into_inner();
+            for &i in &problem.order[e.start..e.end] {
+                let (r, _) = problem.measure(i, &c);
+                out.push(problem.record(i, r));
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,314 @@
+//! The multiplicative extended Kalman filter (Lefferts, Markley & Shuster 1982): a 6-state error
+//! filter (attitude error angle, gyro bias error) around a quaternion attitude estimate.
+
+use super::error::EstimationError;
+use super::problem::{summarize, AxisSummaries, MeasurementNoise, Problem, StarResidual};
+use crate::error::{self, Error};
+use crate::real::Real;
+use crate::time::Time;
+use alloc::vec::Vec;
+use nalgebra::{Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// Gyro noise the filter's process model assumes.
+///
+/// - `angle_random_walk` `σ_v`, rad/√s: white rate noise, so the angle error grows as `σ_v √t`;
+/// - `rate_random_walk` `σ_u`, rad/s^{3/2}: white noise driving the bias, so the bias wanders as
+///   `σ_u √t`.
+///
+/// Over a step `Δt` the discrete process noise is (Farrenkopf's model)
+/// `Q_θθ = (σ_v² Δt + σ_u² Δt³/3) I`, `Q_θb = (σ_u² Δt²/2) I`, `Q_bb = σ_u² Δt I`.
+///
+/// # Example
+/// ```
+/// use pseudonoise::estimation::ProcessNoise;
+/// let q = ProcessNoise::new(1e-7_f64, 1e-10)?;
+/// assert_eq!(q.angle_random_walk(), 1e-7);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProcessNoise<T> {
+    arw: T,
+    rrw: T,
+}
+
+impl<T: Real> ProcessNoise<T> {
+    /// Angle random walk (rad/√s) and rate random walk (rad/s^{3/2}); zero is allowed for either.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::Negative`] unless both are finite and ≥ 0.
+    pub fn new(angle_random_walk: T, rate_random_walk: T) -> Result<Self, Error> {
+        Ok(Self {
+            arw: error::non_negative("angle_random_walk", angle_random_walk)?,
+            rrw: error::non_negative("rate_random_walk", rate_random_walk)?,
+        })
+    }
+
+    /// Angle random walk, rad/√s.
+    pub fn angle_random_walk(&self) -> T {
+        self.arw
+    }
+
+    /// Rate random walk, rad/s^{3/2}.
+    pub fn rate_random_walk(&self) -> T {
+        self.rrw
+    }
+
+    /// The discrete process noise over `dt` seconds (see the type's docs).
+    fn discrete(&self, dt: T) -> Matrix6<T> {
+        let v2 = self.arw * self.arw;
+        let u2 = self.rrw * self.rrw;
+        let dt2 = dt * dt;
+        let tt = v2 * dt + u2 * dt2 * dt / T::of(3.0);
+        let tb = u2 * dt2 / T::of(2.0);
+        let bb = u2 * dt;
+        let mut q = Matrix6::zeros();
+        for i in 0..3 {
+            q[(i, i)] = tt;
+            q[(i, i + 3)] = tb;
+            q[(i + 3, i)] = tb;
+            q[(i + 3, i + 3)] = bb;
+        }
+        q
+    }
+}
+
+impl<T: Real> Default for ProcessNoise<T> {
+    /// A navigation-grade gyro: ARW 3·10⁻⁷ rad/√s (≈ 0.001°/√h), rate random walk
+    /// 3·10⁻¹⁰ rad/s^{3/2}.
+    fn default() -> Self {
+        Self { arw: T::of(3e-7), rrw: T::of(3e-10) }
+    }
+}
+
+/// The multiplicative EKF's settings (validated at construction).
+///
+/// State: the attitude estimate `Â` (GCI → body, quaternion) and bias estimate `b̂` (rad/s), with
+/// a 6-state error `x = (δθ, δb)`, `A = exp(δθ) Â`, `b = b̂ + δb`, and its covariance `P`.
+/// Observations are processed in time order, all those sharing a time tag together:
+/// 1. propagate `Â`, `P` with the bias-corrected gyro rotation (interpolated rates: the
+///    observation is processed once the gyro sample after it is available);
+/// 2. two sequential scalar updates per star (its focal-plane angles), Joseph form;
+/// 3. reset: `Â ← exp(δθ̂) Â`, `b̂ ← b̂ + δb̂`, `x ← 0`.
+///
+/// With `update_iterations > 1` the update at each time is iterated (an iterated EKF: the
+/// measurements are re-linearised about the updated estimate), which removes the linearisation
+/// error of the first updates from a poor initial attitude.
+///
+/// # Example
+/// ```
+/// use pseudonoise::estimation::{MeasurementNoise, Mekf, ProcessNoise};
+/// let ekf = Mekf::<f64>::new(MeasurementNoise::new(1.0)?, ProcessNoise::default())
+///     .with_initial_sigmas(1e-3, 1e-6)?
+///     .with_convergence_window(200.0)?;
+/// assert_eq!(ekf.convergence_window(), 200.0);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mekf<T> {
+    noise: MeasurementNoise<T>,
+    process: ProcessNoise<T>,
+    attitude_sigma: T,
+    bias_sigma: T,
+    window: T,
+    iterations: usize,
+}
+
+/// The filter state after the update at one time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MekfState<T: Real> {
+    /// Time tag of the observations just processed.
+    pub time: Time<T>,
+    /// Attitude estimate, GCI → body.
+    pub attitude: UnitQuaternion<T>,
+    /// Bias estimate, rad/s.
+    pub bias: Vector3<T>,
+    /// Covariance of `(δθ, δb)`: rad², rad²/s, rad²/s².
+    pub covariance: Matrix6<T>,
+}
+
+/// What a filter run returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MekfOutput<T: Real> {
+    /// The post-update state at every observation time, in time order.
+    pub states: Vec<MekfState<T>>,
+    /// Pre-update residuals (propagated estimate), one per observation, in time order.
+    pub pre_update: Vec<StarResidual<T>>,
+    /// Post-update residuals (after the reset), one per observation, in time order.
+    pub post_update: Vec<StarResidual<T>>,
+    /// Statistics of the pre-update residuals per tracker and axis, omitting the convergence
+    /// window.
+    pub pre_update_statistics: Vec<AxisSummaries<T>>,
+    /// Statistics of the post-update residuals per tracker and axis, omitting the convergence
+    /// window.
+    pub post_update_statistics: Vec<AxisSummaries<T>>,
+}
+
+impl<T: Real> MekfOutput<T> {
+    /// The final state.
+    pub fn last(&self) -> &MekfState<T> {
+        self.states.last().expect("a problem has at least one observation time")
+    }
+}
+
+impl<T: Real> Default for Mekf<T> {
+    fn default() -> Self {
+        Self::new(MeasurementNoise::default(), ProcessNoise::default())
+    }
+}
+
+impl<T: Real> Mekf<T> {
+    /// A filter with initial sigmas 10⁻³ rad (attitude, per axis) and 10⁻⁶ rad/s (bias), a 200 s
+    /// convergence window (the paper's), and one update pass per time (the standard EKF).
+    pub fn new(noise: MeasurementNoise<T>, process: ProcessNoise<T>) -> Self {
+        Self {
+            noise,
+            process,
+            attitude_sigma: T::of(1e-3),
+            bias_sigma: T::of(1e-6),
+            window: T::of(200.0),
+            iterations: 1,
+        }
+    }
+
+    /// Initial 1σ of the attitude (rad, per axis) and of the bias (rad/s, per axis).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::NonPositive`] unless both are finite and > 0.
+    pub fn with_initial_sigmas(mut self, attitude_rad: T, bias_rad_per_s: T) -> Result<Self, Error> {
+        self.attitude_sigma = error::positive("attitude_sigma", attitude_rad)?;
+        self.bias_sigma = error::positive("bias_sigma", bias_rad_per_s)?;
+        Ok(self)
+    }
+
+    /// Seconds after the first observation whose residuals the statistics omit.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::Negative`] unless finite and ≥ 0.
+    pub fn with_convergence_window(mut self, seconds: T) -> Result<Self, Error> {
+        self.window = error::non_negative("convergence_window", seconds)?;
+        Ok(self)
+    }
+
+    /// Update passes per observation time (at least 1; 1 is the standard EKF).
+    pub fn with_update_iterations(mut self, n: usize) -> Self {
+        self.iterations = n.max(1);
+        self
+    }
+
+    /// The convergence window, seconds.
+    pub fn convergence_window(&self) -> T {
+        self.window
+    }
+
+    /// The measurement noise.
+    pub fn noise(&self) -> MeasurementNoise<T> {
+        self.noise
+    }
+
+    /// The process noise.
+    pub fn process_noise(&self) -> ProcessNoise<T> {
+        self.process
+    }
+
+    /// Runs the filter over the problem from an initial attitude (GCI → body) at the first
+    /// observation time and an initial bias (rad/s).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] (in [`EstimationError::Model`]) for a non-finite initial bias.
+    pub fn run(
+        &self,
+        problem: &Problem<'_, T>,
+        initial_attitude: UnitQuaternion<T>,
+        initial_bias: Vector3<T>,
+    ) -> Result<MekfOutput<T>, EstimationError> {
+        if !initial_bias.iter().all(|x| x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_bias", value: f64::NAN }.into());
+        }
+        let r = self.noise.sigma_rad() * self.noise.sigma_rad();
+        let mut attitude = initial_attitude;
+        let mut bias = initial_bias;
+        let mut p = Matrix6::zeros();
+        for i in 0..3 {
+            p[(i, i)] = self.attitude_sigma * self.attitude_sigma;
+            p[(i + 3, i + 3)] = self.bias_sigma * self.bias_sigma;
+        }
+        let n = problem.observation_count();
+        let mut out = MekfOutput {
+            states: Vec::with_capacity(problem.epoch_count()),
+            pre_update: Vec::with_capacity(n),
+            post_update: Vec::with_capacity(n),
+            pre_update_statistics: Vec::new(),
+            post_update_statistics: Vec::new(),
+        };
+        for (index, e) in problem.epochs.iter().enumerate() {
+            if index > 0 {
+                let prev = &problem.epochs[index - 1];
+                let (r0, g0) = problem.propagated(prev, &bias);
+                let (r1, g1) = problem.propagated(e, &bias);
+                let step = r1 * r0.inverse();
+                attitude = step * attitude;
+                let phi = step.to_rotation_matrix().into_inner();
+                let mut f = Matrix6::identity();
+                f.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
+                f.fixed_view_mut::<3, 3>(0, 3).copy_from(&(g1 - phi * g0));
+                let dt = e.time.since(prev.time);
+                p = f * p * f.transpose() + self.process.discrete(dt);
+                p = (p + p.transpose()) * T::of(0.5);
+            }
+            let prior = p;
+            let mut x = Vector6::zeros();
+            for pass in 0..self.iterations {
+                let lin = UnitQuaternion::from_scaled_axis(Vector3::new(x[0], x[1], x[2])) * attitude;
+                let c = lin.to_rotation_matrix().into_inner();
+                let d = Vector3::new(x[0], x[1], x[2]);
+                p = prior;
+                x = Vector6::zeros();
+                for &i in &problem.order[e.start..e.end] {
+                    let (res, h) = problem.measure(i, &c);
+                    if pass == 0 {
+                        out.pre_update.push(problem.record(i, res));
+                    }
+                    for a in 0..2 {
+                        scalar_update(&mut p, &mut x, &h[a], res[a] + h[a].dot(&d), r);
+                    }
+                }
+            }
+            attitude = UnitQuaternion::from_scaled_axis(Vector3::new(x[0], x[1], x[2])) * attitude;
+            bias += Vector3::new(x[3], x[4], x[5]);
+            let c = attitude.to_rotation_matrix().into_inner();
+            for &i in &problem.order[e.start..e.end] {
+                let (res, _) = problem.measure(i, &c);
+                out.post_update.push(problem.record(i, res));
+            }
+            out.states.push(MekfState { time: e.time, attitude, bias, covariance: p });
+        }
+        let from = Some(problem.first_time().offset(self.window));
+        out.pre_update_statistics = summarize(&out.pre_update, problem.trackers(), from);
+        out.post_update_statistics = summarize(&out.post_update, problem.trackers(), from);
+        Ok(out)
+    }
+}
+
+/// One scalar measurement update of the error state, `z ≈ [hᵀ 0] x + v`, `var(v) = r`.
+///
+/// With `s = P [h; 0]`, `K = s / (hᵀ s_θ + r)`, the Joseph form
+/// `P ← (I − K Hᵀ) P (I − K Hᵀ)ᵀ + K r Kᵀ` expands to `P − K sᵀ − s Kᵀ + (hᵀ s_θ + r) K Kᵀ`:
+/// O(36) operations and no matrix inverse; the upper triangle is computed and mirrored, so `P`
+/// stays exactly symmetric.
+#[inline]
+fn scalar_update<T: Real>(p: &mut Matrix6<T>, x: &mut Vector6<T>, h: &Vector3<T>, z: T, r: T) {
+    let s: Vector6<T> = p.fixed_columns::<3>(0) * h;
+    let hph = h.x * s[0] + h.y * s[1] + h.z * s[2];
+    let denom = hph + r;
+    let k = s / denom;
+    let innovation = z - (h.x * x[0] + h.y * x[1] + h.z * x[2]);
+    x.axpy(innovation, &k, T::one());
+    for i in 0..6 {
+        for j in i..6 {
+            let v = p[(i, j)] + (denom * k[i] * k[j] - (k[i] * s[j] + s[i] * k[j]));
+            p[(i, j)] = v;
+            p[(j, i)] = v;
+        }
+    }
+}
+

@@ -1,0 +1,513 @@
+//! The estimation problem: data, alignments, propagation mode, and the measurement model shared by
+//! both estimators.
+
+use super::error::EstimationError;
+use crate::error::{self, Error};
+use crate::propagation::Propagation;
+use crate::real::Real;
+use crate::stats::Summary;
+use crate::three_axis::{propagate_rotation, GyroSample3, StarObservation};
+use crate::time::Time;
+use alloc::vec::Vec;
+use core::cmp::Ordering;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Arcseconds per radian, `648000/π`.
+pub const ARCSEC_PER_RAD: f64 = 206_264.806_247_096_36;
+
+/// The star-tracker measurement noise an estimator assumes: a sensor part and, optionally, a
+/// pseudonoise part, added in quadrature: `σ_total² = σ_sensor² + σ_pseudonoise²`.
+///
+/// The same σ applies to each of the two focal-plane angles of every observation, independently.
+/// Feeding the analytic pseudonoise std here is the paper's conclusion on EKF tuning: when
+/// pseudonoise dominates the apparent sensor noise, the filter should be told so.
+///
+/// # Example
+/// ```
+/// use pseudonoise::estimation::MeasurementNoise;
+/// let noise = MeasurementNoise::new(3.0_f64)?.with_pseudonoise(4.0 / 206_264.806_247_096_36)?;
+/// assert!((noise.sigma_arcsec() - 5.0).abs() < 1e-12);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeasurementNoise<T> {
+    sensor_arcsec: T,
+    pseudonoise_rad: T,
+}
+
+impl<T: Real> MeasurementNoise<T> {
+    /// Sensor noise of `sensor_arcsec` arcseconds (1σ, per focal-plane angle), no pseudonoise.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] unless `sensor_arcsec` is finite and > 0.
+    pub fn new(sensor_arcsec: T) -> Result<Self, Error> {
+        let sensor_arcsec = error::positive("sensor_arcsec", sensor_arcsec)?;
+        Ok(Self { sensor_arcsec, pseudonoise_rad: T::zero() })
+    }
+
+    /// Adds a pseudonoise std in radians (e.g. the analytic layer's prediction times the
+    /// vibration amplitude).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] or [`Error::Negative`] unless `std_rad` is finite and ≥ 0.
+    pub fn with_pseudonoise(mut self, std_rad: T) -> Result<Self, Error> {
+        self.pseudonoise_rad = error::non_negative("pseudonoise_rad", std_rad)?;
+        Ok(self)
+    }
+
+    /// The sensor part, arcseconds.
+    pub fn sensor_arcsec(&self) -> T {
+        self.sensor_arcsec
+    }
+
+    /// The pseudonoise part, radians.
+    pub fn pseudonoise_rad(&self) -> T {
+        self.pseudonoise_rad
+    }
+
+    /// Total 1σ per focal-plane angle, radians.
+    pub fn sigma_rad(&self) -> T {
+        let s = self.sensor_arcsec / T::of(ARCSEC_PER_RAD);
+        (s * s + self.pseudonoise_rad * self.pseudonoise_rad).sqrt()
+    }
+
+    /// Total 1σ per focal-plane angle, arcseconds.
+    pub fn sigma_arcsec(&self) -> T {
+        self.sigma_rad() * T::of(ARCSEC_PER_RAD)
+    }
+}
+
+impl<T: Real> Default for MeasurementNoise<T> {
+    /// 1 arcsec of sensor noise, no pseudonoise: arcsec-level trackers, as in the paper's case.
+    fn default() -> Self {
+        Self { sensor_arcsec: T::one(), pseudonoise_rad: T::zero() }
+    }
+}
+
+/// One star observation's residual: measured minus predicted focal-plane angles, arcseconds.
+///
+/// The focal-plane angles of a tracker-frame direction `(x, y, z)` are `atan2(x, z)` and
+/// `atan2(y, z)` (the 3-axis residual definition); each difference is reduced to `(−π, π]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StarResidual<T> {
+    /// Position of the observation in the slice given to [`Problem::new`].
+    pub observation: usize,
+    /// Its time tag.
+    pub time: Time<T>,
+    /// Its tracker.
+    pub tracker: usize,
+    /// Its star.
+    pub star: usize,
+    /// Residual of `atan2(x, z)`, arcseconds.
+    pub x_arcsec: T,
+    /// Residual of `atan2(y, z)`, arcseconds.
+    pub y_arcsec: T,
+}
+
+/// Residual statistics of one tracker: one [`Summary`] per focal-plane axis (arcseconds).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AxisSummaries<T> {
+    /// Statistics of the `atan2(x, z)` residuals.
+    pub x: Summary<T>,
+    /// Statistics of the `atan2(y, z)` residuals.
+    pub y: Summary<T>,
+}
+
+/// Summarises residuals per tracker and axis, keeping only those at or after `from` (all when
+/// `None`). The result has one entry per tracker, `trackers` entries in all.
+///
+/// # Example
+/// ```
+/// use pseudonoise::estimation::{summarize, StarResidual};
+/// use pseudonoise::Time;
+/// let r = |t: f64, x: f64| StarResidual {
+///     observation: 0, time: Time::new(t), tracker: 0, star: 0, x_arcsec: x, y_arcsec: -x,
+/// };
+/// let s = summarize(&[r(0.0, 9.0), r(10.0, 1.0), r(20.0, 3.0)], 1, Some(Time::new(5.0)));
+/// assert_eq!(s[0].x.count(), 2);
+/// assert_eq!(s[0].y.mean(), Some(-2.0));
+/// ```
+pub fn summarize<T: Real>(
+    residuals: &[StarResidual<T>],
+    trackers: usize,
+    from: Option<Time<T>>,
+) -> Vec<AxisSummaries<T>> {
+    let mut out = alloc::vec![AxisSummaries { x: Summary::new(), y: Summary::new() }; trackers];
+    for r in residuals {
+        if let Some(start) = from {
+            if !start.le(r.time) {
+                continue;
+            }
+        }
+        if let Some(s) = out.get_mut(r.tracker) {
+            s.x.push(r.x_arcsec);
+            s.y.push(r.y_arcsec);
+        }
+    }
+    out
+}
+
+/// Observations sharing one time tag, with the gyro samples that propagate to it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Epoch<T> {
+    pub time: Time<T>,
+    /// The two gyro samples the propagation mode uses.
+    pub k0: usize,
+    pub k1: usize,
+    /// `(t − t₀)/(t₁ − t₀)`.
+    pub u: T,
+    /// Range into `Problem::order`.
+    pub start: usize,
+    pub end: usize,
+}
+
+/// An estimation problem: gyro samples, star observations, tracker alignments and the propagation
+/// mode, validated once.
+///
+/// - `gyro`: 3-axis integrating-gyro samples ([`GyroSample3`], its bias model included), in
+///   strictly increasing time order.
+/// - `observations`: star observations in any order (they are processed in time order; ties keep
+///   the given order).
+/// - `alignments[j]`: the rotation from body to tracker `j` frame (`v_tracker = S_j · v_body`,
+///   nalgebra's `q * v`).
+/// - `mode`: how the attitude between gyro samples is formed ([`Propagation`]); for the filter,
+///   interpolation means each observation is processed once the gyro sample after it has arrived.
+///
+/// The attitude at time `t` (GCI → body, passive, the paper's `M(t)`) is modelled as
+/// `A(t) = R̃(t) · R̃(t_e)ᵀ · A(t_e)` where `R̃(t)` is [`propagate_rotation`] between the two
+/// gyro samples the mode selects, each first corrected for the bias estimate `b̂` by the gyro data
+/// model: `exp(b̂ (t_k − t_ref)) · R_k` (see `docs/estimation.md`).
+#[derive(Clone, Debug)]
+pub struct Problem<'a, T: Real> {
+    pub(crate) gyro: &'a [GyroSample3<T>],
+    pub(crate) observations: &'a [StarObservation<T>],
+    pub(crate) alignments: Vec<Matrix3<T>>,
+    pub(crate) mode: Propagation,
+    pub(crate) gyro_epoch: Time<T>,
+    pub(crate) order: Vec<usize>,
+    pub(crate) epochs: Vec<Epoch<T>>,
+}
+
+fn finite3<T: Real>(v: &Vector3<T>) -> bool {
+    v.iter().all(|x| x.finite())
+}
+
+impl<'a, T: Real> Problem<'a, T> {
+    /// Validates the data and indexes the observations by time.
+    ///
+    /// The gyro's reference epoch `t_ref` (the instant its accumulated rotation starts from, used
+    /// by the bias model) defaults to the first gyro sample's time tag; see
+    /// [`with_gyro_epoch`](Self::with_gyro_epoch).
+    ///
+    /// # Errors
+    /// - [`EstimationError::TooFewGyroSamples`], [`EstimationError::UnsortedGyro`],
+    ///   [`EstimationError::NonFiniteData`] for unusable gyro data;
+    /// - [`EstimationError::NonFiniteData`], [`EstimationError::UnknownTracker`],
+    ///   [`EstimationError::BehindTracker`] for unusable observations;
+    /// - [`EstimationError::TooFewObservations`] with no observation at all;
+    /// - [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) when an observation lies
+    ///   outside the gyro coverage the mode needs: interpolation needs `t₀ ≤ t ≤ t_last`,
+    ///   extrapolation needs two samples at or before `t` and `t` no later than one interval after
+    ///   the last of them (`u ≤ 2`).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::Problem;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// let gyro: Vec<_> = (0..3)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let star = Vector3::z_axis();
+    /// let obs = [StarObservation { time: Time::new(0.5), tracker: 0, star: 0, measured: star, reference: star }];
+    /// let p = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// assert_eq!(p.epoch_count(), 1);
+    /// # Ok::<(), pseudonoise::estimation::EstimationError>(())
+    /// ```
+    pub fn new(
+        gyro: &'a [GyroSample3<T>],
+        observations: &'a [StarObservation<T>],
+        alignments: &[UnitQuaternion<T>],
+        mode: Propagation,
+    ) -> Result<Self, EstimationError> {
+        if gyro.len() < 2 {
+            return Err(EstimationError::TooFewGyroSamples { count: gyro.len() });
+        }
+        for (i, g) in gyro.iter().enumerate() {
+            let q = g.rotation.coords;
+            if !(g.time.value().finite() && q.iter().all(|x| x.finite())) {
+                return Err(EstimationError::NonFiniteData { what: "gyro sample", index: i });
+            }
+            if i > 0 && !(g.time.since(gyro[i - 1].time) > T::zero()) {
+                return Err(EstimationError::UnsortedGyro { index: i });
+            }
+        }
+        for (i, o) in observations.iter().enumerate() {
+            if !(o.time.value().finite() && finite3(&o.measured) && finite3(&o.reference)) {
+                return Err(EstimationError::NonFiniteData { what: "star observation", index: i });
+            }
+            if o.tracker >= alignments.len() {
+                return Err(EstimationError::UnknownTracker {
+                    index: i,
+                    tracker: o.tracker,
+                    trackers: alignments.len(),
+                });
+            }
+            if !(o.measured.z > T::zero()) {
+                return Err(EstimationError::BehindTracker { index: i, z: o.measured.z.as_f64() });
+            }
+        }
+        if observations.is_empty() {
+            return Err(EstimationError::TooFewObservations { measurements: 0, parameters: 3 });
+        }
+        for (i, a) in alignments.iter().enumerate() {
+            if !a.coords.iter().all(|x| x.finite()) {
+                return Err(EstimationError::NonFiniteData { what: "alignment", index: i });
+            }
+        }
+        let mut order: Vec<usize> = (0..observations.len()).collect();
+        order.sort_by(|&a, &b| {
+            let d = observations[a].time.since(observations[b].time);
+            d.partial_cmp(&T::zero()).unwrap_or(Ordering::Equal)
+        });
+        let mut epochs = Vec::new();
+        let mut start = 0;
+        while start < order.len() {
+            let time = observations[order[start]].time;
+            let mut end = start + 1;
+            while end < order.len() && observations[order[end]].time.since(time) == T::zero() {
+                end += 1;
+            }
+            let (k0, k1, u) = bracket(gyro, mode, time)?;
+            epochs.push(Epoch { time, k0, k1, u, start, end });
+            start = end;
+        }
+        Ok(Self {
+            gyro,
+            observations,
+            alignments: alignments.iter().map(|a| a.to_rotation_matrix().into_inner()).collect(),
+            mode,
+            gyro_epoch: gyro[0].time,
+            order,
+            epochs,
+        })
+    }
+
+    /// Sets the gyro's reference epoch `t_ref` (seconds): the bias model of [`GyroSample3`]
+    /// accumulates the bias rotation from this instant.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite time.
+    pub fn with_gyro_epoch(mut self, t_ref: Time<T>) -> Result<Self, EstimationError> {
+        error::finite("gyro_epoch", t_ref.value())?;
+        self.gyro_epoch = t_ref;
+        Ok(self)
+    }
+
+    /// The propagation mode.
+    pub fn mode(&self) -> Propagation {
+        self.mode
+    }
+
+    /// Number of trackers (alignments given).
+    pub fn trackers(&self) -> usize {
+        self.alignments.len()
+    }
+
+    /// Number of star observations.
+    pub fn observation_count(&self) -> usize {
+        self.observations.len()
+    }
+
+    /// Number of distinct observation times.
+    pub fn epoch_count(&self) -> usize {
+        self.epochs.len()
+    }
+
+    /// Time tag of the earliest observation.
+    pub fn first_time(&self) -> Time<T> {
+        self.epochs[0].time
+    }
+
+    /// An epoch record (gyro bracket, no observations) for an arbitrary time.
+    pub(crate) fn epoch_at(&self, time: Time<T>) -> Result<Epoch<T>, EstimationError> {
+        error::finite("epoch", time.value())?;
+        let (k0, k1, u) = bracket(self.gyro, self.mode, time)?;
+        Ok(Epoch { time, k0, k1, u, start: 0, end: 0 })
+    }
+
+    /// `true` when every reference direction is parallel or antiparallel to the first.
+    pub(crate) fn references_collinear(&self) -> bool {
+        let r0 = self.observations[0].reference.into_inner();
+        let tol = T::of(1e3) * T::epsilon();
+        self.observations.iter().all(|o| o.reference.cross(&r0).norm() <= tol)
+    }
+
+    /// Bias-corrected gyro sample `k`: `exp(b̂ (t_k − t_ref)) · R_k` (the data model's inverse).
+    #[inline]
+    pub(crate) fn corrected(&self, k: usize, bias: &Vector3<T>) -> GyroSample3<T> {
+        let g = self.gyro[k];
+        let tau = g.time.since(self.gyro_epoch);
+        GyroSample3 { rotation: UnitQuaternion::from_scaled_axis(bias * tau) * g.rotation, ..g }
+    }
+
+    /// Propagated, bias-corrected gyro rotation `R̃(t)` at an epoch, and its first-order
+    /// sensitivity `G` to a bias error: a bias error `δb` rotates `R̃(t)` by `exp(G δb)`.
+    pub(crate) fn propagated(&self, e: &Epoch<T>, bias: &Vector3<T>) -> (UnitQuaternion<T>, Matrix3<T>) {
+        let s0 = self.corrected(e.k0, bias);
+        let s1 = self.corrected(e.k1, bias);
+        let r = propagate_rotation(&s0, &s1, e.time);
+        (r, self.bias_sensitivity(e, bias))
+    }
+
+    /// `G = (1 − u) J(b̂τ₀) τ₀ + u J(b̂τ₁) τ₁`, `J` the left Jacobian of SO(3): each corrected
+    /// sample moves by `exp(J(b̂τ_k) τ_k δb)` and the geodesic through them moves by the
+    /// `u`-weighted mean to first order in the (small) rotation between samples.
+    pub(crate) fn bias_sensitivity(&self, e: &Epoch<T>, bias: &Vector3<T>) -> Matrix3<T> {
+        let t0 = self.gyro[e.k0].time.since(self.gyro_epoch);
+        let t1 = self.gyro[e.k1].time.since(self.gyro_epoch);
+        left_jacobian(&(bias * t0)) * (t0 * (T::one() - e.u)) + left_jacobian(&(bias * t1)) * (t1 * e.u)
+    }
+
+    /// Residuals (rad) and body-frame Jacobian rows of one observation, given the attitude matrix
+    /// `C` (GCI → body) at its time: `r ≈ r₀ − h·δ` for `A → exp(δ) A`.
+    #[inline]
+    pub(crate) fn measure(&self, i: usize, c: &Matrix3<T>) -> ([T; 2], [Vector3<T>; 2]) {
+        let o = &self.observations[i];
+        let s = &self.alignments[o.tracker];
+        let v = s * (c * o.reference.into_inner());
+        let m = &o.measured;
+        let (x, y, z) = (v.x, v.y, v.z);
+        let rx = angle_difference(m.x, m.z, x, z);
+        let ry = angle_difference(m.y, m.z, y, z);
+        let nx = x * x + z * z;
+        let ny = y * y + z * z;
+        let hx = Vector3::new(-x * y, nx, -y * z) / nx;
+        let hy = Vector3::new(-ny, x * y, x * z) / ny;
+        ([rx, ry], [s.tr_mul(&hx), s.tr_mul(&hy)])
+    }
+
+    /// The residual record of observation `i` from residuals in radians.
+    pub(crate) fn record(&self, i: usize, r: [T; 2]) -> StarResidual<T> {
+        let o = &self.observations[i];
+        let k = T::of(ARCSEC_PER_RAD);
+        StarResidual {
+            observation: i,
+            time: o.time,
+            tracker: o.tracker,
+            star: o.star,
+            x_arcsec: r[0] * k,
+            y_arcsec: r[1] * k,
+        }
+    }
+}
+
+/// The two gyro samples and the fraction `u` the mode uses at time `t`.
+fn bracket<T: Real>(
+    gyro: &[GyroSample3<T>],
+    mode: Propagation,
+    t: Time<T>,
+) -> Result<(usize, usize, T), EstimationError> {
+    let missing = EstimationError::Model(Error::InsufficientGyroData { mode, time: t.value().as_f64() });
+    let n = gyro.len();
+    // Number of samples at or before t.
+    let at_or_before = gyro.partition_point(|g| g.time.le(t));
+    let (k0, k1) = match mode {
+        Propagation::Interpolate => {
+            if at_or_before == 0 {
+                return Err(missing);
+            }
+            let k = at_or_before - 1;
+            if k + 1 < n {
+                (k, k + 1)
+            } else if gyro[k].time.since(t) == T::zero() {
+                (k - 1, k)
+            } else {
+                return Err(missing);
+            }
+        }
+        Propagation::Extrapolate => {
+            if at_or_before < 2 {
+                return Err(missing);
+            }
+            (at_or_before - 2, at_or_before - 1)
+        }
+    };
+    let u = t.since(gyro[k0].time) / gyro[k1].time.since(gyro[k0].time);
+    if mode == Propagation::Extrapolate && u > T::of(2.0) {
+        return Err(missing);
+    }
+    Ok((k0, k1, u))
+}
+
+/// `atan2(a_m, z_m) − atan2(a_p, z_p)` reduced to `(−π, π]`, computed as the angle of the
+/// "difference" direction; a short odd series replaces `atan` when the difference is below 10⁻³ rad
+/// (truncation error below `10⁻²⁷`).
+#[inline]
+pub(crate) fn angle_difference<T: Real>(am: T, zm: T, ap: T, zp: T) -> T {
+    let num = am * zp - zm * ap;
+    let den = zm * zp + am * ap;
+    if den > T::zero() && num.abs() < T::of(1e-3) * den {
+        let d = num / den;
+        let d2 = d * d;
+        d * (T::one() - d2 * (T::of(1.0 / 3.0) - d2 * (T::of(0.2) - d2 * T::of(1.0 / 7.0))))
+    } else {
+        num.atan2(den)
+    }
+}
+
+/// The cross-product matrix `[v×]`.
+#[inline]
+pub(crate) fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
+    Matrix3::new(T::zero(), -v.z, v.y, v.z, T::zero(), -v.x, -v.y, v.x, T::zero())
+}
+
+/// Left Jacobian of SO(3) for the active convention `exp(θ) = from_scaled_axis(θ)`:
+/// `exp(θ + δ) ≈ exp(J(θ) δ) exp(θ)`, `J = I + (1 − cos φ)/φ² [θ×] + (φ − sin φ)/φ³ [θ×]²`.
+pub(crate) fn left_jacobian<T: Real>(theta: &Vector3<T>) -> Matrix3<T> {
+    let phi2 = theta.norm_squared();
+    let k = skew(theta);
+    let (a, b) = if phi2 < T::of(1e-8) {
+        // Taylor series; the next terms are O(φ⁴) ≈ 1e-16 relative.
+        (T::of(0.5) - phi2 / T::of(24.0), T::of(1.0 / 6.0) - phi2 / T::of(120.0))
+    } else {
+        let phi = phi2.sqrt();
+        ((T::one() - phi.cos()) / phi2, (phi - phi.sin()) / (phi2 * phi))
+    };
+    Matrix3::identity() + k * a + k * k * b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn left_jacobian_matches_finite_difference() {
+        // exp(θ+hδ)exp(θ)ᵀ ≈ exp(h J δ): central difference with h = 1e-6 has error O(h²) ≈ 1e-12.
+        for theta in [Vector3::new(0.3, -1.2, 0.7), Vector3::new(1e-5, 2e-5, -1e-5), Vector3::zeros()] {
+            let j = left_jacobian(&theta);
+            for axis in 0..3 {
+                let mut d = Vector3::zeros();
+                d[axis] = 1.0;
+                let h = 1e-6;
+                let plus = UnitQuaternion::from_scaled_axis(theta + d * h)
+                    * UnitQuaternion::from_scaled_axis(theta).inverse();
+                let minus = UnitQuaternion::from_scaled_axis(theta - d * h)
+                    * UnitQuaternion::from_scaled_axis(theta).inverse();
+                let fd = (plus.scaled_axis() - minus.scaled_axis()) / (2.0 * h);
+                assert!((fd - j.column(axis)).norm() < 1e-8, "{fd} vs {}", j.column(axis));
+            }
+        }
+    }
+
+    #[test]
+    fn angle_difference_matches_atan2() {
+        // Direct subtraction of two atan2 values (each accurate to an ulp) is the reference.
+        for (am, zm, ap, zp) in [(0.1, 1.0, 0.1000001, 1.0), (0.3, 0.9, -0.2, 1.1), (1e-9, 1.0, -1e-9, 1.0)] {
+            let d: f64 = angle_difference(am, zm, ap, zp);
+            let exact = f64::atan2(am, zm) - f64::atan2(ap, zp);
+            assert!((d - exact).abs() < 1e-16, "{d} vs {exact}");
+        }
+    }
+}
