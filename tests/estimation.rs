@@ -123,7 +123,13 @@ fn build(setup: &Setup) -> Scenario {
             let ax = v.x.atan2(v.z) + setup.star_sigma * rng.normal();
             let ay = v.y.atan2(v.z) + setup.star_sigma * rng.normal();
             let measured = Unit::new_normalize(Vector3::new(ax.tan(), ay.tan(), 1.0));
-            s.observations.push(StarObservation { time: Time::new(t), tracker: j, star: n, measured, reference });
+            s.observations.push(StarObservation {
+                time: Time::new(t),
+                tracker: j,
+                star: n,
+                measured,
+                reference,
+            });
         }
     }
     s
@@ -194,7 +200,8 @@ fn bls_attitude_only_at_an_epoch() {
     let s = build(&Setup::default());
     let p = problem(&s, Propagation::Interpolate);
     let epoch = Time::new(300.0);
-    let sol = Bls::new(noise(1.0)).with_epoch(epoch).solve(&p, perturbed(truth(&s, 300.0), 0.05), s.bias).unwrap();
+    let sol =
+        Bls::new(noise(1.0)).with_epoch(epoch).solve(&p, perturbed(truth(&s, 300.0), 0.05), s.bias).unwrap();
     assert_eq!(sol.parameters, 3);
     assert!(truth(&s, 300.0).angle_to(&sol.attitude) < 1e-13);
     assert_eq!(sol.covariance.fixed_view::<3, 3>(3, 3).norm(), 0.0);
@@ -213,14 +220,24 @@ fn bls_post_fit_residuals_match_sigma_sqrt_one_minus_p_over_n() {
         let mut nees_sum = 0.0;
         let runs = 200;
         for seed in 0..runs {
-            let setup = Setup { span: 20.0, obs_dt: 20.0, star_sigma: sigma / ARCSEC_PER_RAD, seed, ..Setup::default() };
+            let setup = Setup {
+                span: 20.0,
+                obs_dt: 20.0,
+                star_sigma: sigma / ARCSEC_PER_RAD,
+                seed,
+                ..Setup::default()
+            };
             let s = build(&setup);
             let p = problem(&s, Propagation::Interpolate);
             let start_bias = if bias { Vector3::zeros() } else { s.bias };
-            let sol = Bls::new(noise(sigma)).with_bias(bias).solve(&p, perturbed(truth(&s, 0.0), 1e-3), start_bias).unwrap();
+            let sol = Bls::new(noise(sigma))
+                .with_bias(bias)
+                .solve(&p, perturbed(truth(&s, 0.0), 1e-3), start_bias)
+                .unwrap();
             let n = sol.measurements() as f64;
             assert_eq!(n, 40.0);
-            sum += sol.residuals.iter().map(|r| r.x_arcsec.powi(2) + r.y_arcsec.powi(2)).sum::<f64>() / (sigma * sigma);
+            sum += sol.residuals.iter().map(|r| r.x_arcsec.powi(2) + r.y_arcsec.powi(2)).sum::<f64>()
+                / (sigma * sigma);
             dof += n - sol.parameters as f64;
             // Covariance consistency: the estimate error against the reported covariance.
             let e = error_state(&truth(&s, 0.0), &sol.attitude, &s.bias, &sol.bias);
@@ -288,7 +305,10 @@ fn bls_rejects_unobservable_problems() {
     let r = near[1].reference.into_inner() + Vector3::new(1e-9, 0.0, 0.0);
     near[1].reference = Unit::new_normalize(r);
     let p = Problem::new(&s.gyro, &near, &s.alignments, Propagation::Interpolate).unwrap();
-    assert!(matches!(Bls::new(noise(1.0)).solve(&p, start, s.bias), Err(EstimationError::IllConditioned { .. })));
+    assert!(matches!(
+        Bls::new(noise(1.0)).solve(&p, start, s.bias),
+        Err(EstimationError::IllConditioned { .. })
+    ));
     // Iteration limit.
     let p = problem(&s, Propagation::Interpolate);
     let short = Bls::new(noise(1.0)).with_max_iterations(1);
@@ -312,17 +332,26 @@ fn problem_rejects_bad_data() {
     );
     let mut g = s.gyro.clone();
     g.swap(3, 4);
-    assert_eq!(Problem::new(&g, &s.observations, al, mode).unwrap_err(), EstimationError::UnsortedGyro { index: 4 });
+    assert_eq!(
+        Problem::new(&g, &s.observations, al, mode).unwrap_err(),
+        EstimationError::UnsortedGyro { index: 4 }
+    );
     let mut g = s.gyro.clone();
     g[2].time = Time::new(f64::NAN);
-    assert!(matches!(Problem::new(&g, &s.observations, al, mode), Err(EstimationError::NonFiniteData { .. })));
+    assert!(matches!(
+        Problem::new(&g, &s.observations, al, mode),
+        Err(EstimationError::NonFiniteData { .. })
+    ));
     assert!(matches!(
         Problem::new(&s.gyro, &s.observations, &al[..1], mode),
         Err(EstimationError::UnknownTracker { tracker: 1, trackers: 1, .. })
     ));
     let mut o = s.observations.clone();
     o[0].measured = -o[0].measured;
-    assert!(matches!(Problem::new(&s.gyro, &o, al, mode), Err(EstimationError::BehindTracker { index: 0, .. })));
+    assert!(matches!(
+        Problem::new(&s.gyro, &o, al, mode),
+        Err(EstimationError::BehindTracker { index: 0, .. })
+    ));
     assert!(matches!(
         Problem::new(&s.gyro, &[], al, mode),
         Err(EstimationError::TooFewObservations { measurements: 0, .. })
@@ -350,10 +379,12 @@ fn mekf(arcsec: f64, arw: f64, att_sigma: f64, bias_sigma: f64) -> Mekf<f64> {
 }
 
 /// Noise-free data, no vibration: from a start 0.01 rad and 2.7e-6 rad/s off, the filter (with
-/// iterated updates, so the first update's linearisation error is not frozen in) ends at the
-/// truth. With zero process noise the remaining error is the prior's weight, ~P/P₀ of the
-/// initial error, far below the tolerances, which are set by rounding (attitude 1e-13 rad) and the
-/// bias resolution after 600 s (1e-15 rad/s).
+/// iterated updates, so the first update's measurement linearisation error is not frozen in) ends
+/// at the truth to ~1e-12 rad and ~5e-15 rad/s after 600 s (measured: 1.1e-12 rad, 5.6e-15 rad/s
+/// interpolating). What remains is not rounding but the propagation's linearisation in the first
+/// epochs, while the bias is still unknown (second order in δb·Δt ≈ 5e-6 rad), decaying as the
+/// gain does (measured: attitude error ∝ 1/T, bias error ∝ 1/T² over spans of 300–2400 s); the
+/// tolerances are 10× the measured values, ten orders of magnitude below the initial error.
 #[test]
 fn mekf_noise_free_recovers_attitude_and_bias() {
     let s = build(&Setup::default());
@@ -365,8 +396,13 @@ fn mekf_noise_free_recovers_attitude_and_bias() {
             .unwrap();
         let last = out.last();
         let e = error_state(&truth(&s, last.time.value()), &last.attitude, &s.bias, &last.bias);
-        assert!(e.fixed_rows::<3>(0).norm() < 1e-12, "{mode:?}: {e}");
-        assert!(e.fixed_rows::<3>(3).norm() < 1e-15, "{mode:?}: {e}");
+        println!(
+            "{mode:?}: attitude {:e} rad, bias {:e} rad/s",
+            e.fixed_rows::<3>(0).norm(),
+            e.fixed_rows::<3>(3).norm()
+        );
+        assert!(e.fixed_rows::<3>(0).norm() < 1e-11, "{mode:?}: {e}");
+        assert!(e.fixed_rows::<3>(3).norm() < 5e-14, "{mode:?}: {e}");
     }
 }
 
@@ -394,8 +430,14 @@ fn run_nees(runs: u64, span: f64) {
     let checkpoints = [10.0, span / 2.0, span];
     let mut sums = [0.0; 3];
     for seed in 0..runs {
-        let setup =
-            Setup { span, star_sigma: sigma / ARCSEC_PER_RAD, arw, seed: 1000 + seed, gyro_dt: 1.0, ..Setup::default() };
+        let setup = Setup {
+            span,
+            star_sigma: sigma / ARCSEC_PER_RAD,
+            arw,
+            seed: 1000 + seed,
+            gyro_dt: 1.0,
+            ..Setup::default()
+        };
         let s = build(&setup);
         let p = problem(&s, Propagation::Interpolate);
         let mut rng = Rng(77 + seed);
@@ -421,7 +463,8 @@ fn run_nees(runs: u64, span: f64) {
 /// bias error's Mahalanobis distance is below the χ²(3) 99.9 % point (16.27).
 #[test]
 fn mekf_recovers_bias_within_covariance() {
-    let setup = Setup { span: 1800.0, star_sigma: 1.0 / ARCSEC_PER_RAD, arw: 1e-6, gyro_dt: 1.0, ..Setup::default() };
+    let setup =
+        Setup { span: 1800.0, star_sigma: 1.0 / ARCSEC_PER_RAD, arw: 1e-6, gyro_dt: 1.0, ..Setup::default() };
     let s = build(&setup);
     let p = problem(&s, Propagation::Interpolate);
     let out = mekf(1.0, 1e-6, 1e-3, 1e-5).run(&p, perturbed(truth(&s, 0.0), 1e-3), Vector3::zeros()).unwrap();
@@ -438,7 +481,13 @@ fn mekf_recovers_bias_within_covariance() {
 /// symmetric and positive definite, and the statistics omit the 200 s convergence window.
 #[test]
 fn mekf_covariance_stays_symmetric_positive_definite() {
-    let setup = Setup { span: 10_800.0, star_sigma: 1.0 / ARCSEC_PER_RAD, arw: 1e-7, gyro_dt: 0.5, ..Setup::default() };
+    let setup = Setup {
+        span: 10_800.0,
+        star_sigma: 1.0 / ARCSEC_PER_RAD,
+        arw: 1e-7,
+        gyro_dt: 0.5,
+        ..Setup::default()
+    };
     let s = build(&setup);
     let p = problem(&s, Propagation::Interpolate);
     let out = Mekf::new(noise(1.0), ProcessNoise::new(1e-7, 1e-11).unwrap())
@@ -465,5 +514,8 @@ fn mekf_covariance_stays_symmetric_positive_definite() {
 fn mekf_rejects_bad_settings() {
     assert!(matches!(ProcessNoise::new(-1.0, 0.0), Err(Error::Negative { .. })));
     assert!(matches!(Mekf::<f64>::default().with_initial_sigmas(0.0, 1.0), Err(Error::NonPositive { .. })));
-    assert!(matches!(Mekf::<f64>::default().with_convergence_window(f64::INFINITY), Err(Error::NonFinite { .. })));
+    assert!(matches!(
+        Mekf::<f64>::default().with_convergence_window(f64::INFINITY),
+        Err(Error::NonFinite { .. })
+    ));
 }

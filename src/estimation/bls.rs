@@ -253,7 +253,7 @@ impl<T: Real> Bls<T> {
             limit: limit.as_f64(),
         };
         let scale: Vec<T> = (0..p).map(|i| n[(i, i)].sqrt()).collect();
-        if scale.iter().any(|s| !(*s > T::zero()) || !s.finite()) {
+        if !scale.iter().all(|s| s.finite() && *s > T::zero()) {
             return Err(ill(None));
         }
         let mut ns = nalgebra::DMatrix::<T>::zeros(p, p);
@@ -296,7 +296,10 @@ impl<T: Real> Bls<T> {
         let mut covariance = Matrix6::zeros();
         let sub = nalgebra::DMatrix::<T>::from_fn(parameters, parameters, |i, j| n[(i, j)]);
         let inv = Cholesky::new(sub)
-            .ok_or(EstimationError::IllConditioned { condition: f64::INFINITY, limit: self.max_condition.as_f64() })?
+            .ok_or(EstimationError::IllConditioned {
+                condition: f64::INFINITY,
+                limit: self.max_condition.as_f64(),
+            })?
             .inverse();
         for i in 0..parameters {
             for j in 0..parameters {

@@ -311,4 +311,3 @@ fn scalar_update<T: Real>(p: &mut Matrix6<T>, x: &mut Vector6<T>, h: &Vector3<T>
         }
     }
 }
-

@@ -239,7 +239,8 @@ impl<'a, T: Real> Problem<'a, T> {
             if !(g.time.value().finite() && q.iter().all(|x| x.finite())) {
                 return Err(EstimationError::NonFiniteData { what: "gyro sample", index: i });
             }
-            if i > 0 && !(g.time.since(gyro[i - 1].time) > T::zero()) {
+            // Times are finite here, so `<=` also catches equal tags.
+            if i > 0 && g.time.since(gyro[i - 1].time) <= T::zero() {
                 return Err(EstimationError::UnsortedGyro { index: i });
             }
         }
@@ -254,7 +255,7 @@ impl<'a, T: Real> Problem<'a, T> {
                     trackers: alignments.len(),
                 });
             }
-            if !(o.measured.z > T::zero()) {
+            if o.measured.z <= T::zero() {
                 return Err(EstimationError::BehindTracker { index: i, z: o.measured.z.as_f64() });
             }
         }
