@@ -519,3 +519,23 @@ fn mekf_rejects_bad_settings() {
         Err(Error::NonFinite { .. })
     ));
 }
+
+/// The one-call entry point returns the estimators' own statistics.
+#[test]
+fn residual_statistics_matches_the_estimators() {
+    use pseudonoise::estimation::{residual_statistics, Estimator};
+    let s = build(&Setup { span: 400.0, star_sigma: 1.0 / ARCSEC_PER_RAD, ..Setup::default() });
+    let p = problem(&s, Propagation::Interpolate);
+    let start = perturbed(truth(&s, 0.0), 1e-3);
+    let ekf = Mekf::new(noise(1.0), ProcessNoise::default());
+    let direct = ekf.run(&p, start, Vector3::zeros()).unwrap().pre_update_statistics;
+    assert_eq!(residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap(), direct);
+    let bls = Bls::new(noise(1.0)).with_bias(true);
+    let direct = bls.solve(&p, start, Vector3::zeros()).unwrap().statistics;
+    assert_eq!(residual_statistics(&Estimator::Bls(bls), &p, start, Vector3::zeros()).unwrap(), direct);
+    // 200 s of 400 s omitted for the filter: 100 of 201 times remain (t = 200 … 400 s).
+    assert_eq!(
+        residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].x.count(),
+        505
+    );
+}

@@ -6,7 +6,8 @@
 //! [`Propagation`](crate::Propagation) mode, bundled and validated in a [`Problem`]. They report
 //! per-observation residuals in the 3-axis definition (measured minus predicted `atan2(x, z)`,
 //! `atan2(y, z)` of the tracker-frame direction, arcsec) and their statistics per tracker and
-//! axis. Models, equations and tuning: `docs/estimation.md`.
+//! axis; [`residual_statistics`] goes from a [`Problem`] to those statistics in one call.
+//! Models, equations and tuning: `docs/estimation.md`.
 //!
 //! Error-angle convention (both estimators): a small rotation vector `δ` (rad, body frame)
 //! perturbs an attitude `A` (GCI → body, passive) as `exp(δ) · A`, with
@@ -19,8 +20,10 @@ mod bls;
 mod error;
 mod mekf;
 mod problem;
+mod run;
 
 pub use bls::{Bls, BlsSolution};
 pub use error::EstimationError;
 pub use mekf::{Mekf, MekfOutput, MekfState, ProcessNoise};
 pub use problem::{summarize, AxisSummaries, MeasurementNoise, Problem, StarResidual, ARCSEC_PER_RAD};
+pub use run::{residual_statistics, Estimator};

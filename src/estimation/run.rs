@@ -1,0 +1,78 @@
+//! One call from data to residual statistics, for either estimator.
+
+use super::bls::Bls;
+use super::error::EstimationError;
+use super::mekf::Mekf;
+use super::problem::{AxisSummaries, Problem};
+use crate::real::Real;
+use alloc::vec::Vec;
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// An estimator and its settings, for [`residual_statistics`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Estimator<T> {
+    /// Batch least squares: statistics of the post-fit residuals.
+    Bls(Bls<T>),
+    /// Multiplicative EKF: statistics of the pre-update residuals, omitting its convergence
+    /// window.
+    Mekf(Mekf<T>),
+}
+
+impl<T: Real> Estimator<T> {
+    /// Lower-case name (`"bls"` / `"ekf"`), as the examples spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Estimator::Bls(_) => "bls",
+            Estimator::Mekf(_) => "ekf",
+        }
+    }
+}
+
+/// Runs an estimator on a problem and returns its residual statistics per tracker and axis
+/// (arcsec; index = tracker): post-fit residuals for the BLS, pre-update residuals after the
+/// convergence window for the MEKF.
+///
+/// `initial_attitude` (GCI → body) is at the BLS epoch (by default the first observation time)
+/// or at the first observation time for the MEKF; `initial_bias` is in rad/s.
+///
+/// # Errors
+/// Those of [`Bls::solve`] or [`Mekf::run`].
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::{residual_statistics, Bls, Estimator, MeasurementNoise, Problem};
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude, one tracker along body z, three stars.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let alignments = [UnitQuaternion::identity()];
+/// let problem = Problem::new(&gyro, &obs, &alignments, Propagation::Interpolate)?;
+/// let bls = Estimator::Bls(Bls::new(MeasurementNoise::new(1.0)?).with_bias(true));
+/// let start = UnitQuaternion::from_euler_angles(1e-3, -2e-3, 5e-4);
+/// let stats = residual_statistics(&bls, &problem, start, Vector3::zeros())?;
+/// assert_eq!(stats[0].x.count(), 15);
+/// assert!(stats[0].x.rms().unwrap() < 1e-9); // arcsec: noise-free data fit exactly
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn residual_statistics<T: Real>(
+    estimator: &Estimator<T>,
+    problem: &Problem<'_, T>,
+    initial_attitude: UnitQuaternion<T>,
+    initial_bias: Vector3<T>,
+) -> Result<Vec<AxisSummaries<T>>, EstimationError> {
+    match estimator {
+        Estimator::Bls(bls) => Ok(bls.solve(problem, initial_attitude, initial_bias)?.statistics),
+        Estimator::Mekf(mekf) => Ok(mekf.run(problem, initial_attitude, initial_bias)?.pre_update_statistics),
+    }
+}
