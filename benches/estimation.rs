@@ -5,8 +5,8 @@
 //! - `mekf/run`: star-vector updates per second (one update = the two focal-plane angles of one
 //!   star, with propagation, Joseph-form updates and pre/post residuals included).
 //! - `bls/solve`: observations processed per Gauss–Newton pass per second. `solve` from the truth
-//!   converges in one iteration and then makes two more passes (normal matrix for the covariance,
-//!   residuals), so the throughput counts `observations × (iterations + 2)`.
+//!   converges in one iteration and then makes one more pass (normal matrix for the covariance and
+//!   residuals), so the throughput counts `observations × (iterations + 1)`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
@@ -87,7 +87,7 @@ fn bench(c: &mut Criterion) {
     group.finish();
 
     let bls = Bls::new(noise).with_bias(true);
-    let passes = bls.solve(&p, d.attitude, Vector3::zeros()).expect("converges").iterations as u64 + 2;
+    let passes = bls.solve(&p, d.attitude, Vector3::zeros()).expect("converges").iterations as u64 + 1;
     let mut group = c.benchmark_group("bls");
     group.throughput(Throughput::Elements(n * passes));
     group.bench_function("baseline_measure", |b| {

@@ -409,13 +409,14 @@ fn mekf_noise_free_recovers_attitude_and_bias() {
 /// White star noise (1 arcsec) and angle random walk in the gyro: the filter is consistent. Over
 /// 40 seeded runs whose initial errors are drawn from P₀, the summed NEES at three times is
 /// χ²(6·40) distributed; the bounds are its 99.99 % quantiles (z = ±3.9). A filter whose
-/// covariance were off by a factor 1.5 would fail them (Σ NEES ≈ 160 or 360 vs [150, 345]).
+/// covariance were off by a factor 1.5 would fail them (Σ NEES ≈ 160 or 360 vs [164, 335]).
 #[test]
 fn mekf_is_consistent_nees_within_chi2_bounds() {
     run_nees(40, 300.0);
 }
 
-/// The same consistency check with 400 runs over 1200 s each (slower, ~1 min in the dev profile):
+/// The same consistency check with 400 runs over 1200 s each (about 3 s in the dev profile; measured
+/// Σ NEES 2449, 2441, 2404 at 10, 600, 1200 s against the χ²(2400) bounds [2139, 2680]):
 /// `cargo test --test estimation -- --ignored mekf_nees_large_monte_carlo`.
 #[test]
 #[ignore]
@@ -455,6 +456,7 @@ fn run_nees(runs: u64, span: f64) {
     let k = 6.0 * runs as f64;
     let (lo, hi) = (chi2_quantile(k, -3.9), chi2_quantile(k, 3.9));
     for (c, sum) in checkpoints.iter().zip(sums) {
+        println!("t = {c}: Σ NEES = {sum:.1} over {runs} runs, bounds [{lo:.1}, {hi:.1}]");
         assert!(sum > lo && sum < hi, "t = {c}: Σ NEES = {sum}, bounds [{lo}, {hi}]");
     }
 }
@@ -533,7 +535,7 @@ fn residual_statistics_matches_the_estimators() {
     let bls = Bls::new(noise(1.0)).with_bias(true);
     let direct = bls.solve(&p, start, Vector3::zeros()).unwrap().statistics;
     assert_eq!(residual_statistics(&Estimator::Bls(bls), &p, start, Vector3::zeros()).unwrap(), direct);
-    // 200 s of 400 s omitted for the filter: 100 of 201 times remain (t = 200 … 400 s).
+    // The first 200 s are omitted for the filter: 101 of 201 times remain (t = 200 … 400 s).
     assert_eq!(
         residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].x.count(),
         505

@@ -183,7 +183,7 @@ impl<T: Real> Bls<T> {
         let mut iterations = 0;
         loop {
             iterations += 1;
-            let normal = self.normal_equations(problem, &epoch, &attitude, &bias);
+            let normal = self.normal_equations(problem, &epoch, &attitude, &bias, None);
             let (step, condition) = self.step(&normal, parameters)?;
             let dphi = Vector3::new(step[0], step[1], step[2]);
             let db = Vector3::new(step[3], step[4], step[5]);
@@ -202,7 +202,8 @@ impl<T: Real> Bls<T> {
         }
     }
 
-    /// Accumulates `N = Σ JᵀJ` and `y = Σ Jᵀr` (unweighted; σ is common to all measurements).
+    /// Accumulates `N = Σ JᵀJ` and `y = Σ Jᵀr` (unweighted; σ is common to all measurements),
+    /// and pushes each observation's residual to `sink` when given.
     ///
     /// Per epoch the information is gathered in body error-angle coordinates `δ(t)` (3×3), then
     /// mapped once to the parameters with `δ(t) = Φ(t) φ + (G(t) − Φ(t) G(t_e)) δb`.
@@ -212,20 +213,23 @@ impl<T: Real> Bls<T> {
         epoch: &Epoch<T>,
         attitude: &UnitQuaternion<T>,
         bias: &Vector3<T>,
+        mut sink: Option<&mut Vec<StarResidual<T>>>,
     ) -> (Matrix6<T>, Vector6<T>) {
-        let (re, ge) = problem.propagated(epoch, bias);
-        let re_inv = re.inverse();
+        let re_inv = problem.rotation(epoch, bias).inverse();
+        let ge = if self.bias { problem.bias_sensitivity(epoch, bias) } else { Matrix3::zeros() };
         let mut n = Matrix6::zeros();
         let mut y = Vector6::zeros();
         for e in &problem.epochs {
-            let (rt, gt) = problem.propagated(e, bias);
-            let phi_q = rt * re_inv;
+            let phi_q = problem.rotation(e, bias) * re_inv;
             let phi = phi_q.to_rotation_matrix().into_inner();
             let c = (phi_q * attitude).to_rotation_matrix().into_inner();
             let mut nd = Matrix3::zeros();
             let mut yd = Vector3::zeros();
             for &i in &problem.order[e.start..e.end] {
                 let (r, h) = problem.measure(i, &c);
+                if let Some(out) = sink.as_deref_mut() {
+                    out.push(problem.record(i, r));
+                }
                 for a in 0..2 {
                     nd.ger(T::one(), &h[a], &h[a], T::one());
                     yd.axpy(r[a], &h[a], T::one());
@@ -234,6 +238,7 @@ impl<T: Real> Bls<T> {
             let mut m = SMatrix::<T, 3, 6>::zeros();
             m.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
             if self.bias {
+                let gt = problem.bias_sensitivity(e, bias);
                 m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gt - phi * ge));
             }
             let nm = nd * m;
@@ -291,7 +296,8 @@ impl<T: Real> Bls<T> {
         parameters: usize,
         condition: T,
     ) -> Result<BlsSolution<T>, EstimationError> {
-        let (n, _) = self.normal_equations(problem, epoch, &attitude, &bias);
+        let mut residuals = Vec::with_capacity(problem.observation_count());
+        let (n, _) = self.normal_equations(problem, epoch, &attitude, &bias, Some(&mut residuals));
         let sigma2 = self.noise.sigma_rad() * self.noise.sigma_rad();
         let mut covariance = Matrix6::zeros();
         let sub = nalgebra::DMatrix::<T>::from_fn(parameters, parameters, |i, j| n[(i, j)]);
@@ -306,7 +312,6 @@ impl<T: Real> Bls<T> {
                 covariance[(i, j)] = inv[(i, j)] * sigma2;
             }
         }
-        let residuals = self.residuals(problem, epoch, &attitude, &bias);
         let statistics = summarize(&residuals, problem.trackers(), None);
         Ok(BlsSolution {
             epoch: epoch.time,
@@ -319,27 +324,5 @@ impl<T: Real> Bls<T> {
             residuals,
             statistics,
         })
-    }
-
-    /// Residuals of every observation for a given epoch attitude and bias, in time order.
-    fn residuals(
-        &self,
-        problem: &Problem<'_, T>,
-        epoch: &Epoch<T>,
-        attitude: &UnitQuaternion<T>,
-        bias: &Vector3<T>,
-    ) -> Vec<StarResidual<T>> {
-        let (re, _) = problem.propagated(epoch, bias);
-        let re_inv = re.inverse();
-        let mut out = Vec::with_capacity(problem.observation_count());
-        for e in &problem.epochs {
-            let (rt, _) = problem.propagated(e, bias);
-            let c = (rt * re_inv * attitude).to_rotation_matrix().into_inner();
-            for &i in &problem.order[e.start..e.end] {
-                let (r, _) = problem.measure(i, &c);
-                out.push(problem.record(i, r));
-            }
-        }
-        out
     }
 }

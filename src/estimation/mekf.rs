@@ -243,8 +243,10 @@ impl<T: Real> Mekf<T> {
         for (index, e) in problem.epochs.iter().enumerate() {
             if index > 0 {
                 let prev = &problem.epochs[index - 1];
-                let (r0, g0) = problem.propagated(prev, &bias);
-                let (r1, g1) = problem.propagated(e, &bias);
+                let r0 = problem.rotation(prev, &bias);
+                let r1 = problem.rotation(e, &bias);
+                let g0 = problem.bias_sensitivity(prev, &bias);
+                let g1 = problem.bias_sensitivity(e, &bias);
                 let step = r1 * r0.inverse();
                 attitude = step * attitude;
                 let phi = step.to_rotation_matrix().into_inner();

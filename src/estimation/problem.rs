@@ -353,15 +353,16 @@ impl<'a, T: Real> Problem<'a, T> {
         GyroSample3 { rotation: UnitQuaternion::from_scaled_axis(bias * tau) * g.rotation, ..g }
     }
 
-    /// Propagated, bias-corrected gyro rotation `R̃(t)` at an epoch, and its first-order
-    /// sensitivity `G` to a bias error: a bias error `δb` rotates `R̃(t)` by `exp(G δb)`.
-    pub(crate) fn propagated(&self, e: &Epoch<T>, bias: &Vector3<T>) -> (UnitQuaternion<T>, Matrix3<T>) {
+    /// Propagated, bias-corrected gyro rotation `R̃(t)` at an epoch.
+    #[inline]
+    pub(crate) fn rotation(&self, e: &Epoch<T>, bias: &Vector3<T>) -> UnitQuaternion<T> {
         let s0 = self.corrected(e.k0, bias);
         let s1 = self.corrected(e.k1, bias);
-        let r = propagate_rotation(&s0, &s1, e.time);
-        (r, self.bias_sensitivity(e, bias))
+        propagate_rotation(&s0, &s1, e.time)
     }
 
+    /// The first-order sensitivity `G` of `R̃(t)` to a bias error: `δb` rotates `R̃(t)` by
+    /// `exp(G δb)`, with
     /// `G = (1 − u) J(b̂τ₀) τ₀ + u J(b̂τ₁) τ₁`, `J` the left Jacobian of SO(3): each corrected
     /// sample moves by `exp(J(b̂τ_k) τ_k δb)` and the geodesic through them moves by the
     /// `u`-weighted mean to first order in the (small) rotation between samples.
