@@ -148,7 +148,7 @@ impl<T: Real> Bls<T> {
     ///   condition number exceeds the limit;
     /// - [`EstimationError::NotConverged`] after the iteration limit;
     /// - [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) for an epoch outside the
-    ///   gyro coverage.
+    ///   gyro coverage, [`Error::NonFinite`] for a non-finite initial attitude or bias.
     pub fn solve(
         &self,
         problem: &Problem<'_, T>,
@@ -166,8 +166,11 @@ impl<T: Real> Bls<T> {
         if problem.references_collinear() {
             return Err(EstimationError::CollinearStars);
         }
-        if !initial_bias.iter().all(|x| x.finite()) {
-            return Err(Error::NonFinite { parameter: "initial_bias", value: f64::NAN }.into());
+        if let Some(&x) = initial_bias.iter().find(|x| !x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_bias", value: x.as_f64() }.into());
+        }
+        if let Some(&x) = initial_attitude.coords.iter().find(|x| !x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_attitude", value: x.as_f64() }.into());
         }
         let epoch_time = self.epoch.unwrap_or_else(|| problem.first_time());
         let epoch = problem.epoch_at(epoch_time)?;
@@ -324,5 +327,50 @@ impl<T: Real> Bls<T> {
             residuals,
             statistics,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::three_axis::{GyroSample3, StarObservation};
+    use crate::Propagation;
+    use nalgebra::Unit;
+
+    /// The estimators are generic: a BLS in `f32` on noise-free data of a spacecraft at rest
+    /// converges to the truth within single-precision rounding (ε ≈ 1.2e-7; a few ε allowed for the
+    /// accumulated normal equations).
+    #[test]
+    fn bls_in_f32() {
+        let gyro: Vec<GyroSample3<f32>> = (0..=10)
+            .map(|k| GyroSample3 {
+                index: k,
+                time: Time::new(k as f32),
+                rotation: UnitQuaternion::identity(),
+            })
+            .collect();
+        let truth = UnitQuaternion::from_euler_angles(0.3_f32, -0.2, 0.9);
+        let dirs =
+            [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0_f32)];
+        let mut obs = Vec::new();
+        for k in 0..5 {
+            for (n, d) in dirs.iter().enumerate() {
+                let measured = Unit::new_normalize(*d);
+                let reference = Unit::new_normalize(truth.inverse() * measured.into_inner());
+                obs.push(StarObservation {
+                    time: Time::new(2.0 * k as f32),
+                    tracker: 0,
+                    star: n,
+                    measured,
+                    reference,
+                });
+            }
+        }
+        let al = [UnitQuaternion::identity()];
+        let p = Problem::new(&gyro, &obs, &al, Propagation::Interpolate).unwrap();
+        let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-3, -2e-3, 1e-3)) * truth;
+        let noise = MeasurementNoise::new(1.0_f32).unwrap();
+        let sol = Bls::new(noise).solve(&p, start, Vector3::zeros()).unwrap();
+        assert!(sol.attitude.angle_to(&truth) < 1e-5, "{}", sol.attitude.angle_to(&truth));
     }
 }

@@ -214,15 +214,18 @@ impl<T: Real> Mekf<T> {
     /// observation time and an initial bias (rad/s).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] (in [`EstimationError::Model`]) for a non-finite initial bias.
+    /// [`Error::NonFinite`] (in [`EstimationError::Model`]) for a non-finite initial attitude or bias.
     pub fn run(
         &self,
         problem: &Problem<'_, T>,
         initial_attitude: UnitQuaternion<T>,
         initial_bias: Vector3<T>,
     ) -> Result<MekfOutput<T>, EstimationError> {
-        if !initial_bias.iter().all(|x| x.finite()) {
-            return Err(Error::NonFinite { parameter: "initial_bias", value: f64::NAN }.into());
+        if let Some(&x) = initial_bias.iter().find(|x| !x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_bias", value: x.as_f64() }.into());
+        }
+        if let Some(&x) = initial_attitude.coords.iter().find(|x| !x.finite()) {
+            return Err(Error::NonFinite { parameter: "initial_attitude", value: x.as_f64() }.into());
         }
         let r = self.noise.sigma_rad() * self.noise.sigma_rad();
         let mut attitude = initial_attitude;

@@ -385,8 +385,9 @@ impl<'a, T: Real> Problem<'a, T> {
         let ry = angle_difference(m.y, m.z, y, z);
         let nx = x * x + z * z;
         let ny = y * y + z * z;
-        let hx = Vector3::new(-x * y, nx, -y * z) / nx;
-        let hy = Vector3::new(-ny, x * y, x * z) / ny;
+        let (ix, iy) = (T::one() / nx, T::one() / ny);
+        let hx = Vector3::new(-x * y * ix, T::one(), -y * z * ix);
+        let hy = Vector3::new(-T::one(), x * y * iy, x * z * iy);
         ([rx, ry], [s.tr_mul(&hx), s.tr_mul(&hy)])
     }
 
@@ -505,11 +506,14 @@ mod tests {
 
     #[test]
     fn angle_difference_matches_atan2() {
-        // Direct subtraction of two atan2 values (each accurate to an ulp) is the reference.
+        // Direct subtraction of two atan2 values is the reference; each is correctly rounded to
+        // about half an ulp, so the reference is good to ~2 ulp of the larger angle: allow 4.
         for (am, zm, ap, zp) in [(0.1, 1.0, 0.1000001, 1.0), (0.3, 0.9, -0.2, 1.1), (1e-9, 1.0, -1e-9, 1.0)] {
             let d: f64 = angle_difference(am, zm, ap, zp);
-            let exact = f64::atan2(am, zm) - f64::atan2(ap, zp);
-            assert!((d - exact).abs() < 1e-16, "{d} vs {exact}");
+            let (a, b) = (f64::atan2(am, zm), f64::atan2(ap, zp));
+            let exact = a - b;
+            let tol = 4.0 * f64::EPSILON * a.abs().max(b.abs());
+            assert!((d - exact).abs() <= tol, "{d} vs {exact}");
         }
     }
 }
