@@ -541,3 +541,64 @@ fn residual_statistics_matches_the_estimators() {
         505
     );
 }
+
+/// With vibration: a sinusoidal oscillation about body x (A = 10 arcsec, f = π/3 Hz, the paper's),
+/// ideal gyro and stars, observations every 2 s for 3 hours, BLS (attitude only) with interpolated
+/// rates. The post-fit residual std on the perturbed focal-plane axis (`atan2(y, z)` for both
+/// trackers, whose x axes are body x) follows the 1-D analytic curve for interpolation,
+/// `σ²/A² = ½[5/3 + (1/3)cos Δ − 4(1 − cos Δ)/Δ²]`, `Δ = 2πc` (docs/theory.md; the common brief's
+/// derivation), at cadences away from resonance. 5400 random phases would give the std to 1 %
+/// (1/√(2n)); these quasi-random ones agree to 0.03 % (measured), and the tolerance is 1 %.
+/// (Figure 9's similarity to Figure 5.) The non-perturbed axis carries 1–5·10⁻⁴ A (printed).
+#[test]
+fn bls_residuals_with_vibration_follow_the_analytic_curve() {
+    let amp = 10.0 / ARCSEC_PER_RAD;
+    let omega = 2.0 * std::f64::consts::PI * (std::f64::consts::PI / 3.0);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let theta = |t: f64| amp * (omega * t + 0.3).sin();
+    let attitude0 = UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3);
+    // Passive rotation by θ about x (eq. 9) composed with the constant attitude.
+    let at = |t: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -theta(t)) * attitude0;
+    let alignments =
+        vec![UnitQuaternion::identity(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2)];
+    let offsets = [(0.0, 0.0), (0.03, 0.02), (-0.04, 0.01), (0.02, -0.05), (-0.01, -0.03)];
+    for c in [0.3, 0.77, 1.6, 3.3] {
+        let dt = c * period;
+        let span = 10_800.0;
+        let gyro: Vec<_> = (0..((span + 2.0 * dt) / dt) as i64 + 2)
+            .map(|k| {
+                let t = -dt + k as f64 * dt;
+                GyroSample3 { index: k, time: Time::new(t), rotation: at(t) * at(-dt).inverse() }
+            })
+            .collect();
+        let mut observations = Vec::new();
+        for k in 0..5400 {
+            let t = 2.0 * k as f64;
+            for (j, a) in alignments.iter().enumerate() {
+                for (n, &(x, y)) in offsets.iter().enumerate() {
+                    let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
+                    let reference = Unit::new_normalize((a * attitude0).inverse() * d.into_inner());
+                    let measured = Unit::new_normalize(a * (at(t) * reference.into_inner()));
+                    observations.push(StarObservation {
+                        time: Time::new(t),
+                        tracker: j,
+                        star: n,
+                        measured,
+                        reference,
+                    });
+                }
+            }
+        }
+        let p = Problem::new(&gyro, &observations, &alignments, Propagation::Interpolate).unwrap();
+        let sol = Bls::new(noise(1.0)).solve(&p, perturbed(attitude0, 1e-4), Vector3::zeros()).unwrap();
+        let delta = 2.0 * std::f64::consts::PI * c;
+        let analytic =
+            (0.5 * (5.0 / 3.0 + delta.cos() / 3.0 - 4.0 * (1.0 - delta.cos()) / (delta * delta))).sqrt();
+        for (j, st) in sol.statistics.iter().enumerate() {
+            let std = st.y.std().unwrap() / 10.0;
+            let other = st.x.std().unwrap() / 10.0;
+            println!("c = {c}: tracker {j}: perturbed-axis std {std:.4} A (analytic {analytic:.4}), other axis {other:.2e} A");
+            assert!((std / analytic - 1.0).abs() < 0.01, "c = {c}, tracker {j}: {std} vs {analytic}");
+        }
+    }
+}
