@@ -78,14 +78,14 @@ impl<T: Real> Default for Bls<T> {
 
 impl<T: Real> Bls<T> {
     /// Attitude only, epoch at the first observation, at most 20 iterations, tolerance
-    /// `10⁴ ε` rad (2·10⁻¹² rad in `f64`), condition limit 10¹⁰.
+    /// `ε^{3/4}` rad (1.8·10⁻¹² rad in `f64`, 6·10⁻⁶ rad in `f32`), condition limit 10¹⁰.
     pub fn new(noise: MeasurementNoise<T>) -> Self {
         Self {
             noise,
             bias: false,
             epoch: None,
             max_iterations: 20,
-            tolerance: T::of(1e4) * T::epsilon(),
+            tolerance: T::epsilon().powf(T::of(0.75)),
             max_condition: T::of(1e10),
         }
     }
