@@ -2,7 +2,7 @@
 //! star observations over a span, by Gauss–Newton on the rotation group.
 
 use super::error::EstimationError;
-use super::problem::{summarize, AxisSummaries, Epoch, MeasurementNoise, Problem, StarResidual};
+use super::problem::{focal_plane, summarize, AxisSummaries, Epoch, MeasurementNoise, Problem, StarResidual};
 use crate::error::{self, Error};
 use crate::real::Real;
 use crate::time::Time;
@@ -222,20 +222,45 @@ impl<T: Real> Bls<T> {
         let ge = if self.bias { problem.bias_sensitivity(epoch, bias) } else { Matrix3::zeros() };
         let mut n = Matrix6::zeros();
         let mut y = Vector6::zeros();
+        // Per tracker: S_j·C, and the information gathered in tracker coordinates (upper triangle
+        // n00 n01 n02 n11 n12 n22, then y0 y1 y2), mapped to body coordinates once per time.
+        let trackers = problem.trackers();
+        let mut sc = alloc::vec![Matrix3::zeros(); trackers];
+        let mut acc = alloc::vec![[T::zero(); 9]; trackers];
         for e in &problem.epochs {
             let phi_q = problem.rotation(e, bias) * re_inv;
             let phi = phi_q.to_rotation_matrix().into_inner();
             let c = (phi_q * attitude).to_rotation_matrix().into_inner();
-            let mut nd = Matrix3::zeros();
-            let mut yd = Vector3::zeros();
+            for (scj, s) in sc.iter_mut().zip(&problem.alignments) {
+                *scj = s * c;
+            }
             for &i in &problem.order[e.start..e.end] {
-                let (r, h) = problem.measure(i, &c);
+                let o = &problem.observations[i];
+                let (r, h) = focal_plane(&o.measured, &(sc[o.tracker] * o.reference.into_inner()));
                 if let Some(out) = sink.as_deref_mut() {
                     out.push(problem.record(i, r));
                 }
-                for a in 0..2 {
-                    nd.ger(T::one(), &h[a], &h[a], T::one());
-                    yd.axpy(r[a], &h[a], T::one());
+                let a = &mut acc[o.tracker];
+                for (h, r) in h.iter().zip(r) {
+                    a[0] += h.x * h.x;
+                    a[1] += h.x * h.y;
+                    a[2] += h.x * h.z;
+                    a[3] += h.y * h.y;
+                    a[4] += h.y * h.z;
+                    a[5] += h.z * h.z;
+                    a[6] += h.x * r;
+                    a[7] += h.y * r;
+                    a[8] += h.z * r;
+                }
+            }
+            let mut nd = Matrix3::zeros();
+            let mut yd = Vector3::zeros();
+            for (a, s) in acc.iter_mut().zip(&problem.alignments) {
+                if a[0] + a[3] + a[5] > T::zero() {
+                    let nt = Matrix3::new(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5]);
+                    nd += s.transpose() * nt * s;
+                    yd += s.tr_mul(&Vector3::new(a[6], a[7], a[8]));
+                    *a = [T::zero(); 9];
                 }
             }
             let mut m = SMatrix::<T, 3, 6>::zeros();

@@ -378,17 +378,8 @@ impl<'a, T: Real> Problem<'a, T> {
     pub(crate) fn measure(&self, i: usize, c: &Matrix3<T>) -> ([T; 2], [Vector3<T>; 2]) {
         let o = &self.observations[i];
         let s = &self.alignments[o.tracker];
-        let v = s * (c * o.reference.into_inner());
-        let m = &o.measured;
-        let (x, y, z) = (v.x, v.y, v.z);
-        let rx = angle_difference(m.x, m.z, x, z);
-        let ry = angle_difference(m.y, m.z, y, z);
-        let nx = x * x + z * z;
-        let ny = y * y + z * z;
-        let (ix, iy) = (T::one() / nx, T::one() / ny);
-        let hx = Vector3::new(-x * y * ix, T::one(), -y * z * ix);
-        let hy = Vector3::new(-T::one(), x * y * iy, x * z * iy);
-        ([rx, ry], [s.tr_mul(&hx), s.tr_mul(&hy)])
+        let (r, h) = focal_plane(&o.measured, &(s * (c * o.reference.into_inner())));
+        (r, [s.tr_mul(&h[0]), s.tr_mul(&h[1])])
     }
 
     /// The residual record of observation `i` from residuals in radians.
@@ -404,6 +395,24 @@ impl<'a, T: Real> Problem<'a, T> {
             y_arcsec: r[1] * k,
         }
     }
+}
+
+/// Focal-plane residuals (rad) of a measured direction `m` against a predicted tracker-frame
+/// direction `v`, and their Jacobian rows in the tracker frame: `v → v + w × v` changes the
+/// predicted angles by `h·w`, so the residuals change by `−h·w`.
+#[inline]
+pub(crate) fn focal_plane<T: Real>(m: &Vector3<T>, v: &Vector3<T>) -> ([T; 2], [Vector3<T>; 2]) {
+    let (x, y, z) = (v.x, v.y, v.z);
+    let rx = angle_difference(m.x, m.z, x, z);
+    let ry = angle_difference(m.y, m.z, y, z);
+    let nx = x * x + z * z;
+    let ny = y * y + z * z;
+    // One division for both reciprocals.
+    let inv = T::one() / (nx * ny);
+    let (ix, iy) = (ny * inv, nx * inv);
+    let hx = Vector3::new(-x * y * ix, T::one(), -y * z * ix);
+    let hy = Vector3::new(-T::one(), x * y * iy, x * z * iy);
+    ([rx, ry], [hx, hy])
 }
 
 /// The two gyro samples and the fraction `u` the mode uses at time `t`.
