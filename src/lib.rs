@@ -9,6 +9,7 @@ extern crate alloc;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("pseudonoise needs float math: enable the `std` (default) or the `libm` feature");
 
+pub mod analytic;
 pub mod error;
 mod noise;
 pub mod propagation;

@@ -1,0 +1,367 @@
+//! Closed forms of the single-tone pseudonoise statistics (derivations in `docs/theory.md`).
+//!
+//! Everything here is in units of the vibration amplitude and takes the *rate cadence*
+//! `c = gyro interval / vibration period` (see `docs/conventions.md`); `Δ = 2πc` is the vibration
+//! phase advance between two gyro samples.
+
+use crate::error::{self, Error};
+use crate::propagation::Propagation;
+use crate::real::Real;
+
+/// Cadence at and below which the variance is evaluated from its power series (`Δ ≤ π/2`).
+///
+/// Below it the closed form cancels (the variance is `O(Δ⁴)` while its terms are `O(1)`); above
+/// it the closed form loses at most about two digits (measured: see `tests/analytic_accuracy.rs`).
+pub const SERIES_SWITCH: f64 = 0.25;
+
+/// `var/Δ⁴ = Σ_k s_k (Δ²)^k` for interpolation: `s_k = (−1)^k (k+1)(2k+9) / (3 (2k+6)!)`
+/// (`docs/theory.md`, "Small cadence"), rounded from the exact rationals.
+const SERIES_INTERPOLATE: [f64; 18] = [
+    0.004166666666666667,
+    -0.00018187830687830687,
+    3.5824514991181657e-06,
+    -4.17535139757362e-08,
+    3.250044586023422e-10,
+    -1.8162013863072064e-12,
+    7.653411414607251e-15,
+    -2.5209948089647945e-17,
+    6.67259354433793e-20,
+    -1.4505638139865065e-22,
+    2.636637359895701e-25,
+    -4.067062653966599e-28,
+    5.391082309206745e-31,
+    -6.207304899596081e-34,
+    6.266241440714149e-37,
+    -5.591498153876203e-40,
+    4.442127846376922e-43,
+    -3.1620929929512356e-46,
+];
+
+/// `var/Δ⁴ = Σ_k s_k (Δ²)^k` for extrapolation, `s_k = (−1)^k a_{k+2} / 2` with
+/// `a_m = −(5/3)/(2m)! − 4(1−4^m)/(2m+1)! + 4(1−2·4^m)/(2m+2)!` (`docs/theory.md`).
+const SERIES_EXTRAPOLATE: [f64; 18] = [
+    0.12916666666666668,
+    -0.01754298941798942,
+    0.0011031194885361552,
+    -4.248002511891401e-05,
+    1.125582206104693e-06,
+    -2.1914955054009286e-08,
+    3.275133718177062e-10,
+    -3.878836591698919e-12,
+    3.731546783152855e-14,
+    -2.9744434748233333e-16,
+    1.9968331937494777e-18,
+    -1.1445699075326104e-20,
+    5.667190455041084e-23,
+    -2.448383066845476e-25,
+    9.310547704631097e-28,
+    -3.1404625278447733e-30,
+    9.460015988815794e-33,
+    -2.5604031883318475e-35,
+];
+
+#[inline]
+fn horner<T: Real>(coefficients: &[f64], x: T) -> T {
+    coefficients.iter().rev().fold(T::zero(), |acc, &c| acc * x + T::of(c))
+}
+
+/// `(θ, Δ)` with `Δ = 2πc` and `θ = 2π(c − round c) ∈ [−π, π]`, the same angle modulo 2π,
+/// reduced exactly (the subtraction of an integer from a float is exact) before multiplying.
+#[inline]
+pub(crate) fn reduced_angle<T: Real>(c: T) -> (T, T) {
+    let r = c - c.round();
+    (r * T::two_pi(), c * T::two_pi())
+}
+
+/// `sin θ`, `cos θ` and `1 − cos θ = 2 sin²(θ/2)` (the last without cancellation).
+#[inline]
+pub(crate) fn trig<T: Real>(theta: T) -> (T, T, T) {
+    let h = (theta * T::of(0.5)).sin();
+    let omc = T::of(2.0) * h * h;
+    (theta.sin(), T::one() - omc, omc)
+}
+
+/// The incommensurate variance from the closed form (accurate for `c ≥ SERIES_SWITCH`).
+#[inline]
+fn variance_closed<T: Real>(c: T, mode: Propagation) -> T {
+    let (theta, delta) = reduced_angle(c);
+    let (sin, cos, omc) = trig(theta);
+    let inv = T::one() / delta;
+    let v = match mode {
+        Propagation::Interpolate => T::of(5.0 / 6.0) + cos / T::of(6.0) - T::of(2.0) * omc * inv * inv,
+        Propagation::Extrapolate => {
+            T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos - T::of(2.0) * omc * (sin * inv + cos * inv * inv)
+        }
+    };
+    v.max(T::zero())
+}
+
+/// `var/Δ⁴` from the series (accurate for `c ≤ SERIES_SWITCH`).
+#[inline]
+fn reduced_series<T: Real>(delta: T, mode: Propagation) -> T {
+    let table: &[f64] = match mode {
+        Propagation::Interpolate => &SERIES_INTERPOLATE,
+        Propagation::Extrapolate => &SERIES_EXTRAPOLATE,
+    };
+    horner(table, delta * delta)
+}
+
+/// The incommensurate std without validation (`c` finite and > 0).
+#[inline]
+pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
+    if c <= T::of(SERIES_SWITCH) {
+        let delta = c * T::two_pi();
+        // std = Δ²·√(var/Δ⁴), multiplied in this order so that it underflows only when the
+        // true value does (Δ⁴ itself underflows from c ≈ 1e-78 on).
+        (delta * reduced_series(delta, mode).sqrt()) * delta
+    } else {
+        variance_closed(c, mode).sqrt()
+    }
+}
+
+/// Standard deviation of the pseudonoise, in units of the amplitude, for a rate cadence `c` and a
+/// sensor both incommensurate with the vibration (mean 0).
+///
+/// Interpolation: `var = 5/6 + cos Δ/6 − 2(1 − cos Δ)/Δ²`; extrapolation:
+/// `var = 11/6 − 5 cos Δ/6 − 2(1 − cos Δ)(sin Δ/Δ + cos Δ/Δ²)`, `Δ = 2πc`
+/// (`docs/theory.md`, "Incommensurate cadences"). Evaluated from the power series for
+/// `c ≤` [`SERIES_SWITCH`] and from the closed form, with `c` reduced modulo 1 before the
+/// multiplication by 2π, above it: relative error below 1e-10 (measured: ≤ 4e-15 in `f64`)
+/// from `c = 1e-150` to `1e12`, and 0 (never NaN) where the value underflows.
+///
+/// This is also the std at a resonance `c = p/q` with `q ≥ 3` (only `q ∈ {1, 2}` change the
+/// statistics) and the long-run std at a near resonance.
+///
+/// # Errors
+/// [`Error::NonFinite`] / [`Error::NonPositive`] naming `cadence`.
+///
+/// # Example
+/// ```
+/// use pseudonoise::{analytic, Propagation};
+/// // The paper's extrapolation peak: std ≈ 1.82 at c = 0.57 (its Figure 5).
+/// let s = analytic::incommensurate_std(0.57_f64, Propagation::Extrapolate)?;
+/// assert!((s - 1.819).abs() < 1e-3);
+/// // High cadence: std ≈ Δ²/√240 for interpolation.
+/// let c = 1e-3;
+/// let d = 2.0 * std::f64::consts::PI * c;
+/// let s = analytic::incommensurate_std(c, Propagation::Interpolate)?;
+/// assert!((s / (d * d / 240f64.sqrt()) - 1.0).abs() < 1e-4);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+    let c = error::positive("cadence", cadence)?;
+    Ok(std_unchecked(c, mode))
+}
+
+/// The variance of [`incommensurate_std`] (it underflows to 0 from about `c = 1e-78`, long before
+/// the std does).
+///
+/// # Errors
+/// As [`incommensurate_std`].
+pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+    let c = error::positive("cadence", cadence)?;
+    if c <= T::of(SERIES_SWITCH) {
+        let delta = c * T::two_pi();
+        let d2 = delta * delta;
+        Ok(d2 * d2 * reduced_series(delta, mode))
+    } else {
+        Ok(variance_closed(c, mode))
+    }
+}
+
+/// The high-cadence asymptote of [`incommensurate_std`]: `Δ²/√240` (interpolation) or
+/// `Δ²·√(31/240)` (extrapolation), `Δ = 2πc`, i.e. proportional to the gyro interval squared.
+///
+/// It is the leading term of the series; its relative error is below 1% for `c < 0.06`
+/// (interpolation) and `c < 0.02` (extrapolation) (measured with `incommensurate_std`).
+///
+/// # Errors
+/// As [`incommensurate_std`].
+pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+    let c = error::positive("cadence", cadence)?;
+    let delta = c * T::two_pi();
+    let k = T::of(match mode {
+        Propagation::Interpolate => 1.0 / 240.0,
+        Propagation::Extrapolate => 31.0 / 240.0,
+    });
+    Ok((delta * k.sqrt()) * delta)
+}
+
+/// The low-cadence limit of [`incommensurate_std`] (`c → ∞` at fixed `c mod 1`), the paper's
+/// eq. 7 reasoning made exact: measured and expected displacements are uncorrelated, the measured
+/// one contributes variance ½ (eq. 7) and the straight line through the gyro samples contributes
+/// the phase average of Figure 4's squared RMS, `1/3 + cos Δ/6` (interpolation) or
+/// `4/3 − 5 cos Δ/6` (extrapolation). So `var → 5/6 + cos Δ/6` or `11/6 − 5 cos Δ/6`: between
+/// 2/3 and 1 (interpolation, std 0.816 … 1), 1 and 8/3 (extrapolation).
+///
+/// # Errors
+/// As [`incommensurate_std`].
+pub fn low_cadence_limit<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+    let c = error::positive("cadence", cadence)?;
+    let (theta, _) = reduced_angle(c);
+    let (_, cos, _) = trig(theta);
+    let v = match mode {
+        Propagation::Interpolate => T::of(5.0 / 6.0) + cos / T::of(6.0),
+        Propagation::Extrapolate => T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos,
+    };
+    Ok(v.sqrt())
+}
+
+/// `(sin x − x)/x²` without cancellation (series for `|x| < 1`).
+#[inline]
+pub(crate) fn sin_minus_x_over_x2<T: Real>(x: T) -> T {
+    if x.abs() < T::one() {
+        // −x/6 + x³/120 − x⁵/5040 + x⁷/362880 − x⁹/39916800 + x¹¹/6227020800 − ...
+        let x2 = x * x;
+        let coefficients = [
+            -1.0 / 6.0,
+            1.0 / 120.0,
+            -1.0 / 5040.0,
+            1.0 / 362_880.0,
+            -1.0 / 39_916_800.0,
+            1.0 / 6_227_020_800.0,
+            -1.0 / 1_307_674_368_000.0,
+            1.0 / 355_687_428_096_000.0,
+        ];
+        x * horner(&coefficients, x2)
+    } else {
+        (x.sin() - x) / (x * x)
+    }
+}
+
+/// `sin x / x`, 1 at 0.
+#[inline]
+pub(crate) fn sinc<T: Real>(x: T) -> T {
+    if x.abs() < T::of(1e-4) {
+        T::one() - x * x / T::of(6.0)
+    } else {
+        x.sin() / x
+    }
+}
+
+/// `h(u)/Δ²` where `p = Im(e^{iφ_m} h(u))` is the pseudonoise at measurement phase `φ_m`:
+/// `h(u) = 1 − (1−u) e^{−iuΔ} − u e^{i(1−u)Δ}` (`docs/theory.md`, "The sensor's view"), evaluated
+/// without cancellation for moderate `Δ` (used for `c ≤ 2`). Returns `(Re, Im)`.
+#[inline]
+pub(crate) fn h_scaled<T: Real>(u: T, delta: T) -> (T, T) {
+    let half = T::of(0.5);
+    let v = T::one() - u;
+    let a = u * delta;
+    let b = v * delta;
+    // Re h = 2(1−u) sin²(uΔ/2) + 2u sin²((1−u)Δ/2)
+    let sa = sinc(a * half);
+    let sb = sinc(b * half);
+    let re = half * (v * u * u * sa * sa + u * v * v * sb * sb);
+    // Im h = (1−u)(sin uΔ − uΔ) − u(sin((1−u)Δ) − (1−u)Δ) (the linear terms cancel exactly).
+    let im = v * u * u * sin_minus_x_over_x2(a) - u * v * v * sin_minus_x_over_x2(b);
+    (re, im)
+}
+
+/// The pseudonoise of one measurement (units of the amplitude), from the phase `phase_older`
+/// (rad) of the older of the two gyro samples used, the fractional position
+/// `u = (φ_m − φ_0)/Δ` of the measurement (`[0, 1]` interpolation, `[1, 2]` extrapolation) and
+/// the rate cadence: `p = Im(e^{iφ_0} g(u))`, `g(u) = e^{iuΔ} − (1−u) − u e^{iΔ}`
+/// (`docs/theory.md`, "The g route"; equivalent to the paper's eqs. 2–4).
+///
+/// Computed without cancellation at small cadence (relative accuracy of a few ulps of `p`
+/// down to `c = 1e-150`); at large cadence the accuracy is that of the product `u·c`, which is
+/// reduced modulo 1.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite `phase_older` or `u`, and as [`incommensurate_std`] for
+/// the cadence.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::pseudonoise;
+/// // Gyro samples at phases 0 and π/2 (c = 1/4), measurement half-way: sin(π/4) − 1/2.
+/// let p = pseudonoise(0.0_f64, 0.5, 0.25)?;
+/// assert!((p - (std::f64::consts::FRAC_1_SQRT_2 - 0.5)).abs() < 1e-15);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Error> {
+    let phi0 = error::finite("phase_older", phase_older)?;
+    let u = error::finite("u", u)?;
+    let c = error::positive("cadence", cadence)?;
+    let phi_m = phi0 + reduced_angle(u * c).0;
+    let (re, im) = if c <= T::of(2.0) {
+        let delta = c * T::two_pi();
+        let (re, im) = h_scaled(u, delta);
+        (re * delta * delta, im * delta * delta)
+    } else {
+        let (ta, _) = reduced_angle(u * c);
+        let (tb, _) = reduced_angle((T::one() - u) * c);
+        let v = T::one() - u;
+        let (sa, _, oa) = trig(ta);
+        let (sb, _, ob) = trig(tb);
+        (v * oa + u * ob, v * sa - u * sb)
+    };
+    Ok(phi_m.sin() * re + phi_m.cos() * im)
+}
+
+/// Figure 4's quantity: the RMS about zero (eq. 7's convention) of the displacement interpolated
+/// linearly between the gyro samples at phases `phi0` and `phi0 + delta_phi` (rad), over a
+/// measurement phase uniform between them: `√((a² + ab + b²)/3)`, `a = sin φ0`,
+/// `b = sin(φ0 + Δφ)` (`docs/theory.md`, "Figure 4").
+///
+/// # Errors
+/// [`Error::NonFinite`] naming `phi0` or `delta_phi`.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::interpolated_rms;
+/// // A whole cycle between samples at phase π/2: the line is the constant 1.
+/// let r = interpolated_rms(std::f64::consts::FRAC_PI_2, 2.0 * std::f64::consts::PI)?;
+/// assert!((r - 1.0).abs() < 1e-15);
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+pub fn interpolated_rms<T: Real>(phi0: T, delta_phi: T) -> Result<T, Error> {
+    let phi0 = error::finite("phi0", phi0)?;
+    let delta_phi = error::finite("delta_phi", delta_phi)?;
+    let a = phi0.sin();
+    let b = (phi0 + delta_phi).sin();
+    Ok(((a * a + a * b + b * b) / T::of(3.0)).max(T::zero()).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Propagation::{Extrapolate, Interpolate};
+
+    #[test]
+    fn series_tables_match_their_formulas() {
+        // The tables were rounded from exact rationals; recompute the formulas in f64 here.
+        let fact = |n: u32| (1..=n).fold(1.0_f64, |a, k| a * k as f64);
+        for k in 0..18u32 {
+            let m = k + 2;
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let b = ((m - 1) * (2 * m + 5)) as f64 / (3.0 * fact(2 * m + 2));
+            assert!((SERIES_INTERPOLATE[k as usize] - sign * b).abs() <= 1e-14 * b, "int {k}");
+            let p4 = 4.0_f64.powi(m as i32);
+            let a = -(5.0 / 3.0) / fact(2 * m) - 4.0 * (1.0 - p4) / fact(2 * m + 1)
+                + 4.0 * (1.0 - 2.0 * p4) / fact(2 * m + 2);
+            let e = sign * a / 2.0;
+            assert!((SERIES_EXTRAPOLATE[k as usize] - e).abs() <= 1e-12 * e.abs(), "ext {k}");
+        }
+    }
+
+    #[test]
+    fn integers_give_one() {
+        // At integer c, cos Δ = 1 and 1 − cos Δ = 0: var = 5/6 + 1/6 = 1, 11/6 − 5/6 = 1.
+        for c in [1.0_f64, 2.0, 7.0, 1e9] {
+            assert!((std_unchecked(c, Interpolate) - 1.0).abs() < 1e-15);
+            assert!((std_unchecked(c, Extrapolate) - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn pseudonoise_matches_eq4() {
+        // Direct eqs. 2–4 at moderate cadences, where they do not cancel.
+        for &(phi0, u, c) in &[(0.3_f64, 0.2, 0.37), (1.1, 1.6, 0.81), (-2.0, 0.9, 3.3), (0.5, 1.2, 5.25)] {
+            let d = 2.0 * core::f64::consts::PI * c;
+            let direct = (phi0 + u * d).sin() - ((1.0 - u) * phi0.sin() + u * (phi0 + d).sin());
+            let p = pseudonoise(phi0, u, c).unwrap();
+            assert!((p - direct).abs() < 1e-13, "{phi0} {u} {c}: {p} vs {direct}");
+        }
+    }
+}

@@ -1,0 +1,65 @@
+//! Errors of the analytic layer.
+
+use crate::error::Error;
+
+/// What can go wrong in an analytic prediction or an evaluation helper.
+///
+/// Model errors (a bad cadence, interval, phase or schedule) are wrapped unchanged in
+/// [`AnalyticError::Model`]; the other variants are specific to the analytic layer. Every variant
+/// carries the offending values as `f64`, whatever the float type.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AnalyticError {
+    /// A parameter was invalid (non-finite, non-positive, ...), as in the 1-D model.
+    #[error(transparent)]
+    Model(#[from] Error),
+    /// The observed residual standard deviation is smaller than the predicted pseudonoise alone,
+    /// so no non-negative sensor noise explains it (the prediction or the observation is wrong).
+    #[error("observed residual std {observed} is below the predicted pseudonoise std {predicted}")]
+    ObservedBelowPseudonoise {
+        /// The observed residual standard deviation.
+        observed: f64,
+        /// The predicted pseudonoise standard deviation.
+        predicted: f64,
+    },
+    /// A rate resonance `p/q` that is not one of those with a phase law (`p ≥ 1`, `q ∈ {1, 2}`,
+    /// lowest terms).
+    #[error("{p}/{q} is not a resonance with a phase law (need p ≥ 1, q ∈ {{1, 2}}, lowest terms)")]
+    NotAResonance {
+        /// Numerator.
+        p: u64,
+        /// Denominator.
+        q: u64,
+    },
+    /// The vibration has no tones (no closed form), and the time-domain fallback needs a sensor
+    /// schedule and a finite data span to simulate.
+    #[error("the vibration has no closed form: give a sensor schedule and a finite span to simulate it")]
+    NeedsSimulation,
+    /// A frequency band whose upper edge is not above its lower edge.
+    #[error("frequency band [{low}, {high}] Hz is empty")]
+    EmptyBand {
+        /// Lower edge in hertz.
+        low: f64,
+        /// Upper edge in hertz.
+        high: f64,
+    },
+    /// The power spectral density returned a negative or non-finite value.
+    #[error("the PSD is negative or non-finite at {frequency} Hz: {value}")]
+    InvalidDensity {
+        /// Frequency in hertz at which the PSD was evaluated.
+        frequency: f64,
+        /// The value it returned.
+        value: f64,
+    },
+    /// The adaptive quadrature of a PSD did not reach the requested tolerance within its
+    /// evaluation budget.
+    #[error("PSD integral did not converge: estimate {estimate}, error bound {error_bound} > tolerance {tolerance}")]
+    NotConverged {
+        /// The variance estimate reached.
+        estimate: f64,
+        /// Its estimated absolute error.
+        error_bound: f64,
+        /// The absolute tolerance asked for.
+        tolerance: f64,
+    },
+}

@@ -1,0 +1,53 @@
+//! Analytic pseudonoise: closed forms, resonances, a classifier, spectra and evaluation helpers.
+//!
+//! This layer predicts what the time-domain engine ([`crate::residuals`]) would measure, without
+//! simulating, for the paper's 1-D model: a vibration made of tones ([`crate::Vibration::tones`]),
+//! an ideal gyro and an exact sensor on uniform [`Schedule`](crate::Schedule)s. Every formula is
+//! derived in `docs/theory.md` and checked against the engine in `tests/analytic*.rs`.
+//!
+//! - [`predict`]: mean and std of the pseudonoise plus the resonance classification of both
+//!   cadences, for a vibration, a gyro schedule, an optional sensor schedule and a data window.
+//! - [`incommensurate_std`] and its asymptotes: the smooth curve of the paper's Figure 5.
+//! - [`PhaseLaw`]: the phase-dependent statistics at the resonances that matter (`c = p/q`,
+//!   `q ∈ {1, 2}`, rate or sensor; the paper's Figure 8 is [`PhaseLaw::rate`]`(1, 2, mode)`).
+//! - [`classify`]: nearest resonance, detuning, beat period and an exact/near/none verdict.
+//! - [`transfer`] and [`psd_std`]: the single-tone response as a function of frequency and its
+//!   integral against a power spectral density.
+//! - [`sensor_noise`], [`ekf_measurement_noise`], [`longest_interval`]: sensor-evaluation helpers.
+//! - [`interpolated_rms`]: the paper's Figure 4 surface.
+//!
+//! Results are in units of the vibration amplitude where the function takes only a cadence, and
+//! in radians where it takes a vibration. See `docs/conventions.md` for cadence and phase.
+//!
+//! # Example
+//! ```
+//! use pseudonoise::analytic::{predict, Verdict, Window};
+//! use pseudonoise::{Propagation, Schedule, Sinusoid};
+//! // Unit vibration (time in periods); gyro every half period: the paper's Figure 8 case.
+//! let v = Sinusoid::unit(0.0_f64)?;
+//! let gyro = Schedule::new(0.25, 0.5)?; // samples at phases π/2 + kπ
+//! let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Unbounded)?;
+//! let r = p.rate_resonance.unwrap();
+//! assert_eq!((r.nearest().p, r.nearest().q, r.verdict()), (1, 2, Verdict::Exact));
+//! assert!((p.std - (5.0 / 6.0 - 8.0 / std::f64::consts::PI.powi(2)).sqrt()).abs() < 1e-12);
+//! # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+//! ```
+
+mod closed_form;
+mod error;
+mod evaluation;
+mod law;
+mod predict;
+mod resonance;
+mod spectrum;
+
+pub use closed_form::{
+    high_cadence_asymptote, incommensurate_std, incommensurate_variance, interpolated_rms, low_cadence_limit,
+    pseudonoise, SERIES_SWITCH,
+};
+pub use error::AnalyticError;
+pub use evaluation::{ekf_measurement_noise, longest_interval, sensor_noise, MaxInterval};
+pub use law::{LawKind, Moments, PhaseLaw};
+pub use predict::{predict, predict_window, Method, Prediction, ENUMERATION_MAX};
+pub use resonance::{classify, classify_schedule, Ratio, Resonance, Verdict, Window, EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE};
+pub use spectrum::{psd_std, transfer, PsdOptions};

@@ -1,0 +1,345 @@
+//! The user-facing prediction: "what noise will this vibration cause with this gyro rate, and is
+//! my setup near a resonance?"
+
+use super::closed_form::std_unchecked;
+use super::error::AnalyticError;
+use super::law::{Moments, PhaseLaw};
+use super::resonance::{classify_unchecked, joint_measurements, rational, Resonance, Verdict, Window};
+use crate::error;
+use crate::propagation::Propagation;
+use crate::real::Real;
+use crate::residual::{residuals, Span};
+use crate::sensor::{DisplacementSensor, Gyro, Schedule};
+use crate::stats::Summary;
+use crate::time::Time;
+use crate::vibration::{Sinusoid, Vibration};
+
+/// Largest number of measurements the exact enumeration over a joint period simulates (2²⁰);
+/// longer joint periods are treated as incommensurate.
+pub const ENUMERATION_MAX: u64 = 1 << 20;
+
+/// Largest denominator tried when recognising a cadence as a rational for the enumeration.
+const MAX_DENOMINATOR: u64 = 1 << 20;
+
+/// How a [`Prediction`] was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Method {
+    /// The incommensurate closed form ([`super::incommensurate_std`]).
+    Incommensurate,
+    /// The rate resonance's phase law ([`PhaseLaw::rate`]), at the phase of the gyro samples or
+    /// averaged over its drift across a finite span.
+    RateResonance,
+    /// The sensor resonance's phase law ([`PhaseLaw::sensor`]).
+    SensorResonance,
+    /// Exact enumeration by the time-domain engine over one joint period of vibration, gyro and
+    /// sensor (both cadences rational), or over the span itself when finite.
+    Enumeration {
+        /// Number of measurements evaluated.
+        count: u64,
+    },
+    /// Time-domain simulation over the span (the vibration has no tones).
+    Simulation {
+        /// Number of measurements evaluated.
+        count: u64,
+    },
+    /// A sum of the predictions of several tones (variances add for incommensurate tones).
+    MultiTone {
+        /// Number of tones.
+        tones: usize,
+    },
+}
+
+/// Predicted pseudonoise statistics (radians, since they carry the vibration amplitude) and the
+/// resonance classification of both cadences.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Prediction<T> {
+    /// Mean pseudonoise (a systematic offset; 0 away from resonances).
+    pub mean: T,
+    /// Standard deviation about the mean.
+    pub std: T,
+    /// Classification of the rate cadence (the tone most affected for several tones); `None` when
+    /// the vibration has no tones.
+    pub rate_resonance: Option<Resonance<T>>,
+    /// Classification of the sensor cadence; `None` without a sensor schedule or tones.
+    pub sensor_resonance: Option<Resonance<T>>,
+    /// How the numbers were obtained.
+    pub method: Method,
+}
+
+/// Predicts the pseudonoise of a vibration sampled by an ideal gyro on `gyro` and an exact sensor
+/// on `sensor`, propagated by `mode`, over `window`.
+///
+/// - Tones are recognised through [`Vibration::tones`]; each is predicted in closed form and
+///   their means and variances added (exact for tones incommensurate with one another).
+/// - `sensor = None` means a sensor incommensurate with the vibration (measurement phases
+///   uniformly distributed).
+/// - With a sensor whose cadence and the rate cadence are both rationals with denominators up to
+///   2²⁰ (recognised to within 8 ulps) and a joint period of at most [`ENUMERATION_MAX`]
+///   measurements, the statistics are enumerated exactly with the time-domain engine (for
+///   [`Window::Unbounded`]: over one joint period, population std; for a span: over the span's
+///   measurements, std with `n − 1`).
+/// - Otherwise: an [`Verdict::Exact`] rate resonance uses [`PhaseLaw::rate`] at the phase of the
+///   gyro sample at or before the window start; else an exact sensor resonance uses
+///   [`PhaseLaw::sensor`]; for a finite span a [`Verdict::Near`] resonance (rate first) uses its
+///   law averaged over the phase drift across the span; everything else the incommensurate
+///   closed form. The closed forms are long-run (asymptotic) statistics: no `n − 1` correction.
+///   They assume the rate and sensor cadences are not rationally related to each other while
+///   irrational with respect to the vibration (a gyro/sensor lock would make `u` take few
+///   values).
+/// - A vibration without tones is simulated over the span (needs a sensor and a finite span).
+///
+/// The schedules' bounds (`with_count`) are ignored: the prediction is for unbounded data. Their
+/// start times set the phases.
+///
+/// # Errors
+/// [`AnalyticError::NeedsSimulation`] for a vibration without tones and no sensor or an
+/// unbounded window; [`AnalyticError::Model`] for a non-positive span or engine errors.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{predict, Verdict, Window};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // 20 µrad at 2 Hz, gyro at 10 Hz (c = 0.2): small-cadence regime.
+/// let v = Sinusoid::new(20e-6_f64, 2.0, 0.0)?;
+/// let gyro = Schedule::new(0.0, 0.1)?;
+/// let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Unbounded)?;
+/// assert!(p.mean.abs() < 1e-20 && (p.std / 20e-6 - 0.0985).abs() < 1e-3);
+/// assert_eq!(p.rate_resonance.unwrap().verdict(), Verdict::None);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn predict<T: Real, V: Vibration<T>>(
+    vibration: &V,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    mode: Propagation,
+    window: Window<T>,
+) -> Result<Prediction<T>, AnalyticError> {
+    let range = match window {
+        Window::Unbounded => None,
+        Window::Span(l) => {
+            let l = error::positive("span", l)?;
+            let start = sensor.map_or(gyro.start(), |s| s.start());
+            Some((start, start + l))
+        }
+    };
+    predict_range(vibration, gyro, sensor, mode, range)
+}
+
+/// The expected statistics of the measurements with time tags in `[start, end)` seconds: the
+/// evolution of a near resonance in time windows (call it for successive windows).
+///
+/// As [`predict`] with a finite span, but the window may start anywhere: the resonant phase is
+/// that of the gyro sample at or before `start` (or the sensor's first measurement at or after
+/// it), and its drift across the window is averaged.
+///
+/// # Errors
+/// As [`predict`], and [`crate::Error::InvertedSpan`] when `end ≤ start`.
+pub fn predict_window<T: Real, V: Vibration<T>>(
+    vibration: &V,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    mode: Propagation,
+    start: T,
+    end: T,
+) -> Result<Prediction<T>, AnalyticError> {
+    let start = error::finite("start", start)?;
+    let end = error::finite("end", end)?;
+    if !(end > start) {
+        return Err(crate::Error::InvertedSpan { start: start.as_f64(), end: end.as_f64() }.into());
+    }
+    predict_range(vibration, gyro, sensor, mode, Some((start, end)))
+}
+
+fn predict_range<T: Real, V: Vibration<T>>(
+    vibration: &V,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    mode: Propagation,
+    range: Option<(T, T)>,
+) -> Result<Prediction<T>, AnalyticError> {
+    let Some(tones) = vibration.tones() else {
+        return simulate(vibration, gyro, sensor, mode, range);
+    };
+    if let [tone] = tones {
+        return predict_tone(tone, gyro, sensor, mode, range);
+    }
+    let mut mean = T::zero();
+    let mut var = T::zero();
+    let mut worst: Option<(Verdict, T, Prediction<T>)> = None;
+    for tone in tones {
+        let p = predict_tone(tone, gyro, sensor, mode, range)?;
+        mean += p.mean;
+        var += p.std * p.std;
+        let rank = core::cmp::max(
+            p.rate_resonance.map_or(Verdict::None, |r| r.verdict()),
+            p.sensor_resonance.map_or(Verdict::None, |r| r.verdict()),
+        );
+        let better = match &worst {
+            None => true,
+            Some((v, a, _)) => rank > *v || (rank == *v && tone.amplitude() > *a),
+        };
+        if better {
+            worst = Some((rank, tone.amplitude(), p));
+        }
+    }
+    let (_, _, w) = worst.expect("a vibration's tone list is not empty");
+    Ok(Prediction {
+        mean,
+        std: var.sqrt(),
+        rate_resonance: w.rate_resonance,
+        sensor_resonance: w.sensor_resonance,
+        method: Method::MultiTone { tones: tones.len() },
+    })
+}
+
+/// An unbounded copy of `s` (same start, interval and tag resolution).
+fn unbounded<T: Real>(s: &Schedule<T>) -> Result<Schedule<T>, AnalyticError> {
+    let u = Schedule::new(s.start(), s.interval())?;
+    Ok(match s.tag_resolution() {
+        Some(q) => u.with_tag_resolution(q)?,
+        None => u,
+    })
+}
+
+/// Population mean and std of a summary (`n` in the denominator).
+fn population<T: Real>(s: &Summary<T>) -> (T, T) {
+    let n = T::of(s.count() as f64);
+    let mean = s.mean().unwrap_or_else(T::zero);
+    let var = s.variance().map_or(T::zero(), |v| v * (n - T::one()) / n);
+    (mean, var.sqrt())
+}
+
+fn predict_tone<T: Real>(
+    tone: &Sinusoid<T>,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    mode: Propagation,
+    range: Option<(T, T)>,
+) -> Result<Prediction<T>, AnalyticError> {
+    let a = tone.amplitude();
+    let span = range.map(|(s, e)| e - s);
+    let c = tone.cadence(gyro.interval());
+    let rate = classify_unchecked(c, gyro.interval(), span);
+    let sensor_info = sensor.map(|s| {
+        let sc = tone.cadence(s.interval());
+        (s, sc, classify_unchecked(sc, s.interval(), span))
+    });
+    let result = |mean: T, std: T, method| Prediction {
+        mean,
+        std,
+        rate_resonance: Some(rate),
+        sensor_resonance: sensor_info.map(|(_, _, r)| r),
+        method,
+    };
+
+    // Both cadences rational: exact enumeration with the time-domain engine.
+    if let Some((ss, sc, _)) = sensor_info {
+        let tol = |x: T| 8.0 * T::epsilon().as_f64() * x.as_f64();
+        let rc = rational(c.as_f64(), tol(c), MAX_DENOMINATOR);
+        let rs = rational(sc.as_f64(), tol(sc), MAX_DENOMINATOR);
+        if let (Some(rc), Some(rs)) = (rc, rs) {
+            if let Some(n) = joint_measurements(rc, rs).filter(|&n| n <= ENUMERATION_MAX) {
+                let g = Gyro::ideal(unbounded(gyro)?);
+                let sensor = DisplacementSensor::exact(unbounded(ss)?);
+                let (span, pop) = match range {
+                    None => (Span::Indices { first: 0, count: n }, true),
+                    Some((start, end)) => (Span::Window { start, end }, false),
+                };
+                let fits = match span {
+                    Span::Window { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
+                    Span::Indices { .. } => true,
+                };
+                if fits {
+                    let summary = residuals(tone, &g, &sensor, mode, span)?.summary();
+                    let count = summary.count();
+                    let (mean, std) = if pop {
+                        population(&summary)
+                    } else {
+                        (summary.mean().unwrap_or_else(T::zero), summary.std().unwrap_or_else(T::zero))
+                    };
+                    return Ok(result(mean, std, Method::Enumeration { count }));
+                }
+            }
+        }
+    }
+
+    let rate_phase = || {
+        let k = match range {
+            None => 0,
+            Some((s, _)) => gyro.last_tag_at_or_before(Time::new(s)),
+        };
+        tone.phase_at(gyro.time(k))
+    };
+    let sensor_phase = |ss: &Schedule<T>| {
+        let j = match range {
+            None => 0,
+            Some((s, _)) => {
+                let t = Time::new(s);
+                let j = ss.last_tag_at_or_before(t);
+                if ss.tag(j) == t {
+                    j
+                } else {
+                    j + 1
+                }
+            }
+        };
+        tone.phase_at(ss.time(j))
+    };
+    let drift = |r: &Resonance<T>| match range {
+        None => T::zero(),
+        Some((s, e)) => r.drift_over(e - s),
+    };
+    let scaled = |m: Moments<T>, method| Ok(result(a * m.mean, a * m.std, method));
+
+    if rate.verdict() == Verdict::Exact {
+        let law = PhaseLaw::rate(rate.nearest().p, rate.nearest().q, mode)?;
+        let phi = rate_phase();
+        return scaled(law.averaged(phi, phi + drift(&rate)), Method::RateResonance);
+    }
+    if let Some((ss, _, sr)) = sensor_info {
+        if sr.verdict() == Verdict::Exact {
+            let law = PhaseLaw::sensor(c, sr.nearest().q == 2, mode)?;
+            let phi = sensor_phase(ss);
+            return scaled(law.averaged(phi, phi + drift(&sr)), Method::SensorResonance);
+        }
+    }
+    if range.is_some() {
+        if rate.verdict() == Verdict::Near {
+            let law = PhaseLaw::rate(rate.nearest().p, rate.nearest().q, mode)?;
+            let phi = rate_phase();
+            return scaled(law.averaged(phi, phi + drift(&rate)), Method::RateResonance);
+        }
+        if let Some((ss, _, sr)) = sensor_info {
+            if sr.verdict() == Verdict::Near {
+                let law = PhaseLaw::sensor(c, sr.nearest().q == 2, mode)?;
+                let phi = sensor_phase(ss);
+                return scaled(law.averaged(phi, phi + drift(&sr)), Method::SensorResonance);
+            }
+        }
+    }
+    Ok(result(T::zero(), a * std_unchecked(c, mode), Method::Incommensurate))
+}
+
+/// Time-domain fallback for a vibration without tones.
+fn simulate<T: Real, V: Vibration<T>>(
+    vibration: &V,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    mode: Propagation,
+    range: Option<(T, T)>,
+) -> Result<Prediction<T>, AnalyticError> {
+    let (Some(ss), Some((start, end))) = (sensor, range) else {
+        return Err(AnalyticError::NeedsSimulation);
+    };
+    let g = Gyro::ideal(unbounded(gyro)?);
+    let s = DisplacementSensor::exact(unbounded(ss)?);
+    let summary = residuals(vibration, &g, &s, mode, Span::Window { start, end })?.summary();
+    Ok(Prediction {
+        mean: summary.mean().unwrap_or_else(T::zero),
+        std: summary.std().unwrap_or_else(T::zero),
+        rate_resonance: None,
+        sensor_resonance: None,
+        method: Method::Simulation { count: summary.count() },
+    })
+}

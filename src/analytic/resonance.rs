@@ -1,0 +1,283 @@
+//! Resonance classification: the nearest resonance that matters, detuning, beat period, verdict
+//! (`docs/theory.md`, "Near resonance and the classifier").
+
+use super::error::AnalyticError;
+use crate::error;
+use crate::real::Real;
+use crate::sensor::Schedule;
+use crate::vibration::Sinusoid;
+
+/// A cadence ratio `p/q` in lowest terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Ratio {
+    /// Numerator (≥ 1).
+    pub p: u64,
+    /// Denominator (≥ 1).
+    pub q: u64,
+}
+
+/// The classifier's verdict on a cadence over a data window.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Verdict {
+    /// Far from every resonance that matters: the incommensurate closed form applies.
+    None,
+    /// Near a resonance: the statistics follow the resonant, phase-dependent ones at a slowly
+    /// drifting phase, so they vary over time; over a window covering many beat periods they
+    /// average to the incommensurate values.
+    Near,
+    /// At a resonance: the phase drifts negligibly over the window, so the phase-dependent
+    /// statistics at the actual phase apply.
+    Exact,
+}
+
+/// How much data a statistic averages: the whole (unbounded) record, or a finite span in
+/// seconds — a batch estimator's data span, or a recursive filter's memory (its time constant).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Window<T> {
+    /// The long-run statistics of an unbounded record.
+    Unbounded,
+    /// A span of this many seconds.
+    Span(T),
+}
+
+/// Drift of the effective phase over the window, as a fraction of its cycle, below which a
+/// resonance counts as [`Verdict::Exact`]: 1% of a cycle (3.6° of a gyro sample's phase at
+/// `q = 1`, 1.8° at `q = 2`). The phase-dependent moments change by at most about
+/// `2π · 0.01 ≈ 6%` of their range over such a window.
+pub const EXACT_DRIFT: f64 = 0.01;
+
+/// Drift of the effective phase per sample, as a fraction of its cycle, up to which a resonance
+/// counts as [`Verdict::Near`]: 1%, i.e. a beat period of at least 100 sample intervals, so that
+/// runs of tens of samples see an almost fixed resonant phase.
+pub const NEAR_DRIFT_PER_SAMPLE: f64 = 0.01;
+
+/// The classification of one cadence (rate or sensor) against the vibration.
+///
+/// Only the resonances `p/q` with `q ∈ {1, 2}` change the first two moments of the pseudonoise
+/// (`docs/theory.md`), so the nearest of those is reported, whatever the cadence.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{classify, Verdict, Window};
+/// // Gyro every 0.95493 s against a π/3 Hz vibration (period 6/π s): c = 0.500000...
+/// let period = 6.0 / std::f64::consts::PI;
+/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Span(10_800.0))?;
+/// assert_eq!((r.nearest().p, r.nearest().q), (1, 2));
+/// assert_eq!(r.verdict(), Verdict::Near); // a 3-hour span sees the phase drift
+/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Span(10.0))?;
+/// assert_eq!(r.verdict(), Verdict::Exact); // ten seconds do not
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resonance<T> {
+    nearest: Ratio,
+    detuning: T,
+    interval: T,
+    verdict: Verdict,
+}
+
+impl<T: Real> Resonance<T> {
+    /// The nearest resonance `p/q` with `q ∈ {1, 2}` (in lowest terms, `p ≥ 1`).
+    pub fn nearest(&self) -> Ratio {
+        self.nearest
+    }
+    /// The detuning `c − p/q` (dimensionless, in cadence units).
+    pub fn detuning(&self) -> T {
+        self.detuning
+    }
+    /// The verdict for the window classified.
+    pub fn verdict(&self) -> Verdict {
+        self.verdict
+    }
+    /// The sample interval this cadence belongs to, in seconds.
+    pub fn interval(&self) -> T {
+        self.interval
+    }
+    /// Drift of a sample's vibration phase per sample, in radians: `2π(c − p/q)` (the effective
+    /// phase is the sample's phase modulo `2π/q`).
+    pub fn drift_per_sample(&self) -> T {
+        T::two_pi() * self.detuning
+    }
+    /// Phase drift over `duration` seconds, in radians.
+    pub fn drift_over(&self, duration: T) -> T {
+        self.drift_per_sample() * duration / self.interval
+    }
+    /// The beat period in seconds: the time over which the effective phase drifts through its
+    /// full cycle `2π/q`, `interval / (q·|c − p/q|)`. `None` when the detuning is exactly zero.
+    pub fn beat_period(&self) -> Option<T> {
+        let d = self.detuning.abs();
+        (d > T::zero()).then(|| self.interval / (T::of(self.nearest.q as f64) * d))
+    }
+}
+
+/// [`classify`] for a tone sampled on `schedule`: cadence `f · interval` with the interval the
+/// schedule actually runs at (whole clock ticks for [`Schedule::on_clock`]).
+///
+/// # Errors
+/// As [`classify`].
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{classify_schedule, Verdict, Window};
+/// use pseudonoise::{Schedule, Sinusoid};
+/// // A π/3 Hz vibration; the gyro is meant to sample every half period (0.9549... s), but runs
+/// // on a 1 ms clock: the interval becomes 0.955 s and the exact resonance a near one.
+/// let v = Sinusoid::new(1.0_f64, std::f64::consts::PI / 3.0, 0.0)?;
+/// let exact = Schedule::new(0.0, 0.5 / v.frequency())?;
+/// let on_clock = Schedule::on_clock(0.0, 0.5 / v.frequency(), 1e-3)?;
+/// assert_eq!(classify_schedule(&v, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
+/// let r = classify_schedule(&v, &on_clock, Window::Span(3.0 * 3600.0))?;
+/// assert_eq!(r.verdict(), Verdict::Near);
+/// assert!(r.beat_period().unwrap() > 3000.0); // about 50 minutes
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn classify_schedule<T: Real>(
+    tone: &Sinusoid<T>,
+    schedule: &Schedule<T>,
+    window: Window<T>,
+) -> Result<Resonance<T>, AnalyticError> {
+    classify(tone.cadence(schedule.interval()), schedule.interval(), window)
+}
+
+/// `true` when `detuning` is within the rounding of a cadence `c` (8 ulps).
+#[inline]
+pub(crate) fn within_rounding<T: Real>(detuning: T, c: T) -> bool {
+    detuning.abs() <= T::of(8.0) * T::epsilon() * c
+}
+
+/// Classifies the cadence `cadence` of a sampler with interval `interval` seconds over `window`.
+///
+/// The nearest resonance is `n/2` with `n = max(1, round(2c))`, reduced to lowest terms. With
+/// `δ = c − p/q` and the beat period `T_b = interval/(q|δ|)`:
+/// - [`Verdict::Exact`] when `δ` is within floating-point rounding of 0 (8 ulps of `c`), or the
+///   window is a span `L` with `L ≤` [`EXACT_DRIFT`]`·T_b`;
+/// - [`Verdict::Near`] otherwise when `q|δ| ≤` [`NEAR_DRIFT_PER_SAMPLE`] (a beat period of at
+///   least 100 samples); for an unbounded window the long-run statistics are then the
+///   incommensurate ones, and "near" says that finite windows see them vary slowly;
+/// - [`Verdict::None`] otherwise.
+///
+/// Clock effects: classify the interval the sampler actually runs at. A schedule built with
+/// [`Schedule::on_clock`](crate::Schedule::on_clock) has a whole number of ticks as interval,
+/// which detunes a nominal resonance (see [`classify_schedule`](super::classify_schedule));
+/// [`with_tag_resolution`](crate::Schedule::with_tag_resolution) rounds only the reported tags
+/// and leaves the cadence, hence the classification, unchanged.
+///
+/// # Errors
+/// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] (wrapped) naming `cadence`,
+/// `interval` or `span`.
+pub fn classify<T: Real>(cadence: T, interval: T, window: Window<T>) -> Result<Resonance<T>, AnalyticError> {
+    let c = error::positive("cadence", cadence)?;
+    let interval = error::positive("interval", interval)?;
+    let span = match window {
+        Window::Unbounded => None,
+        Window::Span(l) => Some(error::positive("span", l)?),
+    };
+    Ok(classify_unchecked(c, interval, span))
+}
+
+/// [`classify`] on validated input.
+#[inline]
+pub(crate) fn classify_unchecked<T: Real>(c: T, interval: T, span: Option<T>) -> Resonance<T> {
+    let twice = (c + c).round().max(T::one());
+    let n = twice.as_f64();
+    let (p, q) = if n % 2.0 == 0.0 { (n / 2.0, 1.0) } else { (n, 2.0) };
+    let detuning = c - T::of(p) / T::of(q);
+    let qd = T::of(q) * detuning.abs();
+    let verdict = if within_rounding(detuning, c) {
+        Verdict::Exact
+    } else if span.is_some_and(|l| l * qd <= T::of(EXACT_DRIFT) * interval) {
+        Verdict::Exact
+    } else if qd <= T::of(NEAR_DRIFT_PER_SAMPLE) {
+        Verdict::Near
+    } else {
+        Verdict::None
+    };
+    // p is a float holding an integer up to 2^53 (cadences beyond that are all integers).
+    let p = if p >= 1.8e19 { u64::MAX } else { p as u64 };
+    Resonance { nearest: Ratio { p, q: q as u64 }, detuning, interval, verdict }
+}
+
+/// The continued-fraction approximation `a/b` of `x > 0` with the smallest denominator such that
+/// `|x − a/b| ≤ tolerance`, if that denominator is at most `max_denominator`.
+pub(crate) fn rational(x: f64, tolerance: f64, max_denominator: u64) -> Option<Ratio> {
+    if !(x > 0.0 && x.is_finite()) {
+        return None;
+    }
+    let (mut h0, mut h1) = (0u128, 1u128);
+    let (mut k0, mut k1) = (1u128, 0u128);
+    let mut r = x;
+    for _ in 0..64 {
+        let a = r.floor();
+        if a > 1e18 {
+            return None;
+        }
+        let a = a as u128;
+        let h2 = a.checked_mul(h1)?.checked_add(h0)?;
+        let k2 = a.checked_mul(k1)?.checked_add(k0)?;
+        if k2 > max_denominator as u128 || h2 > u64::MAX as u128 {
+            return None;
+        }
+        (h0, h1, k0, k1) = (h1, h2, k1, k2);
+        if (x - h1 as f64 / k1 as f64).abs() <= tolerance {
+            return (h1 > 0).then_some(Ratio { p: h1 as u64, q: k1 as u64 });
+        }
+        let frac = r - a as f64;
+        if frac <= 0.0 {
+            return None;
+        }
+        r = 1.0 / frac;
+    }
+    None
+}
+
+fn gcd(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// Number of measurements in one joint period of vibration, gyro and sensor when the rate
+/// cadence is `a/b` and the sensor cadence `P/Q` (both in lowest terms): the joint period is
+/// `lcm(a, P)` vibration periods, holding `lcm(a, P)·Q/P` measurements (`docs/theory.md`,
+/// "Both cadences rational"). `None` on overflow.
+pub(crate) fn joint_measurements(rate: Ratio, sensor: Ratio) -> Option<u64> {
+    let l = (rate.p / gcd(rate.p, sensor.p)).checked_mul(sensor.p)?;
+    (l / sensor.p).checked_mul(sensor.q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rational_finds_decimal_cadences() {
+        assert_eq!(rational(0.57, 8.0 * f64::EPSILON * 0.57, 1 << 20), Some(Ratio { p: 57, q: 100 }));
+        assert_eq!(rational(0.5, 1e-16, 10), Some(Ratio { p: 1, q: 2 }));
+        assert_eq!(rational(3.0, 1e-15, 10), Some(Ratio { p: 3, q: 1 }));
+        // 1/√2 has no small-denominator rational within rounding.
+        assert_eq!(rational(core::f64::consts::FRAC_1_SQRT_2, 1e-15, 1 << 20), None);
+    }
+
+    #[test]
+    fn joint_period_counts() {
+        // c = 57/100, s = 1: 57 periods, 57 measurements.
+        assert_eq!(joint_measurements(Ratio { p: 57, q: 100 }, Ratio { p: 1, q: 1 }), Some(57));
+        // c = 1/2, s = 731/10000: lcm(1, 731) = 731 periods, 731·10000/731 measurements.
+        assert_eq!(joint_measurements(Ratio { p: 1, q: 2 }, Ratio { p: 731, q: 10000 }), Some(10000));
+        // c = 3/2, s = 3/4: 3 periods, 4 measurements.
+        assert_eq!(joint_measurements(Ratio { p: 3, q: 2 }, Ratio { p: 3, q: 4 }), Some(4));
+    }
+
+    #[test]
+    fn nearest_resonances() {
+        let r = classify_unchecked(0.1_f64, 1.0, None);
+        assert_eq!(r.nearest(), Ratio { p: 1, q: 2 });
+        assert_eq!(r.verdict(), Verdict::None);
+        let r = classify_unchecked(2.0_f64, 1.0, None);
+        assert_eq!((r.nearest(), r.verdict()), (Ratio { p: 2, q: 1 }, Verdict::Exact));
+        let r = classify_unchecked(1.5_f64 + 1e-3, 1.0, None);
+        assert_eq!((r.nearest(), r.verdict()), (Ratio { p: 3, q: 2 }, Verdict::Near));
+        assert!((r.beat_period().unwrap() - 500.0).abs() < 1e-6);
+    }
+}
