@@ -62,7 +62,8 @@ fn run() -> Result<Prediction<f64>, String> {
     let gyro = Schedule::new(rate_phase / 360.0, c).map_err(|e| format!("argument `--rate-cadence`: {e}"))?;
     let sensor = match s {
         Some(s) => Some(
-            Schedule::new(sensor_phase / 360.0, s).map_err(|e| format!("argument `--sensor-cadence`: {e}"))?,
+            Schedule::new(sensor_phase / 360.0, s)
+                .map_err(|e| format!("argument `--sensor-cadence`: {e}"))?,
         ),
         None => None,
     };

@@ -9,8 +9,8 @@
 use proptest::prelude::*;
 use pseudonoise::analytic::{
     classify, classify_schedule, ekf_measurement_noise, incommensurate_std, longest_interval, predict,
-    predict_window, psd_std, pseudonoise, sensor_noise, transfer, AnalyticError, MaxInterval, Method, PhaseLaw,
-    PsdOptions, Ratio, Verdict, Window,
+    predict_window, psd_std, pseudonoise, sensor_noise, transfer, AnalyticError, MaxInterval, Method,
+    PhaseLaw, PsdOptions, Ratio, Verdict, Window,
 };
 use pseudonoise::*;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
@@ -163,10 +163,19 @@ fn enumeration_is_exact() {
         let mean = ps.iter().sum::<f64>() / 4.0;
         let std = (ps.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / 4.0).sqrt();
         let v = Sinusoid::unit(0.0).unwrap();
-        let p = predict(&v, &Schedule::new(tg, c).unwrap(), Some(&Schedule::new(ts, s).unwrap()), mode, Window::Unbounded)
-            .unwrap();
+        let p = predict(
+            &v,
+            &Schedule::new(tg, c).unwrap(),
+            Some(&Schedule::new(ts, s).unwrap()),
+            mode,
+            Window::Unbounded,
+        )
+        .unwrap();
         assert_eq!(p.method, Method::Enumeration { count: 4 });
-        assert!((p.mean - mean).abs() < 1e-12 && (p.std - std).abs() < 1e-12, "{mode:?}: {p:?} vs {mean} {std}");
+        assert!(
+            (p.mean - mean).abs() < 1e-12 && (p.std - std).abs() < 1e-12,
+            "{mode:?}: {p:?} vs {mean} {std}"
+        );
         // Rate 3/2 is an exact q = 2 resonance, the sensor's 3/4 is not one that matters.
         assert_eq!(p.rate_resonance.unwrap().verdict(), Verdict::Exact);
         assert_eq!(p.sensor_resonance.unwrap().verdict(), Verdict::None);
@@ -196,7 +205,8 @@ fn near_resonance_windows_follow_the_drifting_phase() {
     for w in 0..10 {
         let (start, end) = (w as f64 * 12.55, (w + 1) as f64 * 12.55);
         let p = predict_window(&v, &gyro, Some(&sensor), mode, start, end).unwrap();
-        let sim = residuals(&v, &g, &m, mode, Span::Window { start, end }).unwrap().summary().statistics().unwrap();
+        let sim =
+            residuals(&v, &g, &m, mode, Span::Window { start, end }).unwrap().summary().statistics().unwrap();
         assert!((p.std - sim.std).abs() < 0.03, "window {w}: {} vs {}", p.std, sim.std);
         lo = lo.min(p.std);
         hi = hi.max(p.std);
@@ -227,7 +237,10 @@ fn classifier_cases_and_the_papers_observation() {
     assert_eq!(classify(1.0 + 2e-2, 1.0, Window::Unbounded).unwrap().verdict(), Verdict::None);
     // A near resonance over a short span is exact: drift 10 × 2π·1e-4 rad ≪ 1% of a cycle.
     assert_eq!(classify(1.0 + 1e-4, 1.0, Window::Span(10.0)).unwrap().verdict(), Verdict::Exact);
-    assert!(matches!(classify(0.0, 1.0, Window::Unbounded), Err(AnalyticError::Model(Error::NonPositive { .. }))));
+    assert!(matches!(
+        classify(0.0, 1.0, Window::Unbounded),
+        Err(AnalyticError::Model(Error::NonPositive { .. }))
+    ));
 
     let v = Sinusoid::new(1.0_f64, PI / 3.0, 0.0).unwrap();
     let nominal = 0.5 / v.frequency();
@@ -329,18 +342,22 @@ fn psd_integrals() {
 /// Two incommensurate tones: variances add (engine over 40 000 measurements, 3% = 8 s.e.).
 #[test]
 fn multi_tone_variances_add() {
-    let v = MultiTone::new(vec![Sinusoid::new(1.0, 1.0, 0.2).unwrap(), Sinusoid::new(0.4, 2f64.sqrt(), 1.0).unwrap()])
-        .unwrap();
+    let v = MultiTone::new(vec![
+        Sinusoid::new(1.0, 1.0, 0.2).unwrap(),
+        Sinusoid::new(0.4, 2f64.sqrt(), 1.0).unwrap(),
+    ])
+    .unwrap();
     let gyro = Schedule::new(0.0, 0.23).unwrap();
     let sensor = Schedule::new(0.0, sensor_cadence()).unwrap();
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let p = predict(&v, &gyro, None, mode, Window::Unbounded).unwrap();
         assert_eq!(p.method, Method::MultiTone { tones: 2 });
-        let sim = residuals(&v, &Gyro::ideal(gyro), &DisplacementSensor::exact(sensor), mode, Span::first(40_000))
-            .unwrap()
-            .summary()
-            .statistics()
-            .unwrap();
+        let sim =
+            residuals(&v, &Gyro::ideal(gyro), &DisplacementSensor::exact(sensor), mode, Span::first(40_000))
+                .unwrap()
+                .summary()
+                .statistics()
+                .unwrap();
         assert!((sim.std - p.std).abs() < 0.03 * p.std, "{mode:?}: {} vs {}", sim.std, p.std);
     }
 }
@@ -358,11 +375,17 @@ fn toneless_vibration_is_simulated() {
     let sensor = Schedule::new(0.0, 0.07).unwrap();
     let mode = Propagation::Interpolate;
     let p = predict(&Chirp, &gyro, Some(&sensor), mode, Window::Span(50.0)).unwrap();
-    let sim = residuals(&Chirp, &Gyro::ideal(gyro), &DisplacementSensor::exact(sensor), mode, Span::Window { start: 0.0, end: 50.0 })
-        .unwrap()
-        .summary()
-        .statistics()
-        .unwrap();
+    let sim = residuals(
+        &Chirp,
+        &Gyro::ideal(gyro),
+        &DisplacementSensor::exact(sensor),
+        mode,
+        Span::Window { start: 0.0, end: 50.0 },
+    )
+    .unwrap()
+    .summary()
+    .statistics()
+    .unwrap();
     assert_eq!(p.method, Method::Simulation { count: sim.count });
     assert_eq!((p.mean, p.std), (sim.mean, sim.std));
     assert_eq!(predict(&Chirp, &gyro, None, mode, Window::Span(50.0)), Err(AnalyticError::NeedsSimulation));

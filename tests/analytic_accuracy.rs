@@ -1,6 +1,9 @@
 //! Accuracy of the incommensurate closed form over `c ∈ [1e-150, 1e12]` against an independent
 //! high-precision evaluation, continuity at the series/closed-form switch, underflow.
 
+// The reference values are quoted with the 20 digits mpmath printed, more than f64 holds.
+#![allow(clippy::excessive_precision)]
+
 use pseudonoise::analytic::{
     high_cadence_asymptote, incommensurate_std, incommensurate_variance, low_cadence_limit, SERIES_SWITCH,
 };

@@ -66,10 +66,8 @@ impl Args {
         match self.raw(name) {
             None => Ok(None),
             Some(s) => {
-                let x: f64 = s
-                    .trim()
-                    .parse()
-                    .map_err(|_| format!("argument `--{name}`: `{s}` is not a number"))?;
+                let x: f64 =
+                    s.trim().parse().map_err(|_| format!("argument `--{name}`: `{s}` is not a number"))?;
                 if !x.is_finite() {
                     return Err(format!("argument `--{name}` must be finite, got `{s}`"));
                 }

@@ -114,7 +114,11 @@ fn extrapolation_peak<T: Real>() -> T {
 /// assert!((s - 1e-6).abs() < 1e-15);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn longest_interval<T: Real>(tone: &Sinusoid<T>, budget: T, mode: Propagation) -> Result<MaxInterval<T>, AnalyticError> {
+pub fn longest_interval<T: Real>(
+    tone: &Sinusoid<T>,
+    budget: T,
+    mode: Propagation,
+) -> Result<MaxInterval<T>, AnalyticError> {
     let budget = error::positive("budget", budget)?;
     let a = tone.amplitude();
     if a == T::zero() {

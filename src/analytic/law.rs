@@ -192,7 +192,8 @@ impl<T: Real> PhaseLaw<T> {
                 Propagation::Interpolate => T::zero(),
                 Propagation::Extrapolate => T::one(),
             };
-            let (mut r, mut i, mut rr, mut ii, mut ri) = (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
+            let (mut r, mut i, mut rr, mut ii, mut ri) =
+                (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
             for (&x, &w) in GL_NODES.iter().zip(GL_WEIGHTS.iter()) {
                 let w = T::of(w);
                 let (hr, hi) = h_scaled(offset + T::of(x), delta);
@@ -287,7 +288,8 @@ fn closed_sensor_integrals<T: Real>(c: T, mode: Propagation) -> (T, T, T, T, T) 
             let h2i = (four_ * (two * sin4 - two * c1 + three_ * c2 - c3)) * inv / two
                 + (T::of(7.0) * s1 - six * s2 + three_ * s3 - s4) * inv * inv / two
                 + (-four_ * sin4 - c1 - two * c2 + c3 + two) * inv * inv * inv / two;
-            let g2 = (T::of(11.0) - T::of(5.0) * c1) / three_ - four_ * omc * s1 * inv
+            let g2 = (T::of(11.0) - T::of(5.0) * c1) / three_
+                - four_ * omc * s1 * inv
                 - four_ * c1 * omc * inv * inv;
             (h1r, h1i, h2r, h2i, g2)
         }
@@ -324,7 +326,13 @@ mod tests {
                     }
                 }
                 let quad = (r, i, rr - ii, 2.0 * ri, rr + ii);
-                let pairs = [(closed.0, quad.0), (closed.1, quad.1), (closed.2, quad.2), (closed.3, quad.3), (closed.4, quad.4)];
+                let pairs = [
+                    (closed.0, quad.0),
+                    (closed.1, quad.1),
+                    (closed.2, quad.2),
+                    (closed.3, quad.3),
+                    (closed.4, quad.4),
+                ];
                 for (n, (a, b)) in pairs.iter().enumerate() {
                     assert!((a - b).abs() < 1e-11, "{mode:?} c={c} term {n}: {a} vs {b}");
                 }

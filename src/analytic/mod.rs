@@ -49,5 +49,7 @@ pub use error::AnalyticError;
 pub use evaluation::{ekf_measurement_noise, longest_interval, sensor_noise, MaxInterval};
 pub use law::{LawKind, Moments, PhaseLaw};
 pub use predict::{predict, predict_window, Method, Prediction, ENUMERATION_MAX};
-pub use resonance::{classify, classify_schedule, Ratio, Resonance, Verdict, Window, EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE};
+pub use resonance::{
+    classify, classify_schedule, Ratio, Resonance, Verdict, Window, EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE,
+};
 pub use spectrum::{psd_std, transfer, PsdOptions};

@@ -145,7 +145,7 @@ pub fn predict_window<T: Real, V: Vibration<T>>(
 ) -> Result<Prediction<T>, AnalyticError> {
     let start = error::finite("start", start)?;
     let end = error::finite("end", end)?;
-    if !(end > start) {
+    if end <= start {
         return Err(crate::Error::InvertedSpan { start: start.as_f64(), end: end.as_f64() }.into());
     }
     predict_range(vibration, gyro, sensor, mode, Some((start, end)))
@@ -247,7 +247,9 @@ fn predict_tone<T: Real>(
                     Some((start, end)) => (Span::Window { start, end }, false),
                 };
                 let fits = match span {
-                    Span::Window { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
+                    Span::Window { start, end } => {
+                        (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64)
+                    }
                     Span::Indices { .. } => true,
                 };
                 if fits {

@@ -128,7 +128,9 @@ impl<T: Real> Resonance<T> {
 /// assert_eq!(classify_schedule(&v, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
 /// let r = classify_schedule(&v, &on_clock, Window::Span(3.0 * 3600.0))?;
 /// assert_eq!(r.verdict(), Verdict::Near);
-/// assert!(r.beat_period().unwrap() > 3000.0); // about 50 minutes
+/// // 0.477 s instead of 0.47746 s: the phase drifts through π in about 490 s.
+/// let beat = r.beat_period().unwrap();
+/// assert!(beat > 480.0 && beat < 500.0);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 pub fn classify_schedule<T: Real>(
@@ -183,9 +185,8 @@ pub(crate) fn classify_unchecked<T: Real>(c: T, interval: T, span: Option<T>) ->
     let (p, q) = if n % 2.0 == 0.0 { (n / 2.0, 1.0) } else { (n, 2.0) };
     let detuning = c - T::of(p) / T::of(q);
     let qd = T::of(q) * detuning.abs();
-    let verdict = if within_rounding(detuning, c) {
-        Verdict::Exact
-    } else if span.is_some_and(|l| l * qd <= T::of(EXACT_DRIFT) * interval) {
+    let negligible_drift = span.is_some_and(|l| l * qd <= T::of(EXACT_DRIFT) * interval);
+    let verdict = if within_rounding(detuning, c) || negligible_drift {
         Verdict::Exact
     } else if qd <= T::of(NEAR_DRIFT_PER_SAMPLE) {
         Verdict::Near

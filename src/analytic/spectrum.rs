@@ -74,7 +74,8 @@ const WGK: [f64; 8] = [
     0.209_482_141_084_727_8,
 ];
 /// 7-point Gauss weights at `XGK[1], XGK[3], XGK[5], XGK[7]`.
-const WG: [f64; 4] = [0.129_484_966_168_869_7, 0.279_705_391_489_276_7, 0.381_830_050_505_118_9, 0.417_959_183_673_469_4];
+const WG: [f64; 4] =
+    [0.129_484_966_168_869_7, 0.279_705_391_489_276_7, 0.381_830_050_505_118_9, 0.417_959_183_673_469_4];
 
 struct Integrator<'a, T, F> {
     psd: &'a F,
@@ -176,7 +177,13 @@ pub fn psd_std<T: Real, F: Fn(T) -> T>(
     if !(low.finite() && high.finite() && low >= T::zero() && high > low) {
         return Err(AnalyticError::EmptyBand { low: low.as_f64(), high: high.as_f64() });
     }
-    let mut it = Integrator { psd: &psd, interval: dt, mode, evaluations: 0, max_evaluations: options.max_evaluations };
+    let mut it = Integrator {
+        psd: &psd,
+        interval: dt,
+        mode,
+        evaluations: 0,
+        max_evaluations: options.max_evaluations,
+    };
     // Breakpoints at cadence k/2.
     let step = T::of(0.5) / dt;
     let mut panels: u64 = 0;
