@@ -208,7 +208,7 @@ pub(crate) fn rational(x: f64, tolerance: f64, max_denominator: u64) -> Option<R
     let (mut k0, mut k1) = (1u128, 0u128);
     let mut r = x;
     for _ in 0..64 {
-        let a = r.floor();
+        let a = nalgebra::ComplexField::floor(r);
         if a > 1e18 {
             return None;
         }
