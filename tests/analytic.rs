@@ -277,7 +277,7 @@ fn classifier_cases_and_the_papers_observation() {
 #[test]
 fn longest_interval_round_trips() {
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-        let peak = if mode == Propagation::Interpolate { 1.0 } else { 0.5705 };
+        let peak = if mode == Propagation::Interpolate { 1.0 } else { 0.573 };
         let mut last = 0.0;
         for i in 1..=10_000 {
             let s = incommensurate_std(peak * i as f64 / 10_000.0, mode).unwrap();

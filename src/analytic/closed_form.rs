@@ -126,7 +126,7 @@ pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
 /// `var = 11/6 − 5 cos Δ/6 − 2(1 − cos Δ)(sin Δ/Δ + cos Δ/Δ²)`, `Δ = 2πc`
 /// (`docs/theory.md`, "Incommensurate cadences"). Evaluated from the power series for
 /// `c ≤` [`SERIES_SWITCH`] and from the closed form, with `c` reduced modulo 1 before the
-/// multiplication by 2π, above it: relative error below 1e-10 (measured: ≤ 4e-15 in `f64`)
+/// multiplication by 2π, above it: relative error below 1e-10 (measured: at most 2.5e-15 in `f64` at 26 cadences)
 /// from `c = 1e-150` to `1e12`, and 0 (never NaN) where the value underflows.
 ///
 /// This is also the std at a resonance `c = p/q` with `q ≥ 3` (only `q ∈ {1, 2}` change the
@@ -172,8 +172,9 @@ pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result
 /// The high-cadence asymptote of [`incommensurate_std`]: `Δ²/√240` (interpolation) or
 /// `Δ²·√(31/240)` (extrapolation), `Δ = 2πc`, i.e. proportional to the gyro interval squared.
 ///
-/// It is the leading term of the series; its relative error is below 1% for `c < 0.06`
-/// (interpolation) and `c < 0.02` (extrapolation) (measured with `incommensurate_std`).
+/// It is the leading term of the series; it over-estimates the std by less than 1% for
+/// `c < 0.108` (interpolation) and `c < 0.061` (extrapolation) (roots of `σ/asymptote = 0.99`,
+/// mpmath at 50 digits).
 ///
 /// # Errors
 /// As [`incommensurate_std`].

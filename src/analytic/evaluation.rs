@@ -72,8 +72,8 @@ pub enum MaxInterval<T> {
     Unlimited,
 }
 
-/// Cadence of the global maximum of the extrapolation std (its first peak, ≈ 0.5705): found by
-/// golden-section search, see [`extrapolation_peak`].
+/// Cadence of the global maximum of the extrapolation std (its first peak, c ≈ 0.57305, std
+/// 1.81918), found by golden-section search on `[0.45, 0.7]`.
 fn extrapolation_peak<T: Real>() -> T {
     let (mut a, mut b) = (T::of(0.45), T::of(0.7));
     let g = T::of(0.618_033_988_749_894_9);
@@ -93,7 +93,8 @@ fn extrapolation_peak<T: Real>() -> T {
 /// or below `budget` (rad) for every shorter interval: the inverse design question.
 ///
 /// The std rises monotonically from 0 at `c = 0` to its global maximum — 1 at `c = 1`
-/// (interpolation), 1.8191 at `c ≈ 0.5705` (extrapolation) — and stays below it beyond
+/// (interpolation), 1.81918 at `c ≈ 0.57305` (extrapolation; later maxima are at most 1.6705, mpmath scan of
+/// `c ∈ [0.8, 20]`) — and stays below it beyond
 /// (`docs/theory.md`), so the answer is the root of `A·σ(c) = budget` on that first rise, found by
 /// bisection to full precision, or [`MaxInterval::Unlimited`] when `budget ≥ A·max σ`. Resonant
 /// cadences inside the range can only be better (1/√2 at integers) or phase dependent; check the

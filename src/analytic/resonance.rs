@@ -42,8 +42,8 @@ pub enum Window<T> {
 
 /// Drift of the effective phase over the window, as a fraction of its cycle, below which a
 /// resonance counts as [`Verdict::Exact`]: 1% of a cycle (3.6° of a gyro sample's phase at
-/// `q = 1`, 1.8° at `q = 2`). The phase-dependent moments change by at most about
-/// `2π · 0.01 ≈ 6%` of their range over such a window.
+/// `q = 1`, 1.8° at `q = 2`). The phase-dependent moments, sinusoids in `qφ`, change by at most
+/// `2π · 0.01 ≈ 6%` of their amplitude over such a window.
 pub const EXACT_DRIFT: f64 = 0.01;
 
 /// Drift of the effective phase per sample, as a fraction of its cycle, up to which a resonance
