@@ -126,8 +126,9 @@ pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
 /// `var = 11/6 − 5 cos Δ/6 − 2(1 − cos Δ)(sin Δ/Δ + cos Δ/Δ²)`, `Δ = 2πc`
 /// (`docs/theory.md`, "Incommensurate cadences"). Evaluated from the power series for
 /// `c ≤` [`SERIES_SWITCH`] and from the closed form, with `c` reduced modulo 1 before the
-/// multiplication by 2π, above it: relative error below 1e-10 (measured: at most 2.5e-15 in `f64` at 26 cadences)
-/// from `c = 1e-150` to `1e12`, and 0 (never NaN) where the value underflows.
+/// multiplication by 2π, above it: relative error below 1e-10 from `c = 1e-150` to `1e12`
+/// (measured: at most 2.5e-15 in `f64` at 26 cadences, `tests/analytic_accuracy.rs`), and 0
+/// (never NaN) where the value underflows.
 ///
 /// This is also the std at a resonance `c = p/q` with `q ≥ 3` (only `q ∈ {1, 2}` change the
 /// statistics) and the long-run std at a near resonance.
