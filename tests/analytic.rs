@@ -182,6 +182,36 @@ fn enumeration_is_exact() {
     }
 }
 
+/// Gyro and sensor locked to each other (cadence ratio P/Q) while incommensurate with the
+/// vibration: u takes Q values. Only φ₀ is left to equidistribute (a 1-D Weyl sequence, error
+/// O(log N/N) ≈ 1e-3 at N = 20 000); tolerance 1%. The incommensurate formula would be far off.
+#[test]
+fn gyro_sensor_lock_is_averaged_exactly() {
+    let c = 0.3 * 2f64.sqrt();
+    let v = Sinusoid::unit(0.0).unwrap();
+    for (ratio, q) in [(1.0, 1u64), (2.0 / 3.0, 3), (0.25, 4)] {
+        for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+            let gyro = Schedule::new(0.01, c).unwrap();
+            let sensor = Schedule::new(0.05, c * ratio).unwrap();
+            let p = predict(&v, &gyro, Some(&sensor), mode, Window::Unbounded).unwrap();
+            assert_eq!(p.method, Method::GyroSensorLock { positions: q });
+            let sim = residuals(
+                &v,
+                &Gyro::ideal(gyro),
+                &DisplacementSensor::exact(sensor),
+                mode,
+                Span::first(20_000),
+            )
+            .unwrap()
+            .summary()
+            .statistics()
+            .unwrap();
+            assert!((sim.std - p.std).abs() < 0.01 * p.std, "{ratio} {mode:?}: {} vs {}", sim.std, p.std);
+            assert!(sim.mean.abs() < 0.01 * p.std);
+        }
+    }
+}
+
 /// A near resonance seen in successive time windows follows the resonant law at the drifting
 /// phase (`predict_window`), and the engine agrees window by window. Windows of 25 gyro
 /// intervals hold ~1 200 measurements; 0.03 absolute covers the Weyl-sampling error of so few

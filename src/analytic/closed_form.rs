@@ -286,7 +286,14 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Error
     let u = error::finite("u", u)?;
     let c = error::positive("cadence", cadence)?;
     let phi_m = phi0 + reduced_angle(u * c).0;
-    let (re, im) = if c <= T::of(2.0) {
+    let (re, im) = h_full(u, c);
+    Ok(phi_m.sin() * re + phi_m.cos() * im)
+}
+
+/// `h(u)` (not scaled), `(Re, Im)`: through [`h_scaled`] for `c ≤ 2`, from reduced angles above.
+#[inline]
+pub(crate) fn h_full<T: Real>(u: T, c: T) -> (T, T) {
+    if c <= T::of(2.0) {
         let delta = c * T::two_pi();
         let (re, im) = h_scaled(u, delta);
         (re * delta * delta, im * delta * delta)
@@ -297,8 +304,7 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Error
         let (sa, _, oa) = trig(ta);
         let (sb, _, ob) = trig(tb);
         (v * oa + u * ob, v * sa - u * sb)
-    };
-    Ok(phi_m.sin() * re + phi_m.cos() * im)
+    }
 }
 
 /// Figure 4's quantity: the RMS about zero (eq. 7's convention) of the displacement interpolated

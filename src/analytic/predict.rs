@@ -1,7 +1,7 @@
 //! The user-facing prediction: "what noise will this vibration cause with this gyro rate, and is
 //! my setup near a resonance?"
 
-use super::closed_form::std_unchecked;
+use super::closed_form::{h_full, std_unchecked};
 use super::error::AnalyticError;
 use super::law::{Moments, PhaseLaw};
 use super::resonance::{classify_unchecked, joint_measurements, rational, Resonance, Verdict, Window};
@@ -11,7 +11,7 @@ use crate::real::Real;
 use crate::residual::{residuals, Span};
 use crate::sensor::{DisplacementSensor, Gyro, Schedule};
 use crate::stats::Summary;
-use crate::time::Time;
+use crate::time::{wrap_unit, Time};
 use crate::vibration::{Sinusoid, Vibration};
 
 /// Largest number of measurements the exact enumeration over a joint period simulates (2²⁰);
@@ -32,6 +32,13 @@ pub enum Method {
     RateResonance,
     /// The sensor resonance's phase law ([`PhaseLaw::sensor`]).
     SensorResonance,
+    /// Sensor and gyro locked to each other (sensor/rate cadence ratio a small rational `P/Q`)
+    /// while incommensurate with the vibration: the position `u` of the measurements between gyro
+    /// samples takes only `Q` values, averaged exactly.
+    GyroSensorLock {
+        /// Number of distinct positions `u`.
+        positions: u64,
+    },
     /// Exact enumeration by the time-domain engine over one joint period of vibration, gyro and
     /// sensor (both cadences rational), or over the span itself when finite.
     Enumeration {
@@ -320,7 +327,45 @@ fn predict_tone<T: Real>(
             }
         }
     }
+    if let Some((ss, sc, _)) = sensor_info {
+        if let Some(lock) = gyro_sensor_lock(gyro, ss, c, sc, mode) {
+            return Ok(result(T::zero(), a * lock.0, Method::GyroSensorLock { positions: lock.1 }));
+        }
+    }
     Ok(result(T::zero(), a * std_unchecked(c, mode), Method::Incommensurate))
+}
+
+/// Largest denominator of the sensor/rate cadence ratio treated as a gyro–sensor lock.
+const LOCK_MAX_POSITIONS: u64 = 4096;
+
+/// The std when the sensor/rate cadence ratio is a rational `P/Q` with `Q ≤ 4096`: the gyro
+/// phase `φ₀` is still uniform (the rate cadence is incommensurate with the vibration), so the
+/// mean is 0 and `var = (1/Q) Σ_k ½|g(u_k)|²` over the `Q` positions
+/// `u_k = frac(u₀ + k/Q)` (plus 1 for extrapolation), `u₀` from the schedules' start times
+/// (`docs/theory.md`, "Both cadences rational").
+fn gyro_sensor_lock<T: Real>(
+    gyro: &Schedule<T>,
+    sensor: &Schedule<T>,
+    c: T,
+    sc: T,
+    mode: Propagation,
+) -> Option<(T, u64)> {
+    let ratio = sc / c;
+    let r = rational(ratio.as_f64(), 8.0 * T::epsilon().as_f64() * ratio.as_f64(), LOCK_MAX_POSITIONS)?;
+    let q = r.q;
+    let u0 = sensor.time(0).since(gyro.time(0)) / gyro.interval();
+    let offset = match mode {
+        Propagation::Interpolate => T::zero(),
+        Propagation::Extrapolate => T::one(),
+    };
+    let mut sum = T::zero();
+    for k in 0..q {
+        let x = u0 + T::of(k as f64) / T::of(q as f64);
+        let u = offset + wrap_unit(x);
+        let (re, im) = h_full(u, c);
+        sum += re * re + im * im;
+    }
+    Some(((sum * T::of(0.5) / T::of(q as f64)).sqrt(), q))
 }
 
 /// Time-domain fallback for a vibration without tones.
