@@ -91,9 +91,9 @@ pub struct Prediction<T> {
 ///   [`PhaseLaw::sensor`]; for a finite span a [`Verdict::Near`] resonance (rate first) uses its
 ///   law averaged over the phase drift across the span; everything else the incommensurate
 ///   closed form. The closed forms are long-run (asymptotic) statistics: no `n − 1` correction.
-///   They assume the rate and sensor cadences are not rationally related to each other while
-///   irrational with respect to the vibration (a gyro/sensor lock would make `u` take few
-///   values).
+///   A sensor whose cadence is a small rational multiple of the rate cadence (both
+///   incommensurate with the vibration) is averaged over its few positions between gyro samples
+///   ([`Method::GyroSensorLock`]); other rational relations are not detected.
 /// - A vibration without tones is simulated over the span (needs a sensor and a finite span).
 ///
 /// The schedules' bounds (`with_count`) are ignored: the prediction is for unbounded data. Their
