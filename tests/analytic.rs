@@ -432,3 +432,58 @@ fn f32_agrees_with_f64() {
         }
     }
 }
+
+/// Figure 4's surface against an independent 2 000-point midpoint rule of the line's square
+/// (error ≤ h²/24·max|f''| ≈ 1e-8 for this quadratic-in-u integrand, in fact exact to rounding
+/// plus h²/12·(b−a)²), and its phase average, `1/3 + cos Δφ/6` (docs/theory.md §8).
+#[test]
+fn figure_4_surface() {
+    use pseudonoise::analytic::interpolated_rms;
+    for i in 0..12 {
+        for j in 0..12 {
+            let phi0 = i as f64 * TAU / 12.0;
+            let dphi = TAU + j as f64 * TAU / 12.0;
+            let (a, b) = (phi0.sin(), (phi0 + dphi).sin());
+            let n = 2000;
+            let mut sum = 0.0;
+            for k in 0..n {
+                let u = (k as f64 + 0.5) / n as f64;
+                sum += ((1.0 - u) * a + u * b).powi(2);
+            }
+            let reference = (sum / n as f64).sqrt();
+            let r = interpolated_rms(phi0, dphi).unwrap();
+            assert!((r - reference).abs() < 1e-7, "{phi0} {dphi}: {r} vs {reference}");
+        }
+    }
+    for &dphi in &[0.3, 2.0, 4.5] {
+        let n = 720;
+        let mean_sq =
+            (0..n).map(|k| interpolated_rms(k as f64 * TAU / n as f64, dphi).unwrap().powi(2)).sum::<f64>()
+                / n as f64;
+        // Trapezoid rule on a trigonometric polynomial of degree 2 is exact for n > 2.
+        assert!((mean_sq - (1.0 / 3.0 + f64::cos(dphi) / 6.0)).abs() < 1e-14);
+    }
+}
+
+/// Only p ≥ 1, q ∈ {1, 2}, lowest terms have a rate law; a finite span at an exact resonance
+/// gives the same statistics as the unbounded record.
+#[test]
+fn phase_law_arguments_and_exact_spans() {
+    for (p, q) in [(0u64, 1u64), (2, 2), (1, 3), (1, 0)] {
+        assert_eq!(
+            PhaseLaw::<f64>::rate(p, q, Propagation::Interpolate),
+            Err(AnalyticError::NotAResonance { p, q })
+        );
+    }
+    let v = Sinusoid::unit(0.0_f64).unwrap();
+    let gyro = Schedule::new(0.1, 1.5).unwrap();
+    for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+        let a = predict(&v, &gyro, None, mode, Window::Unbounded).unwrap();
+        let b = predict(&v, &gyro, None, mode, Window::Span(1e4)).unwrap();
+        assert_eq!(a.method, Method::RateResonance);
+        assert!((a.std - b.std).abs() < 1e-15 && (a.mean - b.mean).abs() < 1e-15);
+        // φ_g = 2π·0.1: the law at that phase.
+        let law = PhaseLaw::rate(3, 2, mode).unwrap().at(TAU * 0.1);
+        assert!((a.std - law.std).abs() < 1e-12);
+    }
+}
