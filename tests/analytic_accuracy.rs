@@ -26,6 +26,13 @@ use pseudonoise::Propagation::{Extrapolate, Interpolate};
 ///     c = mp.mpf(c); D = 2*mp.pi*c; C, S = mp.cos(D), mp.sin(D)
 ///     if mode == 'i': return mp.mpf(5)/6 + C/6 - 2*(1-C)/D**2
 ///     return mp.mpf(11)/6 - 5*C/6 - 2*(1-C)*(S/D + C/D**2)
+/// def direct(c, mode):  # ½∫|g(u)|² du by adaptive quadrature, 40 digits
+///     mp.mp.dps = 40
+///     c = mp.mpf(c); D = 2*mp.pi*c; lo, hi = (0, 1) if mode == 'i' else (1, 2)
+///     f = lambda u: abs(mp.exp(1j*u*D) - (1-u) - u*mp.exp(1j*D))**2
+///     return mp.quad(f, mp.linspace(lo, hi, int(4*c) + 3)) / 2
+/// for c in [0.05, 0.3, 0.57, 1.3, 2.5, 7.25]:
+///     for m in 'ie': assert abs(var(c, m) - direct(c, m)) / var(c, m) < mp.mpf(10)**-30
 /// print(mp.nstr(mp.sqrt(var(c, 'i')), 20), mp.nstr(mp.sqrt(var(c, 'e')), 20))
 /// ```
 const REFERENCE: [(f64, f64, f64); 26] = [
