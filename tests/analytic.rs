@@ -84,12 +84,15 @@ proptest! {
 
     /// Sensor resonance (integer or half-integer sensor cadence, rate incommensurate): the
     /// phase law against the engine. The only randomness left is the position u, a 1-D Weyl
-    /// sequence of step s/c with discrepancy O(log N/N) ≈ 5e-4 at N = 20 000; tolerance 1% of
+    /// sequence of step s/c (2s/c per parity for half-integers). The rate cadences are chosen so
+    /// that these steps have partial quotients ≤ 31 in their first eight continued-fraction
+    /// terms (no near-lock of sensor and gyro below denominators ~10⁵; √2·3.3, for one, has a
+    /// 932 and fails), so the discrepancy is O(log N/N) ≈ 1e-3 at N = 20 000; tolerance 1% of
     /// the law's scale.
     #[test]
     fn sensor_law_matches_engine(phase in 0.0f64..TAU, which in 0usize..3, sk in 0usize..4, ext in any::<bool>()) {
         let mode = mode_of(ext);
-        let c = [0.0173, 0.37, 3.3][which] * 2f64.sqrt();
+        let c = [0.0173 * 3f64.sqrt(), 0.37 * 3f64.sqrt(), 2.9 * 7f64.sqrt()][which];
         let s = [1.0, 2.0, 0.5, 1.5][sk];
         let law = PhaseLaw::sensor(c, sk >= 2, mode).unwrap().at(phase);
         let sim = engine(c, 0.3, s, phase, mode, 20_000);
@@ -485,5 +488,48 @@ fn phase_law_arguments_and_exact_spans() {
         // φ_g = 2π·0.1: the law at that phase.
         let law = PhaseLaw::rate(3, 2, mode).unwrap().at(TAU * 0.1);
         assert!((a.std - law.std).abs() < 1e-12);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// `PhaseLaw::averaged` (sinc-weighted midpoint formulas) equals the explicit average of the
+    /// pointwise moments over the drift (20 000-point midpoint rule of trigonometric integrands
+    /// with second derivatives ≤ 4·(|e₁| + |e₂|) ≤ 12: error ≤ h²/24·12 < 5e-7 for widths up to
+    /// 20 rad).
+    #[test]
+    fn averaged_law_is_the_mean_of_pointwise_moments(from in -10.0f64..10.0, width in 0.0f64..20.0, which in 0usize..4, ext in any::<bool>()) {
+        let mode = mode_of(ext);
+        let law = match which {
+            0 => PhaseLaw::rate(1, 1, mode).unwrap(),
+            1 => PhaseLaw::rate(3, 2, mode).unwrap(),
+            2 => PhaseLaw::sensor(0.37, false, mode).unwrap(),
+            _ => PhaseLaw::sensor(4.1, false, mode).unwrap(),
+        };
+        let n = 20_000;
+        let (mut m1, mut m2) = (0.0, 0.0);
+        for k in 0..n {
+            let phi = from + width * (k as f64 + 0.5) / n as f64;
+            let m = law.at(phi);
+            m1 += m.mean;
+            m2 += m.std * m.std + m.mean * m.mean;
+        }
+        let (m1, m2) = (m1 / n as f64, m2 / n as f64);
+        let avg = law.averaged(from, from + width);
+        prop_assert!((avg.mean - m1).abs() < 1e-6, "{} vs {}", avg.mean, m1);
+        let var = (m2 - m1 * m1).max(0.0);
+        prop_assert!((avg.std * avg.std - var).abs() < 1e-6, "{} vs {}", avg.std * avg.std, var);
+    }
+}
+
+/// The documented 1% limits of the high-cadence asymptote (docs/theory.md §2, mpmath roots
+/// 0.10795 and 0.061205).
+#[test]
+fn high_cadence_asymptote_limits() {
+    use pseudonoise::analytic::high_cadence_asymptote;
+    for (mode, root) in [(Propagation::Interpolate, 0.107_948_5), (Propagation::Extrapolate, 0.061_205_06)] {
+        let ratio = |c: f64| incommensurate_std(c, mode).unwrap() / high_cadence_asymptote(c, mode).unwrap();
+        assert!(ratio(root * 0.999) > 0.99 && ratio(root * 1.001) < 0.99, "{mode:?}");
     }
 }
