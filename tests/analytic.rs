@@ -370,6 +370,12 @@ fn psd_integrals() {
         psd_std(|_f: f64| 1.0, 2.0, 1.0, dt, Propagation::Interpolate, PsdOptions::default()),
         Err(AnalyticError::EmptyBand { .. })
     ));
+    // An evaluation budget too small for the band is reported, not silently truncated.
+    let tight = PsdOptions { max_evaluations: 100, ..PsdOptions::default() };
+    assert!(matches!(
+        psd_std(|_f: f64| 1.0, 0.0, 100.0, dt, Propagation::Interpolate, tight),
+        Err(AnalyticError::NotConverged { .. })
+    ));
 }
 
 /// Two incommensurate tones: variances add (engine over 40 000 measurements, 3% = 8 s.e.).
