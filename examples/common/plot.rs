@@ -384,3 +384,128 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
         format!("{}: {e}", path.display())
     })
 }
+
+/// A heat map of a function sampled on a regular grid, with a colour bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatMap {
+    /// Title above the plot.
+    pub title: String,
+    /// Label of the horizontal axis.
+    pub x_label: String,
+    /// Label of the vertical axis.
+    pub y_label: String,
+    /// Label of the colour bar (the mapped value).
+    pub z_label: String,
+    /// Cell centres along x, increasing and evenly spaced.
+    pub xs: Vec<f64>,
+    /// Cell centres along y, increasing and evenly spaced.
+    pub ys: Vec<f64>,
+    /// Values, `z[iy][ix]`.
+    pub z: Vec<Vec<f64>>,
+    /// Picture size in pixels.
+    pub size: (u32, u32),
+}
+
+/// Viridis-like colour ramp: `t ∈ [0, 1]` to a colour (five anchor colours of matplotlib's
+/// viridis, linearly blended).
+fn ramp(t: f64) -> RGBColor {
+    const ANCHORS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let x = t * (ANCHORS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(ANCHORS.len() - 2);
+    let f = x - i as f64;
+    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+impl HeatMap {
+    /// Renders the heat map as an SVG document.
+    ///
+    /// # Errors
+    /// A message when the grid is malformed or plotters fails to draw.
+    pub fn to_svg(&self) -> Result<String, String> {
+        let (nx, ny) = (self.xs.len(), self.ys.len());
+        if nx < 2 || ny < 2 || self.z.len() != ny || self.z.iter().any(|r| r.len() != nx) {
+            return Err("a heat map needs at least a 2×2 grid with one value per cell".into());
+        }
+        let (dx, dy) = (self.xs[1] - self.xs[0], self.ys[1] - self.ys[0]);
+        let (x0, x1) = (self.xs[0] - dx / 2.0, self.xs[nx - 1] + dx / 2.0);
+        let (y0, y1) = (self.ys[0] - dy / 2.0, self.ys[ny - 1] + dy / 2.0);
+        let values = self.z.iter().flatten().copied().filter(|v| v.is_finite());
+        let (zlo, zhi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let span = if zhi > zlo { zhi - zlo } else { 1.0 };
+        let err = |what: &'static str| move |e: DrawingAreaErrorKind<_>| format!("{what}: {e}");
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, self.size).into_drawing_area();
+            root.fill(&WHITE).map_err(err("drawing the background"))?;
+            let (main, bar) = root.split_horizontally(self.size.0.saturating_sub(130));
+            let mut chart = ChartBuilder::on(&main)
+                .caption(&self.title, ("sans-serif", 22))
+                .margin(16)
+                .x_label_area_size(48)
+                .y_label_area_size(64)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(err("laying out the axes"))?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc(self.x_label.as_str())
+                .y_desc(self.y_label.as_str())
+                .axis_desc_style(("sans-serif", 18))
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(err("drawing the axes"))?;
+            let cells = self.ys.iter().zip(&self.z).flat_map(|(&y, row)| {
+                self.xs.iter().zip(row).map(move |(&x, &v)| {
+                    Rectangle::new(
+                        [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                        ramp((v - zlo) / span).filled(),
+                    )
+                })
+            });
+            chart.draw_series(cells).map_err(err("drawing the cells"))?;
+            let mut scale = ChartBuilder::on(&bar)
+                .margin_top(60)
+                .margin_bottom(64)
+                .margin_right(8)
+                .y_label_area_size(56)
+                .build_cartesian_2d(0.0..1.0, zlo..zlo + span)
+                .map_err(err("laying out the colour bar"))?;
+            scale
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_desc(self.z_label.as_str())
+                .label_style(("sans-serif", 12))
+                .draw()
+                .map_err(err("drawing the colour bar axis"))?;
+            let steps = 100;
+            scale
+                .draw_series((0..steps).map(|i| {
+                    let a = zlo + span * i as f64 / steps as f64;
+                    let b = zlo + span * (i + 1) as f64 / steps as f64;
+                    Rectangle::new([(0.0, a), (1.0, b)], ramp((i as f64 + 0.5) / steps as f64).filled())
+                }))
+                .map_err(err("drawing the colour bar"))?;
+            root.present().map_err(err("finishing the SVG"))?;
+        }
+        Ok(svg)
+    }
+
+    /// Renders the heat map and writes it to `path` atomically.
+    ///
+    /// # Errors
+    /// A message naming the file when rendering or writing fails.
+    pub fn write_svg(&self, path: &Path) -> Result<(), String> {
+        let svg = self.to_svg().map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomically(path, svg.as_bytes())
+    }
+}

@@ -11,6 +11,7 @@
 //!   vibration periods.
 
 use crate::{plot, Options};
+use pseudonoise::analytic::incommensurate_std;
 use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Statistics};
 
 /// Sensor interval / gyro interval: `(√5 − 1)/20 ≈ 0.0618`, about 16 measurements per gyro
@@ -132,7 +133,10 @@ pub fn run(options: &Options) -> Result<(), String> {
         "interpolate_mean",
         "extrapolate_mean",
         "measurements",
+        "interpolate_std_analytic",
+        "extrapolate_std_analytic",
     ]);
+    let analytic = |c: f64, mode| incommensurate_std(c, mode).map_err(|e| e.to_string());
     for (set, points) in [("sweep", &smooth), ("resonant", &resonant)] {
         for p in points.iter() {
             table.push(vec![
@@ -143,6 +147,8 @@ pub fn run(options: &Options) -> Result<(), String> {
                 plot::num(p.interpolate.mean),
                 plot::num(p.extrapolate.mean),
                 p.interpolate.count.to_string(),
+                plot::num(analytic(p.cadence, Propagation::Interpolate)?),
+                plot::num(analytic(p.cadence, Propagation::Extrapolate)?),
             ])?;
         }
     }
@@ -151,16 +157,42 @@ pub fn run(options: &Options) -> Result<(), String> {
     let curve = |pts: &[Point], pick: fn(&Point) -> f64| pts.iter().map(|p| (p.cadence, pick(p))).collect();
     let interp = |p: &Point| p.interpolate.std;
     let extrap = |p: &Point| p.extrapolate.std;
+    // The closed form on a fine log grid (docs/theory.md, "Incommensurate cadences").
+    let fine = |mode| -> Result<Vec<(f64, f64)>, String> {
+        (0..=2000)
+            .map(|i| {
+                let c = 10f64.powf(-1.0 + 2.0 * i as f64 / 2000.0);
+                Ok((c, analytic(c, mode)?))
+            })
+            .collect()
+    };
+    let mut worst = (0.0_f64, 0.0_f64);
+    let mut deviations = Vec::with_capacity(2 * smooth.len());
+    for p in &smooth {
+        for (sim, mode) in
+            [(p.interpolate.std, Propagation::Interpolate), (p.extrapolate.std, Propagation::Extrapolate)]
+        {
+            let d = (sim - analytic(p.cadence, mode)?).abs();
+            deviations.push(d);
+            if d > worst.0 {
+                worst = (d, p.cadence);
+            }
+        }
+    }
+    deviations.sort_by(f64::total_cmp);
+    let median = deviations[deviations.len() / 2];
     let figure = plot::LinePlot::new(
-        "Figure 5: pseudonoise vs rate cadence (1-D model, simulated)",
+        "Figure 5: pseudonoise vs rate cadence (1-D model: simulated points, closed-form lines)",
         "rate cadence c = gyro interval / vibration period",
         "pseudonoise std / vibration amplitude",
     )
     .log_x()
     .x_range(0.1, 10.0)
     .y_range(0.0, 2.0)
-    .series(plot::Series::line("interpolation (post-processing, BLS)", curve(&smooth, interp)))
-    .series(plot::Series::line("extrapolation (real time, EKF)", curve(&smooth, extrap)))
+    .series(plot::Series::line("interpolation, closed form", fine(Propagation::Interpolate)?))
+    .series(plot::Series::line("extrapolation, closed form", fine(Propagation::Extrapolate)?))
+    .series(plot::Series::points("interpolation (post-processing, BLS), simulated", curve(&smooth, interp)))
+    .series(plot::Series::points("extrapolation (real time, EKF), simulated", curve(&smooth, extrap)))
     .series(plot::Series::open_points("interpolation, c = k/2, gyro phase 0", curve(&resonant, interp)))
     .series(plot::Series::points("extrapolation, c = k/2, gyro phase 0", curve(&resonant, extrap)));
     figure.write_svg(&options.out.join("figure5.svg"))?;
@@ -189,6 +221,10 @@ pub fn run(options: &Options) -> Result<(), String> {
         .iter()
         .flat_map(|p| [p.interpolate.std, p.extrapolate.std])
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    println!(
+        "simulated vs closed form over the sweep: median |difference| {median:.4}, largest {:.4} at c = {:.4}",
+        worst.0, worst.1
+    );
     println!("features (paper's values in brackets):");
     println!(
         "  interpolation next to c = 1: {:.4} at c = {:.4}, {:.4} at c = {:.4}   [1]",

@@ -1,4 +1,4 @@
-//! Reproduces the paper's figures by time-domain simulation.
+//! Reproduces the paper's figures, by time-domain simulation and from the analytic layer.
 //!
 //! ```text
 //! cargo run --release --example reproduce -- [--out DIR] [--cycles N] [--points N]
@@ -14,7 +14,9 @@ mod args;
 #[path = "../common/plot.rs"]
 mod plot;
 
+mod figure4;
 mod figure5;
+mod figure8;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -48,7 +50,8 @@ impl Options {
 /// A figure: its name and the function that makes it.
 type Figure = (&'static str, fn(&Options) -> Result<(), String>);
 
-const FIGURES: &[Figure] = &[("figure 5", figure5::run)];
+const FIGURES: &[Figure] =
+    &[("figure 4", figure4::run), ("figure 5", figure5::run), ("figure 8", figure8::run)];
 
 fn main() {
     let options = Options::from_args().unwrap_or_else(|e| args::fail(e));
