@@ -13,6 +13,8 @@ pub mod analytic;
 pub mod error;
 #[cfg(feature = "alloc")]
 pub mod estimation;
+#[cfg(feature = "std")]
+pub mod io;
 mod noise;
 pub mod propagation;
 pub mod real;

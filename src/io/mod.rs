@@ -1,0 +1,59 @@
+//! Data in and out (needs `std`): gyro samples, star observations and run configurations as CSV,
+//! attitude histories as CCSDS Attitude Ephemeris Messages, and the summary of what a data set
+//! should show.
+//!
+//! Every format is specified in `docs/formats.md` (columns, units, conventions). In short:
+//! - [`write_gyro_csv`] / [`read_gyro_csv`]: [`GyroSample3`](crate::three_axis::GyroSample3)s,
+//!   quaternion plus the rotation vector since the previous sample;
+//! - [`write_stars_csv`] / [`read_stars_csv`]:
+//!   [`StarObservation`](crate::three_axis::StarObservation)s, unit vector plus focal-plane
+//!   angles;
+//! - [`write_config_csv`] / [`read_config_csv`]: a [`RunConfig`];
+//! - [`write_aem`] / [`read_aem`]: an attitude history `M(t)` (GCI → body) as a CCSDS AEM (KVN,
+//!   504.0-B-1), epochs from an [`Epoch`] for `t = 0`;
+//! - [`gyro_from_samples`] / [`observations_from`]: the readers' checks for data already in
+//!   memory;
+//! - [`tracker_summary`]: predicted and realised statistics per tracker axis.
+//!
+//! Numbers are written in the shortest form that parses back to the same `f64`, so a write and
+//! a read return the data bit for bit, and an estimator run on the data read back reproduces the
+//! in-memory result exactly. Readers stop at the first malformed line with a [`FormatError`]
+//! naming the [`Position`] and the field; no row is skipped and nothing panics.
+//!
+//! # Example
+//! ```
+//! use nalgebra::UnitQuaternion;
+//! use pseudonoise::io::{read_gyro_csv, write_gyro_csv};
+//! use pseudonoise::three_axis::GyroSample3;
+//! use pseudonoise::Time;
+//! let samples: Vec<_> = (0..4)
+//!     .map(|k| GyroSample3 {
+//!         index: k,
+//!         time: Time::on_grid(0.0, 0.1, k),
+//!         rotation: UnitQuaternion::from_euler_angles(1e-5 * k as f64, 0.0, 3e-6),
+//!     })
+//!     .collect();
+//! let mut file = Vec::new();
+//! write_gyro_csv(&mut file, &samples)?;
+//! assert_eq!(read_gyro_csv(file.as_slice())?, samples);
+//! # Ok::<(), pseudonoise::io::FormatError>(())
+//! ```
+
+mod aem;
+mod config;
+mod error;
+mod summary;
+mod telemetry;
+mod text;
+
+pub use aem::{
+    ccsds_components, read_aem, write_aem, AemHeader, AemSegment, Epoch, QuaternionType, TimeSystem,
+    EPOCH_FRACTION_DIGITS,
+};
+pub use config::{read_config_csv, write_config_csv, RunConfig, TrackerConfig, CONFIG_HEADER};
+pub use error::{FormatError, Position};
+pub use summary::{tracker_summary, AxisStatistics, TrackerSummary};
+pub use telemetry::{
+    gyro_from_samples, observations_from, read_gyro_csv, read_stars_csv, rotation_increment, write_gyro_csv,
+    write_stars_csv, ANGLE_TOLERANCE, GYRO_HEADER, STAR_HEADER,
+};

@@ -1,0 +1,109 @@
+//! What a data set should show, beside what it shows: the analytic prediction per tracker axis,
+//! the resonance classification and the realised statistics, as a plain struct for JSON.
+
+use crate::analytic::{predict, AnalyticError, Prediction, Window};
+use crate::propagation::Propagation;
+use crate::sensor::Schedule;
+use crate::stats::Summary;
+use crate::three_axis::StarTracker;
+use crate::vibration::Vibration;
+use nalgebra::{Unit, Vector3};
+
+/// Arcseconds per radian, `648000/π`.
+const ARCSEC_PER_RAD: f64 = 648_000.0 / core::f64::consts::PI;
+
+/// Realised statistics of one focal-plane axis (arcsec; std about the mean with `n − 1`, RMS
+/// about zero). All `None` without data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AxisStatistics {
+    /// Number of residuals.
+    pub count: u64,
+    /// Mean, arcsec.
+    pub mean_arcsec: Option<f64>,
+    /// Standard deviation, arcsec.
+    pub std_arcsec: Option<f64>,
+    /// RMS, arcsec.
+    pub rms_arcsec: Option<f64>,
+}
+
+impl From<&Summary<f64>> for AxisStatistics {
+    fn from(s: &Summary<f64>) -> Self {
+        Self { count: s.count(), mean_arcsec: s.mean(), std_arcsec: s.std(), rms_arcsec: s.rms() }
+    }
+}
+
+/// The summary of one tracker's residuals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerSummary {
+    /// Tracker id.
+    pub tracker: usize,
+    /// Focal-plane motion per unit rotation about the oscillation axis,
+    /// [`StarTracker::focal_plane_motion`] (rad per rad, `[x angle, y angle]`).
+    pub gain: [f64; 2],
+    /// The axis (0 = `atan2(x, z)`, 1 = `atan2(y, z)`) with the larger gain: the perturbed axis.
+    pub perturbed_axis: usize,
+    /// Predicted pseudonoise std per focal-plane axis, arcsec: `|gain| · σ` with `σ` the 1-D
+    /// prediction (first order in the amplitude, docs/theory.md).
+    pub predicted_std_arcsec: [f64; 2],
+    /// Predicted mean per axis, arcsec: `gain · mean`.
+    pub predicted_mean_arcsec: [f64; 2],
+    /// The analytic layer's prediction for this tracker's schedule (radians; includes the rate
+    /// and sensor resonance classifications and the method used).
+    pub prediction: Prediction<f64>,
+    /// Realised statistics per focal-plane axis.
+    pub realised: [AxisStatistics; 2],
+}
+
+/// Summarises one tracker: the analytic prediction ([`predict`]) for the vibration, the gyro
+/// schedule and this tracker's schedule over a span of `span_s` seconds, projected on its
+/// focal-plane axes through the gain for an oscillation about `axis` (body frame), beside the
+/// realised statistics `realised` (arcsec, `[x angle, y angle]`, e.g.
+/// `ResidualSummary::focal_plane` or an estimator's `AxisSummaries`).
+///
+/// # Errors
+/// Those of [`predict`] (e.g. a non-positive span).
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::io::tracker_summary;
+/// use pseudonoise::three_axis::paper_trackers;
+/// use pseudonoise::{Propagation, Schedule, Sinusoid, Summary};
+/// let arcsec = std::f64::consts::PI / 648_000.0;
+/// let v = Sinusoid::new(15.0 * arcsec, std::f64::consts::PI / 3.0, 0.0)?;
+/// let gyro = Schedule::new(0.0, 0.37 * v.period())?;
+/// let [t0, _] = paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+/// let s = tracker_summary(&v, &Vector3::x_axis(), &gyro, Propagation::Interpolate, &t0, 10_800.0, [Summary::new(); 2])?;
+/// assert_eq!(s.perturbed_axis, 1);
+/// // Close to 0.3096 · 15″ (docs/theory.md, incommensurate interpolation at c = 0.37).
+/// assert!((s.predicted_std_arcsec[1] / 15.0 - 0.3096).abs() < 2e-3);
+/// assert_eq!(s.predicted_std_arcsec[0], 0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn tracker_summary<V, C>(
+    vibration: &V,
+    axis: &Unit<Vector3<f64>>,
+    gyro: &Schedule<f64>,
+    mode: Propagation,
+    tracker: &StarTracker<f64, C>,
+    span_s: f64,
+    realised: [Summary<f64>; 2],
+) -> Result<TrackerSummary, AnalyticError>
+where
+    V: Vibration<f64>,
+    C: AsRef<[Unit<Vector3<f64>>]>,
+{
+    let prediction = predict(vibration, gyro, Some(tracker.schedule()), mode, Window::Span(span_s))?;
+    let g = tracker.focal_plane_motion(axis);
+    let gain = [g.x, g.y];
+    let perturbed_axis = if g.x.abs() > g.y.abs() { 0 } else { 1 };
+    Ok(TrackerSummary {
+        tracker: tracker.id(),
+        gain,
+        perturbed_axis,
+        predicted_std_arcsec: gain.map(|k| k.abs() * prediction.std * ARCSEC_PER_RAD),
+        predicted_mean_arcsec: gain.map(|k| k * prediction.mean * ARCSEC_PER_RAD),
+        prediction,
+        realised: [AxisStatistics::from(&realised[0]), AxisStatistics::from(&realised[1])],
+    })
+}
