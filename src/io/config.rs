@@ -156,7 +156,11 @@ pub fn write_config_csv<W: Write>(mut out: W, config: &RunConfig) -> Result<(), 
     }
     writeln!(out, "{CONFIG_HEADER}")?;
     for (name, v, unit) in rows {
-        let value = if name == "seed" { config.seed.to_string() } else { num(v) };
+        let value = match name.as_str() {
+            "seed" => config.seed.to_string(),
+            "trackers" => config.trackers.len().to_string(),
+            _ => num(v),
+        };
         writeln!(out, "{name},{value},{unit}")?;
     }
     out.flush()?;
