@@ -5,6 +5,7 @@
 //! cargo run --release --example three_axis -- --rate-cadence C --mode interpolate|extrapolate
 //!     [--hours H (3)] [--star-interval SECONDS (2)] [--amplitude-arcsec A (15)]
 //!     [--frequency-hz F (π/3)] [--rate-phase DEG (0)] [--seed N (0)] [--star-noise-arcsec S (0)]
+//!     [--estimator none|bls|ekf (none)]
 //! ```
 //!
 //! Configuration: θ(t) = A sin(ωt) about body x on the identity base attitude; an exact 3-axis
@@ -16,6 +17,20 @@
 //! estimator: predictions use the gyro-propagated attitude from the exact attitude at t₀. With
 //! `--star-noise-arcsec` the trackers add white noise per focal-plane axis drawn from `--seed`
 //! (the paper's configuration, and the default, has exact sensors, so the seed then has no effect).
+//!
+//! `--estimator` chooses the attitude the residuals are taken against (Figures 9 and 10):
+//! - `none` (default): the gyro-propagated attitude from the exact attitude at t₀, as above;
+//! - `bls`: the batch least-squares solution (attitude at t = 0 and a constant gyro bias) over the
+//!   whole span; the statistics are those of its post-fit residuals;
+//! - `ekf`: the multiplicative EKF (library default tuning, `docs/estimation.md`); the statistics
+//!   are those of its pre-update residuals from t = 200 s on (the paper's convergence window), so
+//!   `count` excludes the first 100 exposures.
+//!
+//! Both estimators propagate with the rates of `--mode` (the paper's Figures 9 and 10 use
+//! `--mode interpolate`) and start from the true attitude at t = 0 turned by 100 arcsec about
+//! the body axis (1, −2, 2)/3, with a zero bias estimate. Their measurement noise is
+//! `--star-noise-arcsec` when it is positive, otherwise the library default of 1 arcsec. The
+//! shared code is `examples/common/estimate3.rs`.
 //!
 //! Output: `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
 //! "perturbed_std_over_amplitude": r, "offaxis_ratio": q}` — per tracker the statistics of the
@@ -42,8 +57,11 @@
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/estimate3.rs"]
+mod estimate3;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::estimation::summarize;
 use pseudonoise::three_axis::{
     paper_trackers, star_residuals, AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, StarTracker,
 };
@@ -60,6 +78,7 @@ const KNOWN: &[&str] = &[
     "rate-phase",
     "seed",
     "star-noise-arcsec",
+    "estimator",
 ];
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -69,6 +88,10 @@ const HALF_FOV: f64 = 8.0 * DEG;
 const SPREAD: f64 = 3.0 * DEG;
 /// Refuse runs that would take hours even in release mode.
 const MAX_EXPOSURES: u64 = 200_000_000;
+/// The estimators hold every observation (10 per exposure) and gyro sample in memory: refuse
+/// runs that would need gigabytes (about 0.5 GB at these limits).
+const MAX_ESTIMATED_EXPOSURES: u64 = 500_000;
+const MAX_ESTIMATED_GYRO_SAMPLES: f64 = 5e6;
 
 /// The command line, validated.
 struct Config {
@@ -81,6 +104,8 @@ struct Config {
     rate_phase_deg: f64,
     seed: u64,
     star_noise_arcsec: f64,
+    /// `None` for the gyro-propagated attitude, else the estimator.
+    estimator: Option<estimate3::Kind>,
 }
 
 impl Config {
@@ -112,7 +137,13 @@ impl Config {
                 "argument `--star-noise-arcsec` must not be negative, got {star_noise_arcsec}"
             ));
         }
+        let estimator = match a.choice("estimator", &["none", "bls", "ekf"])? {
+            None | Some("none") => None,
+            Some("bls") => Some(estimate3::Kind::Bls),
+            Some(_) => Some(estimate3::Kind::Ekf),
+        };
         Ok(Self {
+            estimator,
             rate_cadence: a.required_positive_f64("rate-cadence")?,
             mode,
             hours: a.positive_f64("hours")?.unwrap_or(3.0),
@@ -207,14 +238,34 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     let gyro_schedule = Schedule::new(t0, gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
     let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
     let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
+    let mut trackers = Vec::new();
+    for tracker in paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(err)? {
+        trackers.push(tracker.with_noise_arcsec(cfg.star_noise_arcsec, cfg.seed).map_err(err)?);
+    }
+    let stats = match cfg.estimator {
+        // The paper's "perfect filter with zero sensor weight": no estimator.
+        None => trackers
+            .iter()
+            .map(|t| {
+                let estimate = GyroPropagated::exact(&motion, gyro, cfg.mode);
+                tracker_statistics(&motion, t, estimate, exposures, &axis)
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        Some(kind) => {
+            if exposures > MAX_ESTIMATED_EXPOSURES || gyro_samples > MAX_ESTIMATED_GYRO_SAMPLES {
+                return Err(format!(
+                    "--estimator {} holds all data in memory: at most {MAX_ESTIMATED_EXPOSURES} exposures \
+                     and {MAX_ESTIMATED_GYRO_SAMPLES:e} gyro samples, got {exposures} and {gyro_samples:.0}",
+                    kind.name()
+                ));
+            }
+            estimated_statistics(kind, cfg, &motion, &gyro, &trackers, exposures, &axis)?
+        }
+    };
     let mut out = Vec::new();
     let mut ratio_sum = 0.0;
     let mut offaxis: f64 = 0.0;
-    for tracker in paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(err)? {
-        let tracker = tracker.with_noise_arcsec(cfg.star_noise_arcsec, cfg.seed).map_err(err)?;
-        // The paper's "perfect filter with zero sensor weight": no estimator.
-        let estimate = GyroPropagated::exact(&motion, gyro, cfg.mode);
-        let s = tracker_statistics(&motion, &tracker, estimate, exposures, &axis)?;
+    for s in &stats {
         let (p, o) = (s.perturbed, 1 - s.perturbed);
         ratio_sum += s.std[p] / cfg.amplitude_arcsec;
         let q = if s.std[p] > 0.0 { s.std[o] / s.std[p] } else { 0.0 };
@@ -223,6 +274,44 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
     }
     let r = ratio_sum / out.len() as f64;
     Ok(json!({"trackers": out, "perturbed_std_over_amplitude": r, "offaxis_ratio": offaxis}))
+}
+
+/// Residual statistics per tracker against an estimator's attitude (see the module docs).
+fn estimated_statistics<M, C>(
+    kind: estimate3::Kind,
+    cfg: &Config,
+    motion: &M,
+    gyro: &Gyro3<f64>,
+    trackers: &[StarTracker<f64, C>],
+    exposures: u64,
+    axis: &Unit<Vector3<f64>>,
+) -> Result<Vec<TrackerStats>, String>
+where
+    M: AttitudeMotion<f64>,
+    C: AsRef<[Unit<Vector3<f64>>]>,
+{
+    let data = estimate3::collect(motion, gyro, trackers, exposures)?;
+    let noise = estimate3::measurement_noise(cfg.star_noise_arcsec)?;
+    let residuals = estimate3::residuals(kind, &data, cfg.mode, noise)?;
+    let summaries = summarize(&residuals, trackers.len(), None);
+    let mut out = Vec::new();
+    for (tracker, s) in trackers.iter().zip(&summaries) {
+        let (Some(x), Some(y)) = (s.x.statistics(), s.y.statistics()) else {
+            return Err(match kind {
+                estimate3::Kind::Ekf => format!(
+                    "--estimator ekf: tracker {} has no residual after the 200 s convergence window \
+                     (--hours {:?} is too short)",
+                    tracker.id(),
+                    cfg.hours
+                ),
+                estimate3::Kind::Bls => format!("tracker {} observed no star", tracker.id()),
+            });
+        };
+        let gain = tracker.focal_plane_motion(axis);
+        let perturbed = if gain.x.abs() > gain.y.abs() { 0 } else { 1 };
+        out.push(TrackerStats { std: [x.std, y.std], mean: [x.mean, y.mean], count: x.count, perturbed });
+    }
+    Ok(out)
 }
 
 fn main() {

@@ -1,0 +1,171 @@
+//! The paper's 3-axis configuration run through an estimator: shared by the `three_axis` example
+//! (`--estimator bls|ekf`) and the `reproduce` example (Figures 9 and 10).
+//!
+//! The simulator's sensors are sampled into plain data (gyro samples, star observations, tracker
+//! alignments), exactly as a user with telemetry would hold it, and handed to
+//! `pseudonoise::estimation` through a `Problem`. Both estimators start from the true attitude at
+//! the first observation rotated by [`START_ERROR_ARCSEC`] about a fixed skew axis, and from a
+//! zero gyro bias estimate (the simulated gyro has no bias).
+
+#![allow(dead_code)] // each example uses part of it
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StarResidual};
+use pseudonoise::three_axis::{AttitudeMotion, Gyro3, GyroSample3, StarObservation, StarTracker};
+use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Time};
+
+/// Size of the initial attitude error given to both estimators, arcseconds.
+pub const START_ERROR_ARCSEC: f64 = 100.0;
+
+/// Arcseconds per radian.
+const ARCSEC_PER_RAD: f64 = 648_000.0 / std::f64::consts::PI;
+
+/// Which estimator forms the attitude the residuals are taken against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Batch least squares, attitude at the first observation and a constant gyro bias:
+    /// post-fit residuals.
+    Bls,
+    /// Multiplicative EKF: pre-update residuals after its 200 s convergence window.
+    Ekf,
+}
+
+impl Kind {
+    /// The command-line spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Bls => "bls",
+            Kind::Ekf => "ekf",
+        }
+    }
+}
+
+/// The estimator inputs gathered from the simulator.
+pub struct Data {
+    /// Gyro samples covering every observation for the propagation mode.
+    pub gyro: Vec<GyroSample3<f64>>,
+    /// Star observations of all trackers, exposure by exposure.
+    pub observations: Vec<StarObservation<f64>>,
+    /// Body → tracker alignment of each tracker (index = tracker id).
+    pub alignments: Vec<UnitQuaternion<f64>>,
+    /// The true attitude (GCI → body) at the first observation time.
+    pub truth_at_start: UnitQuaternion<f64>,
+    /// The gyro's reference epoch (where its accumulated rotation starts).
+    pub gyro_epoch: Time<f64>,
+}
+
+/// Samples `gyro` and `trackers` over the tracker exposures `0 … exposures − 1`.
+///
+/// Tracker `j` of the slice must have id `j` (as `paper_trackers` builds them). The gyro samples
+/// run from two before the first observation to two after the last, which covers both
+/// propagation modes.
+pub fn collect<M, C>(
+    motion: &M,
+    gyro: &Gyro3<f64>,
+    trackers: &[StarTracker<f64, C>],
+    exposures: u64,
+) -> Result<Data, String>
+where
+    M: AttitudeMotion<f64>,
+    C: AsRef<[Unit<Vector3<f64>>]>,
+{
+    let first = trackers.first().ok_or("no tracker")?;
+    if exposures == 0 {
+        return Err("no exposure".into());
+    }
+    let last_index = i64::try_from(exposures - 1).map_err(|_| "too many exposures".to_string())?;
+    let t_first = trackers.iter().map(|t| t.schedule().tag(0)).fold(first.schedule().tag(0), earlier);
+    let t_last =
+        trackers.iter().map(|t| t.schedule().tag(last_index)).fold(first.schedule().tag(last_index), later);
+    let gs = gyro.schedule();
+    let k0 = gs.last_tag_at_or_before(t_first).saturating_sub(2);
+    let k1 = gs.last_tag_at_or_before(t_last).saturating_add(2);
+    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.sample(motion, k)).collect();
+    let mut observations = Vec::new();
+    for j in 0..=last_index {
+        for (id, tracker) in trackers.iter().enumerate() {
+            if tracker.id() != id {
+                return Err(format!("tracker {id} has id {}", tracker.id()));
+            }
+            let exposure = AttitudeSensor::<f64, M>::measure(tracker, motion, j);
+            observations.extend(tracker.observations(&exposure));
+        }
+    }
+    Ok(Data {
+        gyro: gyro_samples,
+        observations,
+        alignments: trackers.iter().map(|t| *t.alignment()).collect(),
+        truth_at_start: motion.attitude(t_first),
+        gyro_epoch: gyro.reference(),
+    })
+}
+
+fn earlier(a: Time<f64>, b: Time<f64>) -> Time<f64> {
+    if a.le(b) {
+        a
+    } else {
+        b
+    }
+}
+
+fn later(a: Time<f64>, b: Time<f64>) -> Time<f64> {
+    if a.le(b) {
+        b
+    } else {
+        a
+    }
+}
+
+/// The estimators' starting attitude: `truth` turned by [`START_ERROR_ARCSEC`] about the body
+/// axis `(1, −2, 2)/3`.
+pub fn perturbed_start(truth: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    let axis = Vector3::new(1.0, -2.0, 2.0) / 3.0;
+    UnitQuaternion::from_scaled_axis(axis * (START_ERROR_ARCSEC / ARCSEC_PER_RAD)) * truth
+}
+
+/// The measurement noise both estimators assume: the star noise when there is any, otherwise
+/// the library default (1 arcsec per focal-plane angle).
+pub fn measurement_noise(star_noise_arcsec: f64) -> Result<MeasurementNoise<f64>, String> {
+    if star_noise_arcsec > 0.0 {
+        MeasurementNoise::new(star_noise_arcsec).map_err(|e| e.to_string())
+    } else {
+        Ok(MeasurementNoise::default())
+    }
+}
+
+/// The BLS used here: attitude and gyro bias, library defaults otherwise.
+pub fn bls(noise: MeasurementNoise<f64>) -> Bls<f64> {
+    Bls::new(noise).with_bias(true)
+}
+
+/// The MEKF used here: library defaults (ARW 3e-7 rad/√s, rate random walk 3e-10 rad/s^1.5,
+/// initial σ 1e-3 rad and 1e-6 rad/s, 200 s convergence window, one update pass).
+pub fn ekf(noise: MeasurementNoise<f64>) -> Mekf<f64> {
+    Mekf::new(noise, ProcessNoise::default())
+}
+
+/// One estimator run: the residuals its statistics are computed from (post-fit for the BLS,
+/// pre-update at or after the convergence window for the EKF), in time order per tracker.
+pub fn residuals(
+    kind: Kind,
+    data: &Data,
+    mode: Propagation,
+    noise: MeasurementNoise<f64>,
+) -> Result<Vec<StarResidual<f64>>, String> {
+    let problem = Problem::new(&data.gyro, &data.observations, &data.alignments, mode)
+        .and_then(|p| p.with_gyro_epoch(data.gyro_epoch))
+        .map_err(|e| format!("estimation problem: {e}"))?;
+    let start = perturbed_start(&data.truth_at_start);
+    match kind {
+        Kind::Bls => {
+            let sol = bls(noise).solve(&problem, start, Vector3::zeros()).map_err(|e| format!("bls: {e}"))?;
+            Ok(sol.residuals)
+        }
+        Kind::Ekf => {
+            let f = ekf(noise);
+            let out = f.run(&problem, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
+            let from = problem.first_time().offset(f.convergence_window());
+            Ok(out.pre_update.into_iter().filter(|r| from.le(r.time)).collect())
+        }
+    }
+}
