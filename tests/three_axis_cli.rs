@@ -1,0 +1,229 @@
+//! The `three_axis` example's `--estimator none|bls|ekf` contract (issue 5): runs the built binary
+//! and checks its JSON against the library called directly.
+//!
+//! `cargo test` builds the examples next to the test executables (`target/<profile>/examples/`);
+//! when only this test target was built (`cargo test --test three_axis_cli`), the binary is built
+//! first with the same cargo.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use pseudonoise::estimation::{
+    residual_statistics, AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise,
+};
+use pseudonoise::three_axis::{paper_trackers, AttitudeMotion, Gyro3, SingleAxisOscillation};
+use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Time};
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+/// Path of the `three_axis` example binary, building it if needed.
+fn bin() -> &'static PathBuf {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test executable path");
+        let profile_dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>/deps/<test>");
+        let bin = profile_dir.join("examples").join(format!("three_axis{}", std::env::consts::EXE_SUFFIX));
+        if !bin.exists() {
+            let mut cmd = Command::new(env!("CARGO"));
+            cmd.args(["build", "--example", "three_axis", "--manifest-path"])
+                .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
+            if profile_dir.file_name().is_some_and(|n| n == "release") {
+                cmd.arg("--release");
+            }
+            if let Some(target_dir) = profile_dir.parent() {
+                cmd.arg("--target-dir").arg(target_dir);
+            }
+            let status = cmd.status().expect("run cargo to build the three_axis example");
+            assert!(status.success(), "building the three_axis example failed");
+        }
+        assert!(bin.exists(), "no three_axis binary at {}", bin.display());
+        bin
+    })
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(bin()).args(args).output().expect("run three_axis")
+}
+
+/// The JSON object of a successful run, after checking the contract's shape.
+fn json(args: &[&str]) -> Value {
+    let out = run(args);
+    let stdout = String::from_utf8(out.stdout).expect("UTF-8 output");
+    assert!(out.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "stderr not empty: {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(stdout.lines().count(), 1, "one line on stdout: {stdout}");
+    let v: Value = serde_json::from_str(&stdout).expect("valid JSON");
+    let obj = v.as_object().expect("a JSON object");
+    let mut keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["offaxis_ratio", "perturbed_std_over_amplitude", "trackers"], "{stdout}");
+    let trackers = obj["trackers"].as_array().expect("trackers is an array");
+    assert_eq!(trackers.len(), 2);
+    for t in trackers {
+        let mut k: Vec<&str> = t.as_object().expect("tracker object").keys().map(String::as_str).collect();
+        k.sort_unstable();
+        assert_eq!(k, ["count", "mean_arcsec", "std_arcsec"], "{stdout}");
+    }
+    v
+}
+
+fn pair(v: &Value) -> [f64; 2] {
+    let a = v.as_array().expect("a two-element array");
+    assert_eq!(a.len(), 2);
+    [a[0].as_f64().unwrap(), a[1].as_f64().unwrap()]
+}
+
+const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+const AMPLITUDE_ARCSEC: f64 = 15.0;
+/// `--hours 0.5` of exposures every 2 s: 900 exposures, 4500 residuals per tracker.
+const EXPOSURES: i64 = 900;
+
+/// The example's configuration rebuilt from the library (the contract in issue 4 and the
+/// example's docs: θ = 15″ sin(ωt) about body x, f = π/3 Hz, ideal gyro every `c·P` from t = 0,
+/// `paper_trackers` with an 8° field and 3° spread, exposures every 2 s) and run through
+/// `residual_statistics`, starting 100″ about (1, −2, 2)/3 from the truth at t = 0 with zero bias
+/// (the start the example documents).
+fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<AxisSummaries<f64>> {
+    let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
+    let base = UnitQuaternion::identity();
+    let motion = SingleAxisOscillation::new(base, Vector3::x(), vibration).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, cadence * vibration.period()).unwrap(), 0.0).unwrap();
+    let trackers =
+        paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
+    let end = 2.0 * (EXPOSURES - 1) as f64;
+    let last = (end / gyro.schedule().interval()).ceil() as i64 + 1;
+    let samples: Vec<_> = (-1..=last).map(|k| gyro.sample(&motion, k)).collect();
+    let mut observations = Vec::new();
+    for j in 0..EXPOSURES {
+        for t in &trackers {
+            let exposure = AttitudeSensor::<f64, _>::measure(t, &motion, j);
+            observations.extend(t.observations(&exposure));
+        }
+    }
+    let alignments: Vec<_> = trackers.iter().map(|t| *t.alignment()).collect();
+    // The gyro's reference epoch is t₀ = 0, as in the example.
+    let problem = Problem::new(&samples, &observations, &alignments, Propagation::Interpolate)
+        .unwrap()
+        .with_gyro_epoch(Time::new(0.0))
+        .unwrap();
+    let truth = motion.attitude(Time::new(0.0));
+    let axis = Vector3::new(1.0, -2.0, 2.0) / 3.0;
+    let start = UnitQuaternion::from_scaled_axis(axis * 100.0 * ARCSEC) * truth;
+    residual_statistics(estimator, &problem, start, Vector3::zeros()).unwrap()
+}
+
+/// Compares the example's JSON with the library's statistics. On tracker 0 (boresight body y)
+/// the motion is on focal-plane axis y, on tracker 1 (boresight body z) on axis x
+/// (`StarTracker::focal_plane_motion`).
+fn assert_matches(out: &Value, lib: &[AxisSummaries<f64>], tolerance: f64) {
+    let trackers = out["trackers"].as_array().unwrap();
+    let mut ratio = 0.0;
+    let mut offaxis: f64 = 0.0;
+    for (j, (t, s)) in trackers.iter().zip(lib).enumerate() {
+        let std = pair(&t["std_arcsec"]);
+        let mean = pair(&t["mean_arcsec"]);
+        let want_std = [s.x.std().unwrap(), s.y.std().unwrap()];
+        let want_mean = [s.x.mean().unwrap(), s.y.mean().unwrap()];
+        assert_eq!(t["count"].as_u64().unwrap(), s.x.count(), "tracker {j} count");
+        for i in 0..2 {
+            assert!(
+                (std[i] - want_std[i]).abs() <= tolerance * want_std[i],
+                "tracker {j} std {std:?} vs {want_std:?}"
+            );
+            // Means are ~1e-8″ here: compare them on the scale of the std.
+            assert!(
+                (mean[i] - want_mean[i]).abs() <= tolerance * want_std[i],
+                "tracker {j} mean {mean:?} vs {want_mean:?}"
+            );
+        }
+        let p = if j == 0 { 1 } else { 0 };
+        ratio += want_std[p] / AMPLITUDE_ARCSEC / 2.0;
+        offaxis = offaxis.max(want_std[1 - p] / want_std[p]);
+    }
+    let r = out["perturbed_std_over_amplitude"].as_f64().unwrap();
+    let q = out["offaxis_ratio"].as_f64().unwrap();
+    assert!((r - ratio).abs() <= tolerance * ratio, "r = {r} vs {ratio}");
+    assert!((q - offaxis).abs() <= 1e-6 * offaxis.max(1e-12) + tolerance, "q = {q} vs {offaxis}");
+}
+
+const ARGS: [&str; 6] = ["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "0.5"];
+
+fn with(extra: &[&'static str]) -> Vec<&'static str> {
+    ARGS.iter().copied().chain(extra.iter().copied()).collect()
+}
+
+/// `--estimator bls` at the non-resonant cadence 0.37: the JSON equals the library's BLS
+/// (attitude + bias, interpolated rates, default noise) post-fit statistics. Both solutions meet
+/// the Gauss–Newton tolerance of 1.8e-12 rad ≈ 4e-7″ from the same data, so the statistics of
+/// residuals of ~5″ agree to far better than the relative 1e-6 allowed. The perturbed-axis std
+/// also follows the 1-D closed form for interpolation (docs/theory.md): 0.30962 A at c = 0.37;
+/// 900 exposures at quasi-random phases give it to well within 1 % (measured 0.30968).
+#[test]
+fn bls_matches_the_library() {
+    let out = json(&with(&["--estimator", "bls"]));
+    let bls = Estimator::Bls(Bls::new(MeasurementNoise::default()).with_bias(true));
+    assert_matches(&out, &library(0.37, &bls), 1e-6);
+    let r = out["perturbed_std_over_amplitude"].as_f64().unwrap();
+    let delta = 2.0 * std::f64::consts::PI * 0.37;
+    let closed = (0.5 * (5.0 / 3.0 + delta.cos() / 3.0 - 4.0 * (1.0 - delta.cos()) / (delta * delta))).sqrt();
+    assert!((r / closed - 1.0).abs() < 0.01, "{r} vs {closed}");
+    for t in out["trackers"].as_array().unwrap() {
+        assert_eq!(t["count"].as_u64().unwrap(), 5 * EXPOSURES as u64);
+    }
+}
+
+/// `--estimator ekf`: the JSON equals the library's MEKF (default tuning) pre-update statistics
+/// from 200 s on: the same data in the same order give the same arithmetic, so agreement is to
+/// rounding (relative 1e-9 allowed). The first 100 exposures (t < 200 s) are left out of `count`.
+#[test]
+fn ekf_matches_the_library() {
+    let out = json(&with(&["--estimator", "ekf"]));
+    let ekf = Estimator::Mekf(Mekf::new(MeasurementNoise::default(), ProcessNoise::default()));
+    assert_matches(&out, &library(0.37, &ekf), 1e-9);
+    for t in out["trackers"].as_array().unwrap() {
+        assert_eq!(t["count"].as_u64().unwrap(), 5 * (EXPOSURES as u64 - 100));
+    }
+}
+
+/// `--estimator none` is the default: the output is identical with and without it, and differs
+/// from the estimators' (whose attitude is fitted, not propagated from the truth).
+#[test]
+fn none_is_the_default() {
+    let plain = json(&ARGS);
+    assert_eq!(plain, json(&with(&["--estimator", "none"])));
+    assert_ne!(plain, json(&with(&["--estimator", "bls"])));
+}
+
+/// A bad invocation: non-zero exit, exactly one line on stderr mentioning `mentions`, no stdout.
+fn assert_refused(args: &[&str], mentions: &str) {
+    let out = run(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty(), "{args:?}: stdout not empty");
+    assert!(
+        stderr.ends_with('\n') && stderr.matches('\n').count() == 1,
+        "{args:?}: not one line: {stderr:?}"
+    );
+    assert!(stderr.contains(mentions), "{args:?}: {stderr:?} does not name {mentions}");
+    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+}
+
+#[test]
+fn bad_estimators_are_refused() {
+    for bad in ["kalman", "BLS", "", "ekf ", "bls,ekf", "0"] {
+        assert_refused(&with(&["--estimator", bad]), "--estimator");
+    }
+    assert_refused(&with(&["--estimator"]), "--estimator"); // value missing
+    assert_refused(&with(&["--estimator", "bls", "--estimator", "ekf"]), "--estimator");
+    // Too short for the EKF's 200 s window (0.05 h = 180 s).
+    assert_refused(
+        &["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "0.05", "--estimator", "ekf"],
+        "200 s",
+    );
+    // More data than the estimators hold in memory (a year of exposures every 2 s).
+    assert_refused(
+        &["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "8760", "--estimator", "bls"],
+        "--estimator bls",
+    );
+}
