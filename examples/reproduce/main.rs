@@ -15,6 +15,7 @@ mod args;
 mod plot;
 
 mod figure5;
+mod figure9_10;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -48,7 +49,7 @@ impl Options {
 /// A figure: its name and the function that makes it.
 type Figure = (&'static str, fn(&Options) -> Result<(), String>);
 
-const FIGURES: &[Figure] = &[("figure 5", figure5::run)];
+const FIGURES: &[Figure] = &[("figure 5", figure5::run), ("figures 9 and 10", figure9_10::run)];
 
 fn main() {
     let options = Options::from_args().unwrap_or_else(|e| args::fail(e));

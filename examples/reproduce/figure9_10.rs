@@ -1,0 +1,491 @@
+//! Figures 9 and 10: star-tracker residual std on the perturbed axis against rate cadence for the
+//! paper's 3-axis simulation, through the batch least-squares estimator (Figure 9) and the
+//! multiplicative EKF (Figure 10), both with interpolated rates.
+//!
+//! Setup (the paper's "Simulations" section, `docs/reproduction.md`):
+//! - θ(t) = 15″ sin(ωt) about body x, f = π/3 Hz (period P = 3/π s), identity base attitude;
+//! - two trackers × five stars from `paper_trackers` (8° field, stars within 3° of the
+//!   boresight), exposures every 2 s for 3 hours (5400 exposures, 54 000 star observations);
+//! - an ideal gyro with its first sample at t = 0 (vibration phase 0), cadences:
+//!   - set 1: [`SET1_POINTS`] values with log10 c uniform in [−1, 1], interval c·P exactly;
+//!   - set 2: c = 0.1 … 1 step 0.1 and 1.5 … 10 step 0.5, run twice: `clock`, the sampler on a
+//!     [`CLOCK`] = 1 ms clock (`Schedule::on_clock`, so the interval is c·P rounded to whole
+//!     milliseconds and the cadence becomes near-resonant), and `exact`, interval c·P in f64;
+//! - estimators from `examples/common/estimate3.rs` (BLS attitude + bias, post-fit residuals;
+//!   MEKF with default tuning, pre-update residuals from 200 s on), starting 100″ off the truth;
+//!   for reference also the gyro-propagated attitude from the exact start (no estimator).
+//!
+//! Every point is classified against the resonances p/q, q ∈ {1, 2} (the only ones that change
+//! the pseudonoise's first two moments): detuning and beat period `interval / (q·|c − p/q|)`.
+//! At c = 0.5 on the clock the residuals are also summarised in [`WINDOW`]-second windows for
+//! BLS and EKF (the paper's third observation), written to `figure10_windows.csv/svg`.
+
+#[path = "../common/estimate3.rs"]
+mod estimate3;
+
+use crate::{plot, Options};
+use estimate3::Kind;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::estimation::StarResidual;
+use pseudonoise::three_axis::{
+    paper_trackers, star_residuals, Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker,
+};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Summary};
+
+const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+/// Oscillation amplitude, arcseconds (the paper: 10–20).
+pub const AMPLITUDE_ARCSEC: f64 = 15.0;
+/// Span simulated, seconds (3 hours).
+pub const SPAN: f64 = 3.0 * 3600.0;
+/// Star exposures every 2 s.
+pub const STAR_INTERVAL: f64 = 2.0;
+/// Number of set-1 cadences.
+pub const SET1_POINTS: usize = 41;
+/// Resolution of the realistic gyro clock, seconds.
+pub const CLOCK: f64 = 1e-3;
+/// Window length for the windowed statistics, seconds.
+pub const WINDOW: f64 = 60.0;
+
+/// How the gyro schedule of a point is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Timing {
+    /// Interval `c·P` exactly (in f64).
+    Exact,
+    /// Interval `c·P` rounded to the [`CLOCK`].
+    Clock,
+}
+
+/// One cadence to simulate.
+#[derive(Clone, Copy, Debug)]
+pub struct Case {
+    /// `set1`, `set2-clock` or `set2-exact`.
+    pub set: &'static str,
+    /// The nominal cadence (gyro interval / period before any clock rounding).
+    pub nominal: f64,
+    /// Gyro timing.
+    pub timing: Timing,
+}
+
+/// Residual statistics of one estimator at one cadence.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Result1 {
+    /// Mean over the two trackers of the perturbed-axis std, in units of the amplitude.
+    pub perturbed: f64,
+    /// Largest over trackers of (other-axis std / perturbed-axis std).
+    pub offaxis: f64,
+    /// Residuals per tracker.
+    pub count: u64,
+}
+
+/// The nearest resonance p/q with q ∈ {1, 2} and the beat period (1-D model, docs/theory.md).
+#[derive(Clone, Copy, Debug)]
+pub struct Beat {
+    /// Numerator and denominator of the nearest resonance.
+    pub p: u64,
+    /// Denominator, 1 or 2.
+    pub q: u64,
+    /// `c − p/q`.
+    pub detuning: f64,
+    /// `interval / (q |c − p/q|)`, seconds; infinite at zero detuning.
+    pub beat_period: f64,
+}
+
+/// One simulated point.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    /// What was simulated.
+    pub case: Case,
+    /// Actual cadence: gyro interval / vibration period.
+    pub cadence: f64,
+    /// Gyro interval, seconds.
+    pub interval: f64,
+    /// Nearest resonance and beat.
+    pub beat: Beat,
+    /// Batch least squares.
+    pub bls: Result1,
+    /// Multiplicative EKF.
+    pub ekf: Result1,
+    /// Gyro-propagated attitude from the exact start (no estimator).
+    pub none: Result1,
+}
+
+/// The 1-D closed form of the pseudonoise std for interpolated rates and incommensurate
+/// cadences, `√(½[5/3 + (1/3)cos Δ − 4(1 − cos Δ)/Δ²])`, `Δ = 2πc` (docs/theory.md), with the
+/// series `Δ²/√240` below Δ = 1e-2 where the closed form cancels.
+pub fn incommensurate_interpolation_std(c: f64) -> f64 {
+    let d = 2.0 * std::f64::consts::PI * c;
+    if d < 1e-2 {
+        return d * d / 240f64.sqrt();
+    }
+    (0.5 * (5.0 / 3.0 + d.cos() / 3.0 - 4.0 * (1.0 - d.cos()) / (d * d))).max(0.0).sqrt()
+}
+
+/// The nearest resonance with `q ∈ {1, 2}` of cadence `c` (gyro `interval` seconds).
+pub fn beat(c: f64, interval: f64) -> Beat {
+    let p2 = (2.0 * c).round().max(1.0);
+    let (p, q) = if p2 % 2.0 == 0.0 { (p2 / 2.0, 1.0) } else { (p2, 2.0) };
+    let detuning = c - p / q;
+    let beat_period = if detuning == 0.0 { f64::INFINITY } else { interval / (q * detuning.abs()) };
+    Beat { p: p as u64, q: q as u64, detuning, beat_period }
+}
+
+/// The paper's configuration with the gyro of `case`.
+struct Setup {
+    motion: SingleAxisOscillation<f64, Sinusoid<f64>>,
+    gyro: Gyro3<f64>,
+    trackers: [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2],
+    /// Index of each tracker's perturbed focal-plane axis.
+    perturbed: [usize; 2],
+    exposures: u64,
+}
+
+fn setup(case: &Case) -> Result<Setup, String> {
+    let e = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
+    let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0)
+        .map_err(|e| e.to_string())?;
+    let base = UnitQuaternion::identity();
+    let axis = Vector3::x_axis();
+    let motion = SingleAxisOscillation::new(base, axis.into_inner(), vibration).map_err(e)?;
+    let nominal = case.nominal * vibration.period();
+    let schedule = match case.timing {
+        Timing::Exact => Schedule::new(0.0, nominal),
+        Timing::Clock => Schedule::on_clock(0.0, nominal, CLOCK),
+    }
+    .map_err(|e| format!("gyro schedule: {e}"))?;
+    let gyro = Gyro3::ideal(schedule, 0.0).map_err(e)?;
+    let stars = Schedule::new(0.0, STAR_INTERVAL).map_err(|e| e.to_string())?;
+    let trackers = paper_trackers(&base, &axis.into_inner(), stars, 8.0 * DEG, 3.0 * DEG).map_err(e)?;
+    let perturbed = trackers.each_ref().map(|t| {
+        let g = t.focal_plane_motion(&axis);
+        if g.x.abs() > g.y.abs() {
+            0
+        } else {
+            1
+        }
+    });
+    let exposures = (SPAN / STAR_INTERVAL).round() as u64;
+    Ok(Setup { motion, gyro, trackers, perturbed, exposures })
+}
+
+/// Perturbed-axis and off-axis statistics from per-tracker `[x, y]` summaries.
+fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Result1, String> {
+    let mut r = Result1::default();
+    for (s, &p) in summaries.iter().zip(perturbed) {
+        let on = s[p].std().ok_or("no residual")?;
+        let off = s[1 - p].std().ok_or("no residual")?;
+        r.perturbed += on / AMPLITUDE_ARCSEC / summaries.len() as f64;
+        r.offaxis = r.offaxis.max(off / on);
+        r.count = s[p].count();
+    }
+    Ok(r)
+}
+
+fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
+    let mut out = [[Summary::new(); 2]; 2];
+    for r in residuals {
+        if let Some(s) = out.get_mut(r.tracker) {
+            s[0].push(r.x_arcsec);
+            s[1].push(r.y_arcsec);
+        }
+    }
+    out
+}
+
+/// Simulates one point; with `keep`, also returns the BLS and EKF residuals.
+#[allow(clippy::type_complexity)]
+fn simulate(
+    case: &Case,
+    keep: bool,
+) -> Result<(Point, Option<(Vec<StarResidual<f64>>, Vec<StarResidual<f64>>)>), String> {
+    let s = setup(case)?;
+    let period = s.motion.vibration().period();
+    let interval = s.gyro.schedule().interval();
+    let cadence = interval / period;
+    let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+    let noise = estimate3::measurement_noise(0.0)?;
+    let bls = estimate3::residuals(Kind::Bls, &data, Propagation::Interpolate, noise)?;
+    let ekf = estimate3::residuals(Kind::Ekf, &data, Propagation::Interpolate, noise)?;
+    let mut none = [[Summary::new(); 2]; 2];
+    for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
+        let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);
+        let stats = star_residuals(&s.motion, t, est, Span::first(s.exposures)).map_err(|e| e.to_string())?;
+        *n = stats.summary().focal_plane;
+    }
+    let point = Point {
+        case: *case,
+        cadence,
+        interval,
+        beat: beat(cadence, interval),
+        bls: result(&summaries(&bls), &s.perturbed)?,
+        ekf: result(&summaries(&ekf), &s.perturbed)?,
+        none: result(&none, &s.perturbed)?,
+    };
+    Ok((point, keep.then_some((bls, ekf))))
+}
+
+/// Simulates every case, spread over the available cores, in the order given.
+fn sweep(cases: &[Case]) -> Result<Vec<Point>, String> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let chunk = cases.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = cases
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || {
+                    part.iter().map(|c| simulate(c, false).map(|r| r.0)).collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .collect();
+        let mut out = Vec::with_capacity(cases.len());
+        for h in handles {
+            out.extend(h.join().map_err(|_| "a simulation thread panicked".to_string())??);
+        }
+        Ok(out)
+    })
+}
+
+/// The set-2 factors: 0.1 … 1 step 0.1 and 1.5 … 10 step 0.5 (computed from integers, so 0.5
+/// is exactly 0.5).
+pub fn set2() -> Vec<f64> {
+    (1..=10).map(|k| k as f64 / 10.0).chain((3..=20).map(|k| k as f64 / 2.0)).collect()
+}
+
+/// All cases: set 1, then set 2 on the clock, then set 2 exact.
+pub fn cases() -> Vec<Case> {
+    let n = SET1_POINTS;
+    let set1 = (0..n).map(|i| Case {
+        set: "set1",
+        nominal: 10f64.powf(-1.0 + 2.0 * i as f64 / (n - 1) as f64),
+        timing: Timing::Exact,
+    });
+    let clock = set2().into_iter().map(|c| Case { set: "set2-clock", nominal: c, timing: Timing::Clock });
+    let exact = set2().into_iter().map(|c| Case { set: "set2-exact", nominal: c, timing: Timing::Exact });
+    set1.chain(clock).chain(exact).collect()
+}
+
+/// Residual std per window of [`WINDOW`] seconds on the perturbed axis, mean over trackers, in
+/// units of the amplitude: `(window centre, std)`.
+fn windows(residuals: &[StarResidual<f64>], perturbed: &[usize; 2]) -> Vec<(f64, f64)> {
+    let mut bins: std::collections::BTreeMap<i64, [Summary<f64>; 2]> = Default::default();
+    for r in residuals {
+        let k = (r.time.value() / WINDOW).floor() as i64;
+        let v = if perturbed[r.tracker] == 0 { r.x_arcsec } else { r.y_arcsec };
+        bins.entry(k).or_insert([Summary::new(); 2])[r.tracker].push(v);
+    }
+    bins.into_iter()
+        .filter_map(|(k, s)| {
+            let a = s[0].std()?;
+            let b = s[1].std()?;
+            // Only full windows.
+            (s[0].count() as f64 >= 0.9 * 5.0 * WINDOW / STAR_INTERVAL)
+                .then(|| ((k as f64 + 0.5) * WINDOW, 0.5 * (a + b) / AMPLITUDE_ARCSEC))
+        })
+        .collect()
+}
+
+/// The 1-D prediction at an exact q = 2 resonance for the gyro phase φ (docs/theory.md, common
+/// facts): `E[p²] = ½ + sin²φ (1/3 − 8/Δ²)`, mean 0; with the near-resonant phase drifting as
+/// `φ(t) = 2π (c − p/2) t / interval` from φ = 0 at t = 0.
+fn resonant_q2_std(c: f64, interval: f64, p: f64, t: f64) -> f64 {
+    let d = 2.0 * std::f64::consts::PI * c;
+    let phi = 2.0 * std::f64::consts::PI * (c - p / 2.0) * t / interval;
+    (0.5 + phi.sin().powi(2) * (1.0 / 3.0 - 8.0 / (d * d))).max(0.0).sqrt()
+}
+
+/// Makes `figure9.csv/svg`, `figure10.csv/svg` and `figure10_windows.csv/svg`, prints tables.
+pub fn run(options: &Options) -> Result<(), String> {
+    let all = cases();
+    let points = sweep(&all)?;
+
+    let mut table = plot::Table::new(&[
+        "set",
+        "nominal_cadence",
+        "rate_cadence",
+        "gyro_interval_s",
+        "resonance_p",
+        "resonance_q",
+        "detuning",
+        "beat_period_s",
+        "analytic_std",
+        "bls_std",
+        "ekf_std",
+        "none_std",
+        "bls_offaxis_ratio",
+        "ekf_offaxis_ratio",
+        "bls_count",
+        "ekf_count",
+    ]);
+    for p in &points {
+        table.push(vec![
+            p.case.set.to_string(),
+            plot::num(p.case.nominal),
+            plot::num(p.cadence),
+            plot::num(p.interval),
+            p.beat.p.to_string(),
+            p.beat.q.to_string(),
+            plot::num(p.beat.detuning),
+            plot::num(p.beat.beat_period),
+            plot::num(incommensurate_interpolation_std(p.cadence)),
+            plot::num(p.bls.perturbed),
+            plot::num(p.ekf.perturbed),
+            plot::num(p.none.perturbed),
+            plot::num(p.bls.offaxis),
+            plot::num(p.ekf.offaxis),
+            p.bls.count.to_string(),
+            p.ekf.count.to_string(),
+        ])?;
+    }
+    // One table holds both figures' numbers; each figure gets its own copy under its name.
+    table.write_csv(&options.out.join("figure9.csv"))?;
+    table.write_csv(&options.out.join("figure10.csv"))?;
+
+    let analytic: Vec<(f64, f64)> = (0..=400)
+        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 400.0))
+        .map(|c| (c, incommensurate_interpolation_std(c)))
+        .collect();
+    for (fig, name, pick) in [
+        (
+            "figure9",
+            "Figure 9: BLS (attitude + bias), interpolated rates",
+            (|p: &Point| p.bls.perturbed) as fn(&Point) -> f64,
+        ),
+        ("figure10", "Figure 10: EKF, interpolated rates, first 200 s omitted", |p: &Point| p.ekf.perturbed),
+    ] {
+        let of = |set: &str| -> Vec<(f64, f64)> {
+            points.iter().filter(|p| p.case.set == set).map(|p| (p.cadence, pick(p))).collect()
+        };
+        plot::LinePlot::new(
+            format!("{name}; 15″ at π/3 Hz, 2 trackers × 5 stars every 2 s, 3 h"),
+            "rate cadence c = gyro interval / vibration period",
+            "residual std on the perturbed axis / amplitude",
+        )
+        .log_x()
+        .x_range(0.1, 10.0)
+        .y_range(0.0, 1.2)
+        .series(plot::Series::line("1-D analytic, interpolation (incommensurate)", analytic.clone()))
+        .series(plot::Series::points("set 1: log-spaced cadences", of("set1")))
+        .series(plot::Series::open_points("set 2 on a 1 ms clock (near resonance)", of("set2-clock")))
+        .series(plot::Series::points("set 2 exact (c = k/10, k/2; gyro phase 0)", of("set2-exact")))
+        .write_svg(&options.out.join(format!("{fig}.svg")))?;
+    }
+
+    print_tables(&points);
+    windowed(options)?;
+    println!(
+        "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv/svg in {}",
+        options.out.display()
+    );
+    Ok(())
+}
+
+fn print_tables(points: &[Point]) {
+    println!(
+        "Figures 9 and 10 — perturbed-axis residual std / amplitude ({} cadences, 3 h, 54 000 star \
+         observations each; BLS post-fit, EKF pre-update after 200 s, none = gyro-propagated from truth)",
+        points.len()
+    );
+    let dev = |pick: fn(&Point) -> f64, set: &str| -> (f64, f64) {
+        let d: Vec<f64> = points
+            .iter()
+            .filter(|p| p.case.set == set)
+            .map(|p| (pick(p) / incommensurate_interpolation_std(p.cadence) - 1.0).abs())
+            .collect();
+        let max = d.iter().copied().fold(0.0, f64::max);
+        let mut s = d.clone();
+        s.sort_by(f64::total_cmp);
+        (s[s.len() / 2], max)
+    };
+    for set in ["set1", "set2-clock", "set2-exact"] {
+        let (bm, bx) = dev(|p| p.bls.perturbed, set);
+        let (em, ex) = dev(|p| p.ekf.perturbed, set);
+        println!(
+            "  {set:<11} |std/analytic − 1|: BLS median {bm:.4} max {bx:.4}; EKF median {em:.4} max {ex:.4}"
+        );
+    }
+    println!(
+        "{:>11} {:>8} {:>10} {:>5} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
+        "set",
+        "c_nom",
+        "c",
+        "p/q",
+        "detuning",
+        "beat_s",
+        "analytic",
+        "BLS",
+        "EKF",
+        "none",
+        "BLS_off",
+        "EKF_off"
+    );
+    for p in points.iter().filter(|p| p.case.set != "set1") {
+        println!(
+            "{:>11} {:>8.2} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
+            p.case.set,
+            p.case.nominal,
+            p.cadence,
+            format!("{}/{}", p.beat.p, p.beat.q),
+            p.beat.detuning,
+            p.beat.beat_period,
+            incommensurate_interpolation_std(p.cadence),
+            p.bls.perturbed,
+            p.ekf.perturbed,
+            p.none.perturbed,
+            p.bls.offaxis,
+            p.ekf.offaxis
+        );
+    }
+    let off: Vec<f64> = points.iter().flat_map(|p| [p.bls.offaxis, p.ekf.offaxis, p.none.offaxis]).collect();
+    println!(
+        "  off-axis std / perturbed std over all points and estimators: {:.2e} … {:.2e}",
+        off.iter().copied().fold(f64::INFINITY, f64::min),
+        off.iter().copied().fold(0.0, f64::max)
+    );
+}
+
+/// The windowed statistics at c = 0.5 on the clock (observation 3).
+fn windowed(options: &Options) -> Result<(), String> {
+    let case = Case { set: "set2-clock", nominal: 0.5, timing: Timing::Clock };
+    let (point, kept) = simulate(&case, true)?;
+    let (bls, ekf) = kept.expect("residuals kept on request");
+    let s = setup(&case)?;
+    let wb = windows(&bls, &s.perturbed);
+    let we = windows(&ekf, &s.perturbed);
+    let predicted: Vec<(f64, f64)> = (0..=1080)
+        .map(|i| 10.0 * i as f64)
+        .map(|t| (t, resonant_q2_std(point.cadence, point.interval, point.beat.p as f64, t)))
+        .collect();
+    let mut table = plot::Table::new(&["window_centre_s", "bls_std", "ekf_std", "resonant_1d_std"]);
+    for (b, e) in wb.iter().zip(&we).filter(|(b, e)| b.0 == e.0) {
+        let pred = resonant_q2_std(point.cadence, point.interval, point.beat.p as f64, b.0);
+        table.push(vec![plot::num(b.0), plot::num(b.1), plot::num(e.1), plot::num(pred)])?;
+    }
+    table.write_csv(&options.out.join("figure10_windows.csv"))?;
+    plot::LinePlot::new(
+        format!(
+            "Residual std in {WINDOW:.0} s windows, c = {:.6} (0.5 on a 1 ms clock), beat {:.0} s",
+            point.cadence, point.beat.beat_period
+        ),
+        "time, s",
+        "perturbed-axis residual std / amplitude",
+    )
+    .x_range(0.0, SPAN)
+    .y_range(0.0, 1.0)
+    .series(plot::Series::line("1-D exact-resonance std at the drifting phase", predicted))
+    .series(plot::Series::points("BLS (post-fit)", wb.clone()))
+    .series(plot::Series::open_points("EKF (pre-update)", we.clone()))
+    .write_svg(&options.out.join("figure10_windows.svg"))?;
+
+    let spread = |w: &[(f64, f64)]| {
+        let s: Summary<f64> = w.iter().map(|x| x.1).collect();
+        (s.min().unwrap_or(f64::NAN), s.max().unwrap_or(f64::NAN), s.std().unwrap_or(f64::NAN))
+    };
+    let (bmin, bmax, bstd) = spread(&wb);
+    let (emin, emax, estd) = spread(&we);
+    println!(
+        "  c = 0.5 on the 1 ms clock ({WINDOW:.0} s windows, beat {:.0} s): BLS windows {bmin:.3} … {bmax:.3} \
+         (std {bstd:.3}), EKF windows {emin:.3} … {emax:.3} (std {estd:.3}); whole span BLS {:.4}, EKF {:.4}",
+        point.beat.beat_period, point.bls.perturbed, point.ekf.perturbed
+    );
+    Ok(())
+}
