@@ -17,8 +17,11 @@
 //!
 //! Every point is classified against the resonances p/q, q ∈ {1, 2} (the only ones that change
 //! the pseudonoise's first two moments): detuning and beat period `interval / (q·|c − p/q|)`.
-//! At c = 0.5 on the clock the residuals are also summarised in [`WINDOW`]-second windows for
-//! BLS and EKF (the paper's third observation), written to `figure10_windows.csv/svg`.
+//! At c = 1 and c = 0.5 on the clock the residuals are also summarised in [`WINDOW`]-second
+//! windows for BLS and EKF (the paper's third observation), written to `figure10_windows.csv`,
+//! `figure10_windows_c1.svg` and `figure10_windows_c05.svg`; a detuning scan next to c = 1 and
+//! c = 0.5 (set `detuning-scan` in the CSV) shows over which band of beat periods each estimator
+//! sees a resonance.
 
 #[path = "../common/estimate3.rs"]
 mod estimate3;
@@ -89,6 +92,9 @@ pub struct Beat {
     pub detuning: f64,
     /// `interval / (q |c − p/q|)`, seconds; infinite at zero detuning.
     pub beat_period: f64,
+    /// `exact` when the effective phase drifts by less than 1 % of its cycle over the 3-hour
+    /// span, `near` when it drifts by at most 1 % of its cycle per sample, `none` otherwise.
+    pub verdict: &'static str,
 }
 
 /// One simulated point.
@@ -127,7 +133,15 @@ pub fn beat(c: f64, interval: f64) -> Beat {
     let (p, q) = if p2 % 2.0 == 0.0 { (p2 / 2.0, 1.0) } else { (p2, 2.0) };
     let detuning = c - p / q;
     let beat_period = if detuning == 0.0 { f64::INFINITY } else { interval / (q * detuning.abs()) };
-    Beat { p: p as u64, q: q as u64, detuning, beat_period }
+    // Drift per sample as a fraction of the effective phase's cycle 2π/q: q·|c − p/q|.
+    let verdict = if SPAN / beat_period < 0.01 {
+        "exact"
+    } else if q * detuning.abs() <= 0.01 {
+        "near"
+    } else {
+        "none"
+    };
+    Beat { p: p as u64, q: q as u64, detuning, beat_period, verdict }
 }
 
 /// The paper's configuration with the gyro of `case`.
@@ -261,39 +275,77 @@ pub fn cases() -> Vec<Case> {
     });
     let clock = set2().into_iter().map(|c| Case { set: "set2-clock", nominal: c, timing: Timing::Clock });
     let exact = set2().into_iter().map(|c| Case { set: "set2-exact", nominal: c, timing: Timing::Exact });
-    set1.chain(clock).chain(exact).collect()
+    let scan = DETUNINGS.iter().flat_map(|&d| {
+        [1.0, 0.5].map(|c| Case { set: "detuning-scan", nominal: c + d, timing: Timing::Exact })
+    });
+    set1.chain(clock).chain(exact).chain(scan).collect()
 }
 
-/// Residual std per window of [`WINDOW`] seconds on the perturbed axis, mean over trackers, in
-/// units of the amplitude: `(window centre, std)`.
-fn windows(residuals: &[StarResidual<f64>], perturbed: &[usize; 2]) -> Vec<(f64, f64)> {
+/// Detunings of the scan next to the resonances c = 1 (q = 1) and c = 0.5 (q = 2): beat periods
+/// from about a day down to about a minute (not drawn in Figures 9 and 10).
+pub const DETUNINGS: [f64; 6] = [1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2];
+
+/// Per window of [`WINDOW`] seconds: `(window centre, RMS, std)` of the perturbed-axis
+/// residuals, mean over the two trackers, in units of the amplitude. Only full windows.
+fn windows(residuals: &[StarResidual<f64>], perturbed: &[usize; 2]) -> Vec<(f64, f64, f64)> {
     let mut bins: std::collections::BTreeMap<i64, [Summary<f64>; 2]> = Default::default();
     for r in residuals {
         let k = (r.time.value() / WINDOW).floor() as i64;
         let v = if perturbed[r.tracker] == 0 { r.x_arcsec } else { r.y_arcsec };
         bins.entry(k).or_insert([Summary::new(); 2])[r.tracker].push(v);
     }
+    let full = 0.9 * 5.0 * WINDOW / STAR_INTERVAL;
     bins.into_iter()
+        .filter(|(_, s)| s.iter().all(|s| s.count() as f64 >= full))
         .filter_map(|(k, s)| {
-            let a = s[0].std()?;
-            let b = s[1].std()?;
-            // Only full windows.
-            (s[0].count() as f64 >= 0.9 * 5.0 * WINDOW / STAR_INTERVAL)
-                .then(|| ((k as f64 + 0.5) * WINDOW, 0.5 * (a + b) / AMPLITUDE_ARCSEC))
+            let rms = 0.5 * (s[0].rms()? + s[1].rms()?) / AMPLITUDE_ARCSEC;
+            let std = 0.5 * (s[0].std()? + s[1].std()?) / AMPLITUDE_ARCSEC;
+            Some(((k as f64 + 0.5) * WINDOW, rms, std))
         })
         .collect()
 }
 
-/// The 1-D prediction at an exact q = 2 resonance for the gyro phase φ (docs/theory.md, common
-/// facts): `E[p²] = ½ + sin²φ (1/3 − 8/Δ²)`, mean 0; with the near-resonant phase drifting as
-/// `φ(t) = 2π (c − p/2) t / interval` from φ = 0 at t = 0.
-fn resonant_q2_std(c: f64, interval: f64, p: f64, t: f64) -> f64 {
-    let d = 2.0 * std::f64::consts::PI * c;
-    let phi = 2.0 * std::f64::consts::PI * (c - p / 2.0) * t / interval;
-    (0.5 + phi.sin().powi(2) * (1.0 / 3.0 - 8.0 / (d * d))).max(0.0).sqrt()
+/// The 1-D model at an exact resonance p/q, q ∈ {1, 2}, for the gyro phase φ (docs/theory.md):
+/// `(RMS, std)` about zero and about the mean. q = 1: mean −sin φ, std 1/√2, RMS √(½ + sin²φ);
+/// q = 2 (interpolation): mean 0, RMS = std = √(½ + sin²φ (1/3 − 8/Δ²)), Δ = 2πc. At a near
+/// resonance the phase drifts as `φ(t) = 2π (c − p/q) t / interval` (φ = 0 at t = 0 here).
+fn resonant_1d(c: f64, interval: f64, b: &Beat, t: f64) -> (f64, f64) {
+    let phi = 2.0 * std::f64::consts::PI * b.detuning * t / interval;
+    let s2 = phi.sin().powi(2);
+    if b.q == 1 {
+        ((0.5 + s2).sqrt(), 0.5f64.sqrt())
+    } else {
+        let d = 2.0 * std::f64::consts::PI * c;
+        let v = (0.5 + s2 * (1.0 / 3.0 - 8.0 / (d * d))).max(0.0).sqrt();
+        (v, v)
+    }
 }
 
-/// Makes `figure9.csv/svg`, `figure10.csv/svg` and `figure10_windows.csv/svg`, prints tables.
+/// The EKF's attitude time constant about body x, measured from its covariance at the end of
+/// the run: for an attitude driven by angle random walk σ_v (rad/√s) and observed at a rate of
+/// ρ scalar measurements of variance σ_m² per second, the steady state of the Riccati equation
+/// `Ṗ = σ_v² − P² ρ/σ_m²` is `P = σ_v σ_m/√ρ`, the gain `K = P ρ/σ_m²`, and the filter forgets
+/// with the time constant `τ = 1/K = P/σ_v²`.
+fn ekf_time_constant(case: &Case) -> Result<f64, String> {
+    let s = setup(case)?;
+    let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+    let f = estimate3::ekf(estimate3::measurement_noise(0.0)?);
+    let problem = pseudonoise::estimation::Problem::new(
+        &data.gyro,
+        &data.observations,
+        &data.alignments,
+        Propagation::Interpolate,
+    )
+    .and_then(|p| p.with_gyro_epoch(data.gyro_epoch))
+    .map_err(|e| e.to_string())?;
+    let out = f
+        .run(&problem, estimate3::perturbed_start(&data.truth_at_start), Vector3::zeros())
+        .map_err(|e| e.to_string())?;
+    let arw = f.process_noise().angle_random_walk();
+    Ok(out.last().covariance[(0, 0)] / (arw * arw))
+}
+
+/// Makes `figure9.csv/svg`, `figure10.csv/svg` and the windowed files, prints tables.
 pub fn run(options: &Options) -> Result<(), String> {
     let all = cases();
     let points = sweep(&all)?;
@@ -307,6 +359,7 @@ pub fn run(options: &Options) -> Result<(), String> {
         "resonance_q",
         "detuning",
         "beat_period_s",
+        "verdict_3h",
         "analytic_std",
         "bls_std",
         "ekf_std",
@@ -326,6 +379,7 @@ pub fn run(options: &Options) -> Result<(), String> {
             p.beat.q.to_string(),
             plot::num(p.beat.detuning),
             plot::num(p.beat.beat_period),
+            p.beat.verdict.to_string(),
             plot::num(incommensurate_interpolation_std(p.cadence)),
             plot::num(p.bls.perturbed),
             plot::num(p.ekf.perturbed),
@@ -373,7 +427,8 @@ pub fn run(options: &Options) -> Result<(), String> {
     print_tables(&points);
     windowed(options)?;
     println!(
-        "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv/svg in {}",
+        "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv, figure10_windows_c1.svg, \
+         figure10_windows_c05.svg in {}",
         options.out.display()
     );
     Ok(())
@@ -396,7 +451,7 @@ fn print_tables(points: &[Point]) {
         s.sort_by(f64::total_cmp);
         (s[s.len() / 2], max)
     };
-    for set in ["set1", "set2-clock", "set2-exact"] {
+    for set in ["set1", "set2-clock", "set2-exact", "detuning-scan"] {
         let (bm, bx) = dev(|p| p.bls.perturbed, set);
         let (em, ex) = dev(|p| p.ekf.perturbed, set);
         println!(
@@ -418,15 +473,21 @@ fn print_tables(points: &[Point]) {
         "BLS_off",
         "EKF_off"
     );
-    for p in points.iter().filter(|p| p.case.set != "set1") {
+    let listed = |p: &&Point| {
+        p.case.set != "set1"
+            || (p.bls.perturbed / incommensurate_interpolation_std(p.cadence) - 1.0).abs() > 0.02
+    };
+    println!("  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
+    for p in points.iter().filter(listed) {
         println!(
-            "{:>11} {:>8.2} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
+            "{:>13} {:>8.5} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>6} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
             p.case.set,
             p.case.nominal,
             p.cadence,
             format!("{}/{}", p.beat.p, p.beat.q),
             p.beat.detuning,
             p.beat.beat_period,
+            p.beat.verdict,
             incommensurate_interpolation_std(p.cadence),
             p.bls.perturbed,
             p.ekf.perturbed,
@@ -443,49 +504,81 @@ fn print_tables(points: &[Point]) {
     );
 }
 
-/// The windowed statistics at c = 0.5 on the clock (observation 3).
+/// The windowed statistics at c = 1 and c = 0.5 on the 1 ms clock (observation 3).
 fn windowed(options: &Options) -> Result<(), String> {
-    let case = Case { set: "set2-clock", nominal: 0.5, timing: Timing::Clock };
-    let (point, kept) = simulate(&case, true)?;
-    let (bls, ekf) = kept.expect("residuals kept on request");
-    let s = setup(&case)?;
-    let wb = windows(&bls, &s.perturbed);
-    let we = windows(&ekf, &s.perturbed);
-    let predicted: Vec<(f64, f64)> = (0..=1080)
-        .map(|i| 10.0 * i as f64)
-        .map(|t| (t, resonant_q2_std(point.cadence, point.interval, point.beat.p as f64, t)))
-        .collect();
-    let mut table = plot::Table::new(&["window_centre_s", "bls_std", "ekf_std", "resonant_1d_std"]);
-    for (b, e) in wb.iter().zip(&we).filter(|(b, e)| b.0 == e.0) {
-        let pred = resonant_q2_std(point.cadence, point.interval, point.beat.p as f64, b.0);
-        table.push(vec![plot::num(b.0), plot::num(b.1), plot::num(e.1), plot::num(pred)])?;
+    let mut table = plot::Table::new(&[
+        "nominal_cadence",
+        "window_centre_s",
+        "bls_rms",
+        "ekf_rms",
+        "bls_std",
+        "ekf_std",
+        "resonant_1d_rms",
+        "resonant_1d_std",
+    ]);
+    for nominal in [1.0, 0.5] {
+        let case = Case { set: "set2-clock", nominal, timing: Timing::Clock };
+        let (point, kept) = simulate(&case, true)?;
+        let (bls, ekf) = kept.expect("residuals kept on request");
+        let s = setup(&case)?;
+        let (c, i, b) = (point.cadence, point.interval, point.beat);
+        let wb = windows(&bls, &s.perturbed);
+        let we = windows(&ekf, &s.perturbed);
+        for (x, y) in wb.iter().zip(&we).filter(|(x, y)| x.0 == y.0) {
+            let (rms, std) = resonant_1d(c, i, &b, x.0);
+            table.push(vec![
+                plot::num(nominal),
+                plot::num(x.0),
+                plot::num(x.1),
+                plot::num(y.1),
+                plot::num(x.2),
+                plot::num(y.2),
+                plot::num(rms),
+                plot::num(std),
+            ])?;
+        }
+        let curve = |pick: fn((f64, f64)) -> f64| -> Vec<(f64, f64)> {
+            (0..=1080).map(|k| 10.0 * k as f64).map(|t| (t, pick(resonant_1d(c, i, &b, t)))).collect()
+        };
+        let tag = if nominal == 1.0 { "c1" } else { "c05" };
+        let (what, pick_w, pick_1d): (&str, fn(&(f64, f64, f64)) -> f64, fn((f64, f64)) -> f64) =
+            if b.q == 1 { ("RMS about zero", |w| w.1, |r| r.0) } else { ("std", |w| w.2, |r| r.1) };
+        let mut fig = plot::LinePlot::new(
+            format!(
+                "Residual {what} in {WINDOW:.0} s windows, c = {c:.7} ({nominal} on a 1 ms clock), beat {:.0} s",
+                b.beat_period
+            ),
+            "time, s",
+            format!("perturbed-axis residual {what} / amplitude"),
+        )
+        .x_range(0.0, SPAN)
+        .y_range(0.0, 1.3)
+        .series(plot::Series::line("1-D resonance at the drifting phase, no estimator", curve(pick_1d)));
+        if b.q == 1 {
+            fig = fig.series(plot::Series::line("1-D resonance, mean removed (1/√2)", curve(|r| r.1)));
+        }
+        fig.series(plot::Series::points("BLS (post-fit)", wb.iter().map(|w| (w.0, pick_w(w))).collect()))
+            .series(plot::Series::open_points(
+                "EKF (pre-update)",
+                we.iter().map(|w| (w.0, pick_w(w))).collect(),
+            ))
+            .write_svg(&options.out.join(format!("figure10_windows_{tag}.svg")))?;
+
+        let spread = |w: &[(f64, f64, f64)]| {
+            let s: Summary<f64> = w.iter().map(pick_w).collect();
+            (s.min().unwrap_or(f64::NAN), s.max().unwrap_or(f64::NAN), s.std().unwrap_or(f64::NAN))
+        };
+        let (bmin, bmax, bstd) = spread(&wb);
+        let (emin, emax, estd) = spread(&we);
+        println!(
+            "  c = {c:.7} ({nominal} on the 1 ms clock), {what} in {WINDOW:.0} s windows, beat {:.0} s: \
+             BLS {bmin:.3} … {bmax:.3} (spread {bstd:.3}), EKF {emin:.3} … {emax:.3} (spread {estd:.3}); \
+             whole span BLS {:.4}, EKF {:.4}",
+            b.beat_period, point.bls.perturbed, point.ekf.perturbed
+        );
     }
     table.write_csv(&options.out.join("figure10_windows.csv"))?;
-    plot::LinePlot::new(
-        format!(
-            "Residual std in {WINDOW:.0} s windows, c = {:.6} (0.5 on a 1 ms clock), beat {:.0} s",
-            point.cadence, point.beat.beat_period
-        ),
-        "time, s",
-        "perturbed-axis residual std / amplitude",
-    )
-    .x_range(0.0, SPAN)
-    .y_range(0.0, 1.0)
-    .series(plot::Series::line("1-D exact-resonance std at the drifting phase", predicted))
-    .series(plot::Series::points("BLS (post-fit)", wb.clone()))
-    .series(plot::Series::open_points("EKF (pre-update)", we.clone()))
-    .write_svg(&options.out.join("figure10_windows.svg"))?;
-
-    let spread = |w: &[(f64, f64)]| {
-        let s: Summary<f64> = w.iter().map(|x| x.1).collect();
-        (s.min().unwrap_or(f64::NAN), s.max().unwrap_or(f64::NAN), s.std().unwrap_or(f64::NAN))
-    };
-    let (bmin, bmax, bstd) = spread(&wb);
-    let (emin, emax, estd) = spread(&we);
-    println!(
-        "  c = 0.5 on the 1 ms clock ({WINDOW:.0} s windows, beat {:.0} s): BLS windows {bmin:.3} … {bmax:.3} \
-         (std {bstd:.3}), EKF windows {emin:.3} … {emax:.3} (std {estd:.3}); whole span BLS {:.4}, EKF {:.4}",
-        point.beat.beat_period, point.bls.perturbed, point.ekf.perturbed
-    );
+    let tau = ekf_time_constant(&Case { set: "set2-clock", nominal: 0.5, timing: Timing::Clock })?;
+    println!("  EKF attitude time constant about body x (P_xx / σ_v² at the end of the run): {tau:.2} s");
     Ok(())
 }
