@@ -33,6 +33,7 @@ use pseudonoise::estimation::StarResidual;
 use pseudonoise::three_axis::{
     paper_trackers, star_residuals, Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker,
 };
+use pseudonoise::analytic::{self, Verdict, Window};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Summary};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -81,22 +82,6 @@ pub struct Result1 {
     pub count: u64,
 }
 
-/// The nearest resonance p/q with q ∈ {1, 2} and the beat period (1-D model, docs/theory.md).
-#[derive(Clone, Copy, Debug)]
-pub struct Beat {
-    /// Numerator and denominator of the nearest resonance.
-    pub p: u64,
-    /// Denominator, 1 or 2.
-    pub q: u64,
-    /// `c − p/q`.
-    pub detuning: f64,
-    /// `interval / (q |c − p/q|)`, seconds; infinite at zero detuning.
-    pub beat_period: f64,
-    /// `exact` when the effective phase drifts by less than 1 % of its cycle over the 3-hour
-    /// span, `near` when it drifts by at most 1 % of its cycle per sample, `none` otherwise.
-    pub verdict: &'static str,
-}
-
 /// One simulated point.
 #[derive(Clone, Copy, Debug)]
 pub struct Point {
@@ -117,31 +102,35 @@ pub struct Point {
 }
 
 /// The 1-D closed form of the pseudonoise std for interpolated rates and incommensurate
-/// cadences, `√(½[5/3 + (1/3)cos Δ − 4(1 − cos Δ)/Δ²])`, `Δ = 2πc` (docs/theory.md), with the
-/// series `Δ²/√240` below Δ = 1e-2 where the closed form cancels.
-pub fn incommensurate_interpolation_std(c: f64) -> f64 {
-    let d = 2.0 * std::f64::consts::PI * c;
-    if d < 1e-2 {
-        return d * d / 240f64.sqrt();
-    }
-    (0.5 * (5.0 / 3.0 + d.cos() / 3.0 - 4.0 * (1.0 - d.cos()) / (d * d))).max(0.0).sqrt()
+/// cadences (`analytic::incommensurate_std`, docs/theory.md), in units of the amplitude.
+pub fn analytic_std(c: f64) -> f64 {
+    analytic::incommensurate_std(c, Propagation::Interpolate).expect("cadences here are positive and finite")
 }
 
-/// The nearest resonance with `q ∈ {1, 2}` of cadence `c` (gyro `interval` seconds).
-pub fn beat(c: f64, interval: f64) -> Beat {
-    let p2 = (2.0 * c).round().max(1.0);
-    let (p, q) = if p2 % 2.0 == 0.0 { (p2 / 2.0, 1.0) } else { (p2, 2.0) };
-    let detuning = c - p / q;
-    let beat_period = if detuning == 0.0 { f64::INFINITY } else { interval / (q * detuning.abs()) };
-    // Drift per sample as a fraction of the effective phase's cycle 2π/q: q·|c − p/q|.
-    let verdict = if SPAN / beat_period < 0.01 {
-        "exact"
-    } else if q * detuning.abs() <= 0.01 {
-        "near"
-    } else {
-        "none"
-    };
-    Beat { p: p as u64, q: q as u64, detuning, beat_period, verdict }
+/// The resonance classification of a point over the 3-hour span (`analytic::classify_schedule`).
+#[derive(Clone, Copy, Debug)]
+pub struct Beat {
+    /// Numerator of the nearest resonance p/q with q ∈ {1, 2}.
+    pub p: u64,
+    /// Its denominator.
+    pub q: u64,
+    /// `c − p/q`.
+    pub detuning: f64,
+    /// `interval / (q |c − p/q|)`, seconds; infinite at zero detuning.
+    pub beat_period: f64,
+    /// The classifier's verdict for the 3-hour span.
+    pub verdict: Verdict,
+}
+
+fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
+    let r = analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
+    Ok(Beat {
+        p: r.nearest().p,
+        q: r.nearest().q,
+        detuning: r.detuning(),
+        beat_period: r.beat_period().unwrap_or(f64::INFINITY),
+        verdict: r.verdict(),
+    })
 }
 
 /// The paper's configuration with the gyro of `case`.
@@ -230,7 +219,7 @@ fn simulate(
         case: *case,
         cadence,
         interval,
-        beat: beat(cadence, interval),
+        beat: beat(s.motion.vibration(), s.gyro.schedule())?,
         bls: result(&summaries(&bls), &s.perturbed)?,
         ekf: result(&summaries(&ekf), &s.perturbed)?,
         none: result(&none, &s.perturbed)?,
@@ -379,8 +368,8 @@ pub fn run(options: &Options) -> Result<(), String> {
             p.beat.q.to_string(),
             plot::num(p.beat.detuning),
             plot::num(p.beat.beat_period),
-            p.beat.verdict.to_string(),
-            plot::num(incommensurate_interpolation_std(p.cadence)),
+            format!("{:?}", p.beat.verdict).to_lowercase(),
+            plot::num(analytic_std(p.cadence)),
             plot::num(p.bls.perturbed),
             plot::num(p.ekf.perturbed),
             plot::num(p.none.perturbed),
@@ -396,7 +385,7 @@ pub fn run(options: &Options) -> Result<(), String> {
 
     let analytic: Vec<(f64, f64)> = (0..=400)
         .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 400.0))
-        .map(|c| (c, incommensurate_interpolation_std(c)))
+        .map(|c| (c, analytic_std(c)))
         .collect();
     for (fig, name, pick) in [
         (
@@ -444,7 +433,7 @@ fn print_tables(points: &[Point]) {
         let d: Vec<f64> = points
             .iter()
             .filter(|p| p.case.set == set)
-            .map(|p| (pick(p) / incommensurate_interpolation_std(p.cadence) - 1.0).abs())
+            .map(|p| (pick(p) / analytic_std(p.cadence) - 1.0).abs())
             .collect();
         let max = d.iter().copied().fold(0.0, f64::max);
         let mut s = d.clone();
@@ -475,7 +464,7 @@ fn print_tables(points: &[Point]) {
     );
     let listed = |p: &&Point| {
         p.case.set != "set1"
-            || (p.bls.perturbed / incommensurate_interpolation_std(p.cadence) - 1.0).abs() > 0.02
+            || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02
     };
     println!("  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
     for p in points.iter().filter(listed) {
@@ -487,8 +476,8 @@ fn print_tables(points: &[Point]) {
             format!("{}/{}", p.beat.p, p.beat.q),
             p.beat.detuning,
             p.beat.beat_period,
-            p.beat.verdict,
-            incommensurate_interpolation_std(p.cadence),
+            format!("{:?}", p.beat.verdict).to_lowercase(),
+            analytic_std(p.cadence),
             p.bls.perturbed,
             p.ekf.perturbed,
             p.none.perturbed,
