@@ -29,11 +29,11 @@ mod estimate3;
 use crate::{plot, Options};
 use estimate3::Kind;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::analytic::{self, Verdict, Window};
 use pseudonoise::estimation::StarResidual;
 use pseudonoise::three_axis::{
     paper_trackers, star_residuals, Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker,
 };
-use pseudonoise::analytic::{self, Verdict, Window};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Summary};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -123,7 +123,8 @@ pub struct Beat {
 }
 
 fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
-    let r = analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
+    let r =
+        analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
     Ok(Beat {
         p: r.nearest().p,
         q: r.nearest().q,
@@ -355,6 +356,7 @@ pub fn run(options: &Options) -> Result<(), String> {
         "none_std",
         "bls_offaxis_ratio",
         "ekf_offaxis_ratio",
+        "none_offaxis_ratio",
         "bls_count",
         "ekf_count",
     ]);
@@ -375,6 +377,7 @@ pub fn run(options: &Options) -> Result<(), String> {
             plot::num(p.none.perturbed),
             plot::num(p.bls.offaxis),
             plot::num(p.ekf.offaxis),
+            plot::num(p.none.offaxis),
             p.bls.count.to_string(),
             p.ekf.count.to_string(),
         ])?;
@@ -383,23 +386,21 @@ pub fn run(options: &Options) -> Result<(), String> {
     table.write_csv(&options.out.join("figure9.csv"))?;
     table.write_csv(&options.out.join("figure10.csv"))?;
 
-    let analytic: Vec<(f64, f64)> = (0..=400)
-        .map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 400.0))
-        .map(|c| (c, analytic_std(c)))
-        .collect();
+    let analytic: Vec<(f64, f64)> =
+        (0..=400).map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 400.0)).map(|c| (c, analytic_std(c))).collect();
     for (fig, name, pick) in [
         (
             "figure9",
             "Figure 9: BLS (attitude + bias), interpolated rates",
             (|p: &Point| p.bls.perturbed) as fn(&Point) -> f64,
         ),
-        ("figure10", "Figure 10: EKF, interpolated rates, first 200 s omitted", |p: &Point| p.ekf.perturbed),
+        ("figure10", "Figure 10: EKF, interpolated rates, after 200 s", |p: &Point| p.ekf.perturbed),
     ] {
         let of = |set: &str| -> Vec<(f64, f64)> {
             points.iter().filter(|p| p.case.set == set).map(|p| (p.cadence, pick(p))).collect()
         };
         plot::LinePlot::new(
-            format!("{name}; 15″ at π/3 Hz, 2 trackers × 5 stars every 2 s, 3 h"),
+            format!("{name}, 3 h"),
             "rate cadence c = gyro interval / vibration period",
             "residual std on the perturbed axis / amplitude",
         )
@@ -462,10 +463,8 @@ fn print_tables(points: &[Point]) {
         "BLS_off",
         "EKF_off"
     );
-    let listed = |p: &&Point| {
-        p.case.set != "set1"
-            || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02
-    };
+    let listed =
+        |p: &&Point| p.case.set != "set1" || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02;
     println!("  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
     for p in points.iter().filter(listed) {
         println!(
