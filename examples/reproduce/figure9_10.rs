@@ -529,8 +529,11 @@ fn windowed(options: &Options) -> Result<(), String> {
             (0..=1080).map(|k| 10.0 * k as f64).map(|t| (t, pick(resonant_1d(c, i, &b, t)))).collect()
         };
         let tag = if nominal == 1.0 { "c1" } else { "c05" };
-        let (what, pick_w, pick_1d): (&str, fn(&(f64, f64, f64)) -> f64, fn((f64, f64)) -> f64) =
-            if b.q == 1 { ("RMS about zero", |w| w.1, |r| r.0) } else { ("std", |w| w.2, |r| r.1) };
+        // At q = 1 the RMS about zero shows the drifting offset −sin φ; at q = 2 the mean is 0.
+        let rms = b.q == 1;
+        let what = if rms { "RMS about zero" } else { "std" };
+        let pick_w: fn(&(f64, f64, f64)) -> f64 = if rms { |w| w.1 } else { |w| w.2 };
+        let pick_1d: fn((f64, f64)) -> f64 = if rms { |r| r.0 } else { |r| r.1 };
         let mut fig = plot::LinePlot::new(
             format!(
                 "Residual {what} in {WINDOW:.0} s windows, c = {c:.7} ({nominal} on a 1 ms clock), beat {:.0} s",
