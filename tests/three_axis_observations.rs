@@ -22,11 +22,12 @@ fn vibration() -> Sinusoid<f64> {
     Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap()
 }
 
-/// `(BLS, EKF)` statistics per tracker for a gyro on `schedule`, and the trackers' catalog
-/// directions in their own frames.
-fn run(
-    schedule: Schedule<f64>,
-) -> (Vec<AxisSummaries<f64>>, Vec<AxisSummaries<f64>>, Vec<Vec<Vector3<f64>>>) {
+/// Residual statistics per tracker (BLS, EKF) and each tracker's catalog directions in its own
+/// frame at the base attitude.
+type Runs = (Vec<AxisSummaries<f64>>, Vec<AxisSummaries<f64>>, Vec<Vec<Vector3<f64>>>);
+
+/// The BLS and EKF statistics for a gyro on `schedule`, and the catalogs.
+fn run(schedule: Schedule<f64>) -> Runs {
     let base = UnitQuaternion::identity();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vibration()).unwrap();
     let gyro = Gyro3::ideal(schedule, 0.0).unwrap();
