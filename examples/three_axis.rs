@@ -30,7 +30,14 @@
 //! `--mode interpolate`) and start from the true attitude at t = 0 turned by 100 arcsec about
 //! the body axis (1, −2, 2)/3, with a zero bias estimate. Their measurement noise is
 //! `--star-noise-arcsec` when it is positive, otherwise the library default of 1 arcsec. The
-//! shared code is `examples/common/estimate3.rs`.
+//! shared code is `examples/common/estimate3.rs`. They hold all data in memory, so runs are
+//! limited to 500 000 exposures and 5·10⁶ gyro samples.
+//!
+//! Measured with the defaults and `--mode interpolate` (release build, 0.03–0.06 s per run):
+//! `r` = 0.30960, 0.79166, 0.88056 at C = 0.37, 1.53, 3.3 for both `none` and `bls` (the BLS
+//! absorbs nothing of incommensurate pseudonoise), and 0.32975, 0.84254, 0.94008 for `ekf` (its
+//! pre-update residuals also carry its prediction error); `q` = 7.17e-4 for all three; `count` is
+//! 27 000 per tracker (26 500 for `ekf`). See `docs/reproduction.md`, "Figures 9 and 10".
 //!
 //! Output: `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
 //! "perturbed_std_over_amplitude": r, "offaxis_ratio": q}` — per tracker the statistics of the
