@@ -17,6 +17,7 @@ mod plot;
 mod figure4;
 mod figure5;
 mod figure8;
+mod figure9_10;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -50,8 +51,12 @@ impl Options {
 /// A figure: its name and the function that makes it.
 type Figure = (&'static str, fn(&Options) -> Result<(), String>);
 
-const FIGURES: &[Figure] =
-    &[("figure 4", figure4::run), ("figure 5", figure5::run), ("figure 8", figure8::run)];
+const FIGURES: &[Figure] = &[
+    ("figure 4", figure4::run),
+    ("figure 5", figure5::run),
+    ("figure 8", figure8::run),
+    ("figures 9 and 10", figure9_10::run),
+];
 
 fn main() {
     let options = Options::from_args().unwrap_or_else(|e| args::fail(e));

@@ -1,0 +1,575 @@
+//! Figures 9 and 10: star-tracker residual std on the perturbed axis against rate cadence for the
+//! paper's 3-axis simulation, through the batch least-squares estimator (Figure 9) and the
+//! multiplicative EKF (Figure 10), both with interpolated rates.
+//!
+//! Setup (the paper's "Simulations" section, `docs/reproduction.md`):
+//! - θ(t) = 15″ sin(ωt) about body x, f = π/3 Hz (period P = 3/π s), identity base attitude;
+//! - two trackers × five stars from `paper_trackers` (8° field, stars within 3° of the
+//!   boresight), exposures every 2 s for 3 hours (5400 exposures, 54 000 star observations);
+//! - an ideal gyro with its first sample at t = 0 (vibration phase 0), cadences:
+//!   - set 1: [`SET1_POINTS`] values with log10 c uniform in [−1, 1], interval c·P exactly;
+//!   - set 2: c = 0.1 … 1 step 0.1 and 1.5 … 10 step 0.5, run twice: `clock`, the sampler on a
+//!     [`CLOCK`] = 1 ms clock (`Schedule::on_clock`, so the interval is c·P rounded to whole
+//!     milliseconds and the cadence becomes near-resonant), and `exact`, interval c·P in f64;
+//! - estimators from `examples/common/estimate3.rs` (BLS attitude + bias, post-fit residuals;
+//!   MEKF with default tuning, pre-update residuals from 200 s on), starting 100″ off the truth;
+//!   for reference also the gyro-propagated attitude from the exact start (no estimator).
+//!
+//! Every point is classified against the resonances p/q, q ∈ {1, 2} (the only ones that change
+//! the pseudonoise's first two moments): detuning and beat period `interval / (q·|c − p/q|)`.
+//! At c = 1 and c = 0.5 on the clock the residuals are also summarised in [`WINDOW`]-second
+//! windows for BLS and EKF (the paper's third observation), written to `figure10_windows.csv`,
+//! `figure10_windows_c1.svg` and `figure10_windows_c05.svg`; a detuning scan next to c = 1 and
+//! c = 0.5 (set `detuning-scan` in the CSV) shows over which band of beat periods each estimator
+//! sees a resonance.
+
+#[path = "../common/estimate3.rs"]
+mod estimate3;
+
+use crate::{plot, Options};
+use estimate3::Kind;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+use pseudonoise::analytic::{self, Verdict, Window};
+use pseudonoise::estimation::StarResidual;
+use pseudonoise::three_axis::{
+    paper_trackers, star_residuals, Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker,
+};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Summary};
+
+const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+/// Oscillation amplitude, arcseconds (the paper: 10–20).
+pub const AMPLITUDE_ARCSEC: f64 = 15.0;
+/// Span simulated, seconds (3 hours).
+pub const SPAN: f64 = 3.0 * 3600.0;
+/// Star exposures every 2 s.
+pub const STAR_INTERVAL: f64 = 2.0;
+/// Number of set-1 cadences.
+pub const SET1_POINTS: usize = 41;
+/// Resolution of the realistic gyro clock, seconds.
+pub const CLOCK: f64 = 1e-3;
+/// Window length for the windowed statistics, seconds.
+pub const WINDOW: f64 = 60.0;
+
+/// How the gyro schedule of a point is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Timing {
+    /// Interval `c·P` exactly (in f64).
+    Exact,
+    /// Interval `c·P` rounded to the [`CLOCK`].
+    Clock,
+}
+
+/// One cadence to simulate.
+#[derive(Clone, Copy, Debug)]
+pub struct Case {
+    /// `set1`, `set2-clock` or `set2-exact`.
+    pub set: &'static str,
+    /// The nominal cadence (gyro interval / period before any clock rounding).
+    pub nominal: f64,
+    /// Gyro timing.
+    pub timing: Timing,
+}
+
+/// Residual statistics of one estimator at one cadence.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Result1 {
+    /// Mean over the two trackers of the perturbed-axis std, in units of the amplitude.
+    pub perturbed: f64,
+    /// Largest over trackers of (other-axis std / perturbed-axis std).
+    pub offaxis: f64,
+    /// Residuals per tracker.
+    pub count: u64,
+}
+
+/// One simulated point.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    /// What was simulated.
+    pub case: Case,
+    /// Actual cadence: gyro interval / vibration period.
+    pub cadence: f64,
+    /// Gyro interval, seconds.
+    pub interval: f64,
+    /// Nearest resonance and beat.
+    pub beat: Beat,
+    /// Batch least squares.
+    pub bls: Result1,
+    /// Multiplicative EKF.
+    pub ekf: Result1,
+    /// Gyro-propagated attitude from the exact start (no estimator).
+    pub none: Result1,
+}
+
+/// The 1-D closed form of the pseudonoise std for interpolated rates and incommensurate
+/// cadences (`analytic::incommensurate_std`, docs/theory.md), in units of the amplitude.
+pub fn analytic_std(c: f64) -> f64 {
+    analytic::incommensurate_std(c, Propagation::Interpolate).expect("cadences here are positive and finite")
+}
+
+/// The resonance classification of a point over the 3-hour span (`analytic::classify_schedule`).
+#[derive(Clone, Copy, Debug)]
+pub struct Beat {
+    /// Numerator of the nearest resonance p/q with q ∈ {1, 2}.
+    pub p: u64,
+    /// Its denominator.
+    pub q: u64,
+    /// `c − p/q`.
+    pub detuning: f64,
+    /// `interval / (q |c − p/q|)`, seconds; infinite at zero detuning.
+    pub beat_period: f64,
+    /// The classifier's verdict for the 3-hour span.
+    pub verdict: Verdict,
+}
+
+fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
+    let r =
+        analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
+    Ok(Beat {
+        p: r.nearest().p,
+        q: r.nearest().q,
+        detuning: r.detuning(),
+        beat_period: r.beat_period().unwrap_or(f64::INFINITY),
+        verdict: r.verdict(),
+    })
+}
+
+/// The paper's configuration with the gyro of `case`.
+struct Setup {
+    motion: SingleAxisOscillation<f64, Sinusoid<f64>>,
+    gyro: Gyro3<f64>,
+    trackers: [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2],
+    /// Index of each tracker's perturbed focal-plane axis.
+    perturbed: [usize; 2],
+    exposures: u64,
+}
+
+fn setup(case: &Case) -> Result<Setup, String> {
+    let e = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
+    let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0)
+        .map_err(|e| e.to_string())?;
+    let base = UnitQuaternion::identity();
+    let axis = Vector3::x_axis();
+    let motion = SingleAxisOscillation::new(base, axis.into_inner(), vibration).map_err(e)?;
+    let nominal = case.nominal * vibration.period();
+    let schedule = match case.timing {
+        Timing::Exact => Schedule::new(0.0, nominal),
+        Timing::Clock => Schedule::on_clock(0.0, nominal, CLOCK),
+    }
+    .map_err(|e| format!("gyro schedule: {e}"))?;
+    let gyro = Gyro3::ideal(schedule, 0.0).map_err(e)?;
+    let stars = Schedule::new(0.0, STAR_INTERVAL).map_err(|e| e.to_string())?;
+    let trackers = paper_trackers(&base, &axis.into_inner(), stars, 8.0 * DEG, 3.0 * DEG).map_err(e)?;
+    let perturbed = trackers.each_ref().map(|t| {
+        let g = t.focal_plane_motion(&axis);
+        if g.x.abs() > g.y.abs() {
+            0
+        } else {
+            1
+        }
+    });
+    let exposures = (SPAN / STAR_INTERVAL).round() as u64;
+    Ok(Setup { motion, gyro, trackers, perturbed, exposures })
+}
+
+/// Perturbed-axis and off-axis statistics from per-tracker `[x, y]` summaries.
+fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Result1, String> {
+    let mut r = Result1::default();
+    for (s, &p) in summaries.iter().zip(perturbed) {
+        let on = s[p].std().ok_or("no residual")?;
+        let off = s[1 - p].std().ok_or("no residual")?;
+        r.perturbed += on / AMPLITUDE_ARCSEC / summaries.len() as f64;
+        r.offaxis = r.offaxis.max(off / on);
+        r.count = s[p].count();
+    }
+    Ok(r)
+}
+
+fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
+    let mut out = [[Summary::new(); 2]; 2];
+    for r in residuals {
+        if let Some(s) = out.get_mut(r.tracker) {
+            s[0].push(r.x_arcsec);
+            s[1].push(r.y_arcsec);
+        }
+    }
+    out
+}
+
+/// Simulates one point; with `keep`, also returns the BLS and EKF residuals.
+#[allow(clippy::type_complexity)]
+fn simulate(
+    case: &Case,
+    keep: bool,
+) -> Result<(Point, Option<(Vec<StarResidual<f64>>, Vec<StarResidual<f64>>)>), String> {
+    let s = setup(case)?;
+    let period = s.motion.vibration().period();
+    let interval = s.gyro.schedule().interval();
+    let cadence = interval / period;
+    let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+    let noise = estimate3::measurement_noise(0.0)?;
+    let bls = estimate3::residuals(Kind::Bls, &data, Propagation::Interpolate, noise)?;
+    let ekf = estimate3::residuals(Kind::Ekf, &data, Propagation::Interpolate, noise)?;
+    let mut none = [[Summary::new(); 2]; 2];
+    for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
+        let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);
+        let stats = star_residuals(&s.motion, t, est, Span::first(s.exposures)).map_err(|e| e.to_string())?;
+        *n = stats.summary().focal_plane;
+    }
+    let point = Point {
+        case: *case,
+        cadence,
+        interval,
+        beat: beat(s.motion.vibration(), s.gyro.schedule())?,
+        bls: result(&summaries(&bls), &s.perturbed)?,
+        ekf: result(&summaries(&ekf), &s.perturbed)?,
+        none: result(&none, &s.perturbed)?,
+    };
+    Ok((point, keep.then_some((bls, ekf))))
+}
+
+/// Simulates every case, spread over the available cores, in the order given.
+fn sweep(cases: &[Case]) -> Result<Vec<Point>, String> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let chunk = cases.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = cases
+            .chunks(chunk)
+            .map(|part| {
+                scope.spawn(move || {
+                    part.iter().map(|c| simulate(c, false).map(|r| r.0)).collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .collect();
+        let mut out = Vec::with_capacity(cases.len());
+        for h in handles {
+            out.extend(h.join().map_err(|_| "a simulation thread panicked".to_string())??);
+        }
+        Ok(out)
+    })
+}
+
+/// The set-2 factors: 0.1 … 1 step 0.1 and 1.5 … 10 step 0.5 (computed from integers, so 0.5
+/// is exactly 0.5).
+pub fn set2() -> Vec<f64> {
+    (1..=10).map(|k| k as f64 / 10.0).chain((3..=20).map(|k| k as f64 / 2.0)).collect()
+}
+
+/// All cases: set 1, then set 2 on the clock, then set 2 exact.
+pub fn cases() -> Vec<Case> {
+    let n = SET1_POINTS;
+    let set1 = (0..n).map(|i| Case {
+        set: "set1",
+        nominal: 10f64.powf(-1.0 + 2.0 * i as f64 / (n - 1) as f64),
+        timing: Timing::Exact,
+    });
+    let clock = set2().into_iter().map(|c| Case { set: "set2-clock", nominal: c, timing: Timing::Clock });
+    let exact = set2().into_iter().map(|c| Case { set: "set2-exact", nominal: c, timing: Timing::Exact });
+    let scan = DETUNINGS.iter().flat_map(|&d| {
+        [1.0, 0.5].map(|c| Case { set: "detuning-scan", nominal: c + d, timing: Timing::Exact })
+    });
+    set1.chain(clock).chain(exact).chain(scan).collect()
+}
+
+/// Detunings of the scan next to the resonances c = 1 (q = 1) and c = 0.5 (q = 2): beat periods
+/// from about a day down to about a minute (not drawn in Figures 9 and 10).
+pub const DETUNINGS: [f64; 6] = [1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2];
+
+/// Per window of [`WINDOW`] seconds: `(window centre, RMS, std)` of the perturbed-axis
+/// residuals, mean over the two trackers, in units of the amplitude. Only full windows.
+fn windows(residuals: &[StarResidual<f64>], perturbed: &[usize; 2]) -> Vec<(f64, f64, f64)> {
+    let mut bins: std::collections::BTreeMap<i64, [Summary<f64>; 2]> = Default::default();
+    for r in residuals {
+        let k = (r.time.value() / WINDOW).floor() as i64;
+        let v = if perturbed[r.tracker] == 0 { r.x_arcsec } else { r.y_arcsec };
+        bins.entry(k).or_insert([Summary::new(); 2])[r.tracker].push(v);
+    }
+    let full = 0.9 * 5.0 * WINDOW / STAR_INTERVAL;
+    bins.into_iter()
+        .filter(|(_, s)| s.iter().all(|s| s.count() as f64 >= full))
+        .filter_map(|(k, s)| {
+            let rms = 0.5 * (s[0].rms()? + s[1].rms()?) / AMPLITUDE_ARCSEC;
+            let std = 0.5 * (s[0].std()? + s[1].std()?) / AMPLITUDE_ARCSEC;
+            Some(((k as f64 + 0.5) * WINDOW, rms, std))
+        })
+        .collect()
+}
+
+/// The 1-D model at an exact resonance p/q, q ∈ {1, 2}, for the gyro phase φ (docs/theory.md):
+/// `(RMS, std)` about zero and about the mean. q = 1: mean −sin φ, std 1/√2, RMS √(½ + sin²φ);
+/// q = 2 (interpolation): mean 0, RMS = std = √(½ + sin²φ (1/3 − 8/Δ²)), Δ = 2πc. At a near
+/// resonance the phase drifts as `φ(t) = 2π (c − p/q) t / interval` (φ = 0 at t = 0 here).
+fn resonant_1d(c: f64, interval: f64, b: &Beat, t: f64) -> (f64, f64) {
+    let phi = 2.0 * std::f64::consts::PI * b.detuning * t / interval;
+    let s2 = phi.sin().powi(2);
+    if b.q == 1 {
+        ((0.5 + s2).sqrt(), 0.5f64.sqrt())
+    } else {
+        let d = 2.0 * std::f64::consts::PI * c;
+        let v = (0.5 + s2 * (1.0 / 3.0 - 8.0 / (d * d))).max(0.0).sqrt();
+        (v, v)
+    }
+}
+
+/// The EKF's attitude time constant about body x, measured from its covariance at the end of
+/// the run: for an attitude driven by angle random walk σ_v (rad/√s) and observed at a rate of
+/// ρ scalar measurements of variance σ_m² per second, the steady state of the Riccati equation
+/// `Ṗ = σ_v² − P² ρ/σ_m²` is `P = σ_v σ_m/√ρ`, the gain `K = P ρ/σ_m²`, and the filter forgets
+/// with the time constant `τ = 1/K = P/σ_v²`.
+fn ekf_time_constant(case: &Case) -> Result<f64, String> {
+    let s = setup(case)?;
+    let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+    let f = estimate3::ekf(estimate3::measurement_noise(0.0)?);
+    let problem = pseudonoise::estimation::Problem::new(
+        &data.gyro,
+        &data.observations,
+        &data.alignments,
+        Propagation::Interpolate,
+    )
+    .and_then(|p| p.with_gyro_epoch(data.gyro_epoch))
+    .map_err(|e| e.to_string())?;
+    let out = f
+        .run(&problem, estimate3::perturbed_start(&data.truth_at_start), Vector3::zeros())
+        .map_err(|e| e.to_string())?;
+    let arw = f.process_noise().angle_random_walk();
+    Ok(out.last().covariance[(0, 0)] / (arw * arw))
+}
+
+/// Makes `figure9.csv/svg`, `figure10.csv/svg` and the windowed files, prints tables.
+pub fn run(options: &Options) -> Result<(), String> {
+    let all = cases();
+    let points = sweep(&all)?;
+
+    let mut table = plot::Table::new(&[
+        "set",
+        "nominal_cadence",
+        "rate_cadence",
+        "gyro_interval_s",
+        "resonance_p",
+        "resonance_q",
+        "detuning",
+        "beat_period_s",
+        "verdict_3h",
+        "analytic_std",
+        "bls_std",
+        "ekf_std",
+        "none_std",
+        "bls_offaxis_ratio",
+        "ekf_offaxis_ratio",
+        "none_offaxis_ratio",
+        "bls_count",
+        "ekf_count",
+    ]);
+    for p in &points {
+        table.push(vec![
+            p.case.set.to_string(),
+            plot::num(p.case.nominal),
+            plot::num(p.cadence),
+            plot::num(p.interval),
+            p.beat.p.to_string(),
+            p.beat.q.to_string(),
+            plot::num(p.beat.detuning),
+            plot::num(p.beat.beat_period),
+            format!("{:?}", p.beat.verdict).to_lowercase(),
+            plot::num(analytic_std(p.cadence)),
+            plot::num(p.bls.perturbed),
+            plot::num(p.ekf.perturbed),
+            plot::num(p.none.perturbed),
+            plot::num(p.bls.offaxis),
+            plot::num(p.ekf.offaxis),
+            plot::num(p.none.offaxis),
+            p.bls.count.to_string(),
+            p.ekf.count.to_string(),
+        ])?;
+    }
+    // One table holds both figures' numbers; each figure gets its own copy under its name.
+    table.write_csv(&options.out.join("figure9.csv"))?;
+    table.write_csv(&options.out.join("figure10.csv"))?;
+
+    let analytic: Vec<(f64, f64)> =
+        (0..=400).map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 400.0)).map(|c| (c, analytic_std(c))).collect();
+    for (fig, name, pick) in [
+        (
+            "figure9",
+            "Figure 9: BLS (attitude + bias), interpolated rates",
+            (|p: &Point| p.bls.perturbed) as fn(&Point) -> f64,
+        ),
+        ("figure10", "Figure 10: EKF, interpolated rates, after 200 s", |p: &Point| p.ekf.perturbed),
+    ] {
+        let of = |set: &str| -> Vec<(f64, f64)> {
+            points.iter().filter(|p| p.case.set == set).map(|p| (p.cadence, pick(p))).collect()
+        };
+        plot::LinePlot::new(
+            format!("{name}, 3 h"),
+            "rate cadence c = gyro interval / vibration period",
+            "residual std on the perturbed axis / amplitude",
+        )
+        .log_x()
+        .x_range(0.1, 10.0)
+        .y_range(0.0, 1.2)
+        .series(plot::Series::line("1-D analytic, interpolation (incommensurate)", analytic.clone()))
+        .series(plot::Series::points("set 1: log-spaced cadences", of("set1")))
+        .series(plot::Series::open_points("set 2 on a 1 ms clock (near resonance)", of("set2-clock")))
+        .series(plot::Series::points("set 2 exact (c = k/10, k/2; gyro phase 0)", of("set2-exact")))
+        .write_svg(&options.out.join(format!("{fig}.svg")))?;
+    }
+
+    print_tables(&points);
+    windowed(options)?;
+    println!(
+        "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv, figure10_windows_c1.svg, \
+         figure10_windows_c05.svg in {}",
+        options.out.display()
+    );
+    Ok(())
+}
+
+fn print_tables(points: &[Point]) {
+    println!(
+        "Figures 9 and 10 — perturbed-axis residual std / amplitude ({} cadences, 3 h, 54 000 star \
+         observations each; BLS post-fit, EKF pre-update after 200 s, none = gyro-propagated from truth)",
+        points.len()
+    );
+    let dev = |pick: fn(&Point) -> f64, set: &str| -> (f64, f64) {
+        let d: Vec<f64> = points
+            .iter()
+            .filter(|p| p.case.set == set)
+            .map(|p| (pick(p) / analytic_std(p.cadence) - 1.0).abs())
+            .collect();
+        let max = d.iter().copied().fold(0.0, f64::max);
+        let mut s = d.clone();
+        s.sort_by(f64::total_cmp);
+        (s[s.len() / 2], max)
+    };
+    for set in ["set1", "set2-clock", "set2-exact", "detuning-scan"] {
+        let (bm, bx) = dev(|p| p.bls.perturbed, set);
+        let (em, ex) = dev(|p| p.ekf.perturbed, set);
+        println!(
+            "  {set:<11} |std/analytic − 1|: BLS median {bm:.4} max {bx:.4}; EKF median {em:.4} max {ex:.4}"
+        );
+    }
+    println!(
+        "{:>11} {:>8} {:>10} {:>5} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
+        "set",
+        "c_nom",
+        "c",
+        "p/q",
+        "detuning",
+        "beat_s",
+        "analytic",
+        "BLS",
+        "EKF",
+        "none",
+        "BLS_off",
+        "EKF_off"
+    );
+    let listed =
+        |p: &&Point| p.case.set != "set1" || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02;
+    println!("  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
+    for p in points.iter().filter(listed) {
+        println!(
+            "{:>13} {:>8.5} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>6} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
+            p.case.set,
+            p.case.nominal,
+            p.cadence,
+            format!("{}/{}", p.beat.p, p.beat.q),
+            p.beat.detuning,
+            p.beat.beat_period,
+            format!("{:?}", p.beat.verdict).to_lowercase(),
+            analytic_std(p.cadence),
+            p.bls.perturbed,
+            p.ekf.perturbed,
+            p.none.perturbed,
+            p.bls.offaxis,
+            p.ekf.offaxis
+        );
+    }
+    let off: Vec<f64> = points.iter().flat_map(|p| [p.bls.offaxis, p.ekf.offaxis, p.none.offaxis]).collect();
+    println!(
+        "  off-axis std / perturbed std over all points and estimators: {:.2e} … {:.2e}",
+        off.iter().copied().fold(f64::INFINITY, f64::min),
+        off.iter().copied().fold(0.0, f64::max)
+    );
+}
+
+/// The windowed statistics at c = 1 and c = 0.5 on the 1 ms clock (observation 3).
+fn windowed(options: &Options) -> Result<(), String> {
+    let mut table = plot::Table::new(&[
+        "nominal_cadence",
+        "window_centre_s",
+        "bls_rms",
+        "ekf_rms",
+        "bls_std",
+        "ekf_std",
+        "resonant_1d_rms",
+        "resonant_1d_std",
+    ]);
+    for nominal in [1.0, 0.5] {
+        let case = Case { set: "set2-clock", nominal, timing: Timing::Clock };
+        let (point, kept) = simulate(&case, true)?;
+        let (bls, ekf) = kept.expect("residuals kept on request");
+        let s = setup(&case)?;
+        let (c, i, b) = (point.cadence, point.interval, point.beat);
+        let wb = windows(&bls, &s.perturbed);
+        let we = windows(&ekf, &s.perturbed);
+        for (x, y) in wb.iter().zip(&we).filter(|(x, y)| x.0 == y.0) {
+            let (rms, std) = resonant_1d(c, i, &b, x.0);
+            table.push(vec![
+                plot::num(nominal),
+                plot::num(x.0),
+                plot::num(x.1),
+                plot::num(y.1),
+                plot::num(x.2),
+                plot::num(y.2),
+                plot::num(rms),
+                plot::num(std),
+            ])?;
+        }
+        let curve = |pick: fn((f64, f64)) -> f64| -> Vec<(f64, f64)> {
+            (0..=1080).map(|k| 10.0 * k as f64).map(|t| (t, pick(resonant_1d(c, i, &b, t)))).collect()
+        };
+        let tag = if nominal == 1.0 { "c1" } else { "c05" };
+        // At q = 1 the RMS about zero shows the drifting offset −sin φ; at q = 2 the mean is 0.
+        let rms = b.q == 1;
+        let what = if rms { "RMS about zero" } else { "std" };
+        let pick_w: fn(&(f64, f64, f64)) -> f64 = if rms { |w| w.1 } else { |w| w.2 };
+        let pick_1d: fn((f64, f64)) -> f64 = if rms { |r| r.0 } else { |r| r.1 };
+        let mut fig = plot::LinePlot::new(
+            format!(
+                "Residual {what} in {WINDOW:.0} s windows, c = {c:.7} ({nominal} on a 1 ms clock), beat {:.0} s",
+                b.beat_period
+            ),
+            "time, s",
+            format!("perturbed-axis residual {what} / amplitude"),
+        )
+        .x_range(0.0, SPAN)
+        .y_range(0.0, 1.3)
+        .series(plot::Series::line("1-D resonance at the drifting phase, no estimator", curve(pick_1d)));
+        if b.q == 1 {
+            fig = fig.series(plot::Series::line("1-D resonance, mean removed (1/√2)", curve(|r| r.1)));
+        }
+        fig.series(plot::Series::points("BLS (post-fit)", wb.iter().map(|w| (w.0, pick_w(w))).collect()))
+            .series(plot::Series::open_points(
+                "EKF (pre-update)",
+                we.iter().map(|w| (w.0, pick_w(w))).collect(),
+            ))
+            .write_svg(&options.out.join(format!("figure10_windows_{tag}.svg")))?;
+
+        let spread = |w: &[(f64, f64, f64)]| {
+            let s: Summary<f64> = w.iter().map(pick_w).collect();
+            (s.min().unwrap_or(f64::NAN), s.max().unwrap_or(f64::NAN), s.std().unwrap_or(f64::NAN))
+        };
+        let (bmin, bmax, bstd) = spread(&wb);
+        let (emin, emax, estd) = spread(&we);
+        println!(
+            "  c = {c:.7} ({nominal} on the 1 ms clock), {what} in {WINDOW:.0} s windows, beat {:.0} s: \
+             BLS {bmin:.3} … {bmax:.3} (spread {bstd:.3}), EKF {emin:.3} … {emax:.3} (spread {estd:.3}); \
+             whole span BLS {:.4}, EKF {:.4}",
+            b.beat_period, point.bls.perturbed, point.ekf.perturbed
+        );
+    }
+    table.write_csv(&options.out.join("figure10_windows.csv"))?;
+    let tau = ekf_time_constant(&Case { set: "set2-clock", nominal: 0.5, timing: Timing::Clock })?;
+    println!("  EKF attitude time constant about body x (P_xx / σ_v² at the end of the run): {tau:.2} s");
+    Ok(())
+}
