@@ -5,7 +5,7 @@
 //! cargo run --release --example three_axis -- --rate-cadence C --mode interpolate|extrapolate
 //!     [--hours H (3)] [--star-interval SECONDS (2)] [--amplitude-arcsec A (15)]
 //!     [--frequency-hz F (π/3)] [--rate-phase DEG (0)] [--seed N (0)] [--star-noise-arcsec S (0)]
-//!     [--estimator none|bls|ekf (none)]
+//!     [--estimator none|bls|ekf (none)] [--export DIR] [--epoch YYYY-MM-DDThh:mm:ss]
 //! ```
 //!
 //! Configuration: θ(t) = A sin(ωt) about body x on the identity base attitude; an exact 3-axis
@@ -39,6 +39,14 @@
 //! pre-update residuals also carry its prediction error); `q` = 7.17e-4 for all three; `count` is
 //! 27 000 per tracker (26 500 for `ekf`). See `docs/reproduction.md`, "Figures 9 and 10".
 //!
+//! `--export DIR` also writes the run's data into DIR (created if missing), each file atomically:
+//! `gyro.csv`, `stars.csv` and `config.csv` (the telemetry and the configuration),
+//! `truth.aem` and `propagated.aem` (CCSDS AEMs of the true and the gyro-propagated attitude at
+//! every exposure, epochs counted from `--epoch`, default 2000-01-01T12:00:00 UTC, for t = 0)
+//! and `summary.json` (the analytic prediction per tracker axis, the resonance classification,
+//! the realised zero-weight statistics and the printed object). Formats: `docs/formats.md`;
+//! code: `examples/common/export3.rs`. The JSON is printed as without `--export`.
+//!
 //! Output: `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
 //! "perturbed_std_over_amplitude": r, "offaxis_ratio": q}` — per tracker the statistics of the
 //! two focal-plane residual angles (arcsec; std about the mean with n − 1) and the number of star
@@ -66,6 +74,10 @@
 mod args;
 #[path = "common/estimate3.rs"]
 mod estimate3;
+#[path = "common/export3.rs"]
+mod export3;
+#[path = "common/plot.rs"]
+mod plot;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::summarize;
@@ -86,6 +98,8 @@ const KNOWN: &[&str] = &[
     "seed",
     "star-noise-arcsec",
     "estimator",
+    "export",
+    "epoch",
 ];
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -113,6 +127,8 @@ struct Config {
     star_noise_arcsec: f64,
     /// `None` for the gyro-propagated attitude, else the estimator.
     estimator: Option<estimate3::Kind>,
+    /// `--export DIR` and the AEM epoch of t = 0.
+    export: Option<(std::path::PathBuf, pseudonoise::io::Epoch)>,
 }
 
 impl Config {
@@ -149,7 +165,17 @@ impl Config {
             Some("bls") => Some(estimate3::Kind::Bls),
             Some(_) => Some(estimate3::Kind::Ekf),
         };
+        let epoch = a.raw("epoch").unwrap_or("2000-01-01T12:00:00");
+        let epoch = pseudonoise::io::Epoch::parse(epoch, "epoch", pseudonoise::io::Position::Record(0))
+            .map_err(|_| format!("argument `--epoch`: `{epoch}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch"))?;
+        let export = match a.raw("export") {
+            Some("") => return Err("argument `--export` needs a directory".into()),
+            Some(dir) => Some((std::path::PathBuf::from(dir), epoch)),
+            None if a.raw("epoch").is_some() => return Err("argument `--epoch` needs `--export`".into()),
+            None => None,
+        };
         Ok(Self {
+            export,
             estimator,
             rate_cadence: a.required_positive_f64("rate-cadence")?,
             mode,
@@ -280,7 +306,33 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
         out.push(json!({"std_arcsec": s.std, "mean_arcsec": s.mean, "count": s.count}));
     }
     let r = ratio_sum / out.len() as f64;
-    Ok(json!({"trackers": out, "perturbed_std_over_amplitude": r, "offaxis_ratio": offaxis}))
+    let value = json!({"trackers": out, "perturbed_std_over_amplitude": r, "offaxis_ratio": offaxis});
+    if let Some((dir, epoch)) = &cfg.export {
+        export(cfg, dir, *epoch, &motion, &gyro, &trackers, exposures, &value)?;
+    }
+    Ok(value)
+}
+
+/// `--export DIR`: see the module docs and `examples/common/export3.rs`.
+#[allow(clippy::too_many_arguments)]
+fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
+    cfg: &Config,
+    dir: &std::path::Path,
+    epoch: pseudonoise::io::Epoch,
+    motion: &pseudonoise::three_axis::SingleAxisOscillation<f64, Sinusoid<f64>>,
+    gyro: &Gyro3<f64>,
+    trackers: &[StarTracker<f64, C>],
+    exposures: u64,
+    printed: &serde_json::Value,
+) -> Result<(), String> {
+    if exposures > MAX_ESTIMATED_EXPOSURES {
+        return Err(format!(
+            "--export holds all data in memory: at most {MAX_ESTIMATED_EXPOSURES} exposures, got {exposures}"
+        ));
+    }
+    let run =
+        export3::Run { motion, gyro, trackers, exposures, mode: cfg.mode, seed: cfg.seed, epoch, printed };
+    export3::export(dir, &run)
 }
 
 /// Residual statistics per tracker against an estimator's attitude (see the module docs).
