@@ -330,6 +330,12 @@ fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
             "--export holds all data in memory: at most {MAX_ESTIMATED_EXPOSURES} exposures, got {exposures}"
         ));
     }
+    let gyro_samples = cfg.hours * 3600.0 / gyro.schedule().interval();
+    if gyro_samples > MAX_ESTIMATED_GYRO_SAMPLES {
+        return Err(format!(
+            "--export holds all data in memory: at most {MAX_ESTIMATED_GYRO_SAMPLES:e} gyro samples, got {gyro_samples:.0}"
+        ));
+    }
     let run =
         export3::Run { motion, gyro, trackers, exposures, mode: cfg.mode, seed: cfg.seed, epoch, printed };
     export3::export(dir, &run)
