@@ -643,8 +643,9 @@ fn export_import_estimate_reproduces_the_in_memory_results() {
 fn summary_prediction_matches_the_realised_residuals() {
     // Exact sensors, the paper's layout about body x, 1 hour at c = 0.37: the realised std on the
     // perturbed axis against the analytic prediction. The prediction is the incommensurate
-    // closed form (0.30962·A, docs/theory.md); 1800 exposures of a quasi-periodic sequence
-    // reproduce it to about 1% (three_axis example table: 0.30960 over 3 h), so allow 3%.
+    // closed form (0.30962·A, docs/theory.md); the 1800 exposures of this deterministic,
+    // quasi-periodic sequence give 4.64520″ against 4.64434″ (measured: +0.019%); allow 0.5%,
+    // well below the 3% a wrong gain or cadence would shift it by at the least.
     let base = UnitQuaternion::identity();
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vib).unwrap();

@@ -38,6 +38,29 @@
 //! assert_eq!(read_gyro_csv(file.as_slice())?, samples);
 //! # Ok::<(), pseudonoise::io::FormatError>(())
 //! ```
+//!
+//! A team's own telemetry into the batch estimator (the gyro reference epoch `t_ref` of the bias
+//! model is the first sample's time unless set with `Problem::with_gyro_epoch`, e.g. from
+//! [`RunConfig::gyro_reference_s`]):
+//! ```no_run
+//! use nalgebra::{UnitQuaternion, Vector3};
+//! use pseudonoise::estimation::{Bls, BlsSolution, MeasurementNoise, Problem};
+//! use pseudonoise::io::{read_gyro_csv, read_stars_csv};
+//! use pseudonoise::Propagation;
+//! use std::{fs::File, io::BufReader};
+//!
+//! /// `alignments[j]`: body → tracker j; `start`: a first guess of the attitude (GCI → body).
+//! fn fit(
+//!     alignments: &[UnitQuaternion<f64>],
+//!     start: UnitQuaternion<f64>,
+//! ) -> Result<BlsSolution<f64>, Box<dyn std::error::Error>> {
+//!     let gyro = read_gyro_csv(BufReader::new(File::open("gyro.csv")?))?;
+//!     let stars = read_stars_csv(BufReader::new(File::open("stars.csv")?), alignments.len())?;
+//!     let problem = Problem::new(&gyro, &stars, alignments, Propagation::Interpolate)?;
+//!     let bls = Bls::new(MeasurementNoise::new(1.0)?).with_bias(true);
+//!     Ok(bls.solve(&problem, start, Vector3::zeros())?)
+//! }
+//! ```
 
 mod aem;
 mod config;
