@@ -669,7 +669,7 @@ fn summary_prediction_matches_the_realised_residuals() {
         assert_eq!(p, if t.id() == 0 { 1 } else { 0 });
         let realised = s.realised[p].std_arcsec.unwrap();
         assert!(
-            (realised / s.predicted_std_arcsec[p] - 1.0).abs() < 0.03,
+            (realised / s.predicted_std_arcsec[p] - 1.0).abs() < 0.005,
             "{realised} vs {}",
             s.predicted_std_arcsec[p]
         );
