@@ -680,3 +680,25 @@ fn summary_prediction_matches_the_realised_residuals() {
         assert!(s.prediction.rate_resonance.is_some());
     }
 }
+
+#[test]
+fn writers_refuse_what_cannot_be_written() {
+    let m = UnitQuaternion::identity();
+    let h = aem_header();
+    let far = write_aem(Vec::new(), &h, [(Time::new(1e12), m)]).unwrap_err();
+    assert!(matches!(far, FormatError::BadEpoch { at: Position::Record(0), field: "EPOCH", .. }));
+    let back = write_aem(Vec::new(), &h, [(Time::new(1.0), m), (Time::new(0.5), m)]).unwrap_err();
+    assert!(matches!(back, FormatError::OutOfOrder { at: Position::Record(1), .. }));
+    assert_eq!(write_aem(Vec::new(), &h, []).unwrap_err(), FormatError::Empty);
+    let nan = write_aem(Vec::new(), &h, [(Time::new(f64::NAN), m)]).unwrap_err();
+    assert!(matches!(nan, FormatError::NonFinite { .. }));
+    let bad = AemHeader { object_name: "two\nlines".into(), ..h };
+    assert!(matches!(
+        write_aem(Vec::new(), &bad, [(Time::new(0.0), m)]),
+        Err(FormatError::BadText { field: "OBJECT_NAME", .. })
+    ));
+    // Saturating epoch arithmetic: no panic for absurd offsets.
+    let e = Epoch::new(2000, 1, 1, 0, 0, 0.0).unwrap();
+    let _ = e.offset(Time::new(1e300)).to_string();
+    let _ = e.offset(Time::new(-1e300)).seconds_since(&e);
+}

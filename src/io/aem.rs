@@ -138,28 +138,38 @@ impl Epoch {
 
     /// This instant plus the time tag `t` (seconds, may be negative), carried out on the
     /// compensated time so that the fraction of a second is not lost to the size of `t`.
+    /// Saturates (never panics) for offsets beyond ±2⁶³ s; [`write_aem`] refuses epochs outside
+    /// years 1–9999.
     pub fn offset(&self, t: Time<f64>) -> Self {
         let whole = t.hi().floor();
         let mut fraction = self.fraction + ((t.hi() - whole) + t.lo());
-        let mut seconds = self.seconds + whole as i64;
+        let mut seconds = self.seconds.saturating_add(whole as i64);
         let carry = fraction.floor();
         fraction -= carry;
-        seconds += carry as i64;
-        if fraction >= 1.0 {
+        seconds = seconds.saturating_add(carry as i64);
+        if !(0.0..1.0).contains(&fraction) {
+            // Rounding of a fraction just below 1 (or a non-finite `t`): the next whole second.
             fraction = 0.0;
-            seconds += 1;
+            seconds = seconds.saturating_add(1);
         }
         Self { seconds, fraction }
     }
 
+    /// `true` for instants in the years 1 to 9999 (the four-digit years of the CCSDS form).
+    fn in_range(&self) -> bool {
+        let lo = days_from_civil(1, 1, 1) * SECONDS_PER_DAY;
+        let hi = days_from_civil(10_000, 1, 1) * SECONDS_PER_DAY;
+        (lo..hi).contains(&self.seconds)
+    }
+
     /// `self − earlier` in seconds.
     pub fn seconds_since(&self, earlier: &Epoch) -> f64 {
-        (self.seconds - earlier.seconds) as f64 + (self.fraction - earlier.fraction)
+        self.seconds.saturating_sub(earlier.seconds) as f64 + (self.fraction - earlier.fraction)
     }
 
     /// The time tag (seconds since `zero`) of this instant, as a compensated [`Time`].
     pub fn time_since(&self, zero: &Epoch) -> Time<f64> {
-        Time::new((self.seconds - zero.seconds) as f64).offset(self.fraction - zero.fraction)
+        Time::new(self.seconds.saturating_sub(zero.seconds) as f64).offset(self.fraction - zero.fraction)
     }
 }
 
@@ -172,7 +182,7 @@ impl fmt::Display for Epoch {
         let mut secs = self.seconds;
         if frac >= scale {
             frac -= scale;
-            secs += 1;
+            secs = secs.saturating_add(1);
         }
         let days = secs.div_euclid(SECONDS_PER_DAY);
         let sod = secs.rem_euclid(SECONDS_PER_DAY);
@@ -345,7 +355,8 @@ fn from_ccsds(q: [f64; 4]) -> Quaternion<f64> {
 /// # Errors
 /// [`FormatError::Empty`] without records; [`FormatError::OutOfOrder`] (field `EPOCH`, at the
 /// record) for a time tag before the previous one; [`FormatError::NonFinite`] /
-/// [`FormatError::NonUnitQuaternion`] for a bad record; [`FormatError::BadText`] for a header
+/// [`FormatError::NonUnitQuaternion`] for a bad record; [`FormatError::BadEpoch`] for an epoch
+/// outside the years 1–9999; [`FormatError::BadText`] for a header
 /// text value that is empty or not printable ASCII; [`FormatError::Io`].
 ///
 /// # Example
@@ -391,7 +402,15 @@ where
             }
         }
         previous = Some(t);
-        rows.push((header.epoch.offset(t), ccsds_components(&q)));
+        let epoch = header.epoch.offset(t);
+        if !epoch.in_range() {
+            return Err(FormatError::BadEpoch {
+                at,
+                field: "EPOCH",
+                text: format!("epoch + {} s", t.value()),
+            });
+        }
+        rows.push((epoch, ccsds_components(&q)));
     }
     let (first, last) = match (rows.first(), rows.last()) {
         (Some(f), Some(l)) => (f.0, l.0),
