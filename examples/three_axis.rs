@@ -40,9 +40,9 @@
 //! 27 000 per tracker (26 500 for `ekf`). See `docs/reproduction.md`, "Figures 9 and 10".
 //!
 //! `--export DIR` also writes the run's data into DIR (created if missing), each file atomically:
-//! `gyro.csv`, `stars.csv` and `config.csv` (the telemetry and the configuration),
-//! `truth.aem` and `propagated.aem` (CCSDS AEMs of the true and the gyro-propagated attitude at
-//! every exposure, epochs counted from `--epoch`, default 2000-01-01T12:00:00 UTC, for t = 0)
+//! `gyro.csv`, `stars.csv` and `config.csv` (the telemetry and the configuration), `truth.csv`
+//! (the true attitude at every exposure), `truth.aem` and `propagated.aem` (CCSDS AEMs of the
+//! true and the gyro-propagated attitude at every exposure, epochs counted from `--epoch`, default 2000-01-01T12:00:00 UTC, for t = 0)
 //! and `summary.json` (the analytic prediction per tracker axis, the resonance classification,
 //! the realised zero-weight statistics and the printed object). Formats: `docs/formats.md`;
 //! code: `examples/common/export3.rs`. The JSON is printed as without `--export`.

@@ -702,3 +702,34 @@ fn writers_refuse_what_cannot_be_written() {
     let _ = e.offset(Time::new(1e300)).to_string();
     let _ = e.offset(Time::new(-1e300)).seconds_since(&e);
 }
+
+#[test]
+fn attitude_csv_round_trips_and_refuses_bad_rows() {
+    let s = scenario(40.0);
+    let records: Vec<_> = s.observations.iter().map(|o| (o.time, s.motion.attitude(o.time))).collect();
+    let mut out = Vec::new();
+    write_attitude_csv(&mut out, records.iter().copied()).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    assert_eq!(line(&text, 1), ATTITUDE_HEADER);
+    let back = read_attitude_csv(text.as_bytes()).unwrap();
+    for ((t, q), (u, p)) in records.iter().zip(&back) {
+        assert!(same_bits(&[t.hi(), t.lo()], &[u.hi(), u.lo()]));
+        assert!(same_bits(q.coords.as_slice(), p.coords.as_slice()));
+    }
+    let at = Position::Line(3);
+    let bad = with_field(&text, 3, 2, "2.0");
+    assert!(
+        matches!(read_attitude_csv(bad.as_bytes()), Err(FormatError::NonUnitQuaternion { at: a, .. }) if a == at)
+    );
+    let last = text.lines().count();
+    let early = with_field(&text, last, 0, "-1.0");
+    assert!(matches!(
+        read_attitude_csv(early.as_bytes()),
+        Err(FormatError::OutOfOrder { field: "time_s", .. })
+    ));
+    let short = with_line(&text, 3, "0.0,0.0,1.0");
+    assert_eq!(
+        read_attitude_csv(short.as_bytes()).unwrap_err(),
+        FormatError::FieldCount { at, expected: 6, found: 3 }
+    );
+}

@@ -2,12 +2,13 @@
 //! parse with `pseudonoise::io`, equal the library's own simulation bit for bit, the AEMs match the
 //! truth, and the printed JSON is unchanged.
 //!
-//! `cargo test` builds the examples next to the test executables; when only this test target
-//! was built (`cargo test --test io_export`), the binary is built first with the same cargo.
+//! The example binary is (re)built with the same cargo and profile before the first run.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Problem};
-use pseudonoise::io::{read_aem, read_config_csv, read_gyro_csv, read_stars_csv, Epoch, Position};
+use pseudonoise::io::{
+    read_aem, read_attitude_csv, read_config_csv, read_gyro_csv, read_stars_csv, Epoch, Position,
+};
 use pseudonoise::three_axis::{paper_trackers, AttitudeMotion, Gyro3, SingleAxisOscillation};
 use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Time};
 use serde_json::Value;
@@ -21,7 +22,9 @@ fn bin() -> &'static PathBuf {
         let exe = std::env::current_exe().expect("test executable path");
         let profile_dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>/deps/<test>");
         let bin = profile_dir.join("examples").join(format!("three_axis{}", std::env::consts::EXE_SUFFIX));
-        if !bin.exists() {
+        // Always ask cargo (a no-op when the example is up to date), so a stale binary from an
+        // earlier build is never tested.
+        {
             let mut cmd = Command::new(env!("CARGO"));
             cmd.args(["build", "--example", "three_axis", "--manifest-path"])
                 .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
@@ -76,13 +79,15 @@ fn export_writes_the_contract_files_matching_the_library() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     // The printed JSON is the same as without --export.
     assert_eq!(out.stdout, plain.stdout);
-    for f in ["gyro.csv", "stars.csv", "truth.aem", "propagated.aem", "summary.json", "config.csv"] {
+    for f in
+        ["gyro.csv", "stars.csv", "truth.aem", "propagated.aem", "summary.json", "config.csv", "truth.csv"]
+    {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     // No temporary file is left behind.
     let names: Vec<String> =
         std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(names.len(), 6, "{names:?}");
+    assert_eq!(names.len(), 7, "{names:?}");
 
     // The same configuration built with the library (the example's documented set-up).
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
@@ -130,6 +135,12 @@ fn export_writes_the_contract_files_matching_the_library() {
         let t = Time::new(2.0 * j as f64);
         assert_eq!(e.seconds_since(&zero), t.value());
         assert_eq!(*q, motion.attitude(t));
+    }
+    let truth_csv = read_attitude_csv(file("truth.csv").as_slice()).unwrap();
+    assert_eq!(truth_csv.len(), truth[0].records.len());
+    for ((t, q), (_, a)) in truth_csv.iter().zip(&truth[0].records) {
+        assert_eq!((q, a), (&motion.attitude(*t), a));
+        assert_eq!(q, a);
     }
     // The propagated attitude is off the truth by pseudonoise only: at most a few times the
     // 15″ amplitude, and not zero.

@@ -2,7 +2,8 @@
 //! what the data should show, written with `pseudonoise::io` (formats: `docs/formats.md`).
 //!
 //! Files, each written atomically (temporary file + rename, `plot::write_atomically`):
-//! `gyro.csv`, `stars.csv`, `config.csv`, `truth.aem` (true attitude at every exposure),
+//! `gyro.csv`, `stars.csv`, `config.csv`, `truth.csv` and `truth.aem` (true attitude at every
+//! exposure),
 //! `propagated.aem` (gyro-propagated attitude from the exact attitude at the gyro's reference
 //! epoch, at the same instants) and `summary.json`.
 
@@ -10,8 +11,8 @@ use super::plot::write_atomically;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::Resonance;
 use pseudonoise::io::{
-    tracker_summary, write_aem, write_config_csv, write_gyro_csv, write_stars_csv, AemHeader, AxisStatistics,
-    Epoch, FormatError, RunConfig, TrackerConfig,
+    tracker_summary, write_aem, write_attitude_csv, write_config_csv, write_gyro_csv, write_stars_csv,
+    AemHeader, AxisStatistics, Epoch, FormatError, RunConfig, TrackerConfig,
 };
 use pseudonoise::three_axis::{
     star_residuals, AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, SingleAxisOscillation,
@@ -72,7 +73,7 @@ fn now() -> Result<Epoch, String> {
     Ok(unix.offset(Time::new(secs.floor())))
 }
 
-/// Writes the six files into `dir` (created if missing).
+/// Writes the seven files into `dir` (created if missing).
 pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let data = super::estimate3::collect(run.motion, run.gyro, run.trackers, run.exposures)?;
@@ -125,6 +126,9 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> R
     );
     let mut truth = header.clone();
     truth.comments.push("True attitude at every star-tracker exposure.".into());
+    let mut truth_csv = Vec::new();
+    write_attitude_csv(&mut truth_csv, times.iter().map(|&t| (t, run.motion.attitude(t))))
+        .map_err(io("truth.csv"))?;
     let mut truth_aem = Vec::new();
     write_aem(&mut truth_aem, &truth, times.iter().map(|&t| (t, run.motion.attitude(t))))
         .map_err(io("truth.aem"))?;
@@ -190,6 +194,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> R
         ("gyro.csv", &gyro_csv),
         ("stars.csv", &stars_csv),
         ("config.csv", &config_csv),
+        ("truth.csv", &truth_csv),
         ("truth.aem", &truth_aem),
         ("propagated.aem", &propagated_aem),
         ("summary.json", &summary_json.into_bytes()),

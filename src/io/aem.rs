@@ -476,8 +476,10 @@ impl AemSegment {
     }
 }
 
-/// Metadata keywords of a quaternion segment that [`read_aem`] requires (504.0-B-1, table 4-3).
-const REQUIRED: [&str; 11] = [
+/// Metadata keywords of a quaternion segment that [`read_aem`] requires (504.0-B-1, table 4-3:
+/// the mandatory ones and `QUATERNION_TYPE`, mandatory for quaternion data; `CENTER_NAME` is
+/// optional there, and always written by [`write_aem`]).
+const REQUIRED: [&str; 10] = [
     "OBJECT_NAME",
     "OBJECT_ID",
     "REF_FRAME_A",
@@ -488,7 +490,6 @@ const REQUIRED: [&str; 11] = [
     "STOP_TIME",
     "ATTITUDE_TYPE",
     "QUATERNION_TYPE",
-    "CENTER_NAME",
 ];
 
 /// Splits `KEY = VALUE`.
@@ -501,11 +502,12 @@ fn key_value(line: &str) -> Option<(&str, &str)> {
 /// 2.0 header line, comments and blank lines anywhere, one or more segments).
 ///
 /// Checks: the version line first; `CREATION_DATE` and `ORIGINATOR` in the header; in each
-/// segment the required metadata keywords (`OBJECT_NAME`, `OBJECT_ID`, `CENTER_NAME`,
-/// `REF_FRAME_A`, `REF_FRAME_B`, `ATTITUDE_DIR` (`A2B` or `B2A`), `TIME_SYSTEM`,
+/// segment the required metadata keywords (`OBJECT_NAME`, `OBJECT_ID`, `REF_FRAME_A`, `REF_FRAME_B`, `ATTITUDE_DIR` (`A2B` or `B2A`), `TIME_SYSTEM`,
 /// `START_TIME`, `STOP_TIME`, `ATTITUDE_TYPE = QUATERNION`, `QUATERNION_TYPE`), each once;
 /// data lines of an epoch and four numbers forming a unit quaternion, with epochs in
-/// non-decreasing order inside `[START_TIME, STOP_TIME]`.
+/// non-decreasing order inside `[START_TIME, STOP_TIME]`. Epochs must be in the calendar form
+/// `YYYY-MM-DDThh:mm:ss[.f...]`; the day-of-year form `YYYY-DDDThh:mm:ss` is refused
+/// ([`FormatError::BadEpoch`]).
 ///
 /// # Errors
 /// The first problem with its [`Position::Line`]: [`FormatError::Syntax`],

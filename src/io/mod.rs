@@ -8,6 +8,8 @@
 //! - [`write_stars_csv`] / [`read_stars_csv`]:
 //!   [`StarObservation`](crate::three_axis::StarObservation)s, unit vector plus focal-plane
 //!   angles;
+//! - [`write_attitude_csv`] / [`read_attitude_csv`]: an attitude history `M(t)` (GCI → body),
+//!   e.g. the truth at every observation;
 //! - [`write_config_csv`] / [`read_config_csv`]: a [`RunConfig`];
 //! - [`write_aem`] / [`read_aem`]: an attitude history `M(t)` (GCI → body) as a CCSDS AEM (KVN,
 //!   504.0-B-1), epochs from an [`Epoch`] for `t = 0`;
@@ -77,6 +79,7 @@ pub use config::{read_config_csv, write_config_csv, RunConfig, TrackerConfig, CO
 pub use error::{FormatError, Position};
 pub use summary::{tracker_summary, AxisStatistics, TrackerSummary};
 pub use telemetry::{
-    gyro_from_samples, observations_from, read_gyro_csv, read_stars_csv, rotation_increment, write_gyro_csv,
-    write_stars_csv, ANGLE_TOLERANCE, GYRO_HEADER, STAR_HEADER,
+    gyro_from_samples, observations_from, read_attitude_csv, read_gyro_csv, read_stars_csv,
+    rotation_increment, write_attitude_csv, write_gyro_csv, write_stars_csv, ANGLE_TOLERANCE,
+    ATTITUDE_HEADER, GYRO_HEADER, STAR_HEADER,
 };

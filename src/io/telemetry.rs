@@ -14,6 +14,9 @@ pub const GYRO_HEADER: &str = "index,time_s,time_lo_s,q_w,q_x,q_y,q_z,dphi_x_rad
 pub const STAR_HEADER: &str =
     "time_s,time_lo_s,tracker,star,u_x,u_y,u_z,angle_x_rad,angle_y_rad,ref_x,ref_y,ref_z";
 
+/// Header of the attitude CSV (`docs/formats.md`, "Attitude CSV").
+pub const ATTITUDE_HEADER: &str = "time_s,time_lo_s,q_w,q_x,q_y,q_z";
+
 /// Largest disagreement, in radians, accepted between a redundant angle column (the gyro's
 /// rotation vector since the previous sample, a star's focal-plane angles) and the value
 /// computed from the primary columns (quaternions, unit vectors): 10⁻¹⁰ rad ≈ 2·10⁻⁵ arcsec.
@@ -495,4 +498,89 @@ fn index(v: u64, field: &'static str, text: &str, at: Position) -> Result<usize,
 fn missing(group: &[Option<f64>], first: usize, at: Position) -> FormatError {
     let i = group.iter().position(Option::is_none).expect("the group is partly empty");
     FormatError::Missing { at, field: STAR_FIELDS[first + i] }
+}
+
+/// Writes an attitude history as CSV: header [`ATTITUDE_HEADER`], one row per record with the time
+/// tag (two parts, as in [`write_gyro_csv`]) and the attitude `M(t)` (GCI → body, passive, the
+/// nalgebra quaternion applied `q * v`, scalar first). The same history in CCSDS form is
+/// [`write_aem`](super::write_aem).
+///
+/// # Errors
+/// [`FormatError::NonFinite`], [`FormatError::NonUnitQuaternion`], [`FormatError::OutOfOrder`]
+/// (a time tag before the previous one), [`FormatError::Empty`], at the record's
+/// [`Position::Record`]; [`FormatError::Io`].
+pub fn write_attitude_csv<W, I>(mut out: W, records: I) -> Result<(), FormatError>
+where
+    W: Write,
+    I: IntoIterator<Item = (Time<f64>, UnitQuaternion<f64>)>,
+{
+    let mut rows: Vec<(Time<f64>, UnitQuaternion<f64>)> = Vec::new();
+    for (i, (t, q)) in records.into_iter().enumerate() {
+        let previous = rows.last().map(|r| r.0);
+        rows.push(attitude_row(t, q.into_inner(), previous, Position::Record(i))?);
+    }
+    if rows.is_empty() {
+        return Err(FormatError::Empty);
+    }
+    writeln!(out, "{ATTITUDE_HEADER}")?;
+    for (t, q) in &rows {
+        let q = q.quaternion();
+        writeln!(out, "{},{},{},{},{},{}", num(t.hi()), num(t.lo()), num(q.w), num(q.i), num(q.j), num(q.k))?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// Checks one attitude record against the previous time tag.
+fn attitude_row(
+    t: Time<f64>,
+    q: Quaternion<f64>,
+    previous: Option<Time<f64>>,
+    at: Position,
+) -> Result<(Time<f64>, UnitQuaternion<f64>), FormatError> {
+    text::check_finite(t.hi(), "time_s", at)?;
+    text::check_finite(t.lo(), "time_lo_s", at)?;
+    let q = text::unit_quaternion(q, "q_w", at)?;
+    if let Some(p) = previous {
+        if t.since(p) < 0.0 {
+            return Err(FormatError::OutOfOrder {
+                at,
+                field: "time_s",
+                value: t.value(),
+                previous: p.value(),
+            });
+        }
+    }
+    Ok((t, q))
+}
+
+/// Reads an attitude history written by [`write_attitude_csv`]: time tags in non-decreasing
+/// order, unit quaternions (within `√ε`).
+///
+/// # Errors
+/// The first problem with its [`Position::Line`] and field: [`FormatError::Header`],
+/// [`FormatError::FieldCount`], [`FormatError::Missing`], [`FormatError::BadNumber`],
+/// [`FormatError::NonFinite`], [`FormatError::NonUnitQuaternion`], [`FormatError::OutOfOrder`];
+/// [`FormatError::Empty`]; [`FormatError::Io`].
+pub fn read_attitude_csv<R: BufRead>(input: R) -> Result<Vec<(Time<f64>, UnitQuaternion<f64>)>, FormatError> {
+    const FIELDS: [&str; 6] = ["time_s", "time_lo_s", "q_w", "q_x", "q_y", "q_z"];
+    let mut lines = text::lines(input);
+    header(&mut lines, ATTITUDE_HEADER)?;
+    let mut out: Vec<(Time<f64>, UnitQuaternion<f64>)> = Vec::new();
+    for line in lines {
+        let (n, line) = line?;
+        let at = Position::Line(n);
+        let f = text::fields(&line, FIELDS.len(), at)?;
+        let mut v = [0.0; 6];
+        for i in 0..6 {
+            v[i] = text::real(f[i], FIELDS[i], at)?;
+        }
+        let q = Quaternion::new(v[2], v[3], v[4], v[5]);
+        let previous = out.last().map(|r| r.0);
+        out.push(attitude_row(time_from_parts(v[0], v[1]), q, previous, at)?);
+    }
+    if out.is_empty() {
+        return Err(FormatError::Empty);
+    }
+    Ok(out)
 }
