@@ -120,7 +120,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> R
 
     // One AEM record per exposure instant (the trackers share their schedule here).
     let times: Vec<Time<f64>> = (0..=last).map(|j| first.schedule().tag(j)).collect();
-    let mut header = AemHeader::new("PSEUDONOISE SIMULATION", "0000-000A", now()?, run.epoch);
+    let mut header = AemHeader::new("PSEUDONOISE SIMULATION", "SIMULATED", now()?, run.epoch);
     header.comments.push(
         "Simulated attitude (pseudonoise crate), t = 0 at the epoch of the first exposure grid.".into(),
     );

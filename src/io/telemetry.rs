@@ -14,6 +14,9 @@ pub const GYRO_HEADER: &str = "index,time_s,time_lo_s,q_w,q_x,q_y,q_z,dphi_x_rad
 pub const STAR_HEADER: &str =
     "time_s,time_lo_s,tracker,star,u_x,u_y,u_z,angle_x_rad,angle_y_rad,ref_x,ref_y,ref_z";
 
+/// One record of an attitude history: a time tag (s) and the attitude `M(t)` (GCI → body).
+pub type AttitudeRecord = (Time<f64>, UnitQuaternion<f64>);
+
 /// Header of the attitude CSV (`docs/formats.md`, "Attitude CSV").
 pub const ATTITUDE_HEADER: &str = "time_s,time_lo_s,q_w,q_x,q_y,q_z";
 
@@ -562,7 +565,7 @@ fn attitude_row(
 /// [`FormatError::FieldCount`], [`FormatError::Missing`], [`FormatError::BadNumber`],
 /// [`FormatError::NonFinite`], [`FormatError::NonUnitQuaternion`], [`FormatError::OutOfOrder`];
 /// [`FormatError::Empty`]; [`FormatError::Io`].
-pub fn read_attitude_csv<R: BufRead>(input: R) -> Result<Vec<(Time<f64>, UnitQuaternion<f64>)>, FormatError> {
+pub fn read_attitude_csv<R: BufRead>(input: R) -> Result<Vec<AttitudeRecord>, FormatError> {
     const FIELDS: [&str; 6] = ["time_s", "time_lo_s", "q_w", "q_x", "q_y", "q_z"];
     let mut lines = text::lines(input);
     header(&mut lines, ATTITUDE_HEADER)?;
