@@ -128,6 +128,10 @@ fn star_csv_round_trips_bit_for_bit() {
 
 #[test]
 fn star_csv_accepts_angles_only() {
+    // An empty `time_lo_s` is a plain tag.
+    let plain = format!("{STAR_HEADER}\n2.5,,0,0,0.0,0.0,1.0,,,0.0,0.0,1.0\n");
+    let o = read_stars_csv(plain.as_bytes(), 1).unwrap()[0];
+    assert!(o.time.hi() == 2.5 && o.time.lo() == 0.0);
     // A direction given by its focal-plane angles only: normalise(tan a, tan b, 1), whose
     // atan2(x, z), atan2(y, z) are a and b again (to rounding, 1e-15 rad).
     let (a, b) = (0.01, -0.02);

@@ -232,7 +232,11 @@ pub fn read_gyro_csv<R: BufRead>(input: R) -> Result<Vec<GyroSample3<f64>>, Form
         let index = text::signed(f[0], GYRO_FIELDS[0], at)?;
         let mut v = [0.0; 6];
         for i in 0..6 {
-            v[i] = text::real(f[1 + i], GYRO_FIELDS[1 + i], at)?;
+            v[i] = match i {
+                // An empty `time_lo_s` is a plain tag (remainder 0).
+                1 => text::optional_real(f[2], GYRO_FIELDS[2], at)?.unwrap_or(0.0),
+                _ => text::real(f[1 + i], GYRO_FIELDS[1 + i], at)?,
+            };
         }
         let rotation = text::unit_quaternion(Quaternion::new(v[2], v[3], v[4], v[5]), "q_w", at)?;
         let d: Vec<Option<f64>> = (0..3)
@@ -435,7 +439,7 @@ pub fn read_stars_csv<R: BufRead>(
         let at = Position::Line(n);
         let f = text::fields(&line, STAR_FIELDS.len(), at)?;
         let hi = text::real(f[0], STAR_FIELDS[0], at)?;
-        let lo = text::real(f[1], STAR_FIELDS[1], at)?;
+        let lo = text::optional_real(f[1], STAR_FIELDS[1], at)?.unwrap_or(0.0);
         let tracker = index(text::unsigned(f[2], STAR_FIELDS[2], at)?, STAR_FIELDS[2], f[2], at)?;
         let star = index(text::unsigned(f[3], STAR_FIELDS[3], at)?, STAR_FIELDS[3], f[3], at)?;
         let mut u = [None; 5];
@@ -576,7 +580,10 @@ pub fn read_attitude_csv<R: BufRead>(input: R) -> Result<Vec<AttitudeRecord>, Fo
         let f = text::fields(&line, FIELDS.len(), at)?;
         let mut v = [0.0; 6];
         for i in 0..6 {
-            v[i] = text::real(f[i], FIELDS[i], at)?;
+            v[i] = match i {
+                1 => text::optional_real(f[1], FIELDS[1], at)?.unwrap_or(0.0),
+                _ => text::real(f[i], FIELDS[i], at)?,
+            };
         }
         let q = Quaternion::new(v[2], v[3], v[4], v[5]);
         let previous = out.last().map(|r| r.0);
