@@ -4,12 +4,12 @@ use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// The example binary, built by `cargo test` next to the test executables
-/// (`target/<profile>/examples/predict`).
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
+/// The example binary (built by `cargo test` next to the test executables, or here if missing).
 fn binary() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable path");
-    let dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile> directory");
-    dir.join("examples").join(format!("predict{}", std::env::consts::EXE_SUFFIX))
+    example_bin::locate("predict")
 }
 
 fn run(args: &[&str]) -> Output {

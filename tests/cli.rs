@@ -9,29 +9,13 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
 /// Path of the `simulate` example binary, building it if needed.
 fn simulate_bin() -> &'static PathBuf {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        let exe = std::env::current_exe().expect("test executable path");
-        let profile_dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>/deps/<test>");
-        let bin = profile_dir.join("examples").join(format!("simulate{}", std::env::consts::EXE_SUFFIX));
-        if !bin.exists() {
-            let mut cmd = Command::new(env!("CARGO"));
-            cmd.args(["build", "--example", "simulate", "--manifest-path"])
-                .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
-            if profile_dir.file_name().is_some_and(|n| n == "release") {
-                cmd.arg("--release");
-            }
-            if let Some(target_dir) = profile_dir.parent() {
-                cmd.arg("--target-dir").arg(target_dir);
-            }
-            let status = cmd.status().expect("run cargo to build the simulate example");
-            assert!(status.success(), "building the simulate example failed");
-        }
-        assert!(bin.exists(), "no simulate binary at {}", bin.display());
-        bin
-    })
+    BIN.get_or_init(|| example_bin::locate("simulate"))
 }
 
 fn run(args: &[&str]) -> Output {
