@@ -2,7 +2,7 @@
 //! parse with `pseudonoise::io`, equal the library's own simulation bit for bit, the AEMs match the
 //! truth, and the printed JSON is unchanged.
 //!
-//! The example binary is (re)built with the same cargo and profile before the first run.
+//! The example binary is located (and built if missing) by `tests/common/example_bin.rs`.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Problem};
@@ -16,28 +16,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
 fn bin() -> &'static PathBuf {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        let exe = std::env::current_exe().expect("test executable path");
-        let profile_dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>/deps/<test>");
-        let bin = profile_dir.join("examples").join(format!("three_axis{}", std::env::consts::EXE_SUFFIX));
-        // Always ask cargo (a no-op when the example is up to date), so a stale binary from an
-        // earlier build is never tested.
-        {
-            let mut cmd = Command::new(env!("CARGO"));
-            cmd.args(["build", "--example", "three_axis", "--manifest-path"])
-                .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
-            if profile_dir.file_name().is_some_and(|n| n == "release") {
-                cmd.arg("--release");
-            }
-            if let Some(target_dir) = profile_dir.parent() {
-                cmd.arg("--target-dir").arg(target_dir);
-            }
-            assert!(cmd.status().expect("run cargo").success(), "building the three_axis example failed");
-        }
-        bin
-    })
+    BIN.get_or_init(|| example_bin::locate("three_axis"))
 }
 
 fn run(args: &[&str]) -> Output {
