@@ -6,7 +6,7 @@ use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, Measurement, RateSensor, Schedule};
 use crate::stats::Summary;
 use crate::time::Time;
-use crate::vibration::Vibration;
+use crate::vibration::{Sinusoid, Vibration};
 use core::marker::PhantomData;
 
 /// The measurements a residual stream covers.
@@ -116,7 +116,199 @@ pub struct Residuals<T, V, G, S> {
     last: i64,
     done: bool,
     cache: Option<(GyroSample<T>, GyroSample<T>)>,
+    fast: Option<Fast<T>>,
     _t: PhantomData<T>,
+}
+
+/// Steps between exact re-anchorings of the incremental state. Each rotation step adds a few
+/// ulps of error to (sin, cos); 256 steps keep it below 1e-13 of the amplitude in `f64`
+/// (measured by the `incremental_matches_direct_over_long_span` test).
+const REANCHOR: u32 = 256;
+
+/// `(sin, cos)` of `2π·x` for `x` in cycles, reduced to `[−½, ½]` first (as the crate's
+/// direct evaluation does).
+#[inline]
+fn sin_cos_cycles<T: Real>(x: T) -> (T, T) {
+    let r = x - x.round();
+    (r * T::two_pi()).sin_cos()
+}
+
+/// `(sin, cos)` of a sinusoid's phase on a uniform grid, two grid points at a time: holds
+/// `x_n = (sin φ_n, cos φ_n)` and `x_{n+1}` and steps by the rotation `x_{n+2} = R(2δ) x_n`, two
+/// interleaved recurrences so that consecutive steps do not wait on each other.
+#[derive(Clone, Copy, Debug)]
+struct Rotor<T> {
+    s0: T,
+    c0: T,
+    s1: T,
+    c1: T,
+    s2: T,
+    c2: T,
+}
+
+impl<T: Real> Rotor<T> {
+    /// Exact phases at grid points `n` and `n + 1` of `(start, interval)`; `step2` = (sin, cos)
+    /// of twice the grid step's phase advance.
+    #[inline]
+    fn anchored(tone: &Sinusoid<T>, schedule: &Schedule<T>, n: i64, step2: (T, T)) -> Self {
+        let (s0, c0) = sin_cos_cycles(tone.phase_cycles_at(schedule.time(n)));
+        let (s1, c1) = sin_cos_cycles(tone.phase_cycles_at(schedule.time(n.saturating_add(1))));
+        Self { s0, c0, s1, c1, s2: step2.0, c2: step2.1 }
+    }
+
+    /// Moves from `(x_n, x_{n+1})` to `(x_{n+1}, x_{n+2})`.
+    #[inline]
+    fn advance(&mut self) {
+        let s = self.s0 * self.c2 + self.c0 * self.s2;
+        let c = self.c0 * self.c2 - self.s0 * self.s2;
+        self.s0 = self.s1;
+        self.c0 = self.c1;
+        self.s1 = s;
+        self.c1 = c;
+    }
+}
+
+/// `(sin, cos)` of twice the phase advance of `tone` over one `interval`, reduced exactly
+/// (error-free product of frequency and interval, so large cadences lose no digits).
+#[inline]
+fn double_step<T: Real>(tone: &Sinusoid<T>, interval: T) -> (T, T) {
+    let (p, e) = crate::time::two_prod(tone.frequency(), interval);
+    let cycles = (p - p.round()) + e;
+    sin_cos_cycles(cycles + cycles)
+}
+
+/// Incremental evaluation of a single-tone stream on uniform schedules with exact tags (see
+/// [`Residuals`]): rotation recurrences for the sensor's and the gyro's (sin, cos), and the
+/// measurement's offset from the older gyro sample kept by additions. Every [`REANCHOR`] steps,
+/// and whenever a measurement comes within a guard band of a gyro tag (where the choice of gyro
+/// samples must be decided exactly), the state is rebuilt from the exact formulas.
+#[derive(Clone, Copy, Debug)]
+struct Fast<T> {
+    tone: Sinusoid<T>,
+    sensor: Rotor<T>,
+    gyro: Rotor<T>,
+    sensor_step2: (T, T),
+    gyro_step2: (T, T),
+    /// Sensor interval (s).
+    ds: T,
+    /// Gyro interval (s), its inverse and half.
+    dt: T,
+    inv_dt: T,
+    half_dt: T,
+    /// `t_j − tag(k0)` for the current measurement, `k0` the older gyro sample in use (s).
+    a: T,
+    /// The pair `(k0, k0 + 1)` stays the one chosen while `a < limit` (`dt` when interpolating,
+    /// `2·dt` when extrapolating).
+    limit: T,
+    /// Half-width of the band around `limit` in which the exact path decides (s).
+    guard: T,
+    /// Gyro angles at `k0`, `k0 + 1` and the slope between them.
+    g0: T,
+    g1: T,
+    slope: T,
+    /// Steps left before the next exact re-anchoring; 0 forces one.
+    left: u32,
+}
+
+impl<T: Real> Fast<T> {
+    /// The incremental state when the stream qualifies, `None` otherwise.
+    fn new<V, G, S>(vibration: &V, gyro: &G, sensor: &S) -> Option<Self>
+    where
+        V: Vibration<T>,
+        G: RateSensor<T, V, Sample = GyroSample<T>>,
+        S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+    {
+        // Double precision or better: in f32 the recurrence's rounding would show.
+        if T::epsilon().as_f64() > 2.3e-16 {
+            return None;
+        }
+        let tone = match vibration.tones() {
+            Some([tone]) => *tone,
+            _ => return None,
+        };
+        let (gs, ss) = (gyro.schedule(), sensor.schedule());
+        if !(gyro.samples_truth_exactly() && sensor.measures_truth_exactly())
+            || gs.tag_resolution().is_some()
+            || ss.tag_resolution().is_some()
+        {
+            return None;
+        }
+        let dt = gs.interval();
+        let zero = T::zero();
+        Some(Self {
+            tone,
+            sensor: Rotor { s0: zero, c0: zero, s1: zero, c1: zero, s2: zero, c2: zero },
+            gyro: Rotor { s0: zero, c0: zero, s1: zero, c1: zero, s2: zero, c2: zero },
+            sensor_step2: double_step(&tone, ss.interval()),
+            gyro_step2: double_step(&tone, dt),
+            ds: ss.interval(),
+            dt,
+            inv_dt: T::one() / dt,
+            half_dt: dt * T::of(0.5),
+            a: zero,
+            limit: zero,
+            guard: dt * T::of(1e-9),
+            g0: zero,
+            g1: zero,
+            slope: zero,
+            left: 0,
+        })
+    }
+
+    /// Re-derives the gyro pair's angles and slope from the gyro rotor.
+    #[inline]
+    fn load_gyro(&mut self) {
+        let amp = self.tone.amplitude();
+        self.g0 = amp * self.gyro.s0;
+        self.g1 = amp * self.gyro.s1;
+        self.slope = (self.g1 - self.g0) * self.inv_dt;
+    }
+
+    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`.
+    #[inline]
+    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, mode: Propagation, j: i64, t: Time<T>, k0: i64) {
+        self.sensor = Rotor::anchored(&self.tone, ss, j, self.sensor_step2);
+        self.sensor.advance();
+        self.gyro = Rotor::anchored(&self.tone, gs, k0, self.gyro_step2);
+        self.load_gyro();
+        self.a = t.since(gs.tag(k0));
+        self.limit = match mode {
+            Propagation::Interpolate => self.dt,
+            Propagation::Extrapolate => self.dt + self.dt,
+        };
+        self.left = REANCHOR;
+    }
+
+    /// Measured and expected displacement of the next measurement, or `None` when it must be
+    /// computed (and the state re-anchored) by the exact path.
+    #[inline]
+    fn step(&mut self, mode: Propagation) -> Option<(T, T)> {
+        if self.left == 0 {
+            return None;
+        }
+        let a = self.a + self.ds;
+        if a >= self.limit - self.guard {
+            // One gyro tag crossed, far enough from both tags: advance the gyro pair.
+            if a > self.limit + self.guard && a < self.limit + self.dt - self.guard {
+                self.gyro.advance();
+                self.load_gyro();
+                self.a = a - self.dt;
+            } else {
+                return None;
+            }
+        } else {
+            self.a = a;
+        }
+        self.left -= 1;
+        let measured = self.tone.amplitude() * self.sensor.s0;
+        self.sensor.advance();
+        let a = self.a;
+        let expected = match mode {
+            Propagation::Interpolate if a <= self.half_dt => self.g0 + self.slope * a,
+            _ => self.g1 + self.slope * (a - self.dt),
+        };
+        Some((measured, expected))
+    }
 }
 
 /// The pseudonoise residuals of `sensor`'s measurements over `span`, with the attitude propagated
@@ -168,14 +360,15 @@ where
         }
     }
     Ok(Residuals {
-        vibration,
-        gyro,
-        sensor,
         mode,
         next: first,
         last,
         done: false,
         cache: None,
+        fast: Fast::new(&vibration, &gyro, &sensor),
+        vibration,
+        gyro,
+        sensor,
         _t: PhantomData,
     })
 }
@@ -232,10 +425,21 @@ where
         } else {
             self.next += 1;
         }
+        if let Some(fast) = self.fast.as_mut() {
+            if let Some((measured, expected)) = fast.step(self.mode) {
+                // Exact tags: the tag is the grid time.
+                let ss = self.sensor.schedule();
+                let time = Time::on_grid(ss.start(), ss.interval(), j);
+                return Some(Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
+            }
+        }
         let m = self.sensor.measure(&self.vibration, j);
         let (k0, _) = self.mode.sample_indices(self.gyro.schedule(), m.time);
         let (s0, s1) = self.samples(k0);
         let expected = propagate(&s0, &s1, m.time);
+        if let Some(fast) = self.fast.as_mut() {
+            fast.anchor(self.sensor.schedule(), self.gyro.schedule(), self.mode, j, m.time, k0);
+        }
         Some(Residual {
             index: j,
             time: m.time,
@@ -339,6 +543,59 @@ mod tests {
         assert_eq!(idx, vec![2, 3, 4, 5]);
     }
 
+    /// The same sensor without the exactness promise: forces the direct (exact) path.
+    struct Direct<'a>(&'a DisplacementSensor<f64>);
+
+    impl<V: Vibration<f64>> AttitudeSensor<f64, V> for Direct<'_> {
+        type Measurement = Measurement<f64>;
+        fn schedule(&self) -> &Schedule<f64> {
+            self.0.schedule()
+        }
+        fn measure(&self, truth: &V, j: i64) -> Measurement<f64> {
+            self.0.measure(truth, j)
+        }
+    }
+
+    /// The incremental path (rotation recurrences, re-anchored every 256 steps) against the
+    /// direct path (one exact phase reduction and `sin` per value) over 2·10⁵ measurements per
+    /// case, starting 10⁷ periods into the vibration. Cases: incommensurate cadences, sensor
+    /// faster and slower than the gyro, measurements landing exactly on gyro tags (gyro interval
+    /// a multiple of the sensor's, where extrapolation's choice of samples jumps and must be
+    /// decided exactly), and the integer / half-integer resonances.
+    ///
+    /// Tolerance 1e-12 of the amplitude (the bound): a rotation step adds ≲ 2 ulps to
+    /// (sin, cos), so 256 steps stay ≲ 1e-13; the expected value differs from the direct one by
+    /// the rounding of the time offset (≲ 1e-15 of a gyro interval times the slope).
+    #[test]
+    fn incremental_matches_direct_over_long_span() {
+        let v = Sinusoid::new(2.5_f64, 1.3, 0.7).unwrap();
+        let t0 = 1e7 / 1.3;
+        let cases = [(0.37, 0.0731), (0.2, 0.05), (0.4, 0.1), (1.0 / 1.3, 0.0311), (0.5 / 1.3, 0.0173), (0.05, 0.37)];
+        let mut worst = 0.0_f64;
+        for (gi, si) in cases {
+            let g = Gyro::ideal(Schedule::new(t0 + 0.01, gi).unwrap());
+            let exact = DisplacementSensor::exact(Schedule::new(t0 + 0.01 + 2.0 * gi, si).unwrap());
+            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+                let fast = residuals(&v, &g, &exact, mode, Span::first(200_000)).unwrap();
+                assert!(fast.fast.is_some());
+                let direct = residuals(&v, &g, Direct(&exact), mode, Span::first(200_000)).unwrap();
+                assert!(direct.fast.is_none());
+                for (f, d) in fast.zip(direct) {
+                    assert_eq!((f.index, f.time), (d.index, d.time));
+                    let err = (f.measured - d.measured).abs().max((f.expected - d.expected).abs());
+                    worst = worst.max(err);
+                    assert!(err < 1e-12 * 2.5, "{gi} {si} {mode:?} j={}: {err:e}", f.index);
+                    // And against the textbook formula, whose own argument at t ≈ 7.7·10⁶ s is
+                    // rounded to ~1e-8 rad (ulp of 6·10⁷ rad plus the rounding of t): ×2.5 ≈ 3e-8.
+                    let direct_sin = 2.5 * (2.0 * core::f64::consts::PI * 1.3 * f.time.value() + 0.7).sin();
+                    assert!((f.measured - direct_sin).abs() < 1e-7);
+                }
+            }
+        }
+        assert!(worst > 0.0, "the incremental path was not exercised");
+        assert!(worst < 1e-13 * 2.5, "worst {worst:e}");
+    }
+
     #[test]
     fn cache_gives_same_result_as_fresh_samples() {
         let v = unit();
@@ -348,7 +605,8 @@ mod tests {
             for r in residuals(&v, &g, &s, mode, Span::first(500)).unwrap() {
                 let (k0, k1) = mode.sample_indices(g.schedule(), r.time);
                 let e = propagate(&g.sample(&v, k0), &g.sample(&v, k1), r.time);
-                assert_eq!(e, r.expected);
+                // The incremental path differs from the direct formula by rounding only.
+                assert!((e - r.expected).abs() < 1e-13, "{e} vs {}", r.expected);
             }
         }
     }

@@ -188,6 +188,17 @@ pub trait RateSensor<T: Real, Truth: ?Sized> {
     fn schedule(&self) -> &Schedule<T>;
     /// Sample `k` (a pure function of `k`: same `k`, same sample).
     fn sample(&self, truth: &Truth, k: i64) -> Self::Sample;
+
+    /// `true` when sample `k` is exactly the truth at the true time `schedule().time(k)`,
+    /// tagged `schedule().tag(k)`, with no bias, noise or quantisation added.
+    ///
+    /// Residual streams use this to evaluate a sinusoidal truth incrementally on a uniform
+    /// schedule (see `docs/performance.md`) instead of calling [`RateSensor::sample`] for every
+    /// sample. The default, `false`, is always correct; return `true` only when the promise holds.
+    #[inline]
+    fn samples_truth_exactly(&self) -> bool {
+        false
+    }
 }
 
 /// An attitude sensor: its `j`-th measurement observes `Truth` at one time tag.
@@ -198,6 +209,18 @@ pub trait AttitudeSensor<T: Real, Truth: ?Sized> {
     fn schedule(&self) -> &Schedule<T>;
     /// Measurement `j` (a pure function of `j`).
     fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement;
+
+    /// `true` when measurement `j` is exactly the truth at the true time `schedule().time(j)`,
+    /// tagged `schedule().tag(j)`, with no noise added.
+    ///
+    /// Residual streams use this to evaluate a sinusoidal truth incrementally on a uniform
+    /// schedule (see `docs/performance.md`) instead of calling [`AttitudeSensor::measure`] for
+    /// every measurement. The default, `false`, is always correct; return `true` only when the
+    /// promise holds.
+    #[inline]
+    fn measures_truth_exactly(&self) -> bool {
+        false
+    }
 }
 
 impl<T: Real, Truth: ?Sized, G: RateSensor<T, Truth> + ?Sized> RateSensor<T, Truth> for &G {
@@ -210,6 +233,10 @@ impl<T: Real, Truth: ?Sized, G: RateSensor<T, Truth> + ?Sized> RateSensor<T, Tru
     fn sample(&self, truth: &Truth, k: i64) -> Self::Sample {
         (**self).sample(truth, k)
     }
+    #[inline]
+    fn samples_truth_exactly(&self) -> bool {
+        (**self).samples_truth_exactly()
+    }
 }
 
 impl<T: Real, Truth: ?Sized, S: AttitudeSensor<T, Truth> + ?Sized> AttitudeSensor<T, Truth> for &S {
@@ -221,6 +248,10 @@ impl<T: Real, Truth: ?Sized, S: AttitudeSensor<T, Truth> + ?Sized> AttitudeSenso
     #[inline]
     fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement {
         (**self).measure(truth, j)
+    }
+    #[inline]
+    fn measures_truth_exactly(&self) -> bool {
+        (**self).measures_truth_exactly()
     }
 }
 
@@ -361,6 +392,10 @@ impl<T: Real, V: Vibration<T> + ?Sized> RateSensor<T, V> for Gyro<T> {
         let angle = if self.is_ideal() { theta } else { self.corrupt(theta, k, 0) };
         GyroSample { index: k, time: self.schedule.tag(k), angle }
     }
+    #[inline]
+    fn samples_truth_exactly(&self) -> bool {
+        self.is_ideal()
+    }
 }
 
 /// The 1-D attitude sensor: measurement `j` reports θ(t_j), plus optional white noise.
@@ -420,6 +455,10 @@ impl<T: Real, V: Vibration<T> + ?Sized> AttitudeSensor<T, V> for DisplacementSen
             value += self.noise * noise::standard_normal::<T>(self.seed, SENSOR_STREAM, j);
         }
         Measurement { index: j, time: self.schedule.tag(j), value }
+    }
+    #[inline]
+    fn measures_truth_exactly(&self) -> bool {
+        self.noise == T::zero()
     }
 }
 
