@@ -19,6 +19,8 @@ pub mod real;
 pub mod residual;
 pub mod sensor;
 pub mod stats;
+#[cfg(feature = "alloc")]
+pub mod sweep;
 pub mod three_axis;
 pub mod time;
 pub mod vibration;

@@ -198,10 +198,14 @@ struct Fast<T> {
     /// `t_j − tag(k0)` for the current measurement, `k0` the older gyro sample in use (s).
     a: T,
     /// The pair `(k0, k0 + 1)` stays the one chosen while `a < limit` (`dt` when interpolating,
-    /// `2·dt` when extrapolating).
-    limit: T,
-    /// Half-width of the band around `limit` in which the exact path decides (s).
-    guard: T,
+    /// `2·dt` when extrapolating). Within `guard` of `limit` (1e-9 of a gyro interval, far above
+    /// the rounding of `a`) the exact path decides: `a` must stay below `below`, and a step that
+    /// crosses one tag must land in `[above, next)`, where the next pair is safe.
+    below: T,
+    above: T,
+    next: T,
+    /// Interpolating (else extrapolating).
+    interpolate: bool,
     /// Gyro angles at `k0`, `k0 + 1` and the slope between them.
     g0: T,
     g1: T,
@@ -212,7 +216,7 @@ struct Fast<T> {
 
 impl<T: Real> Fast<T> {
     /// The incremental state when the stream qualifies, `None` otherwise.
-    fn new<V, G, S>(vibration: &V, gyro: &G, sensor: &S) -> Option<Self>
+    fn new<V, G, S>(vibration: &V, gyro: &G, sensor: &S, mode: Propagation) -> Option<Self>
     where
         V: Vibration<T>,
         G: RateSensor<T, V, Sample = GyroSample<T>>,
@@ -235,6 +239,9 @@ impl<T: Real> Fast<T> {
         }
         let dt = gs.interval();
         let zero = T::zero();
+        let interpolate = mode == Propagation::Interpolate;
+        let limit = if interpolate { dt } else { dt + dt };
+        let guard = dt * T::of(1e-9);
         Some(Self {
             tone,
             sensor: Rotor { s0: zero, c0: zero, s1: zero, c1: zero, s2: zero, c2: zero },
@@ -246,8 +253,10 @@ impl<T: Real> Fast<T> {
             inv_dt: T::one() / dt,
             half_dt: dt * T::of(0.5),
             a: zero,
-            limit: zero,
-            guard: dt * T::of(1e-9),
+            below: limit - guard,
+            above: limit + guard,
+            next: limit + dt - guard,
+            interpolate,
             g0: zero,
             g1: zero,
             slope: zero,
@@ -266,30 +275,26 @@ impl<T: Real> Fast<T> {
 
     /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`.
     #[inline]
-    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, mode: Propagation, j: i64, t: Time<T>, k0: i64) {
+    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) {
         self.sensor = Rotor::anchored(&self.tone, ss, j, self.sensor_step2);
         self.sensor.advance();
         self.gyro = Rotor::anchored(&self.tone, gs, k0, self.gyro_step2);
         self.load_gyro();
         self.a = t.since(gs.tag(k0));
-        self.limit = match mode {
-            Propagation::Interpolate => self.dt,
-            Propagation::Extrapolate => self.dt + self.dt,
-        };
         self.left = REANCHOR;
     }
 
     /// Measured and expected displacement of the next measurement, or `None` when it must be
     /// computed (and the state re-anchored) by the exact path.
     #[inline]
-    fn step(&mut self, mode: Propagation) -> Option<(T, T)> {
+    fn step(&mut self) -> Option<(T, T)> {
         if self.left == 0 {
             return None;
         }
         let a = self.a + self.ds;
-        if a >= self.limit - self.guard {
+        if a >= self.below {
             // One gyro tag crossed, far enough from both tags: advance the gyro pair.
-            if a > self.limit + self.guard && a < self.limit + self.dt - self.guard {
+            if a > self.above && a < self.next {
                 self.gyro.advance();
                 self.load_gyro();
                 self.a = a - self.dt;
@@ -303,10 +308,10 @@ impl<T: Real> Fast<T> {
         let measured = self.tone.amplitude() * self.sensor.s0;
         self.sensor.advance();
         let a = self.a;
-        let expected = match mode {
-            Propagation::Interpolate if a <= self.half_dt => self.g0 + self.slope * a,
-            _ => self.g1 + self.slope * (a - self.dt),
-        };
+        let from_older = self.g0 + self.slope * a;
+        let from_newer = self.g1 + self.slope * (a - self.dt);
+        // As `propagate`: from the nearer sample (always the newer one when extrapolating).
+        let expected = if self.interpolate && a <= self.half_dt { from_older } else { from_newer };
         Some((measured, expected))
     }
 }
@@ -365,7 +370,7 @@ where
         last,
         done: false,
         cache: None,
-        fast: Fast::new(&vibration, &gyro, &sensor),
+        fast: Fast::new(&vibration, &gyro, &sensor, mode),
         vibration,
         gyro,
         sensor,
@@ -388,6 +393,21 @@ where
     /// Consumes the stream into a [`Summary`] of the pseudonoise values.
     pub fn summary(self) -> Summary<T> {
         self.map(|r| r.pseudonoise).collect()
+    }
+
+    /// Residual `j` by the direct formulas (one truth evaluation per sensor and gyro sample);
+    /// re-anchors the incremental state when there is one. Kept out of line so that the
+    /// incremental step inlines into the caller's loop.
+    #[inline(never)]
+    fn exact(&mut self, j: i64) -> Residual<T> {
+        let m = self.sensor.measure(&self.vibration, j);
+        let (k0, _) = self.mode.sample_indices(self.gyro.schedule(), m.time);
+        let (s0, s1) = self.samples(k0);
+        let expected = propagate(&s0, &s1, m.time);
+        if let Some(fast) = self.fast.as_mut() {
+            fast.anchor(self.sensor.schedule(), self.gyro.schedule(), j, m.time, k0);
+        }
+        Residual { index: j, time: m.time, measured: m.value, expected, pseudonoise: m.value - expected }
     }
 
     #[inline]
@@ -426,27 +446,14 @@ where
             self.next += 1;
         }
         if let Some(fast) = self.fast.as_mut() {
-            if let Some((measured, expected)) = fast.step(self.mode) {
+            if let Some((measured, expected)) = fast.step() {
                 // Exact tags: the tag is the grid time.
                 let ss = self.sensor.schedule();
                 let time = Time::on_grid(ss.start(), ss.interval(), j);
                 return Some(Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
             }
         }
-        let m = self.sensor.measure(&self.vibration, j);
-        let (k0, _) = self.mode.sample_indices(self.gyro.schedule(), m.time);
-        let (s0, s1) = self.samples(k0);
-        let expected = propagate(&s0, &s1, m.time);
-        if let Some(fast) = self.fast.as_mut() {
-            fast.anchor(self.sensor.schedule(), self.gyro.schedule(), self.mode, j, m.time, k0);
-        }
-        Some(Residual {
-            index: j,
-            time: m.time,
-            measured: m.value,
-            expected,
-            pseudonoise: m.value - expected,
-        })
+        Some(self.exact(j))
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
