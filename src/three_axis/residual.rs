@@ -13,7 +13,7 @@ use crate::residual::Span;
 use crate::sensor::{AttitudeSensor, RateSensor};
 use crate::stats::Summary;
 use crate::time::Time;
-use nalgebra::{Unit, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 
 /// A source of estimated attitudes `M̂(t)` (GCI → body, passive) to predict star observations
 /// from: the gyro-propagated attitude here, an estimator's solution later.
@@ -184,9 +184,25 @@ pub struct StarResidual<T: Real> {
 #[inline]
 fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T> {
     Vector2::new(
-        (m.x * p.z - m.z * p.x).atan2(m.z * p.z + m.x * p.x),
-        (m.y * p.z - m.z * p.y).atan2(m.z * p.z + m.y * p.y),
+        small_atan2(m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x),
+        small_atan2(m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y),
     )
+}
+
+/// `atan2(y, x)`, by its Taylor series `r − r³/3 + r⁵/5` (`r = y/x`) when `x > 0` and
+/// `|r| ≤ 2⁻¹⁰`, the usual case of a residual (arcseconds are ~5e-6 rad), `atan2` otherwise.
+/// The first omitted term is `r⁷/7 ≤ 2⁻⁶⁰·r/7`, far below half an ulp of the result in `f64`
+/// and `f32`, so the two branches agree to rounding; the series costs one division instead of
+/// a libm call (about half of the stream's time before this change, `docs/performance.md`).
+#[inline]
+fn small_atan2<T: Real>(y: T, x: T) -> T {
+    if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) {
+        let r = y / x;
+        let r2 = r * r;
+        r + r * r2 * (r2 * T::of(0.2) - T::of(1.0 / 3.0))
+    } else {
+        y.atan2(x)
+    }
 }
 
 /// An iterator over the star residuals of one tracker's exposures in a span: every observed star
@@ -209,8 +225,9 @@ pub struct StarResiduals<'a, T: Real, M, C, E> {
 struct Current<'a, T: Real> {
     observations: Observations<'a, T>,
     exposure: i64,
-    /// `A · M̂(t)`: GCI → tracker at the estimated attitude.
-    to_tracker: UnitQuaternion<T>,
+    /// `A · M̂(t)`: GCI → tracker at the estimated attitude, as a rotation matrix (one
+    /// matrix–vector product per star instead of a quaternion rotation).
+    to_tracker: Matrix3<T>,
     attitude_error_arcsec: Vector3<T>,
 }
 
@@ -290,7 +307,7 @@ where
         self.current = Some(Current {
             observations: self.tracker.observations(&exposure),
             exposure: j,
-            to_tracker: self.tracker.alignment() * estimated,
+            to_tracker: (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner(),
             attitude_error_arcsec: error,
         });
         true
@@ -310,7 +327,9 @@ where
         loop {
             if let Some(cur) = self.current.as_mut() {
                 if let Some(observation) = cur.observations.next() {
-                    let predicted = Unit::new_normalize(cur.to_tracker * observation.reference.into_inner());
+                    let v = cur.to_tracker * observation.reference.into_inner();
+                    // A rotated unit vector: renormalise away the rounding, one division.
+                    let predicted = Unit::new_unchecked(v * (T::one() / v.norm()));
                     let residual = focal_plane_difference(&observation.measured, &predicted);
                     return Some(StarResidual {
                         observation,
@@ -436,6 +455,20 @@ mod tests {
             star_residuals(&m, &t0, est(Propagation::Interpolate), Span::first(0)),
             Err(ThreeAxisError::Model(Error::EmptySpan))
         ));
+    }
+
+    #[test]
+    fn small_atan2_agrees_with_atan2() {
+        // Both branches and the switch point: within 2 ulps of libm's atan2 (f64), any sign.
+        for &x in &[1.0_f64, 0.3, 7.0] {
+            for k in 0..=2000 {
+                let y = x * (k as f64 - 1000.0) * (1.2 / 1024.0) / 1000.0;
+                let (a, b) = (small_atan2(y, x), y.atan2(x));
+                assert!((a - b).abs() <= 2.0 * f64::EPSILON * b.abs(), "y={y} x={x}: {a} vs {b}");
+            }
+        }
+        assert_eq!(small_atan2(1.0_f64, -1.0), 1.0_f64.atan2(-1.0));
+        assert_eq!(small_atan2(0.0_f64, -1.0), core::f64::consts::PI);
     }
 
     #[test]

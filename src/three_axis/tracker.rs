@@ -283,11 +283,13 @@ impl<T: Real> Iterator for Observations<'_, T> {
             let star = self.next;
             self.next += 1;
             let v = self.to_tracker * reference.into_inner();
-            if v.z < self.cos_half_fov * v.norm() {
+            let norm = v.norm();
+            if v.z < self.cos_half_fov * norm {
                 continue;
             }
             let measured = if self.noise == T::zero() {
-                Unit::new_normalize(v)
+                // What `Unit::new_normalize` computes, reusing the norm.
+                Unit::new_unchecked(v / norm)
             } else {
                 let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
                 let a = focal_plane_angles(&v);
