@@ -1,10 +1,31 @@
 //! Throughput of 1-D residual generation, against a bare loop of one `f64::sin` per element.
+//!
+//! `stream/*` sums the pseudonoise (the incremental single-tone path); `summary/*` streams it
+//! into [`Summary`](pseudonoise::Summary) statistics, the usual consumer; `direct/*` is the same
+//! stream forced onto the direct path (a sensor type that does not promise exact measurements),
+//! the cost for general vibrations and sensors.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span};
+use pseudonoise::{
+    residuals, AttitudeSensor, DisplacementSensor, Gyro, Measurement, Propagation, Schedule, Sinusoid, Span,
+    Vibration,
+};
 use std::hint::black_box;
 
 const N: u64 = 100_000;
+
+/// The exact sensor without its exactness promise: forces the direct path.
+struct Direct(DisplacementSensor<f64>);
+
+impl<V: Vibration<f64>> AttitudeSensor<f64, V> for Direct {
+    type Measurement = Measurement<f64>;
+    fn schedule(&self) -> &Schedule<f64> {
+        self.0.schedule()
+    }
+    fn measure(&self, truth: &V, j: i64) -> Measurement<f64> {
+        self.0.measure(truth, j)
+    }
+}
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("residuals_1d");
@@ -25,6 +46,18 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("stream", mode.name()), &mode, |b, &mode| {
             b.iter(|| {
                 residuals(&v, &gyro, &sensor, mode, Span::first(N))
+                    .expect("valid span")
+                    .map(|r| r.pseudonoise)
+                    .sum::<f64>()
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("summary", mode.name()), &mode, |b, &mode| {
+            b.iter(|| residuals(&v, &gyro, &sensor, mode, Span::first(N)).expect("valid span").summary())
+        });
+        let direct = Direct(sensor);
+        group.bench_with_input(BenchmarkId::new("direct", mode.name()), &mode, |b, &mode| {
+            b.iter(|| {
+                residuals(&v, &gyro, &direct, mode, Span::first(N))
                     .expect("valid span")
                     .map(|r| r.pseudonoise)
                     .sum::<f64>()

@@ -450,7 +450,13 @@ where
                 // Exact tags: the tag is the grid time.
                 let ss = self.sensor.schedule();
                 let time = Time::on_grid(ss.start(), ss.interval(), j);
-                return Some(Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
+                return Some(Residual {
+                    index: j,
+                    time,
+                    measured,
+                    expected,
+                    pseudonoise: measured - expected,
+                });
             }
         }
         Some(self.exact(j))
@@ -477,7 +483,10 @@ where
                     let Some((measured, expected)) = fast.step_unbudgeted() else { break };
                     taken += 1;
                     let time = Time::on_grid(ss.start(), ss.interval(), j);
-                    acc = f(acc, Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
+                    acc = f(
+                        acc,
+                        Residual { index: j, time, measured, expected, pseudonoise: measured - expected },
+                    );
                     if j == self.last {
                         done = true;
                         break;
@@ -621,7 +630,8 @@ mod tests {
     fn incremental_matches_direct_over_long_span() {
         let v = Sinusoid::new(2.5_f64, 1.3, 0.7).unwrap();
         let t0 = 1e7 / 1.3;
-        let cases = [(0.37, 0.0731), (0.2, 0.05), (0.4, 0.1), (1.0 / 1.3, 0.0311), (0.5 / 1.3, 0.0173), (0.05, 0.37)];
+        let cases =
+            [(0.37, 0.0731), (0.2, 0.05), (0.4, 0.1), (1.0 / 1.3, 0.0311), (0.5 / 1.3, 0.0173), (0.05, 0.37)];
         let mut worst = 0.0_f64;
         for (gi, si) in cases {
             let g = Gyro::ideal(Schedule::new(t0 + 0.01, gi).unwrap());

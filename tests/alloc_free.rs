@@ -8,9 +8,12 @@
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
 use pseudonoise::three_axis::{
-    paper_trackers, star_residuals, Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation, StarObservation,
+    paper_trackers, star_residuals, Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation,
+    StarObservation,
 };
-use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary, Time};
+use pseudonoise::{
+    residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary, Time,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -142,7 +145,8 @@ fn three_axis_stream_allocates_nothing() {
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let est = GyroPropagated::exact(&motion, gyro, mode);
         let stream = star_residuals(&motion, &tracker, est, Span::first(1000)).unwrap();
-        let (n, count) = allocations(|| stream.map(|r| r.residual_arcsec.y).filter(|y| y.is_finite()).count());
+        let (n, count) =
+            allocations(|| stream.map(|r| r.residual_arcsec.y).filter(|y| y.is_finite()).count());
         assert_eq!(n, 0, "{mode:?}");
         assert_eq!(count, 5000);
     }
@@ -181,7 +185,13 @@ fn data(epochs: usize) -> Data {
                 let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
                 let reference = Unit::new_normalize((a * attitude).inverse() * d.into_inner());
                 let measured = Unit::new_normalize(a * (at(t) * reference.into_inner()));
-                observations.push(StarObservation { time: Time::new(t), tracker: j, star: n, measured, reference });
+                observations.push(StarObservation {
+                    time: Time::new(t),
+                    tracker: j,
+                    star: n,
+                    measured,
+                    reference,
+                });
             }
         }
     }

@@ -5,7 +5,9 @@
 //! run every sweep on pools of 1, 2 and 7 threads and compare the results bit for bit.
 
 use pseudonoise::analytic::incommensurate_std;
-use pseudonoise::{residuals, sweep, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary};
+use pseudonoise::{
+    residuals, sweep, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary,
+};
 
 /// A per-cadence simulation: std of 20 000 interpolation residuals at rate cadence `c`, sensor
 /// cadence 0.0031415 (incommensurate with every swept cadence, so no resonance).
