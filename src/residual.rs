@@ -669,8 +669,8 @@ mod tests {
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
                 for n in [1, 2, 255, 256, 257, 10_000] {
                     let mut by_next = Vec::new();
-                    let mut it = residuals(&v, &g, &s, mode, Span::first(n)).unwrap();
-                    while let Some(r) = it.next() {
+                    // A `for` loop calls `next` (not `fold`).
+                    for r in residuals(&v, &g, &s, mode, Span::first(n)).unwrap() {
                         by_next.push(r);
                     }
                     let mut by_fold = Vec::new();

@@ -9,7 +9,7 @@
 //! every simulation in this crate is: noise is counter-based, keyed by seed and sample index.
 //!
 //! With the `rayon` feature the work runs on rayon's current thread pool (the global one, or the
-//! pool of an enclosing [`rayon::ThreadPool::install`]); without it, on the calling thread.
+//! pool of an enclosing `rayon::ThreadPool::install`); without it, on the calling thread.
 
 use crate::real::Real;
 use crate::stats::Summary;
