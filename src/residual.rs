@@ -147,12 +147,13 @@ struct Rotor<T> {
 }
 
 impl<T: Real> Rotor<T> {
-    /// Exact phases at grid points `n` and `n + 1` of `(start, interval)`; `step2` = (sin, cos)
-    /// of twice the grid step's phase advance.
+    /// The exact phase at grid point `n` of `schedule`; `x_{n+1}` by one rotation by `step`;
+    /// `step2` = (sin, cos) of twice the grid step's phase advance.
     #[inline]
-    fn anchored(tone: &Sinusoid<T>, schedule: &Schedule<T>, n: i64, step2: (T, T)) -> Self {
+    fn anchored(tone: &Sinusoid<T>, schedule: &Schedule<T>, n: i64, step: (T, T), step2: (T, T)) -> Self {
         let (s0, c0) = sin_cos_cycles(tone.phase_cycles_at(schedule.time(n)));
-        let (s1, c1) = sin_cos_cycles(tone.phase_cycles_at(schedule.time(n.saturating_add(1))));
+        let s1 = s0 * step.1 + c0 * step.0;
+        let c1 = c0 * step.1 - s0 * step.0;
         Self { s0, c0, s1, c1, s2: step2.0, c2: step2.1 }
     }
 
@@ -168,13 +169,13 @@ impl<T: Real> Rotor<T> {
     }
 }
 
-/// `(sin, cos)` of twice the phase advance of `tone` over one `interval`, reduced exactly
+/// `(sin, cos)` of the phase advance of `tone` over one `interval` and over two, reduced exactly
 /// (error-free product of frequency and interval, so large cadences lose no digits).
 #[inline]
-fn double_step<T: Real>(tone: &Sinusoid<T>, interval: T) -> (T, T) {
+fn steps<T: Real>(tone: &Sinusoid<T>, interval: T) -> ((T, T), (T, T)) {
     let (p, e) = crate::time::two_prod(tone.frequency(), interval);
     let cycles = (p - p.round()) + e;
-    sin_cos_cycles(cycles + cycles)
+    (sin_cos_cycles(cycles), sin_cos_cycles(cycles + cycles))
 }
 
 /// Incremental evaluation of a single-tone stream on uniform schedules with exact tags (see
@@ -187,8 +188,9 @@ struct Fast<T> {
     tone: Sinusoid<T>,
     sensor: Rotor<T>,
     gyro: Rotor<T>,
-    sensor_step2: (T, T),
-    gyro_step2: (T, T),
+    /// (sin, cos) of one and of two steps' phase advance, sensor and gyro.
+    sensor_steps: ((T, T), (T, T)),
+    gyro_steps: ((T, T), (T, T)),
     /// Sensor interval (s).
     ds: T,
     /// Gyro interval (s) and its inverse.
@@ -242,8 +244,8 @@ impl<T: Real> Fast<T> {
             tone,
             sensor: Rotor { s0: zero, c0: zero, s1: zero, c1: zero, s2: zero, c2: zero },
             gyro: Rotor { s0: zero, c0: zero, s1: zero, c1: zero, s2: zero, c2: zero },
-            sensor_step2: double_step(&tone, ss.interval()),
-            gyro_step2: double_step(&tone, dt),
+            sensor_steps: steps(&tone, ss.interval()),
+            gyro_steps: steps(&tone, dt),
             ds: ss.interval(),
             dt,
             inv_dt: T::one() / dt,
@@ -270,9 +272,12 @@ impl<T: Real> Fast<T> {
     /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`.
     #[inline]
     fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) {
-        self.sensor = Rotor::anchored(&self.tone, ss, j, self.sensor_step2);
+        let ((s1, c1), step2) = self.sensor_steps;
+        // The state after measurement j: x_{j+1}, x_{j+2}.
+        self.sensor = Rotor::anchored(&self.tone, ss, j, (s1, c1), step2);
         self.sensor.advance();
-        self.gyro = Rotor::anchored(&self.tone, gs, k0, self.gyro_step2);
+        let (step, step2) = self.gyro_steps;
+        self.gyro = Rotor::anchored(&self.tone, gs, k0, step, step2);
         self.load_gyro();
         self.a = t.since(gs.tag(k0));
         self.left = REANCHOR;
@@ -473,34 +478,28 @@ where
         let mut acc = init;
         while !self.done {
             if let Some(mut fast) = self.fast.take() {
-                let mut j = self.next;
+                let first = self.next;
                 // The run ends at the span's end or when the re-anchoring budget is spent.
-                let stop = self.last.min(j.saturating_add(i64::from(fast.left)) - 1);
+                let remaining = self.last.abs_diff(first).saturating_add(1);
+                let run = remaining.min(u64::from(fast.left));
                 let ss = *self.sensor.schedule();
-                let mut done = false;
-                let mut taken = 0;
-                while j <= stop {
+                let mut taken = 0_u64;
+                while taken < run {
                     let Some((measured, expected)) = fast.step_unbudgeted() else { break };
-                    taken += 1;
+                    // ≤ last, so no overflow.
+                    let j = first.wrapping_add(taken as i64);
                     let time = Time::on_grid(ss.start(), ss.interval(), j);
-                    acc = f(
-                        acc,
-                        Residual { index: j, time, measured, expected, pseudonoise: measured - expected },
-                    );
-                    if j == self.last {
-                        done = true;
-                        break;
-                    }
-                    j += 1;
+                    acc = f(acc, Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
+                    taken += 1;
                 }
-                // `taken ≤ left`: the run stops at `next + left − 1`.
-                fast.left -= taken;
+                // `taken ≤ run ≤ left`.
+                fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
                 self.fast = Some(fast);
-                self.next = j;
-                if done {
+                if taken == remaining {
                     self.done = true;
                     break;
                 }
+                self.next = first.wrapping_add(taken as i64);
             }
             if let Some(r) = self.next() {
                 acc = f(acc, r);
@@ -684,6 +683,17 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn span_ending_at_the_last_index() {
+        // The incremental run must not step past i64::MAX.
+        let v = unit();
+        let g = Gyro::ideal(Schedule::new(0.0, 0.25).unwrap());
+        let s = DisplacementSensor::exact(Schedule::new(0.0, 1e-300).unwrap());
+        let span = Span::Indices { first: i64::MAX - 599, count: 600 };
+        let stream = residuals(&v, &g, &s, Propagation::Interpolate, span).unwrap();
+        assert_eq!(stream.fold(0, |n, _| n + 1), 600);
     }
 
     #[test]
