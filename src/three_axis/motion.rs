@@ -4,7 +4,24 @@ use super::error::{self, ThreeAxisError};
 use crate::real::Real;
 use crate::time::Time;
 use crate::vibration::Vibration;
-use nalgebra::{Unit, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+
+/// `(sin x, cos x)`: Taylor series through `x⁷` and `x⁸` when `|x| ≤ 2⁻⁷` (the first omitted
+/// terms, `x⁹/9!` and `x¹⁰/10!`, are below `2⁻⁸⁰` relative: far under half an ulp in `f64`), the
+/// library's `sin_cos` otherwise. Vibration angles are arcseconds to milliradians, where the
+/// series is several times cheaper than a libm call and agrees with it to rounding.
+#[inline]
+pub(crate) fn small_sin_cos<T: Real>(x: T) -> (T, T) {
+    if x.abs() <= T::of(1.0 / 128.0) {
+        let x2 = x * x;
+        let s = x * (T::one() - x2 * (T::of(1.0 / 6.0) - x2 * (T::of(1.0 / 120.0) - x2 * T::of(1.0 / 5040.0))));
+        let c = T::one()
+            - x2 * (T::of(0.5) - x2 * (T::of(1.0 / 24.0) - x2 * (T::of(1.0 / 720.0) - x2 * T::of(1.0 / 40320.0))));
+        (s, c)
+    } else {
+        x.sin_cos()
+    }
+}
 
 /// The true attitude of the spacecraft as a function of time: the truth the 3-axis gyro and the
 /// star trackers observe.
@@ -110,7 +127,10 @@ impl<T: Real, V: Vibration<T>> SingleAxisOscillation<T, V> {
 impl<T: Real, V: Vibration<T>> AttitudeMotion<T> for SingleAxisOscillation<T, V> {
     #[inline]
     fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
-        UnitQuaternion::from_axis_angle(&self.axis, -self.angle(t)) * self.base
+        // `UnitQuaternion::from_axis_angle(axis, −θ)`, with the half-angle (sin, cos) by series
+        // for the small angles of a vibration (see `small_sin_cos`).
+        let (s, c) = small_sin_cos(-self.angle(t) * T::of(0.5));
+        UnitQuaternion::new_unchecked(Quaternion::from_parts(c, self.axis.as_ref() * s)) * self.base
     }
 }
 
@@ -119,6 +139,19 @@ mod tests {
     use super::*;
     use crate::Sinusoid;
     use nalgebra::Matrix3;
+
+    #[test]
+    fn small_sin_cos_agrees_with_libm() {
+        // Both branches and the switch at 2⁻⁷: within 2 ulps of sin_cos, either sign.
+        for k in -3000..=3000 {
+            let x = f64::from(k) * (1.5 / 128.0) / 3000.0;
+            let (s, c) = small_sin_cos(x);
+            let (ls, lc) = x.sin_cos();
+            assert!((s - ls).abs() <= 2.0 * f64::EPSILON * ls.abs(), "sin {x}: {s} vs {ls}");
+            assert!((c - lc).abs() <= 2.0 * f64::EPSILON, "cos {x}: {c} vs {lc}");
+        }
+        assert_eq!(small_sin_cos(0.0_f64), (0.0, 1.0));
+    }
 
     #[test]
     fn x_axis_is_eq9_literally() {
