@@ -489,7 +489,10 @@ where
                     // ≤ last, so no overflow.
                     let j = first.wrapping_add(taken as i64);
                     let time = Time::on_grid(ss.start(), ss.interval(), j);
-                    acc = f(acc, Residual { index: j, time, measured, expected, pseudonoise: measured - expected });
+                    acc = f(
+                        acc,
+                        Residual { index: j, time, measured, expected, pseudonoise: measured - expected },
+                    );
                     taken += 1;
                 }
                 // `taken ≤ run ≤ left`.

@@ -14,9 +14,11 @@ use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 pub(crate) fn small_sin_cos<T: Real>(x: T) -> (T, T) {
     if x.abs() <= T::of(1.0 / 128.0) {
         let x2 = x * x;
-        let s = x * (T::one() - x2 * (T::of(1.0 / 6.0) - x2 * (T::of(1.0 / 120.0) - x2 * T::of(1.0 / 5040.0))));
+        let s =
+            x * (T::one() - x2 * (T::of(1.0 / 6.0) - x2 * (T::of(1.0 / 120.0) - x2 * T::of(1.0 / 5040.0))));
         let c = T::one()
-            - x2 * (T::of(0.5) - x2 * (T::of(1.0 / 24.0) - x2 * (T::of(1.0 / 720.0) - x2 * T::of(1.0 / 40320.0))));
+            - x2 * (T::of(0.5)
+                - x2 * (T::of(1.0 / 24.0) - x2 * (T::of(1.0 / 720.0) - x2 * T::of(1.0 / 40320.0))));
         (s, c)
     } else {
         x.sin_cos()
