@@ -104,6 +104,18 @@ pub struct Residual<T> {
 /// two samples in use), so the cost per residual is one sensor evaluation plus the gyro samples
 /// the measurement step crosses.
 ///
+/// **Incremental path.** When the vibration is a single tone ([`Vibration::tones`] returns one
+/// [`Sinusoid`]), the gyro and the sensor promise exact samples
+/// ([`RateSensor::samples_truth_exactly`], [`AttitudeSensor::measures_truth_exactly`]: an ideal
+/// [`Gyro`](crate::Gyro), a noise-free [`DisplacementSensor`](crate::DisplacementSensor)), both
+/// schedules have exact tags and `T` has at least `f64` precision, the sinusoid is evaluated by
+/// rotation recurrences re-anchored to the exact phase every 512 measurements and next to every
+/// gyro tag, a few flops per residual instead of a `sin` (`docs/performance.md`). Values differ
+/// from the direct formulas by rounding only (≤ 3e-13 of the amplitude in the crate's tests), and
+/// may differ at that level between spans that start at different measurements. Consume the
+/// stream with `fold`-based adapters (`sum`, `for_each`, `fold`, [`Residuals::summary`]) for full
+/// speed; `next` (and so `for` loops and `collect`) is slower, its state going through memory.
+///
 /// Built by [`residuals`]; `V`, `G` and `S` may be references (the traits have blanket
 /// implementations for `&T`).
 #[derive(Clone, Debug)]
@@ -397,7 +409,12 @@ where
 
     /// Consumes the stream into a [`Summary`] of the pseudonoise values.
     pub fn summary(self) -> Summary<T> {
-        self.map(|r| r.pseudonoise).collect()
+        // `fold`, not `collect`: `Summary`'s `FromIterator` drives `next`, which keeps the
+        // incremental state in memory.
+        self.fold(Summary::new(), |mut s, r| {
+            s.push(r.pseudonoise);
+            s
+        })
     }
 
     /// Residual `j` by the direct formulas (one truth evaluation per sensor and gyro sample);
