@@ -737,3 +737,57 @@ fn attitude_csv_round_trips_and_refuses_bad_rows() {
         FormatError::FieldCount { at, expected: 6, found: 3 }
     );
 }
+
+#[test]
+fn sensor_evaluation_on_imported_telemetry_recovers_the_tracker_noise() {
+    // Issue 8's round trip for a sensor-evaluation team: simulated telemetry with a known tracker
+    // noise (3″) and a known vibration (15″ at π/3 Hz, gyro cadence 0.37) goes out as CSV, comes
+    // back, is fitted by the BLS, and `analytic::sensor_noise` removes the predicted pseudonoise
+    // from the observed post-fit std. Reference: observed² = σ_s² + σ_p² (docs/theory.md,
+    // "Sensor evaluation"), σ_p = 0.30962·15″ = 4.644″ (incommensurate interpolation closed
+    // form). Tolerance: 9000 residuals per tracker give the observed std a relative standard
+    // error of 1/√(2·9000) = 0.75 %, i.e. 0.041″ on 5.53″, which √(o² − p²) amplifies by
+    // o/σ_s = 1.84 to 0.076″; allow 4σ = 0.3″. Reporting the observed std (5.53″) or the
+    // pseudonoise-free difference (0.89″) instead would fail by far.
+    use pseudonoise::analytic::{incommensurate_std, sensor_noise};
+    let base = UnitQuaternion::identity();
+    let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
+    let motion = SingleAxisOscillation::new(base, Vector3::x(), vib).unwrap();
+    let gyro_model = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let trackers =
+        paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG)
+            .unwrap()
+            .map(|t| t.with_noise_arcsec(3.0, 5).unwrap());
+    let exposures = 1800;
+    let k_last = (2.0 * exposures as f64 / gyro_model.schedule().interval()).ceil() as i64 + 1;
+    let gyro: Vec<_> = (-1..=k_last).map(|k| gyro_model.sample(&motion, k)).collect();
+    let mut observations = Vec::new();
+    for j in 0..exposures {
+        for t in &trackers {
+            observations.extend(t.observations(&AttitudeSensor::measure(t, &motion, j)));
+        }
+    }
+    let (mut gyro_csv, mut star_csv) = (Vec::new(), Vec::new());
+    write_gyro_csv(&mut gyro_csv, &gyro).unwrap();
+    write_stars_csv(&mut star_csv, &observations, 2).unwrap();
+    let gyro_in = read_gyro_csv(&gyro_csv[..]).unwrap();
+    let obs_in = read_stars_csv(&star_csv[..], 2).unwrap();
+    let al: Vec<_> = trackers.iter().map(|t| *t.alignment()).collect();
+    let problem = Problem::new(&gyro_in, &obs_in, &al, Propagation::Interpolate)
+        .unwrap()
+        .with_gyro_epoch(Time::new(0.0))
+        .unwrap();
+    let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, -2e-4, 1e-4));
+    let fit = Bls::new(MeasurementNoise::new(3.0).unwrap())
+        .with_bias(true)
+        .solve(&problem, motion.attitude(problem.first_time()) * start, Vector3::zeros())
+        .unwrap();
+    let predicted = incommensurate_std(0.37, Propagation::Interpolate).unwrap() * 15.0;
+    for (id, stats) in fit.statistics.iter().enumerate() {
+        // Tracker 0 sees the x-axis motion on its y focal-plane axis, tracker 1 on its x axis.
+        let perturbed = if id == 0 { &stats.y } else { &stats.x };
+        let observed = perturbed.std().unwrap();
+        let sigma = sensor_noise(observed, predicted).unwrap();
+        assert!((sigma - 3.0).abs() < 0.3, "tracker {id}: observed {observed}″ → sensor {sigma}″");
+    }
+}
