@@ -59,8 +59,8 @@ pub const NEAR_DRIFT_PER_SAMPLE: f64 = 0.01;
 /// # Example
 /// ```
 /// use pseudonoise::analytic::{classify, Verdict, Window};
-/// // Gyro every 0.95493 s against a π/3 Hz vibration (period 6/π s): c = 0.500000...
-/// let period = 6.0 / std::f64::consts::PI;
+/// // Gyro every 0.47747 s against a π/3 Hz vibration (period 3/π s): c = 0.50002.
+/// let period = 3.0 / std::f64::consts::PI;
 /// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Span(10_800.0))?;
 /// assert_eq!((r.nearest().p, r.nearest().q), (1, 2));
 /// assert_eq!(r.verdict(), Verdict::Near); // a 3-hour span sees the phase drift
