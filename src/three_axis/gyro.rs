@@ -118,6 +118,40 @@ impl<T: Real> Gyro3<T> {
     pub fn reference_attitude<M: AttitudeMotion<T> + ?Sized>(&self, motion: &M) -> UnitQuaternion<T> {
         motion.attitude(self.reference)
     }
+    /// Sample `k` of the truth `truth`, given its reference attitude `reference_attitude` =
+    /// `M(t_ref)` precomputed by [`reference_attitude`](Self::reference_attitude): the same
+    /// sample as [`RateSensor::sample`], bit for bit, with one true-attitude evaluation (at
+    /// `t_k`) instead of two. For loops over many samples of one truth, which evaluate `M(t_ref)`
+    /// once.
+    ///
+    /// `reference_attitude` must be `self.reference_attitude(truth)`; any other attitude gives
+    /// the rotation from that attitude to `M(t_k)` instead of the gyro's.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation};
+    /// use pseudonoise::{RateSensor, Schedule, Sinusoid};
+    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.1)?)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 1.0)?;
+    /// let m_ref = g.reference_attitude(&m);
+    /// for k in 0..10 {
+    ///     assert_eq!(g.sample_with_reference(&m, k, &m_ref), g.sample(&m, k));
+    /// }
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    #[inline]
+    pub fn sample_with_reference<M: AttitudeMotion<T> + ?Sized>(
+        &self,
+        truth: &M,
+        k: i64,
+        reference_attitude: &UnitQuaternion<T>,
+    ) -> GyroSample3<T> {
+        let exact = truth.attitude(self.schedule.time(k)) * reference_attitude.inverse();
+        let rotation = if self.is_ideal() { exact } else { self.corrupt(exact, k) };
+        GyroSample3 { index: k, time: self.schedule.tag(k), rotation }
+    }
+
     /// Rate bias in rad/s, body axes.
     pub fn bias(&self) -> Vector3<T> {
         self.bias
@@ -163,9 +197,7 @@ impl<T: Real, M: AttitudeMotion<T> + ?Sized> RateSensor<T, M> for Gyro3<T> {
     }
     #[inline]
     fn sample(&self, truth: &M, k: i64) -> GyroSample3<T> {
-        let exact = truth.attitude(self.schedule.time(k)) * truth.attitude(self.reference).inverse();
-        let rotation = if self.is_ideal() { exact } else { self.corrupt(exact, k) };
-        GyroSample3 { index: k, time: self.schedule.tag(k), rotation }
+        self.sample_with_reference(truth, k, &self.reference_attitude(truth))
     }
 }
 
@@ -189,6 +221,27 @@ mod tests {
         for k in [-3, 0, 5, 40] {
             let s = g.sample(&m, k);
             assert!((s.rotation * m_ref).angle_to(&m.attitude(s.time)) < 1e-15);
+        }
+    }
+
+    #[test]
+    fn sample_with_reference_is_sample() {
+        // The cached-reference path must reproduce the trait's sample exactly (same operations on
+        // the same values), ideal or with every error source.
+        let m = motion();
+        let ideal = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap(), 2.0).unwrap();
+        let noisy = ideal
+            .with_bias(Vector3::new(1e-5, -2e-5, 3e-6))
+            .unwrap()
+            .with_angle_noise(1e-6, 5)
+            .unwrap()
+            .with_angle_quantum(1e-7)
+            .unwrap();
+        for g in [ideal, noisy] {
+            let m_ref = g.reference_attitude(&m);
+            for k in [-3, 0, 1, 5, 40, 1000] {
+                assert_eq!(g.sample_with_reference(&m, k, &m_ref), g.sample(&m, k));
+            }
         }
     }
 

@@ -52,7 +52,9 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 /// `M̂(t) = R(t) · M(t_ref)`, where `R(t)` is [`propagate_rotation`] on the two gyro samples that
 /// [`Propagation::sample_indices`] selects for `t` (interpolation between the bracketing samples
 /// or extrapolation from the last two) and `M(t_ref)` is the initial attitude. The two samples in
-/// use are cached, so each gyro sample is evaluated once while the times advance.
+/// use are cached, so each gyro sample is evaluated once while the times advance; built by
+/// [`exact`](GyroPropagated::exact), the estimate also evaluates the truth at the gyro's
+/// reference epoch only once (not once per gyro sample, see [`Gyro3::sample_with_reference`]).
 ///
 /// # Example
 /// ```
@@ -74,6 +76,33 @@ pub struct GyroPropagated<T: Real, M, G> {
     mode: Propagation,
     initial: UnitQuaternion<T>,
     cache: Option<(GyroSample3<T>, GyroSample3<T>)>,
+    /// Evaluates gyro sample `k`; its last argument is `initial`, which [`Self::exact`]'s sampler
+    /// uses as the precomputed `M(t_ref)` and [`Self::new`]'s ignores.
+    sampler: Sampler<T, M, G>,
+}
+
+/// How [`GyroPropagated`] evaluates a gyro sample: `(gyro, truth, k, initial attitude)`.
+type Sampler<T, M, G> = fn(&G, &M, i64, &UnitQuaternion<T>) -> GyroSample3<T>;
+
+/// The generic sampler: [`RateSensor::sample`], which ignores the initial attitude.
+fn sample_generic<T, M, G>(gyro: &G, motion: &M, k: i64, _initial: &UnitQuaternion<T>) -> GyroSample3<T>
+where
+    T: Real,
+    M: AttitudeMotion<T>,
+    G: RateSensor<T, M, Sample = GyroSample3<T>>,
+{
+    gyro.sample(motion, k)
+}
+
+/// The sampler of [`GyroPropagated::exact`]: the initial attitude is `M(t_ref)` exactly, so it
+/// stands in for the reference attitude [`Gyro3`]'s sample would otherwise re-evaluate.
+fn sample_exact<T: Real, M: AttitudeMotion<T>>(
+    gyro: &Gyro3<T>,
+    motion: &M,
+    k: i64,
+    initial: &UnitQuaternion<T>,
+) -> GyroSample3<T> {
+    gyro.sample_with_reference(motion, k, initial)
 }
 
 impl<T, M, G> GyroPropagated<T, M, G>
@@ -94,7 +123,7 @@ where
         initial: UnitQuaternion<T>,
     ) -> Result<Self, ThreeAxisError> {
         let initial = error::unit_quaternion("initial", initial)?;
-        Ok(Self { motion, gyro, mode, initial, cache: None })
+        Ok(Self { motion, gyro, mode, initial, cache: None, sampler: sample_generic::<T, M, G> })
     }
 
     /// The propagation mode.
@@ -109,10 +138,11 @@ where
 
     #[inline]
     fn samples(&mut self, k0: i64) -> (GyroSample3<T>, GyroSample3<T>) {
+        let sample = |k: i64| (self.sampler)(&self.gyro, &self.motion, k, &self.initial);
         let pair = match self.cache {
             Some((a, b)) if a.index == k0 => (a, b),
-            Some((_, b)) if b.index == k0 => (b, self.gyro.sample(&self.motion, k0.saturating_add(1))),
-            _ => (self.gyro.sample(&self.motion, k0), self.gyro.sample(&self.motion, k0.saturating_add(1))),
+            Some((_, b)) if b.index == k0 => (b, sample(k0.saturating_add(1))),
+            _ => (sample(k0), sample(k0.saturating_add(1))),
         };
         self.cache = Some(pair);
         pair
@@ -121,10 +151,11 @@ where
 
 impl<T: Real, M: AttitudeMotion<T>> GyroPropagated<T, M, Gyro3<T>> {
     /// The paper's case: the initial attitude is the exact truth at the gyro's reference epoch,
-    /// [`Gyro3::reference_attitude`].
+    /// [`Gyro3::reference_attitude`], evaluated once here and reused by every gyro sample
+    /// ([`Gyro3::sample_with_reference`]): each sample costs one true-attitude evaluation.
     pub fn exact(motion: M, gyro: Gyro3<T>, mode: Propagation) -> Self {
         let initial = gyro.reference_attitude(&motion);
-        Self { motion, gyro, mode, initial, cache: None }
+        Self { motion, gyro, mode, initial, cache: None, sampler: sample_exact::<T, M> }
     }
 }
 
@@ -484,6 +515,29 @@ mod tests {
             for p in &dirs {
                 let plain = focal_plane_angles(m) - focal_plane_angles(p);
                 assert!((focal_plane_difference(m, p) - plain).amax() < 1e-15, "{m} {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn exact_matches_the_generic_sampler() {
+        // `exact` reuses M(t_ref) for every gyro sample; `new` with the same initial attitude
+        // goes through `RateSensor::sample`, which re-evaluates it. Same operations on the same
+        // values: the attitudes must agree bit for bit, for an ideal and a corrupted gyro.
+        let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
+        let m =
+            SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.4).unwrap()).unwrap();
+        let ideal = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap(), 1.3).unwrap();
+        let noisy =
+            ideal.with_bias(Vector3::new(2e-6, 0.0, -1e-6)).unwrap().with_angle_noise(1e-6, 3).unwrap();
+        for g in [ideal, noisy] {
+            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+                let mut fast = GyroPropagated::exact(&m, g, mode);
+                let mut generic = GyroPropagated::new(&m, g, mode, g.reference_attitude(&m)).unwrap();
+                for j in 0..300 {
+                    let t = Time::new(j as f64 * 0.13);
+                    assert_eq!(fast.attitude(t), generic.attitude(t));
+                }
             }
         }
     }
