@@ -543,6 +543,45 @@ mod tests {
     }
 
     #[test]
+    fn one_truth_evaluation_per_exposure_and_per_gyro_sample() {
+        // Count the true-attitude evaluations of a stream: one per exposure plus one per distinct
+        // gyro sample the exposures select (counted independently from `sample_indices`), plus
+        // the single M(t_ref) of `GyroPropagated::exact`. Before the cached reference it was one
+        // more per gyro sample.
+        struct Counting<'a>(&'a SingleAxisOscillation<f64, Sinusoid<f64>>, &'a core::cell::Cell<u64>);
+        impl AttitudeMotion<f64> for Counting<'_> {
+            fn attitude(&self, t: Time<f64>) -> UnitQuaternion<f64> {
+                self.1.set(self.1.get() + 1);
+                self.0.attitude(t)
+            }
+        }
+        let base = UnitQuaternion::identity();
+        let osc =
+            SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 1.0 / 0.955, 0.0).unwrap())
+                .unwrap();
+        let tracker_schedule = Schedule::new(0.0, 2.0).unwrap();
+        let [t0, _] = paper_trackers(&base, &Vector3::x(), tracker_schedule, 0.07, 0.05).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.0, 0.544).unwrap(), 0.0).unwrap();
+        let n = 200;
+        for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+            let calls = core::cell::Cell::new(0);
+            let m = Counting(&osc, &calls);
+            let est = GyroPropagated::exact(&m, g, mode);
+            let count = star_residuals(&m, &t0, est, Span::first(n)).unwrap().count();
+            assert_eq!(count, 5 * n as usize);
+            let mut indices: alloc::vec::Vec<i64> = (0..n as i64)
+                .flat_map(|j| {
+                    let (k0, k1) = mode.sample_indices(g.schedule(), tracker_schedule.tag(j));
+                    [k0, k1]
+                })
+                .collect();
+            indices.sort_unstable();
+            indices.dedup();
+            assert_eq!(calls.get(), 1 + n + indices.len() as u64, "{mode:?}");
+        }
+    }
+
+    #[test]
     fn cache_matches_fresh_evaluation() {
         let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
         let m =
