@@ -3,7 +3,45 @@
 use super::data::GyroSample3;
 use crate::real::Real;
 use crate::time::Time;
-use nalgebra::UnitQuaternion;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+/// The rotation vector of `q` (`q.scaled_axis()`: angle in `[0, π]` times the axis, taking the
+/// sign of `w` into account), by the series `2v/w · (1 − r²/3 + r⁴/5)`, `r = |v|/|w|`, of
+/// `2 atan(r)/r` when `r ≤ 2⁻¹⁰` (the first omitted term, `r⁶/7 ≤ 2⁻⁶⁰/7` relative, is far
+/// below half an ulp in `f64` and `f32`), nalgebra's `atan2` path otherwise. Rotations in the
+/// residual stream are arcseconds, where this costs one division instead of a `sqrt`, an
+/// `atan2` and a division (`docs/performance.md`).
+#[inline]
+pub(crate) fn small_scaled_axis<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    let (w, v) = if q.w >= T::zero() { (q.w, q.vector().into_owned()) } else { (-q.w, -q.vector()) };
+    let s2 = v.norm_squared();
+    if w > T::zero() && s2 <= w * w * T::of(1.0 / 1_048_576.0) {
+        let inv_w = T::one() / w;
+        let r2 = s2 * inv_w * inv_w;
+        v * (T::of(2.0) * inv_w * (T::one() - r2 * (T::of(1.0 / 3.0) - r2 * T::of(0.2))))
+    } else {
+        q.scaled_axis()
+    }
+}
+
+/// `UnitQuaternion::from_scaled_axis(phi)`, by the Taylor series of `cos x` and `sin x / x`
+/// (`x = |φ|/2`, through `x⁸` and `x⁶`) when `|x| ≤ 2⁻⁷` (first omitted terms below `2⁻⁸⁰`
+/// relative), nalgebra's normalise-and-`sin_cos` path otherwise: no `sqrt`, division or libm
+/// call for the small rotations of the residual stream.
+#[inline]
+pub(crate) fn small_from_scaled_axis<T: Real>(phi: Vector3<T>) -> UnitQuaternion<T> {
+    let x2 = phi.norm_squared() * T::of(0.25);
+    if x2 <= T::of(1.0 / 16_384.0) {
+        let c = T::one()
+            - x2 * (T::of(0.5)
+                - x2 * (T::of(1.0 / 24.0) - x2 * (T::of(1.0 / 720.0) - x2 * T::of(1.0 / 40320.0))));
+        let half_sinc = T::of(0.5)
+            * (T::one() - x2 * (T::of(1.0 / 6.0) - x2 * (T::of(1.0 / 120.0) - x2 * T::of(1.0 / 5040.0))));
+        UnitQuaternion::new_unchecked(Quaternion::from_parts(c, phi * half_sinc))
+    } else {
+        UnitQuaternion::from_scaled_axis(phi)
+    }
+}
 
 /// The accumulated rotation at time `t` with the body rate held constant between two gyro
 /// samples: `R(t) = exp(u · log(R₁ R₀ᵀ)) · R₀`, `u = (t − t₀)/(t₁ − t₀)`.
@@ -34,18 +72,46 @@ pub fn propagate_rotation<T: Real>(
     let a = t.since(s0.time);
     let b = t.since(s1.time);
     let increment = s1.rotation * s0.rotation.inverse();
-    let log = increment.scaled_axis();
+    let log = small_scaled_axis(&increment);
     if a.abs() <= b.abs() {
-        UnitQuaternion::from_scaled_axis(log * (a / dt)) * s0.rotation
+        small_from_scaled_axis(log * (a / dt)) * s0.rotation
     } else {
-        UnitQuaternion::from_scaled_axis(log * (b / dt)) * s1.rotation
+        small_from_scaled_axis(log * (b / dt)) * s1.rotation
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector3;
+
+    #[test]
+    fn small_rotation_series_agree_with_nalgebra() {
+        // Both branches and both switch points, any direction and sign of w: the series must agree
+        // with nalgebra's exact (atan2 / sin_cos) paths to a few ulps of the angle (the series'
+        // truncation error is below 2⁻⁶⁰ relative, so what remains is rounding).
+        let dirs =
+            [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.3, -0.8, 0.52), Vector3::new(-0.1, 0.2, -0.97)];
+        for d in dirs {
+            let d = d.normalize();
+            for k in 0..=400 {
+                // Angles 0 … 0.024 rad: past the exp switch (|φ| = 2⁻⁶) and the log switch
+                // (|φ| ≈ 2⁻⁹).
+                let angle = k as f64 * 6e-5;
+                let phi = d * angle;
+                let tol = 4.0 * f64::EPSILON * angle.max(f64::MIN_POSITIVE);
+                let (a, b) = (small_from_scaled_axis(phi), UnitQuaternion::from_scaled_axis(phi));
+                assert!((a.coords - b.coords).amax() <= 4.0 * f64::EPSILON, "exp {angle}");
+                assert!((a.norm() - 1.0).abs() <= 4.0 * f64::EPSILON);
+                assert!((small_scaled_axis(&b) - b.scaled_axis()).amax() <= tol, "log {angle}");
+                // The same rotation with w < 0.
+                let neg = UnitQuaternion::new_unchecked(-b.into_inner());
+                assert!((small_scaled_axis(&neg) - neg.scaled_axis()).amax() <= tol, "log− {angle}");
+                assert!((small_scaled_axis(&neg) - phi).amax() <= tol + 4.0 * f64::EPSILON * angle);
+            }
+        }
+        assert_eq!(small_scaled_axis(&UnitQuaternion::<f64>::identity()), Vector3::zeros());
+        assert_eq!(small_from_scaled_axis(Vector3::<f64>::zeros()), UnitQuaternion::identity());
+    }
 
     fn sample(index: i64, t: f64, q: UnitQuaternion<f64>) -> GyroSample3<f64> {
         GyroSample3 { index, time: Time::new(t), rotation: q }

@@ -4,7 +4,7 @@ use super::data::{GyroSample3, StarObservation};
 use super::error::{self, ThreeAxisError};
 use super::gyro::Gyro3;
 use super::motion::AttitudeMotion;
-use super::propagation::propagate_rotation;
+use super::propagation::{propagate_rotation, small_scaled_axis};
 use super::tracker::{arcsec_per_rad, Observations, StarTracker};
 use crate::error::Error;
 use crate::propagation::Propagation;
@@ -334,7 +334,7 @@ where
         }
         let exposure = AttitudeSensor::<T, M>::measure(self.tracker, &self.motion, j);
         let estimated = self.estimate.attitude(exposure.time);
-        let error = -(exposure.attitude * estimated.inverse()).scaled_axis() * arcsec_per_rad::<T>();
+        let error = -small_scaled_axis(&(exposure.attitude * estimated.inverse())) * arcsec_per_rad::<T>();
         self.current = Some(Current {
             observations: self.tracker.observations(&exposure),
             exposure: j,
