@@ -12,7 +12,7 @@
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StarResidual};
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, GyroSample3, StarObservation, StarTracker};
-use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Time};
+use pseudonoise::{AttitudeSensor, Propagation, Time};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
@@ -80,7 +80,9 @@ where
     let gs = gyro.schedule();
     let k0 = gs.last_tag_at_or_before(t_first).saturating_sub(2);
     let k1 = gs.last_tag_at_or_before(t_last).saturating_add(2);
-    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.sample(motion, k)).collect();
+    // One truth evaluation per sample: the reference attitude is computed once.
+    let m_ref = gyro.reference_attitude(motion);
+    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.sample_with_reference(motion, k, &m_ref)).collect();
     let mut observations = Vec::new();
     for j in 0..=last_index {
         for (id, tracker) in trackers.iter().enumerate() {
