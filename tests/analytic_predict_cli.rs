@@ -7,9 +7,10 @@ use std::process::{Command, Output};
 #[path = "common/example_bin.rs"]
 mod example_bin;
 
-/// The example binary (built by `cargo test` next to the test executables, or here if missing).
-fn binary() -> PathBuf {
-    example_bin::locate("predict")
+/// The example binary, built up to date once per test run.
+fn binary() -> &'static PathBuf {
+    static BIN: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BIN.get_or_init(|| example_bin::locate("predict"))
 }
 
 fn run(args: &[&str]) -> Output {

@@ -199,18 +199,9 @@ fn coincidences_are_decided_exactly() {
     }
 }
 
-/// A bad invocation: non-zero exit, exactly one line on stderr mentioning `names`, empty stdout.
+/// A bad invocation, checked by [`example_bin::assert_refused`].
 fn assert_refused(args: &[&str], mentions: &str) {
-    let out = run(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(out.stdout.is_empty(), "{args:?}: stdout not empty");
-    assert!(
-        stderr.ends_with('\n') && stderr.matches('\n').count() == 1,
-        "{args:?}: not one line: {stderr:?}"
-    );
-    assert!(stderr.contains(mentions), "{args:?}: {stderr:?} does not name {mentions}");
-    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    example_bin::assert_refused(&run(args), args, mentions);
 }
 
 #[test]
