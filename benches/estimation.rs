@@ -9,53 +9,18 @@
 //!   residuals), so the throughput counts `observations × (iterations + 1)`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
-use pseudonoise::three_axis::{GyroSample3, StarObservation};
-use pseudonoise::{Propagation, Time};
+use pseudonoise::three_axis::StarObservation;
+use pseudonoise::Propagation;
 use std::hint::black_box;
 
-struct Data {
-    attitude: UnitQuaternion<f64>,
-    alignments: Vec<UnitQuaternion<f64>>,
-    gyro: Vec<GyroSample3<f64>>,
-    observations: Vec<StarObservation<f64>>,
-}
+#[path = "../tests/common/star_data.rs"]
+mod star_data;
 
-fn data() -> Data {
-    let rate = Vector3::new(2e-5, -1e-5, 3e-5);
-    let attitude = UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3);
-    let at = |t: f64| UnitQuaternion::from_scaled_axis(-rate * t) * attitude;
-    let alignments = vec![
-        UnitQuaternion::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
-    ];
-    let gyro = (0..1630)
-        .map(|k| {
-            let t = -1.0 + 0.37 * k as f64;
-            GyroSample3 { index: k, time: Time::new(t), rotation: at(t) * at(-1.0).inverse() }
-        })
-        .collect();
-    let offsets = [(0.0, 0.0), (0.03, 0.02), (-0.04, 0.01), (0.02, -0.05), (-0.01, -0.03)];
-    let mut observations = Vec::new();
-    for k in 0..301 {
-        let t = 2.0 * k as f64;
-        for (j, a) in alignments.iter().enumerate() {
-            for (n, &(x, y)) in offsets.iter().enumerate() {
-                let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
-                let reference = Unit::new_normalize((a * attitude).inverse() * d.into_inner());
-                let measured = Unit::new_normalize(a * (at(t) * reference.into_inner()));
-                observations.push(StarObservation {
-                    time: Time::new(t),
-                    tracker: j,
-                    star: n,
-                    measured,
-                    reference,
-                });
-            }
-        }
-    }
-    Data { attitude, alignments, gyro, observations }
+/// 600 s of the constant-rate data set (301 exposures).
+fn data() -> star_data::Data {
+    star_data::constant_rate(301)
 }
 
 /// The irreducible per-star work: predict the tracker-frame vector and its two angles.

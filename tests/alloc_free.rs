@@ -5,15 +5,10 @@
 //! The allocator counts only on a thread that has switched counting on, so tests running in
 //! parallel on other threads do not disturb each other.
 
-use nalgebra::{Unit, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
-use pseudonoise::three_axis::{
-    paper_trackers, star_residuals, Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation,
-    StarObservation,
-};
-use pseudonoise::{
-    residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary, Time,
-};
+use pseudonoise::three_axis::{paper_trackers, star_residuals, Gyro3, GyroPropagated, SingleAxisOscillation};
+use pseudonoise::{residuals, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -152,50 +147,12 @@ fn three_axis_stream_allocates_nothing() {
     }
 }
 
-struct Data {
-    attitude: UnitQuaternion<f64>,
-    alignments: Vec<UnitQuaternion<f64>>,
-    gyro: Vec<GyroSample3<f64>>,
-    observations: Vec<StarObservation<f64>>,
-}
+#[path = "common/star_data.rs"]
+mod star_data;
 
-/// A constant-rate spacecraft observed by two trackers of five stars every 2 s for `epochs`
-/// exposures, gyro every 0.37 s (the estimation benchmark's data set, any length).
-fn data(epochs: usize) -> Data {
-    let rate = Vector3::new(2e-5, -1e-5, 3e-5);
-    let attitude = UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3);
-    let at = |t: f64| UnitQuaternion::from_scaled_axis(-rate * t) * attitude;
-    let alignments = vec![
-        UnitQuaternion::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
-    ];
-    let span = 2.0 * epochs as f64;
-    let gyro = (0..(span / 0.37) as i64 + 8)
-        .map(|k| {
-            let t = -1.0 + 0.37 * k as f64;
-            GyroSample3 { index: k, time: Time::new(t), rotation: at(t) * at(-1.0).inverse() }
-        })
-        .collect();
-    let offsets = [(0.0, 0.0), (0.03, 0.02), (-0.04, 0.01), (0.02, -0.05), (-0.01, -0.03)];
-    let mut observations = Vec::new();
-    for k in 0..epochs {
-        let t = 2.0 * k as f64;
-        for (j, a) in alignments.iter().enumerate() {
-            for (n, &(x, y)) in offsets.iter().enumerate() {
-                let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
-                let reference = Unit::new_normalize((a * attitude).inverse() * d.into_inner());
-                let measured = Unit::new_normalize(a * (at(t) * reference.into_inner()));
-                observations.push(StarObservation {
-                    time: Time::new(t),
-                    tracker: j,
-                    star: n,
-                    measured,
-                    reference,
-                });
-            }
-        }
-    }
-    Data { attitude, alignments, gyro, observations }
+/// The estimation benchmark's data set, `epochs` exposures long.
+fn data(epochs: usize) -> star_data::Data {
+    star_data::constant_rate(epochs)
 }
 
 /// The estimators allocate their outputs (sized up front) and a few per-pass buffers sized by the

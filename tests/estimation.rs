@@ -9,6 +9,9 @@ use pseudonoise::three_axis::{GyroSample3, StarObservation};
 use pseudonoise::{Error, Propagation, Time};
 use std::f64::consts::FRAC_PI_2;
 
+#[path = "common/star_data.rs"]
+mod star_data;
+
 /// SplitMix64 + Box–Muller: a small seeded normal generator, independent of the crate's.
 struct Rng(u64);
 
@@ -559,36 +562,12 @@ fn bls_residuals_with_vibration_follow_the_analytic_curve() {
     let attitude0 = UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3);
     // Passive rotation by θ about x (eq. 9) composed with the constant attitude.
     let at = |t: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -theta(t)) * attitude0;
-    let alignments =
-        vec![UnitQuaternion::identity(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2)];
-    let offsets = [(0.0, 0.0), (0.03, 0.02), (-0.04, 0.01), (0.02, -0.05), (-0.01, -0.03)];
+    let alignments = star_data::alignments();
     for c in [0.3, 0.77, 1.6, 3.3] {
         let dt = c * period;
         let span = 10_800.0;
-        let gyro: Vec<_> = (0..((span + 2.0 * dt) / dt) as i64 + 2)
-            .map(|k| {
-                let t = -dt + k as f64 * dt;
-                GyroSample3 { index: k, time: Time::new(t), rotation: at(t) * at(-dt).inverse() }
-            })
-            .collect();
-        let mut observations = Vec::new();
-        for k in 0..5400 {
-            let t = 2.0 * k as f64;
-            for (j, a) in alignments.iter().enumerate() {
-                for (n, &(x, y)) in offsets.iter().enumerate() {
-                    let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
-                    let reference = Unit::new_normalize((a * attitude0).inverse() * d.into_inner());
-                    let measured = Unit::new_normalize(a * (at(t) * reference.into_inner()));
-                    observations.push(StarObservation {
-                        time: Time::new(t),
-                        tracker: j,
-                        star: n,
-                        measured,
-                        reference,
-                    });
-                }
-            }
-        }
+        let gyro = star_data::gyro(at, -dt, dt, ((span + 2.0 * dt) / dt) as i64 + 2);
+        let observations = star_data::observations(at, attitude0, &alignments, 5400);
         let p = Problem::new(&gyro, &observations, &alignments, Propagation::Interpolate).unwrap();
         let sol = Bls::new(noise(1.0)).solve(&p, perturbed(attitude0, 1e-4), Vector3::zeros()).unwrap();
         let delta = 2.0 * std::f64::consts::PI * c;
