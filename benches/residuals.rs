@@ -8,9 +8,10 @@
 //! block path, which `Residuals::summary` uses).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use pseudonoise::attitude::Motion;
 use pseudonoise::{
-    AttitudeSensor, DisplacementSensor, Gyro, Measurement, Propagation, Schedule, Sinusoid, Span, Summary,
-    Vibration, residuals,
+    AttitudeSensor, DisplacementSensor, Gyro, Measurement, Propagation, Sampled, Schedule, Sinusoid, Span,
+    Summary, residuals,
 };
 use std::hint::black_box;
 
@@ -19,12 +20,14 @@ const N: u64 = 100_000;
 /// The exact sensor without its exactness promise: forces the direct path.
 struct Direct(DisplacementSensor<f64>);
 
-impl<V: Vibration<f64>> AttitudeSensor<f64, V> for Direct {
-    type Measurement = Measurement<f64>;
+impl Sampled<f64> for Direct {
     fn schedule(&self) -> &Schedule<f64> {
         self.0.schedule()
     }
-    fn measure(&self, truth: &V, j: i64) -> Measurement<f64> {
+}
+
+impl AttitudeSensor<f64> for Direct {
+    fn measure<M: Motion<f64, f64> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<f64> {
         self.0.measure(truth, j)
     }
 }

@@ -12,6 +12,7 @@ compile_error!("pseudonoise needs float math: enable the `std` (default) or the 
 
 pub mod analytic;
 mod approx_impls;
+pub mod attitude;
 pub mod error;
 #[cfg(feature = "alloc")]
 pub mod estimation;
@@ -21,6 +22,7 @@ mod noise;
 pub mod propagation;
 pub mod real;
 pub mod residual;
+mod sample;
 pub mod sensor;
 #[cfg(feature = "serde")]
 mod serde_impls;
@@ -32,10 +34,16 @@ pub mod time;
 pub mod vibration;
 
 pub use error::Error;
+/// The linear-algebra crate of the 3-axis types (`UnitQuaternion`, `Vector3`, …), re-exported so
+/// that users name the same version as the crate: `use pseudonoise::nalgebra::UnitQuaternion;`.
+pub use nalgebra;
 pub use propagation::{Propagation, propagate};
 pub use real::Real;
 pub use residual::{Residual, Residuals, Span, residuals};
-pub use sensor::{AttitudeSensor, DisplacementSensor, Gyro, GyroSample, Measurement, RateSensor, Schedule};
+pub use sensor::{
+    AttitudeSensor, Declared, DisplacementSensor, Gyro, GyroSample, Measurement, RateSensor, Sampled,
+    Schedule,
+};
 pub use stats::{Statistics, Summary};
 pub use time::Time;
 #[cfg(feature = "alloc")]

@@ -1,7 +1,7 @@
 //! Propagating gyro data to a measurement time with a rate held constant between samples.
 
 use crate::real::Real;
-use crate::sensor::{GyroSample, Schedule};
+use crate::sample::GyroSample;
 use crate::time::Time;
 
 /// How the attitude between gyro samples is estimated (the paper's eq. 4).
@@ -29,44 +29,6 @@ pub enum Propagation {
 }
 
 impl Propagation {
-    /// The indices `(k₀, k₁)`, `k₁ = k₀ + 1`, of the two gyro samples this mode uses at time `t`.
-    ///
-    /// Interpolation takes the last sample at or before `t` and the next one (at a sample's own
-    /// tag the result does not depend on the other sample; at the end of a bounded schedule the
-    /// previous one is taken instead). Extrapolation takes the last sample at or before `t` and
-    /// the one before it.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Propagation, Schedule, Time};
-    /// let gyro = Schedule::new(0.0_f64, 1.0)?; // gyro samples at t = k seconds
-    /// let t = Time::new(2.5);
-    /// assert_eq!(Propagation::Interpolate.sample_indices(&gyro, t), (2, 3));
-    /// assert_eq!(Propagation::Extrapolate.sample_indices(&gyro, t), (1, 2));
-    /// // At a sample's own tag that sample counts as available...
-    /// assert_eq!(Propagation::Extrapolate.sample_indices(&gyro, Time::new(2.0)), (1, 2));
-    /// // ...and at the end of a bounded schedule interpolation takes the previous sample.
-    /// let bounded = gyro.with_count(3)?;
-    /// assert_eq!(Propagation::Interpolate.sample_indices(&bounded, Time::new(2.0)), (1, 2));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    #[inline]
-    pub fn sample_indices<T: Real>(self, gyro: &Schedule<T>, t: Time<T>) -> (i64, i64) {
-        let k = gyro.last_tag_at_or_before(t);
-        match self {
-            Propagation::Interpolate => {
-                // Saturating: indices near ±2⁶³ only arise from absurd intervals, and must not
-                // overflow there.
-                if gyro.tag(k) == t && !gyro.contains(k.saturating_add(1)) {
-                    (k.saturating_sub(1), k)
-                } else {
-                    (k, k.saturating_add(1))
-                }
-            }
-            Propagation::Extrapolate => (k.saturating_sub(1), k),
-        }
-    }
-
     /// Lower-case name (`"interpolate"` / `"extrapolate"`), as the examples spell it.
     ///
     /// # Example

@@ -1,5 +1,6 @@
 //! The crate's one scalar bound.
 
+use crate::attitude::Attitude;
 use nalgebra::RealField;
 use num_traits::{FromPrimitive, ToPrimitive};
 
@@ -26,7 +27,7 @@ use num_traits::{FromPrimitive, ToPrimitive};
 /// assert_eq!(rms(&[3.0_f64, 4.0]), 12.5_f64.sqrt());
 /// assert_eq!(rms(&[3.0_f32, 4.0]), 12.5_f32.sqrt());
 /// ```
-pub trait Real: RealField + Copy + FromPrimitive + ToPrimitive {
+pub trait Real: RealField + Copy + FromPrimitive + ToPrimitive + Attitude<Self> {
     /// Converts an `f64` constant to `Self`, rounding to the nearest representable value.
     ///
     /// # Example
@@ -112,4 +113,4 @@ pub trait Real: RealField + Copy + FromPrimitive + ToPrimitive {
     }
 }
 
-impl<T: RealField + Copy + FromPrimitive + ToPrimitive> Real for T {}
+impl<T: RealField + Copy + FromPrimitive + ToPrimitive + Attitude<T>> Real for T {}

@@ -3,7 +3,7 @@
 use crate::error::Error;
 use crate::propagation::{Propagation, propagate};
 use crate::real::Real;
-use crate::sensor::{AttitudeSensor, GyroSample, Measurement, RateSensor, Schedule};
+use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
 use crate::stats::Summary;
 use crate::time::Time;
 use crate::vibration::{Sinusoid, Vibration};
@@ -319,8 +319,8 @@ impl<T: Real> Fast<T> {
     fn new<V, G, S>(vibration: &V, gyro: &G, sensor: &S, mode: Propagation) -> Option<Self>
     where
         V: Vibration<T>,
-        G: RateSensor<T, V, Sample = GyroSample<T>>,
-        S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+        G: RateSensor<T>,
+        S: AttitudeSensor<T>,
     {
         // Double precision or better: in f32 the recurrence's rounding would show.
         if T::epsilon().as_f64() > 2.3e-16 {
@@ -331,7 +331,7 @@ impl<T: Real> Fast<T> {
             _ => return None,
         };
         let (gs, ss) = (gyro.schedule(), sensor.schedule());
-        if !(gyro.samples_truth_exactly() && sensor.measures_truth_exactly())
+        if !(gyro.samples_truth_exactly(Token) && sensor.samples_truth_exactly(Token))
             || gs.tag_resolution().is_some()
             || ss.tag_resolution().is_some()
         {
@@ -534,14 +534,14 @@ pub fn residuals<T, V, G, S>(
 where
     T: Real,
     V: Vibration<T>,
-    G: RateSensor<T, V, Sample = GyroSample<T>>,
-    S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+    G: RateSensor<T>,
+    S: AttitudeSensor<T>,
 {
     let (first, last) = span.resolve(sensor.schedule())?;
     let gs = gyro.schedule();
     for j in [first, last] {
         let t = sensor.schedule().tag(j);
-        let (k0, k1) = mode.sample_indices(gs, t);
+        let (k0, k1) = gs.sample_indices(mode, t);
         if !(gs.contains(k0) && gs.contains(k1)) {
             return Err(Error::InsufficientGyroData { mode, time: t.value().as_f64() });
         }
@@ -567,7 +567,7 @@ where
     let part = T::of(1.0 / 1_048_576.0);
     for j in [first, last] {
         let t = sensor.schedule().tag(j);
-        let (k0, k1) = mode.sample_indices(gs, t);
+        let (k0, k1) = gs.sample_indices(mode, t);
         for (index, time) in [(j, t), (k0, gs.tag(k0)), (k1, gs.tag(k1))] {
             // Written so that a NaN time is refused too.
             let resolved = time.value().abs() * eps * eps <= gs.interval() * part;
@@ -598,8 +598,8 @@ impl<T, V, G, S> Residuals<T, V, G, S>
 where
     T: Real,
     V: Vibration<T>,
-    G: RateSensor<T, V, Sample = GyroSample<T>>,
-    S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+    G: RateSensor<T>,
+    S: AttitudeSensor<T>,
 {
     /// The propagation mode in use.
     ///
@@ -644,7 +644,7 @@ where
     #[inline(never)]
     fn exact(&mut self, j: i64) -> Residual<T> {
         let m = self.sensor.measure(&self.vibration, j);
-        let (k0, _) = self.mode.sample_indices(self.gyro.schedule(), m.time);
+        let (k0, _) = self.gyro.schedule().sample_indices(self.mode, m.time);
         let (s0, s1) = self.samples(k0);
         let expected = propagate(&s0, &s1, m.time);
         if let Some(fast) = self.fast.as_mut() {
@@ -672,8 +672,8 @@ impl<T, V, G, S> Iterator for Residuals<T, V, G, S>
 where
     T: Real,
     V: Vibration<T>,
-    G: RateSensor<T, V, Sample = GyroSample<T>>,
-    S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+    G: RateSensor<T>,
+    S: AttitudeSensor<T>,
 {
     type Item = Residual<T>;
 
@@ -775,8 +775,8 @@ impl<T, V, G, S> core::iter::FusedIterator for Residuals<T, V, G, S>
 where
     T: Real,
     V: Vibration<T>,
-    G: RateSensor<T, V, Sample = GyroSample<T>>,
-    S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
+    G: RateSensor<T>,
+    S: AttitudeSensor<T>,
 {
 }
 
@@ -856,12 +856,17 @@ mod tests {
     /// The same sensor without the exactness promise: forces the direct (exact) path.
     struct Direct<'a>(&'a DisplacementSensor<f64>);
 
-    impl<V: Vibration<f64>> AttitudeSensor<f64, V> for Direct<'_> {
-        type Measurement = Measurement<f64>;
+    impl crate::Sampled<f64> for Direct<'_> {
         fn schedule(&self) -> &Schedule<f64> {
             self.0.schedule()
         }
-        fn measure(&self, truth: &V, j: i64) -> Measurement<f64> {
+    }
+    impl AttitudeSensor<f64> for Direct<'_> {
+        fn measure<M: crate::attitude::Motion<f64, f64> + ?Sized>(
+            &self,
+            truth: &M,
+            j: i64,
+        ) -> crate::Measurement<f64> {
             self.0.measure(truth, j)
         }
     }
@@ -962,7 +967,7 @@ mod tests {
         let s = DisplacementSensor::exact(Schedule::new(0.0, 0.05).unwrap());
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
             for r in residuals(&v, &g, &s, mode, Span::first(500)).unwrap() {
-                let (k0, k1) = mode.sample_indices(g.schedule(), r.time);
+                let (k0, k1) = g.schedule().sample_indices(mode, r.time);
                 let e = propagate(&g.sample(&v, k0), &g.sample(&v, k1), r.time);
                 // The incremental path differs from the direct formula by rounding only.
                 assert!((e - r.expected).abs() < 1e-13, "{e} vs {}", r.expected);

@@ -6,11 +6,13 @@
 //! (noise included, see the crate docs on reproducibility), so samples can be drawn in any order
 //! and from any thread.
 
+use crate::attitude::{Attitude, Motion};
 use crate::error::{self, Error};
 use crate::noise;
+use crate::propagation::Propagation;
 use crate::real::Real;
+pub use crate::sample::{GyroSample, Measurement};
 use crate::time::Time;
-use crate::vibration::Vibration;
 
 /// Uniform sample times `t_k = start + k · interval`, with optional quantized time tags.
 ///
@@ -257,6 +259,46 @@ impl<T: Real> Schedule<T> {
         }
     }
 
+    /// The indices `(k₀, k₁)`, `k₁ = k₀ + 1`, of the two samples of this (gyro) schedule that `mode` uses
+    /// at time `t`.
+    ///
+    /// Interpolation takes the last sample at or before `t` and the next one (at a sample's own
+    /// tag the result does not depend on the other sample; at the end of a bounded schedule the
+    /// previous one is taken instead). Extrapolation takes the last sample at or before `t` and
+    /// the one before it.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Propagation, Schedule, Time};
+    /// let gyro = Schedule::new(0.0_f64, 1.0)?; // gyro samples at t = k seconds
+    /// let t = Time::new(2.5);
+    /// assert_eq!(gyro.sample_indices(Propagation::Interpolate, t), (2, 3));
+    /// assert_eq!(gyro.sample_indices(Propagation::Extrapolate, t), (1, 2));
+    /// // At a sample's own tag that sample counts as available...
+    /// assert_eq!(gyro.sample_indices(Propagation::Extrapolate, Time::new(2.0)), (1, 2));
+    /// // ...and at the end of a bounded schedule interpolation takes the previous sample.
+    /// let bounded = gyro.with_count(3)?;
+    /// assert_eq!(bounded.sample_indices(Propagation::Interpolate, Time::new(2.0)), (1, 2));
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    #[inline]
+    pub fn sample_indices(&self, mode: Propagation, t: Time<T>) -> (i64, i64) {
+        let gyro = self;
+        let k = gyro.last_tag_at_or_before(t);
+        match mode {
+            Propagation::Interpolate => {
+                // Saturating: indices near ±2⁶³ only arise from absurd intervals, and must not
+                // overflow there.
+                if gyro.tag(k) == t && !gyro.contains(k.saturating_add(1)) {
+                    (k.saturating_sub(1), k)
+                } else {
+                    (k, k.saturating_add(1))
+                }
+            }
+            Propagation::Extrapolate => (k.saturating_sub(1), k),
+        }
+    }
+
     /// The largest `k` whose tag is at or before `t` (bounds of the schedule ignored).
     ///
     /// # Example
@@ -350,58 +392,187 @@ fn clamp_index<T: Real>(x: T) -> i64 {
     }
 }
 
-/// A rate sensor: a gyro whose `k`-th sample integrates the motion of `Truth`.
+/// What a sensor declares about its own errors, for the analytic prediction.
 ///
-/// `Truth` is a [`Vibration`] for the 1-D model and an attitude motion for the 3-axis model.
+/// `analytic::predict` reads this through [`Sampled::declared`] and accounts for each effect in
+/// closed form where one exists (`docs/theory.md`, "Declared sensor errors"). A sensor that
+/// returns `None` declares nothing: the prediction then simulates that sensor instead of
+/// presenting an ideal-sensor answer as its own.
+///
+/// All effects are relative to the truth the sensor observes; sample `k` tagged `t_k` reports
+/// `quantize(truth(t_k − delay) + bias + rate_bias·t_k + noise·n_k)`, with `n_k` standard normal.
 ///
 /// # Example
 /// ```
-/// use pseudonoise::*;
-///
-/// /// A gyro whose accumulated angle starts from a wrong initial attitude.
-/// struct OffsetGyro {
-///     inner: Gyro<f64>,
-///     offset: f64,
-/// }
-/// impl<V: Vibration<f64>> RateSensor<f64, V> for OffsetGyro {
-///     type Sample = GyroSample<f64>;
-///     fn schedule(&self) -> &Schedule<f64> {
-///         self.inner.schedule()
-///     }
-///     fn sample(&self, truth: &V, k: i64) -> GyroSample<f64> {
-///         let s = self.inner.sample(truth, k);
-///         GyroSample { angle: s.angle + self.offset, ..s }
-///     }
-/// }
-/// let v = Sinusoid::unit(0.3_f64)?;
-/// let ideal = Gyro::ideal(Schedule::new(0.0, 0.3)?);
-/// let offset = OffsetGyro { inner: ideal, offset: 1e-3 };
-/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0731)?);
-/// let a = residuals(&v, &ideal, &sensor, Propagation::Interpolate, Span::first(1000))?;
-/// let b = residuals(&v, &offset, &sensor, Propagation::Interpolate, Span::first(1000))?;
-/// // The offset shifts every expected displacement by itself, so p drops by exactly 1e-3 (to
-/// // rounding: the ideal stream is evaluated incrementally, see `Residuals`).
-/// for (a, b) in a.zip(b) {
-///     assert!((a.pseudonoise - b.pseudonoise - 1e-3).abs() < 1e-12);
-/// }
-/// # Ok::<(), pseudonoise::Error>(())
+/// use pseudonoise::{Declared, DisplacementSensor, Sampled, Schedule};
+/// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.1)?).with_bias(1e-6)?;
+/// let d = s.declared().ok_or("the crate's sensors declare their errors")?;
+/// assert_eq!((d.bias, d.noise, d.delay), (1e-6, 0.0, 0.0));
+/// assert!(!d.is_exact());
+/// assert!(Declared::<f64>::exact().is_exact());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub trait RateSensor<T: Real, Truth: ?Sized> {
-    /// What one sample reports.
-    type Sample;
-    /// When samples are taken and how they are tagged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct Declared<T> {
+    /// Time-tag latency in seconds: the sample tagged `t` reports the truth at `t − delay`.
+    pub delay: T,
+    /// Constant offset added to every output, radians.
+    pub bias: T,
+    /// Drift rate added to every output, rad/s (a gyro's rate bias; `0` for attitude sensors).
+    pub rate_bias: T,
+    /// Standard deviation of the white noise added to every output, radians.
+    pub noise: T,
+    /// Quantum the outputs are rounded to, radians, if any.
+    pub quantum: Option<T>,
+}
+
+impl<T: Real> Declared<T> {
+    /// No error at all: the paper's perfect sensor.
     ///
     /// # Example
     /// ```
-    /// use pseudonoise::{Gyro, RateSensor, Schedule, Sinusoid};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// // Through the trait the truth type must be named (it is a parameter of the trait).
-    /// let s = RateSensor::<f64, Sinusoid<f64>>::schedule(&g);
-    /// assert_eq!(s.interval(), 0.1);
+    /// use pseudonoise::Declared;
+    /// let d = Declared::<f64>::exact();
+    /// assert!(d.is_exact() && d.quantum.is_none());
+    /// ```
+    pub fn exact() -> Self {
+        let zero = T::zero();
+        Self { delay: zero, bias: zero, rate_bias: zero, noise: zero, quantum: None }
+    }
+
+    /// A declaration with every effect given (seconds, rad, rad/s, rad, rad).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite value, [`Error::Negative`] for a negative delay or
+    /// noise, [`Error::NonPositive`] for a quantum ≤ 0.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Declared, Error};
+    /// let d = Declared::new(0.01_f64, 0.0, 0.0, 2e-6, None)?;
+    /// assert_eq!(d.delay, 0.01);
+    /// assert_eq!(Declared::new(-1.0_f64, 0.0, 0.0, 0.0, None), Err(Error::Negative { parameter: "delay", value: -1.0 }));
+    /// # Ok::<(), Error>(())
+    /// ```
+    pub fn new(delay: T, bias: T, rate_bias: T, noise: T, quantum: Option<T>) -> Result<Self, Error> {
+        Ok(Self {
+            delay: error::non_negative("delay", delay)?,
+            bias: error::finite("bias", bias)?,
+            rate_bias: error::finite("rate_bias", rate_bias)?,
+            noise: error::non_negative("noise", noise)?,
+            quantum: match quantum {
+                Some(q) => Some(error::positive("quantum", q)?),
+                None => None,
+            },
+        })
+    }
+
+    /// `true` when every effect is absent.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::Declared;
+    /// assert!(Declared::new(0.0_f64, 0.0, 0.0, 0.0, None)?.is_exact());
+    /// assert!(!Declared::new(0.0_f64, 0.0, 0.0, 0.0, Some(1e-6))?.is_exact());
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
+    pub fn is_exact(&self) -> bool {
+        self.delay == T::zero()
+            && self.bias == T::zero()
+            && self.rate_bias == T::zero()
+            && self.noise == T::zero()
+            && self.quantum.is_none()
+    }
+}
+
+mod sealed {
+    /// Names the crate-private fast-path switches of the sensor traits: a type outside the crate
+    /// cannot name it, so it cannot override them (and so cannot switch a fast path on wrongly).
+    #[derive(Clone, Copy, Debug)]
+    pub struct Token;
+}
+pub(crate) use sealed::Token;
+
+/// What every sensor has, whatever it measures: a sampling schedule and what it declares about its
+/// errors. The supertrait of [`RateSensor`] and [`AttitudeSensor`] (and of the 3-axis star
+/// sensors); it has no truth or attitude parameter, so `sensor.schedule()` never needs a type
+/// annotation.
+///
+/// # Example
+/// ```
+/// use pseudonoise::{Gyro, Sampled, Schedule};
+/// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
+/// assert_eq!(g.schedule().interval(), 0.1);
+/// assert!(g.declared().is_some_and(|d| d.is_exact()));
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+pub trait Sampled<T: Real> {
+    /// When samples are taken and how they are tagged.
     fn schedule(&self) -> &Schedule<T>;
-    /// Sample `k` (a pure function of `k`: same `k`, same sample).
+
+    /// The sensor's errors, as far as it declares them; `None` (the default) declares nothing.
+    ///
+    /// The analytic prediction trusts this: a sensor whose samples do not follow its
+    /// declaration gets a prediction of the declared sensor. Residual streams never read it.
+    #[inline]
+    fn declared(&self) -> Option<Declared<T>> {
+        None
+    }
+
+    /// Crate-private fast-path switch: `true` only for the crate's own sensors when their samples
+    /// are exactly the truth at the true instants, tagged by the schedule. Cannot be overridden
+    /// outside the crate (its argument type cannot be named there).
+    #[doc(hidden)]
+    #[inline]
+    fn samples_truth_exactly(&self, _: Token) -> bool {
+        false
+    }
+}
+
+/// A rate sensor (an integrating gyro): sample `k` reports the accumulated attitude, of
+/// representation `A`, at the schedule's instant `t_k` with its tag.
+///
+/// `A` is a 1-D angle (`T`, the default) or, in `three_axis`, a rotation. Implement it once,
+/// generically over `A: Attitude<T>`, and the same gyro drives the 1-D residuals, the analytic
+/// prediction (through [`Sampled`]) and the 3-axis model.
+///
+/// # Example
+/// ```
+/// use pseudonoise::attitude::{Attitude, Motion};
+/// use pseudonoise::*;
+///
+/// /// A gyro whose samples are `delay` seconds late: the sample tagged t carries the truth at t − delay.
+/// struct LateGyro {
+///     schedule: Schedule<f64>,
+///     delay: f64,
+/// }
+/// impl Sampled<f64> for LateGyro {
+///     fn schedule(&self) -> &Schedule<f64> {
+///         &self.schedule
+///     }
+/// }
+/// impl<A: Attitude<f64>> RateSensor<f64, A> for LateGyro {
+///     fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
+///         let tag = self.schedule.tag(k);
+///         GyroSample { index: k, time: tag, angle: truth.attitude_at(tag.offset(-self.delay)) }
+///     }
+/// }
+/// let v = Sinusoid::unit(0.0_f64)?; // θ(t) = sin 2πt, time in vibration periods
+/// let gyro = LateGyro { schedule: Schedule::new(0.0, 0.25)?, delay: 0.25 };
+/// // Tagged at a quarter period, it reports θ(0) = 0 instead of θ(0.25) = 1.
+/// assert!(gyro.sample(&v, 1).angle.abs() < 1e-15);
+/// // Measured at every gyro tag, the residual is θ(t) − θ(t − 0.25): the delay alone.
+/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.25)?);
+/// for r in residuals(&v, &gyro, &sensor, Propagation::Interpolate, Span::first(8))? {
+///     let t = r.time.value();
+///     assert!((r.pseudonoise - (v.displacement(t) - v.displacement(t - 0.25))).abs() < 1e-12);
+/// }
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
+pub trait RateSensor<T: Real, A: Attitude<T> = T>: Sampled<T> {
+    /// Sample `k` of the truth `truth` (a pure function of `k`: same `k`, same sample).
     ///
     /// # Example
     /// ```
@@ -411,199 +582,121 @@ pub trait RateSensor<T: Real, Truth: ?Sized> {
     /// let s = g.sample(&v, 2);
     /// assert_eq!((s.index, s.time.value()), (2, 0.25));
     /// assert!((s.angle - 1.0).abs() < 1e-15); // θ at a quarter period
-    /// assert_eq!(g.sample(&v, 2), s); // a pure function of k
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
-    fn sample(&self, truth: &Truth, k: i64) -> Self::Sample;
-
-    /// `true` when sample `k` is exactly the truth at the true time `schedule().time(k)`,
-    /// tagged `schedule().tag(k)`, with no bias, noise or quantisation added.
-    ///
-    /// Residual streams use this to evaluate a sinusoidal truth incrementally on a uniform
-    /// schedule (see `docs/performance.md`) instead of calling [`RateSensor::sample`] for every
-    /// sample. The default, `false`, is always correct; return `true` only when the promise holds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, RateSensor, Schedule, Sinusoid};
-    /// type Truth = Sinusoid<f64>;
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// assert!(RateSensor::<f64, Truth>::samples_truth_exactly(&g));
-    /// assert!(!RateSensor::<f64, Truth>::samples_truth_exactly(&g.with_bias(1e-6)?));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    #[inline]
-    fn samples_truth_exactly(&self) -> bool {
-        false
-    }
+    fn sample<M: Motion<T, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<T, A>;
 }
 
-/// An attitude sensor: its `j`-th measurement observes `Truth` at one time tag.
+/// An attitude sensor: measurement `j` reports the attitude, of representation `A`, at one time
+/// tag.
+///
+/// `A` is a 1-D angle (`T`, the default) or, in `three_axis`, a rotation: a tracker that reports
+/// an attitude. Written once generically over `A: Attitude<T>`, the same sensor yields 1-D
+/// residuals and, through `three_axis::CatalogTracker`, 3-axis star observations.
 ///
 /// # Example
 /// ```
+/// use pseudonoise::attitude::{Attitude, Motion};
 /// use pseudonoise::*;
 ///
-/// /// A tracker whose exposure is centred `latency` seconds before its time tag.
-/// struct LateTracker {
+/// /// A tracker with a constant bias of `bias` rad about its first axis.
+/// struct BiasedTracker {
 ///     schedule: Schedule<f64>,
-///     latency: f64,
+///     bias: f64,
 /// }
-/// impl<V: Vibration<f64>> AttitudeSensor<f64, V> for LateTracker {
-///     type Measurement = Measurement<f64>;
+/// impl Sampled<f64> for BiasedTracker {
 ///     fn schedule(&self) -> &Schedule<f64> {
 ///         &self.schedule
 ///     }
-///     fn measure(&self, truth: &V, j: i64) -> Measurement<f64> {
+/// }
+/// impl<A: Attitude<f64>> AttitudeSensor<f64, A> for BiasedTracker {
+///     fn measure<M: Motion<f64, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<f64, A> {
 ///         let tag = self.schedule.tag(j);
-///         Measurement { index: j, time: tag, value: truth.displacement_at(tag.offset(-self.latency)) }
+///         Measurement { index: j, time: tag, value: truth.attitude_at(tag).perturbed([self.bias, 0.0, 0.0]) }
 ///     }
 /// }
-/// let v = Sinusoid::unit(0.0_f64)?; // time in vibration periods
-/// let tracker = LateTracker { schedule: Schedule::new(0.0, 0.25)?, latency: 0.25 };
-/// // Tagged at a quarter period but exposed at t = 0: it sees θ = 0 instead of 1.
-/// assert!(tracker.measure(&v, 1).value.abs() < 1e-15);
-/// // With a gyro sample at every tag the propagation is exact, so the residuals are the
-/// // latency error θ(t − τ) − θ(t) alone.
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let tracker = BiasedTracker { schedule: Schedule::new(0.0, 0.25)?, bias: 1e-3 };
+/// // With a gyro sample at every tag the propagation is exact: the residual is the bias.
 /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.25)?);
 /// for r in residuals(&v, &gyro, &tracker, Propagation::Interpolate, Span::first(8))? {
-///     let t = r.time.value();
-///     assert!((r.pseudonoise - (v.displacement(t - 0.25) - v.displacement(t))).abs() < 1e-12);
+///     assert!((r.pseudonoise - 1e-3).abs() < 1e-12);
 /// }
 /// # Ok::<(), pseudonoise::Error>(())
 /// ```
-pub trait AttitudeSensor<T: Real, Truth: ?Sized> {
-    /// What one measurement reports.
-    type Measurement;
-    /// When measurements are taken and how they are tagged.
+pub trait AttitudeSensor<T: Real, A: Attitude<T> = T>: Sampled<T> {
+    /// Measurement `j` of the truth `truth` (a pure function of `j`).
     ///
     /// # Example
     /// ```
     /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.2)?);
-    /// // Through the trait the truth type must be named (it is a parameter of the trait).
-    /// assert_eq!(AttitudeSensor::<f64, Sinusoid<f64>>::schedule(&s).interval(), 0.2);
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.25)?);
+    /// let m = sensor.measure(&v, 1);
+    /// assert!((m.value - 1.0).abs() < 1e-15); // θ at a quarter period
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
-    fn schedule(&self) -> &Schedule<T>;
-    /// Measurement `j` (a pure function of `j`).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid, Vibration};
-    /// let v = Sinusoid::new(1e-5_f64, 2.0, 0.0)?; // 10 µrad at 2 Hz
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.05)?);
-    /// let m = s.measure(&v, 3);
-    /// assert_eq!(m.index, 3);
-    /// assert!((m.time.value() - 0.15).abs() < 1e-16);
-    /// assert_eq!(m.value, v.displacement_at(m.time)); // exact sensor: the truth at the tag
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement;
-
-    /// `true` when measurement `j` is exactly the truth at the true time `schedule().time(j)`,
-    /// tagged `schedule().tag(j)`, with no noise added.
-    ///
-    /// Residual streams use this to evaluate a sinusoidal truth incrementally on a uniform
-    /// schedule (see `docs/performance.md`) instead of calling [`AttitudeSensor::measure`] for
-    /// every measurement. The default, `false`, is always correct; return `true` only when the
-    /// promise holds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
-    /// type Truth = Sinusoid<f64>;
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.1)?);
-    /// assert!(AttitudeSensor::<f64, Truth>::measures_truth_exactly(&s));
-    /// assert!(!AttitudeSensor::<f64, Truth>::measures_truth_exactly(&s.with_noise(1e-6, 7)?));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    #[inline]
-    fn measures_truth_exactly(&self) -> bool {
-        false
-    }
+    fn measure<M: Motion<T, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<T, A>;
 }
 
-impl<T: Real, Truth: ?Sized, G: RateSensor<T, Truth> + ?Sized> RateSensor<T, Truth> for &G {
-    type Sample = G::Sample;
+impl<T: Real, S: Sampled<T> + ?Sized> Sampled<T> for &S {
     #[inline]
     fn schedule(&self) -> &Schedule<T> {
         (**self).schedule()
     }
     #[inline]
-    fn sample(&self, truth: &Truth, k: i64) -> Self::Sample {
+    fn declared(&self) -> Option<Declared<T>> {
+        (**self).declared()
+    }
+    #[inline]
+    fn samples_truth_exactly(&self, token: Token) -> bool {
+        (**self).samples_truth_exactly(token)
+    }
+}
+
+impl<T: Real, A: Attitude<T>, G: RateSensor<T, A> + ?Sized> RateSensor<T, A> for &G {
+    #[inline]
+    fn sample<M: Motion<T, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<T, A> {
         (**self).sample(truth, k)
     }
-    #[inline]
-    fn samples_truth_exactly(&self) -> bool {
-        (**self).samples_truth_exactly()
-    }
 }
 
-impl<T: Real, Truth: ?Sized, S: AttitudeSensor<T, Truth> + ?Sized> AttitudeSensor<T, Truth> for &S {
-    type Measurement = S::Measurement;
+impl<T: Real, A: Attitude<T>, S: AttitudeSensor<T, A> + ?Sized> AttitudeSensor<T, A> for &S {
     #[inline]
-    fn schedule(&self) -> &Schedule<T> {
-        (**self).schedule()
-    }
-    #[inline]
-    fn measure(&self, truth: &Truth, j: i64) -> Self::Measurement {
+    fn measure<M: Motion<T, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<T, A> {
         (**self).measure(truth, j)
     }
+}
+
+/// A schedule on its own is the paper's perfect sensor: as a [`RateSensor`] it samples the truth
+/// exactly at its instants, as an [`AttitudeSensor`] it measures the truth exactly at its tags.
+impl<T: Real> Sampled<T> for Schedule<T> {
     #[inline]
-    fn measures_truth_exactly(&self) -> bool {
-        (**self).measures_truth_exactly()
+    fn schedule(&self) -> &Schedule<T> {
+        self
+    }
+    #[inline]
+    fn declared(&self) -> Option<Declared<T>> {
+        Some(Declared::exact())
+    }
+    #[inline]
+    fn samples_truth_exactly(&self, _: Token) -> bool {
+        true
     }
 }
 
-/// One 1-D gyro sample: the accumulated angle (rad) reported with its time tag.
-///
-/// # Example
-/// ```
-/// use pseudonoise::{Gyro, RateSensor, Schedule, Sinusoid, Vibration};
-/// let v = Sinusoid::new(2e-5_f64, 1.5, 0.3)?;
-/// let g = Gyro::ideal(Schedule::new(0.1, 0.2)?);
-/// let s = g.sample(&v, 4);
-/// assert_eq!(s.index, 4);
-/// assert_eq!(s.time, g.schedule().tag(4));
-/// assert_eq!(s.angle, v.displacement_at(s.time)); // ideal gyro, exact tags
-/// # Ok::<(), pseudonoise::Error>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
-pub struct GyroSample<T> {
-    /// Sample index `k` in the gyro schedule.
-    pub index: i64,
-    /// Reported time tag (seconds).
-    pub time: Time<T>,
-    /// Accumulated angle in radians; equal to θ(t_k) for an ideal gyro.
-    pub angle: T,
+impl<T: Real, A: Attitude<T>> RateSensor<T, A> for Schedule<T> {
+    #[inline]
+    fn sample<M: Motion<T, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<T, A> {
+        GyroSample { index: k, time: self.tag(k), angle: truth.attitude_at(self.time(k)) }
+    }
 }
 
-/// One 1-D displacement measurement (rad) with its time tag.
-///
-/// # Example
-/// ```
-/// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid, Vibration};
-/// let v = Sinusoid::new(2e-5_f64, 1.5, 0.3)?;
-/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
-/// let m = sensor.measure(&v, -3); // unbounded schedules have negative indices too
-/// assert_eq!(m.index, -3);
-/// assert!((m.time.value() + 0.3).abs() < 1e-16);
-/// assert_eq!(m.value, v.displacement_at(m.time));
-/// # Ok::<(), pseudonoise::Error>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
-pub struct Measurement<T> {
-    /// Measurement index `j` in the sensor schedule.
-    pub index: i64,
-    /// Reported time tag (seconds).
-    pub time: Time<T>,
-    /// Measured displacement in radians; equal to θ(t_j) for an exact sensor.
-    pub value: T,
+impl<T: Real, A: Attitude<T>> AttitudeSensor<T, A> for Schedule<T> {
+    #[inline]
+    fn measure<M: Motion<T, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<T, A> {
+        Measurement { index: j, time: self.tag(j), value: truth.attitude_at(self.time(j)) }
+    }
 }
 
 /// Noise stream identifiers, so a gyro and a sensor sharing a seed draw independent noise.
@@ -631,6 +724,7 @@ const SENSOR_STREAM: u64 = 0x7365_6e73; // "sens"
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
 pub struct Gyro<T> {
     schedule: Schedule<T>,
+    delay: T,
     bias: T,
     angle_noise: T,
     angle_quantum: Option<T>,
@@ -649,7 +743,14 @@ impl<T: Real> Gyro<T> {
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
     pub fn ideal(schedule: Schedule<T>) -> Self {
-        Self { schedule, bias: T::zero(), angle_noise: T::zero(), angle_quantum: None, seed: 0 }
+        Self {
+            schedule,
+            delay: T::zero(),
+            bias: T::zero(),
+            angle_noise: T::zero(),
+            angle_quantum: None,
+            seed: 0,
+        }
     }
 
     /// Adds a constant rate bias in rad/s (the angle drifts by `bias · t_k`).
@@ -779,19 +880,57 @@ impl<T: Real> Gyro<T> {
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
     pub fn is_ideal(&self) -> bool {
-        self.bias == T::zero() && self.angle_noise == T::zero() && self.angle_quantum.is_none()
+        self.bias == T::zero()
+            && self.angle_noise == T::zero()
+            && self.angle_quantum.is_none()
+            && self.delay == T::zero()
     }
 
-    /// The error-free accumulated angle plus this gyro's errors, for a true angle `angle` at
-    /// sample `k`. Shared with the 3-axis gyro, which applies it per axis.
+    /// Time-tag latency in seconds: sample `k`, tagged at `t_k`, reports the angle at
+    /// `t_k − delay`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Gyro, RateSensor, Schedule, Sinusoid};
+    /// let v = Sinusoid::unit(0.0_f64)?; // θ(t) = sin 2πt
+    /// let g = Gyro::ideal(Schedule::new(0.0, 0.25)?).with_delay(0.25)?;
+    /// assert_eq!(g.delay(), 0.25);
+    /// // Sample 2 is tagged at half a period but carries θ(0.25) = 1.
+    /// assert!((g.sample(&v, 2).angle - 1.0).abs() < 1e-15);
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn delay(&self) -> T {
+        self.delay
+    }
+
+    /// Adds a time-tag latency of `delay` seconds (see [`delay`](Self::delay)).
+    ///
+    /// # Errors
+    /// [`Error::Negative`] / [`Error::NonFinite`] naming `delay`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Error, Gyro, Schedule};
+    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
+    /// assert!(!g.with_delay(0.01)?.is_ideal());
+    /// assert_eq!(g.with_delay(-0.01), Err(Error::Negative { parameter: "delay", value: -0.01 }));
+    /// # Ok::<(), Error>(())
+    /// ```
+    pub fn with_delay(mut self, delay: T) -> Result<Self, Error> {
+        self.delay = error::non_negative("delay", delay)?;
+        Ok(self)
+    }
+
+    /// The accumulated angle plus this gyro's bias, noise and quantization, for the true angle
+    /// `angle` of sample `k`.
     #[inline]
-    pub(crate) fn corrupt(&self, angle: T, k: i64, stream: u64) -> T {
+    fn corrupt(&self, angle: T, k: i64) -> T {
         let mut a = angle;
         if self.bias != T::zero() {
             a += self.bias * self.schedule.time(k).value();
         }
         if self.angle_noise != T::zero() {
-            a += self.angle_noise * noise::standard_normal::<T>(self.seed, GYRO_STREAM ^ stream, k);
+            a += self.angle_noise * noise::standard_normal::<T>(self.seed, GYRO_STREAM, k);
         }
         if let Some(q) = self.angle_quantum {
             // A quantum below the angle's own resolution (a/q overflows) leaves it unchanged.
@@ -804,21 +943,36 @@ impl<T: Real> Gyro<T> {
     }
 }
 
-impl<T: Real, V: Vibration<T> + ?Sized> RateSensor<T, V> for Gyro<T> {
-    type Sample = GyroSample<T>;
+impl<T: Real> Sampled<T> for Gyro<T> {
     #[inline]
     fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     #[inline]
-    fn sample(&self, truth: &V, k: i64) -> GyroSample<T> {
-        let theta = truth.displacement_at(self.schedule.time(k));
-        let angle = if self.is_ideal() { theta } else { self.corrupt(theta, k, 0) };
-        GyroSample { index: k, time: self.schedule.tag(k), angle }
+    fn declared(&self) -> Option<Declared<T>> {
+        Some(Declared {
+            delay: self.delay,
+            bias: T::zero(),
+            rate_bias: self.bias,
+            noise: self.angle_noise,
+            quantum: self.angle_quantum,
+        })
     }
     #[inline]
-    fn samples_truth_exactly(&self) -> bool {
+    fn samples_truth_exactly(&self, _: Token) -> bool {
         self.is_ideal()
+    }
+}
+
+impl<T: Real> RateSensor<T, T> for Gyro<T> {
+    #[inline]
+    fn sample<M: Motion<T, T> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<T> {
+        let instant = self.schedule.time(k);
+        if self.is_ideal() {
+            return GyroSample { index: k, time: self.schedule.tag(k), angle: truth.attitude_at(instant) };
+        }
+        let theta = truth.attitude_at(instant.offset(-self.delay));
+        GyroSample { index: k, time: self.schedule.tag(k), angle: self.corrupt(theta, k) }
     }
 }
 
@@ -840,6 +994,9 @@ pub struct DisplacementSensor<T> {
     schedule: Schedule<T>,
     noise: T,
     seed: u64,
+    delay: T,
+    bias: T,
+    quantum: Option<T>,
 }
 
 impl<T: Real> DisplacementSensor<T> {
@@ -858,7 +1015,7 @@ impl<T: Real> DisplacementSensor<T> {
     /// # Ok::<(), pseudonoise::Error>(())
     /// ```
     pub fn exact(schedule: Schedule<T>) -> Self {
-        Self { schedule, noise: T::zero(), seed: 0 }
+        Self { schedule, noise: T::zero(), seed: 0, delay: T::zero(), bias: T::zero(), quantum: None }
     }
 
     /// Adds white measurement noise of standard deviation `sigma` rad, drawn from `seed`.
@@ -908,25 +1065,130 @@ impl<T: Real> DisplacementSensor<T> {
     pub fn noise(&self) -> T {
         self.noise
     }
+
+    /// Adds a constant bias of `bias` rad to every measurement.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] naming `bias`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.25)?).with_bias(0.5)?;
+    /// assert!((s.measure(&v, 1).value - 1.5).abs() < 1e-15); // θ = 1 at a quarter period, plus the bias
+    /// assert_eq!(s.bias(), 0.5);
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn with_bias(mut self, bias: T) -> Result<Self, Error> {
+        self.bias = error::finite("bias", bias)?;
+        Ok(self)
+    }
+
+    /// Adds a time-tag latency of `delay` seconds: measurement `j`, tagged at `t_j`, reports the
+    /// displacement at `t_j − delay`.
+    ///
+    /// # Errors
+    /// [`Error::Negative`] / [`Error::NonFinite`] naming `delay`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.25)?).with_delay(0.25)?;
+    /// assert!((s.measure(&v, 2).value - 1.0).abs() < 1e-15); // tagged at 0.5, exposed at 0.25
+    /// assert_eq!(s.delay(), 0.25);
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn with_delay(mut self, delay: T) -> Result<Self, Error> {
+        self.delay = error::non_negative("delay", delay)?;
+        Ok(self)
+    }
+
+    /// Rounds every measurement to a multiple of `quantum` rad (after bias and noise).
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `quantum`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.25)?).with_quantum(0.3)?;
+    /// assert!((s.measure(&v, 1).value - 0.9).abs() < 1e-15);
+    /// assert_eq!(s.quantum(), Some(0.3));
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn with_quantum(mut self, quantum: T) -> Result<Self, Error> {
+        self.quantum = Some(error::positive("quantum", quantum)?);
+        Ok(self)
+    }
+
+    /// Constant measurement bias in rad.
+    pub fn bias(&self) -> T {
+        self.bias
+    }
+    /// Time-tag latency in seconds.
+    pub fn delay(&self) -> T {
+        self.delay
+    }
+    /// Measurement quantum in rad, if any.
+    pub fn quantum(&self) -> Option<T> {
+        self.quantum
+    }
+    /// `true` when the sensor adds no error (its schedule's tags may still be quantized).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{DisplacementSensor, Schedule};
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.1)?);
+    /// assert!(s.is_exact() && !s.with_bias(1e-9)?.is_exact());
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn is_exact(&self) -> bool {
+        self.noise == T::zero() && self.bias == T::zero() && self.delay == T::zero() && self.quantum.is_none()
+    }
 }
 
-impl<T: Real, V: Vibration<T> + ?Sized> AttitudeSensor<T, V> for DisplacementSensor<T> {
-    type Measurement = Measurement<T>;
+impl<T: Real> Sampled<T> for DisplacementSensor<T> {
     #[inline]
     fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     #[inline]
-    fn measure(&self, truth: &V, j: i64) -> Measurement<T> {
-        let mut value = truth.displacement_at(self.schedule.time(j));
+    fn declared(&self) -> Option<Declared<T>> {
+        Some(Declared {
+            delay: self.delay,
+            bias: self.bias,
+            rate_bias: T::zero(),
+            noise: self.noise,
+            quantum: self.quantum,
+        })
+    }
+    #[inline]
+    fn samples_truth_exactly(&self, _: Token) -> bool {
+        self.is_exact()
+    }
+}
+
+impl<T: Real> AttitudeSensor<T, T> for DisplacementSensor<T> {
+    #[inline]
+    fn measure<M: Motion<T, T> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<T> {
+        let instant = self.schedule.time(j);
+        let mut value =
+            truth.attitude_at(if self.delay == T::zero() { instant } else { instant.offset(-self.delay) });
+        value += self.bias;
         if self.noise != T::zero() {
             value += self.noise * noise::standard_normal::<T>(self.seed, SENSOR_STREAM, j);
         }
+        if let Some(q) = self.quantum {
+            // A quantum below the value's own resolution (value/q overflows) leaves it unchanged.
+            let n = (value / q).round();
+            if n.finite() {
+                value = n * q;
+            }
+        }
         Measurement { index: j, time: self.schedule.tag(j), value }
-    }
-    #[inline]
-    fn measures_truth_exactly(&self) -> bool {
-        self.noise == T::zero()
     }
 }
 

@@ -106,7 +106,7 @@ proptest! {
         let g = Gyro::ideal(schedule);
         let m = DisplacementSensor::exact(Schedule::new(0.0123, 0.0977).unwrap());
         for r in residuals(&v, &g, &m, mode, Span::first(200)).unwrap() {
-            let (k0, _) = mode.sample_indices(&schedule, r.time);
+            let (k0, _) = schedule.sample_indices(mode, r.time);
             let t0 = schedule.time(k0);
             let u = r.time.since(t0) / c;
             let p = pseudonoise(v.phase_at(t0), u, c).unwrap();

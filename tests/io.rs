@@ -4,11 +4,12 @@
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
 use pseudonoise::io::*;
+use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{
     AttitudeMotion, Gyro3, GyroPropagated, GyroSample3, ResidualSummary, SingleAxisOscillation,
     StarObservation, StarTracker, paper_trackers, star_residuals,
 };
-use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Span, Time};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Time};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -45,11 +46,11 @@ fn scenario(span: f64) -> Scenario {
     let exposures = (span / 2.0) as i64;
     let last = 0.5 + 2.0 * (exposures - 1) as f64;
     let k_last = ((last - 0.1) / gyro_model.schedule().interval()).ceil() as i64 + 1;
-    let gyro = (0..=k_last).map(|k| gyro_model.sample(&motion, k)).collect();
+    let gyro = (0..=k_last).map(|k| gyro_model.relative_sample(&motion, k)).collect();
     let mut observations = Vec::new();
     for j in 0..exposures {
         for t in &trackers {
-            let e = AttitudeSensor::measure(t, &motion, j);
+            let e = t.expose(&motion, j);
             observations.extend(t.observations(&e));
         }
     }
@@ -760,11 +761,11 @@ fn sensor_evaluation_on_imported_telemetry_recovers_the_tracker_noise() {
             .map(|t| t.with_noise_arcsec(3.0, 5).unwrap());
     let exposures = 1800;
     let k_last = (2.0 * exposures as f64 / gyro_model.schedule().interval()).ceil() as i64 + 1;
-    let gyro: Vec<_> = (-1..=k_last).map(|k| gyro_model.sample(&motion, k)).collect();
+    let gyro: Vec<_> = (-1..=k_last).map(|k| gyro_model.relative_sample(&motion, k)).collect();
     let mut observations = Vec::new();
     for j in 0..exposures {
         for t in &trackers {
-            observations.extend(t.observations(&AttitudeSensor::measure(t, &motion, j)));
+            observations.extend(t.observations(&t.expose(&motion, j)));
         }
     }
     let (mut gyro_csv, mut star_csv) = (Vec::new(), Vec::new());

@@ -9,8 +9,9 @@ use pseudonoise::estimation::{Bls, MeasurementNoise, Problem};
 use pseudonoise::io::{
     Epoch, Position, read_aem, read_attitude_csv, read_config_csv, read_gyro_csv, read_stars_csv,
 };
+use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
-use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Time};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -90,13 +91,13 @@ fn export_writes_the_contract_files_matching_the_library() {
     let file = |f: &str| std::fs::read(dir.join(f)).unwrap();
     let g = read_gyro_csv(file("gyro.csv").as_slice()).unwrap();
     for s in &g {
-        assert_eq!(*s, gyro.sample(&motion, s.index));
+        assert_eq!(*s, gyro.relative_sample(&motion, s.index));
     }
     let obs = read_stars_csv(file("stars.csv").as_slice(), 2).unwrap();
     let mut expected = Vec::new();
     for j in 0..exposures {
         for t in &trackers {
-            expected.extend(t.observations(&AttitudeSensor::measure(t, &motion, j)));
+            expected.extend(t.observations(&t.expose(&motion, j)));
         }
     }
     assert_eq!(obs, expected);
@@ -152,7 +153,7 @@ fn export_writes_the_contract_files_matching_the_library() {
 
     // Import → estimate equals the in-memory estimate exactly.
     let alignments: Vec<_> = trackers.iter().map(|t| *t.alignment()).collect();
-    let mem_gyro: Vec<_> = g.iter().map(|s| gyro.sample(&motion, s.index)).collect();
+    let mem_gyro: Vec<_> = g.iter().map(|s| gyro.relative_sample(&motion, s.index)).collect();
     let bls = Bls::new(MeasurementNoise::new(1.0).unwrap()).with_bias(true);
     let start =
         motion.attitude(Time::new(0.0)) * UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, 0.0, -1e-4));

@@ -19,7 +19,7 @@ mod robust_support;
 use proptest::prelude::*;
 use pseudonoise::{
     AttitudeSensor, DisplacementSensor, Error, Gyro, GyroSample, MultiTone, Propagation, RateSensor, Real,
-    Schedule, Sinusoid, Span, Summary, Time, Vibration, cadence, propagate, residuals, sweep,
+    Sampled, Schedule, Sinusoid, Span, Summary, Time, Vibration, cadence, propagate, residuals, sweep,
 };
 use robust_support::{Class, any_f32, any_f64, class, names_one_of, positive_f64};
 
@@ -386,7 +386,7 @@ proptest! {
         let s = Schedule::new(start, interval).expect("valid");
         prop_assume!(t.is_finite());
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-            let (k0, k1) = mode.sample_indices(&s, Time::new(t));
+            let (k0, k1) = s.sample_indices(mode, Time::new(t));
             prop_assert!(k1 == k0.saturating_add(1) || k0 == k1);
         }
     }
@@ -650,8 +650,8 @@ fn trait_accessors_agree() {
     let v = Sinusoid::unit(0.0_f64).expect("unit tone");
     let g = Gyro::ideal(s);
     let d = DisplacementSensor::exact(s);
-    assert_eq!(RateSensor::<f64, Sinusoid<f64>>::schedule(&g), g.schedule());
-    assert_eq!(AttitudeSensor::<f64, Sinusoid<f64>>::schedule(&d), d.schedule());
+    assert_eq!(Sampled::schedule(&g), g.schedule());
+    assert_eq!(Sampled::schedule(&d), d.schedule());
     assert_eq!(d.measure(&v, 0).value, 0.0);
 }
 

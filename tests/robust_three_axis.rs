@@ -18,8 +18,8 @@ mod robust_support;
 use nalgebra::{Matrix3, Quaternion, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use pseudonoise::three_axis::{
-    Exposure, Gyro3, GyroPropagated, GyroSample3, ResidualSummary, SingleAxisOscillation, StarTracker,
-    ThreeAxisError, focal_plane_angles, paper_trackers, propagate_rotation, star_residuals,
+    AttitudeMotion, Exposure, Gyro3, GyroPropagated, GyroSample3, ResidualSummary, SingleAxisOscillation,
+    StarTracker, ThreeAxisError, focal_plane_angles, paper_trackers, propagate_rotation, star_residuals,
 };
 use pseudonoise::{Error, Propagation, RateSensor, Real, Schedule, Sinusoid, Span, Time};
 use robust_support::{any_f32, any_f64, names_one_of};
@@ -157,7 +157,7 @@ fn gyro_case<T: Real>(
     if let Ok(gb) = g.with_bias(bias) {
         prop_assert!(bias.iter().all(|x| x.finite()));
         if bias.iter().all(|&x| x.abs().as_f64() * elapsed < root) {
-            let s = gb.sample_with_reference(&m, k, &m_ref);
+            let s = gb.relative_sample(&m, k);
             prop_assert!(is_unit(&s.rotation), "bias {bias:?}: {s:?}");
         }
     } else {
@@ -166,16 +166,16 @@ fn gyro_case<T: Real>(
     match g.with_angle_noise(sigma, 9) {
         Ok(gn) => {
             if small(sigma) {
-                prop_assert!(is_unit(&gn.sample_with_reference(&m, k, &m_ref).rotation));
+                prop_assert!(is_unit(&gn.relative_sample(&m, k).rotation));
             }
         }
         Err(e) => typed(&e, &["sigma"])?,
     }
     match g.with_angle_quantum(quantum) {
         Ok(gq) => {
-            let s = gq.sample_with_reference(&m, k, &m_ref);
+            let s = gq.relative_sample(&m, k);
             prop_assert!(is_unit(&s.rotation), "quantum {quantum:?}: {s:?}");
-            prop_assert_eq!(gq.sample(&m, k), s);
+            prop_assert_eq!(gq.relative_sample(&m, k), s);
         }
         Err(e) => typed(&e, &["quantum"])?,
     }
@@ -329,13 +329,31 @@ proptest! {
     }
 }
 
-/// `RateSensor::sample` of the 3-axis gyro equals `sample_with_reference` (both entry points).
+/// The 3-axis gyro's two outputs agree: the absolute attitude of `RateSensor::sample` is the
+/// telemetry rotation of `relative_sample` applied to the true reference attitude, ideal or with
+/// every error source (bias, noise, quantum), and is the truth itself for an ideal gyro.
 #[test]
 fn gyro_sample_paths_agree() {
     let v = Sinusoid::new(1e-4_f64, 0.3, 0.1).expect("valid");
-    let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).expect("valid");
-    let g = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid"), 1.0).expect("valid");
-    assert_eq!(g.sample(&m, 3), g.sample_with_reference(&m, 3, &g.reference_attitude(&m)));
+    let base = UnitQuaternion::from_euler_angles(0.3, -0.2, 0.9);
+    let m = SingleAxisOscillation::new(base, Vector3::x(), v).expect("valid");
+    let ideal = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid"), 1.0).expect("valid");
+    let noisy = ideal
+        .with_bias(Vector3::new(1e-6, -2e-6, 5e-7))
+        .and_then(|g| g.with_angle_noise(1e-6, 3))
+        .and_then(|g| g.with_angle_quantum(1e-8))
+        .expect("valid");
+    for g in [ideal, noisy] {
+        for k in [-5, 0, 3, 77] {
+            let absolute = RateSensor::<f64, UnitQuaternion<f64>>::sample(&g, &m, k);
+            let relative = g.relative_sample(&m, k);
+            assert_eq!((absolute.index, absolute.time), (relative.index, relative.time));
+            // Two quaternion products of unit quaternions: a few ulps.
+            assert!(absolute.angle.angle_to(&(relative.rotation * g.reference_attitude(&m))) < 1e-15);
+        }
+    }
+    let s = RateSensor::<f64, UnitQuaternion<f64>>::sample(&ideal, &m, 9);
+    assert_eq!(s.angle, m.attitude(Schedule::new(0.0, 0.25).expect("valid").time(9)));
 }
 
 /// Regression: a 3-axis gyro quantum below a component's resolution (`x/q` overflows) made
@@ -346,7 +364,7 @@ fn gyro3_subnormal_quantum() {
     let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).expect("valid");
     let g = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid"), 0.0).expect("valid");
     let gq = g.with_angle_quantum(5e-324).expect("positive");
-    let (a, b) = (gq.sample(&m, 44_041), g.sample(&m, 44_041));
+    let (a, b) = (gq.relative_sample(&m, 44_041), g.relative_sample(&m, 44_041));
     assert!(is_unit(&a.rotation) && a.rotation.angle_to(&b.rotation) < 1e-15, "{a:?}");
 }
 

@@ -9,8 +9,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{
     AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
+use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
-use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Time};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -77,11 +78,11 @@ fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<AxisSummaries<f64>> 
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
     let end = 2.0 * (EXPOSURES - 1) as f64;
     let last = (end / gyro.schedule().interval()).ceil() as i64 + 1;
-    let samples: Vec<_> = (-1..=last).map(|k| gyro.sample(&motion, k)).collect();
+    let samples: Vec<_> = (-1..=last).map(|k| gyro.relative_sample(&motion, k)).collect();
     let mut observations = Vec::new();
     for j in 0..EXPOSURES {
         for t in &trackers {
-            let exposure = AttitudeSensor::<f64, _>::measure(t, &motion, j);
+            let exposure = t.expose(&motion, j);
             observations.extend(t.observations(&exposure));
         }
     }

@@ -9,8 +9,9 @@ use pseudonoise::analytic::{self, Verdict, Window, classify_schedule};
 use pseudonoise::estimation::{
     AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
+use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
-use pseudonoise::{AttitudeSensor, Propagation, RateSensor, Schedule, Sinusoid, Time};
+use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -34,11 +35,11 @@ fn run(schedule: Schedule<f64>) -> Runs {
     let trackers =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
     let last = (SPAN / schedule.interval()).ceil() as i64 + 1;
-    let samples: Vec<_> = (-1..=last).map(|k| gyro.sample(&motion, k)).collect();
+    let samples: Vec<_> = (-1..=last).map(|k| gyro.relative_sample(&motion, k)).collect();
     let mut observations = Vec::new();
     for j in 0..EXPOSURES {
         for t in &trackers {
-            observations.extend(t.observations(&AttitudeSensor::<f64, _>::measure(t, &motion, j)));
+            observations.extend(t.observations(&t.expose(&motion, j)));
         }
     }
     let alignments: Vec<_> = trackers.iter().map(|t| *t.alignment()).collect();

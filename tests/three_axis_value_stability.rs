@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use pseudonoise::three_axis::*;
-use pseudonoise::{RateSensor, Schedule, Sinusoid, Time};
+use pseudonoise::{Schedule, Sinusoid, Time};
 
 fn close(got: f64, want: f64) -> bool {
     (got - want).abs() <= 1e-12 * want.abs()
@@ -50,7 +50,7 @@ fn gyro_noise_is_stable() {
     ];
     for (k, want) in reference {
         // The reported body rotation vector is the noise itself (the true motion is zero).
-        let v = -g.sample(&m, k).rotation.scaled_axis();
+        let v = -g.relative_sample(&m, k).rotation.scaled_axis();
         for i in 0..3 {
             assert!(close(v[i], want[i]), "k={k} axis {i}: {}", v[i]);
         }

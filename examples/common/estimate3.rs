@@ -11,8 +11,8 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StarResidual};
-use pseudonoise::three_axis::{AttitudeMotion, Gyro3, GyroSample3, StarObservation, StarTracker};
-use pseudonoise::{AttitudeSensor, Propagation, Time};
+use pseudonoise::three_axis::{AttitudeMotion, Gyro3, GyroSample3, StarObservation, StarSensor, StarTracker};
+use pseudonoise::{Propagation, Time};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
@@ -80,16 +80,14 @@ where
     let gs = gyro.schedule();
     let k0 = gs.last_tag_at_or_before(t_first).saturating_sub(2);
     let k1 = gs.last_tag_at_or_before(t_last).saturating_add(2);
-    // One truth evaluation per sample: the reference attitude is computed once.
-    let m_ref = gyro.reference_attitude(motion);
-    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.sample_with_reference(motion, k, &m_ref)).collect();
+    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.relative_sample(motion, k)).collect();
     let mut observations = Vec::new();
     for j in 0..=last_index {
         for (id, tracker) in trackers.iter().enumerate() {
             if tracker.id() != id {
                 return Err(format!("tracker {id} has id {}", tracker.id()));
             }
-            let exposure = AttitudeSensor::<f64, M>::measure(tracker, motion, j);
+            let exposure = tracker.expose(motion, j);
             observations.extend(tracker.observations(&exposure));
         }
     }

@@ -3,10 +3,12 @@
 use super::data::GyroSample3;
 use super::error::ThreeAxisError;
 use super::motion::AttitudeMotion;
+use crate::attitude::Motion;
 use crate::error;
 use crate::noise;
 use crate::real::Real;
-use crate::sensor::{RateSensor, Schedule};
+use crate::sample::GyroSample;
+use crate::sensor::{Declared, RateSensor, Sampled, Schedule, Token};
 use crate::time::Time;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -37,7 +39,7 @@ const GYRO3_STREAM: u64 = 0x6779_7233_0000_0000; // "gyr3"
 /// use pseudonoise::{RateSensor, Schedule, Sinusoid, Time};
 /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::unit(0.0)?)?;
 /// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-/// let s = g.sample(&m, 1); // a quarter period: the body has turned by +1 rad about x
+/// let s = g.relative_sample(&m, 1); // a quarter period: the body has turned by +1 rad about x
 /// assert!((s.rotation.scaled_axis() + Vector3::x()).norm() < 1e-15);
 /// assert!(s.rotation.angle_to(&m.attitude(s.time)) < 1e-15);
 /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
@@ -99,7 +101,7 @@ impl<T: Real> Gyro3<T> {
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.0, 1.0, 0.0)?)?;
     /// let b = Vector3::new(0.0, 0.0, 1e-5); // rad/s
     /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?, 0.0)?.with_bias(b)?;
-    /// let s = g.sample(&m, 20); // t_k − t_ref = 10 s
+    /// let s = g.relative_sample(&m, 20); // t_k − t_ref = 10 s
     /// // The gyro reports a body rotation b·10 s about z that did not happen: R = exp(−b·10).
     /// assert!((s.rotation.scaled_axis() + b * 10.0).norm() < 1e-18);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
@@ -126,10 +128,10 @@ impl<T: Real> Gyro3<T> {
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.0, 1.0, 0.0)?)?;
     /// let sigma = 1e-6; // rad per axis
     /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?, 0.0)?.with_angle_noise(sigma, 42)?;
-    /// assert_eq!(g.sample(&m, 3), g.sample(&m, 3)); // a pure function of (seed, k)
+    /// assert_eq!(g.relative_sample(&m, 3), g.relative_sample(&m, 3)); // a pure function of (seed, k)
     /// // At rest the reported rotation is the noise alone: E[angle²] = 3σ² (three axes).
     /// let n = 2000;
-    /// let mean_sq = (0..n).map(|k| g.sample(&m, k).rotation.angle()).map(|a: f64| a * a).sum::<f64>() / n as f64;
+    /// let mean_sq = (0..n).map(|k| g.relative_sample(&m, k).rotation.angle()).map(|a: f64| a * a).sum::<f64>() / n as f64;
     /// // The estimate's relative std is √(2/3)/√n ≈ 1.8 %: 10 % is over 5σ.
     /// assert!((mean_sq / (3.0 * sigma * sigma) - 1.0).abs() < 0.1, "{mean_sq}");
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
@@ -154,11 +156,11 @@ impl<T: Real> Gyro3<T> {
     /// let q = 1e-5; // rad
     /// let exact = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 0.0)?;
     /// let g = exact.with_angle_quantum(q)?;
-    /// let phi = -g.sample(&m, 4).rotation.scaled_axis(); // accumulated body rotation vector
+    /// let phi = -g.relative_sample(&m, 4).rotation.scaled_axis(); // accumulated body rotation vector
     /// let steps = phi / q;
     /// assert!(steps.iter().all(|s: &f64| (s - s.round()).abs() < 1e-6));
     /// // Rounding each axis moves the rotation by at most (√3/2)·q.
-    /// assert!(g.sample(&m, 4).rotation.angle_to(&exact.sample(&m, 4).rotation) <= 0.87 * q);
+    /// assert!(g.relative_sample(&m, 4).rotation.angle_to(&exact.sample(&m, 4).rotation) <= 0.87 * q);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
     pub fn with_angle_quantum(mut self, quantum: T) -> Result<Self, ThreeAxisError> {
@@ -214,30 +216,32 @@ impl<T: Real> Gyro3<T> {
     pub fn reference_attitude<M: AttitudeMotion<T> + ?Sized>(&self, motion: &M) -> UnitQuaternion<T> {
         motion.attitude(self.reference)
     }
-    /// Sample `k` of the truth `truth`, given its reference attitude `reference_attitude` =
-    /// `M(t_ref)` precomputed by [`reference_attitude`](Self::reference_attitude): the same
-    /// sample as [`RateSensor::sample`], bit for bit, with one true-attitude evaluation (at
-    /// `t_k`) instead of two. For loops over many samples of one truth, which evaluate `M(t_ref)`
-    /// once.
-    ///
-    /// `reference_attitude` must be `self.reference_attitude(truth)`; any other attitude gives
-    /// the rotation from that attitude to `M(t_k)` instead of the gyro's.
+    /// Sample `k` as gyro telemetry reports it, the input of the estimators: the accumulated
+    /// rotation `R_k` = body(t_ref) → body(t_k), i.e. `M(t_k) · M(t_ref)⁻¹` for an ideal gyro,
+    /// with this gyro's bias, noise and quantum applied to it.
     ///
     /// # Example
     /// ```
     /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation};
-    /// use pseudonoise::{RateSensor, Schedule, Sinusoid};
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.1)?)?;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 1.0)?;
-    /// let m_ref = g.reference_attitude(&m);
-    /// for k in 0..10 {
-    ///     assert_eq!(g.sample_with_reference(&m, k, &m_ref), g.sample(&m, k));
-    /// }
+    /// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation};
+    /// use pseudonoise::{Schedule, Sinusoid};
+    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.1, 0.25, 0.0)?)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 1.0)?, 0.0)?;
+    /// // One second is a quarter period: the body has turned by +0.1 rad about x since t = 0.
+    /// let s = g.relative_sample(&m, 1);
+    /// assert!((s.rotation.scaled_axis() + Vector3::x() * 0.1).norm() < 1e-15);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
     #[inline]
-    pub fn sample_with_reference<M: AttitudeMotion<T> + ?Sized>(
+    pub fn relative_sample<M: AttitudeMotion<T> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample3<T> {
+        self.sample_with_reference(truth, k, &self.reference_attitude(truth))
+    }
+
+    /// [`relative_sample`](Self::relative_sample) with `M(t_ref)` precomputed (one truth
+    /// evaluation per sample instead of two); `reference_attitude` must be
+    /// `self.reference_attitude(truth)`.
+    #[inline]
+    pub(crate) fn sample_with_reference<M: AttitudeMotion<T> + ?Sized>(
         &self,
         truth: &M,
         k: i64,
@@ -333,15 +337,45 @@ impl<T: Real> Gyro3<T> {
     }
 }
 
-impl<T: Real, M: AttitudeMotion<T> + ?Sized> RateSensor<T, M> for Gyro3<T> {
-    type Sample = GyroSample3<T>;
+impl<T: Real> Sampled<T> for Gyro3<T> {
     #[inline]
     fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
+    /// Declared per body axis: the angle noise and quantum, and no delay or bias; a gyro with a
+    /// rate bias declares nothing (its drift is a vector, not one per-axis value).
+    fn declared(&self) -> Option<Declared<T>> {
+        (self.bias == Vector3::zeros()).then(|| Declared {
+            delay: T::zero(),
+            bias: T::zero(),
+            rate_bias: T::zero(),
+            noise: self.angle_noise,
+            quantum: self.angle_quantum,
+        })
+    }
     #[inline]
-    fn sample(&self, truth: &M, k: i64) -> GyroSample3<T> {
-        self.sample_with_reference(truth, k, &self.reference_attitude(truth))
+    fn samples_truth_exactly(&self, _: Token) -> bool {
+        self.is_ideal()
+    }
+}
+
+/// As a [`RateSensor`] the gyro reports the attitude its rotations reach from the true attitude
+/// at the reference epoch: `R_k · M(t_ref)`, with `R_k` the [`relative_sample`](Gyro3::relative_sample)
+/// rotation (exactly `M(t_k)` for an ideal gyro).
+impl<T: Real> RateSensor<T, UnitQuaternion<T>> for Gyro3<T> {
+    #[inline]
+    fn sample<M: Motion<T, UnitQuaternion<T>> + ?Sized>(
+        &self,
+        truth: &M,
+        k: i64,
+    ) -> GyroSample<T, UnitQuaternion<T>> {
+        let time = self.schedule.tag(k);
+        if self.is_ideal() {
+            return GyroSample { index: k, time, angle: truth.attitude_at(self.schedule.time(k)) };
+        }
+        let reference = truth.attitude_at(self.reference);
+        let relative = self.corrupt(truth.attitude_at(self.schedule.time(k)) * reference.inverse(), k);
+        GyroSample { index: k, time, angle: relative * reference }
     }
 }
 
@@ -363,7 +397,7 @@ mod tests {
         let g = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap(), 2.0).unwrap();
         let m_ref = g.reference_attitude(&m);
         for k in [-3, 0, 5, 40] {
-            let s = g.sample(&m, k);
+            let s = g.relative_sample(&m, k);
             assert!((s.rotation * m_ref).angle_to(&m.attitude(s.time)) < 1e-15);
         }
     }
@@ -384,7 +418,7 @@ mod tests {
         for g in [ideal, noisy] {
             let m_ref = g.reference_attitude(&m);
             for k in [-3, 0, 1, 5, 40, 1000] {
-                assert_eq!(g.sample_with_reference(&m, k, &m_ref), g.sample(&m, k));
+                assert_eq!(g.sample_with_reference(&m, k, &m_ref), g.relative_sample(&m, k));
             }
         }
     }
@@ -396,10 +430,10 @@ mod tests {
         let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 1.0).unwrap();
         let g = ideal.with_bias(b).unwrap();
         let k = 9; // t_k = 4.5 s, t_k − t_ref = 3.5 s
-        let s = g.sample(&m, k);
+        let s = g.relative_sample(&m, k);
         // The estimator-side inverse documented in data.rs recovers the exact rotation.
         let undone = UnitQuaternion::from_scaled_axis(b * 3.5) * s.rotation;
-        assert!(undone.angle_to(&ideal.sample(&m, k).rotation) < 1e-15);
+        assert!(undone.angle_to(&ideal.relative_sample(&m, k).rotation) < 1e-15);
         assert!(matches!(
             ideal.with_bias(Vector3::new(0.0, f64::NAN, 0.0)),
             Err(ThreeAxisError::Model(crate::Error::NonFinite { parameter: "bias", .. }))
@@ -411,12 +445,12 @@ mod tests {
         let m = motion();
         let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 0.0).unwrap();
         let g = ideal.with_angle_noise(1e-6, 11).unwrap();
-        assert_eq!(g.sample(&m, 3), g.sample(&m, 3));
-        let e = g.sample(&m, 3).rotation.angle_to(&ideal.sample(&m, 3).rotation);
+        assert_eq!(g.relative_sample(&m, 3), g.relative_sample(&m, 3));
+        let e = g.relative_sample(&m, 3).rotation.angle_to(&ideal.relative_sample(&m, 3).rotation);
         assert!(e > 0.0 && e < 1e-5, "{e}");
         let q = 1e-4;
         let g = ideal.with_angle_quantum(q).unwrap();
-        let phi = -g.sample(&m, 3).rotation.scaled_axis();
+        let phi = -g.relative_sample(&m, 3).rotation.scaled_axis();
         for x in phi.iter() {
             assert!(((x / q) - (x / q).round()).abs() < 1e-6, "{x}");
         }

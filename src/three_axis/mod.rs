@@ -49,9 +49,11 @@ pub mod tracker;
 pub use data::{GyroSample3, StarObservation};
 pub use error::ThreeAxisError;
 pub use gyro::Gyro3;
-pub use motion::{AttitudeMotion, SingleAxisOscillation, SingleToneOscillation};
+pub use motion::{AttitudeMotion, SingleAxisOscillation};
 pub use propagation::propagate_rotation;
 pub use residual::{
     AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals, star_residuals,
 };
-pub use tracker::{Exposure, Observations, StarTracker, focal_plane_angles, paper_trackers};
+pub use tracker::{
+    CatalogTracker, Exposure, Observations, StarSensor, StarTracker, focal_plane_angles, paper_trackers,
+};

@@ -1,7 +1,9 @@
 //! True attitude motion: the [`AttitudeMotion`] trait and the paper's single-axis oscillation.
 
 use super::error::{self, ThreeAxisError};
+use crate::attitude::{Attitude, Motion};
 use crate::real::Real;
+use crate::sensor::Token;
 use crate::time::Time;
 use crate::vibration::{Sinusoid, Vibration};
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
@@ -73,41 +75,40 @@ pub trait AttitudeMotion<T: Real> {
     ///
     /// Residual streams use this to evaluate the truth incrementally on uniform schedules (a
     /// rotation recurrence of the tone's phase, see `docs/performance.md`) instead of calling
-    /// [`attitude`](AttitudeMotion::attitude) for every sample. The default, `None`, is always
-    /// correct; return `Some` only when the promise holds.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation};
-    /// use pseudonoise::Sinusoid;
-    /// let tone = Sinusoid::new(1e-4_f64, 0.5, 0.0)?;
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), tone)?;
-    /// assert_eq!(m.single_tone_oscillation().map(|o| o.tone), Some(tone));
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
+    /// [`attitude`](AttitudeMotion::attitude) for every sample. Crate-private: a type outside
+    /// the crate cannot override it (its argument type cannot be named there), so a user's
+    /// motion always takes the general path.
+    #[doc(hidden)]
+    #[allow(private_interfaces)]
     #[inline]
-    fn single_tone_oscillation(&self) -> Option<SingleToneOscillation<T>> {
+    fn single_tone_oscillation(&self, _: Token) -> Option<SingleToneOscillation<T>> {
         None
     }
 }
 
-/// What [`AttitudeMotion::single_tone_oscillation`] reports: the truth is
+/// A rotation is an attitude representation: perturbing `M` (GCI → body) by the small body
+/// rotation `δ` gives `exp(−[δ]ₓ) · M` (the body turns by `+δ`, so GCI vectors seen from it turn
+/// by `−δ`; the same convention as the 1-D `θ + δ₀`, see `docs/conventions.md`).
+impl<T: Real> Attitude<T> for UnitQuaternion<T> {
+    const DEGREES_OF_FREEDOM: usize = 3;
+    #[inline]
+    fn perturbed(self, delta: [T; 3]) -> Self {
+        UnitQuaternion::from_scaled_axis(-Vector3::from(delta)) * self
+    }
+}
+
+/// Every [`AttitudeMotion`] is the truth of the 3-axis sensors.
+impl<T: Real, M: AttitudeMotion<T> + ?Sized> Motion<T, UnitQuaternion<T>> for M {
+    #[inline]
+    fn attitude_at(&self, t: Time<T>) -> UnitQuaternion<T> {
+        self.attitude(t)
+    }
+}
+
+/// What the single-tone fast path of the residual streams recognises: the truth is
 /// `M(t) = M_osc(θ(t)) · base` with `θ(t)` = `tone` about `axis` (see [`SingleAxisOscillation`]).
-///
-/// # Example
-/// ```
-/// use nalgebra::{UnitQuaternion, Vector3};
-/// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation};
-/// use pseudonoise::Sinusoid;
-/// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
-/// let m = SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4_f64, 0.5, 0.0)?)?;
-/// let o = m.single_tone_oscillation().expect("one tone");
-/// assert_eq!((o.base, o.axis.into_inner()), (base, Vector3::y()));
-/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SingleToneOscillation<T: Real> {
+pub(crate) struct SingleToneOscillation<T: Real> {
     /// The base attitude `M_base` (GCI → body, passive).
     pub base: UnitQuaternion<T>,
     /// The oscillation axis, body coordinates.
@@ -138,9 +139,10 @@ impl<T: Real, M: AttitudeMotion<T> + ?Sized> AttitudeMotion<T> for &M {
     fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
         (**self).attitude(t)
     }
+    #[allow(private_interfaces)]
     #[inline]
-    fn single_tone_oscillation(&self) -> Option<SingleToneOscillation<T>> {
-        (**self).single_tone_oscillation()
+    fn single_tone_oscillation(&self, token: Token) -> Option<SingleToneOscillation<T>> {
+        (**self).single_tone_oscillation(token)
     }
 }
 
@@ -279,8 +281,9 @@ impl<T: Real, V: Vibration<T>> AttitudeMotion<T> for SingleAxisOscillation<T, V>
     fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
         oscillated(&self.axis, &self.base, self.angle(t))
     }
+    #[allow(private_interfaces)]
     #[inline]
-    fn single_tone_oscillation(&self) -> Option<SingleToneOscillation<T>> {
+    fn single_tone_oscillation(&self, _: Token) -> Option<SingleToneOscillation<T>> {
         match self.vibration.tones() {
             Some([tone]) => Some(SingleToneOscillation { base: self.base, axis: self.axis, tone: *tone }),
             _ => None,

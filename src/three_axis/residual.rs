@@ -2,15 +2,14 @@
 
 use super::data::{GyroSample3, StarObservation};
 use super::error::{self, ThreeAxisError};
-use super::gyro::Gyro3;
 use super::motion::{AttitudeMotion, SingleToneOscillation};
 use super::propagation::{propagate_rotation, small_scaled_axis};
-use super::tracker::{Exposure, Observations, StarTracker, arcsec_per_rad};
+use super::tracker::{Exposure, StarSensor, arcsec_per_rad};
 use crate::error::Error;
 use crate::propagation::Propagation;
 use crate::real::Real;
 use crate::residual::Span;
-use crate::sensor::{AttitudeSensor, RateSensor, Schedule};
+use crate::sensor::{RateSensor, Schedule, Token};
 use crate::stats::Summary;
 use crate::time::Time;
 use crate::vibration::Sinusoid;
@@ -90,32 +89,16 @@ pub trait AttitudeEstimate<T: Real> {
         Ok(())
     }
 
-    /// `Some((truth, schedule, mode))` when the estimate is exactly [`GyroPropagated::exact`] on
-    /// an ideal [`Gyro3`] (no bias, angle noise or angle quantum; its time tags may be quantized)
-    /// with the gyro `schedule`, propagating
-    /// by `mode`, whose truth is the single-tone oscillation `truth`
-    /// ([`AttitudeMotion::single_tone_oscillation`]).
-    ///
-    /// [`star_residuals`] uses this to evaluate the estimate incrementally, in angle form (for a
-    /// rotation about one fixed axis, [`propagate_rotation`] is eq. 4 on the angle), when the
-    /// stream's truth is the same oscillation. The default, `None`, is always correct; return
-    /// `Some` only when the promise holds.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{AttitudeEstimate, Gyro3, GyroPropagated, SingleAxisOscillation};
-    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
-    /// assert!(est.exact_single_tone_gyro().is_some());
-    /// let noisy = GyroPropagated::exact(&m, gyro.with_angle_noise(1e-6, 1)?, Propagation::Interpolate);
-    /// assert!(noisy.exact_single_tone_gyro().is_none());
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
+    /// Crate-private fast-path switch: `Some((truth, schedule, mode))` only for
+    /// [`GyroPropagated::exact`] on a crate gyro that samples the single-tone `truth` exactly.
+    /// Cannot be overridden outside the crate (its argument type cannot be named there).
+    #[doc(hidden)]
+    #[allow(private_interfaces)]
     #[inline]
-    fn exact_single_tone_gyro(&self) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
+    fn exact_single_tone_gyro(
+        &self,
+        _: Token,
+    ) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
         None
     }
 }
@@ -128,9 +111,13 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
     fn check_coverage(&self, first: Time<T>, last: Time<T>) -> Result<(), ThreeAxisError> {
         (**self).check_coverage(first, last)
     }
+    #[allow(private_interfaces)]
     #[inline]
-    fn exact_single_tone_gyro(&self) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
-        (**self).exact_single_tone_gyro()
+    fn exact_single_tone_gyro(
+        &self,
+        token: Token,
+    ) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
+        (**self).exact_single_tone_gyro(token)
     }
 }
 
@@ -138,7 +125,7 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 /// propagated from an exact initial attitude with the gyro's accumulated rotations alone.
 ///
 /// `M̂(t) = R(t) · M(t_ref)`, where `R(t)` is [`propagate_rotation`] on the two gyro samples that
-/// [`Propagation::sample_indices`] selects for `t` (interpolation between the bracketing samples
+/// [`Schedule::sample_indices`](crate::Schedule::sample_indices) selects for `t` (interpolation between the bracketing samples
 /// or extrapolation from the last two) and `M(t_ref)` is the initial attitude. The two samples in
 /// use are cached, so each gyro sample is evaluated once while the times advance; built by
 /// [`exact`](GyroPropagated::exact), the estimate also evaluates the truth at the gyro's
@@ -162,51 +149,25 @@ pub struct GyroPropagated<T: Real, M, G> {
     motion: M,
     gyro: G,
     mode: Propagation,
-    initial: UnitQuaternion<T>,
+    initial_error: UnitQuaternion<T>,
     cache: Option<(GyroSample3<T>, GyroSample3<T>)>,
-    /// Evaluates gyro sample `k`; its last argument is `initial`, which [`Self::exact`]'s sampler
-    /// uses as the precomputed `M(t_ref)` and [`Self::new`]'s ignores.
-    sampler: Sampler<T, M, G>,
-    /// What [`AttitudeEstimate::exact_single_tone_gyro`] reports: set by [`Self::exact`] for an
-    /// ideal gyro on a single-tone truth.
+    /// What the single-tone fast path of [`star_residuals`] needs: set by [`Self::exact`] for a
+    /// crate gyro that samples the truth exactly, on a single-tone truth.
     single_tone: Option<(SingleToneOscillation<T>, Schedule<T>)>,
-}
-
-/// How [`GyroPropagated`] evaluates a gyro sample: `(gyro, truth, k, initial attitude)`.
-type Sampler<T, M, G> = fn(&G, &M, i64, &UnitQuaternion<T>) -> GyroSample3<T>;
-
-/// The generic sampler: [`RateSensor::sample`], which ignores the initial attitude.
-fn sample_generic<T, M, G>(gyro: &G, motion: &M, k: i64, _initial: &UnitQuaternion<T>) -> GyroSample3<T>
-where
-    T: Real,
-    M: AttitudeMotion<T>,
-    G: RateSensor<T, M, Sample = GyroSample3<T>>,
-{
-    gyro.sample(motion, k)
-}
-
-/// The sampler of [`GyroPropagated::exact`]: the initial attitude is `M(t_ref)` exactly, so it
-/// stands in for the reference attitude [`Gyro3`]'s sample would otherwise re-evaluate.
-fn sample_exact<T: Real, M: AttitudeMotion<T>>(
-    gyro: &Gyro3<T>,
-    motion: &M,
-    k: i64,
-    initial: &UnitQuaternion<T>,
-) -> GyroSample3<T> {
-    gyro.sample_with_reference(motion, k, initial)
 }
 
 impl<T, M, G> GyroPropagated<T, M, G>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    G: RateSensor<T, M, Sample = GyroSample3<T>>,
+    G: RateSensor<T, UnitQuaternion<T>>,
 {
-    /// The estimate propagated from `gyro` (sampling the truth `motion`) by `mode`, starting from
-    /// the attitude `initial` at the gyro's reference epoch.
+    /// The estimate propagated from `gyro`'s samples of the truth `motion` by `mode`, with a
+    /// constant error `initial_error` in the starting attitude: `M̂(t) = R(t) · initial_error`,
+    /// `R(t)` the propagated gyro attitude (identity `initial_error`: [`exact`](Self::exact)).
     ///
     /// # Errors
-    /// [`ThreeAxisError::NonUnitQuaternion`] naming `initial`.
+    /// [`ThreeAxisError::NonUnitQuaternion`] naming `initial_error`.
     ///
     /// # Example
     /// ```
@@ -215,32 +176,53 @@ where
     /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
     /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// // Start 10 µrad off about body z: the error is carried along unchanged.
+    /// // Start 10 µrad off about z: the error is carried along unchanged.
     /// let off = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 1e-5);
     /// let mut est = GyroPropagated::new(&m, gyro, Propagation::Interpolate, off)?;
     /// let t = Time::new(0.5); // a gyro sample: no pseudonoise
     /// assert!((est.attitude(t).angle_to(&m.attitude(t)) - 1e-5_f64).abs() < 1e-15);
     /// let bad = UnitQuaternion::new_unchecked(Quaternion::new(2.0, 0.0, 0.0, 0.0));
     /// let refused = GyroPropagated::new(&m, gyro, Propagation::Interpolate, bad);
-    /// assert!(matches!(refused, Err(ThreeAxisError::NonUnitQuaternion { parameter: "initial", .. })));
+    /// assert!(matches!(refused, Err(ThreeAxisError::NonUnitQuaternion { parameter: "initial_error", .. })));
     /// # Ok::<(), ThreeAxisError>(())
     /// ```
     pub fn new(
         motion: M,
         gyro: G,
         mode: Propagation,
-        initial: UnitQuaternion<T>,
+        initial_error: UnitQuaternion<T>,
     ) -> Result<Self, ThreeAxisError> {
-        let initial = error::unit_quaternion("initial", initial)?;
-        Ok(Self {
-            motion,
-            gyro,
-            mode,
-            initial,
-            cache: None,
-            sampler: sample_generic::<T, M, G>,
-            single_tone: None,
-        })
+        let initial_error = error::unit_quaternion("initial_error", initial_error)?;
+        Ok(Self { motion, gyro, mode, initial_error, cache: None, single_tone: None })
+    }
+
+    /// The paper's case: the attitude propagated from `gyro`'s samples alone, which start from
+    /// the exact truth ("a perfect filter with zero sensor weight"). Any [`RateSensor`] of
+    /// rotations works, a user's gyro included.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::*;
+    /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
+    /// let a = 1e-4; // rad, θ(t) = A sin(2π t)
+    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(a, 1.0, 0.0)?)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let mut est = GyroPropagated::exact(&m, gyro, Propagation::Extrapolate);
+    /// // At 0.375 s the last two samples are θ(0) = 0 and θ(0.25) = A: eq. 4 extrapolates to 1.5 A,
+    /// // the truth is A sin(3π/4), so the error is |p| = A(1.5 − √2/2).
+    /// let t = Time::new(0.375);
+    /// let p = a * (1.5 - 0.5_f64.sqrt());
+    /// assert!((est.attitude(t).angle_to(&m.attitude(t)) - p).abs() < 1e-15);
+    /// # Ok::<(), ThreeAxisError>(())
+    /// ```
+    pub fn exact(motion: M, gyro: G, mode: Propagation) -> Self {
+        let single_tone = if gyro.samples_truth_exactly(Token) {
+            motion.single_tone_oscillation(Token).map(|o| (o, *gyro.schedule()))
+        } else {
+            None
+        };
+        Self { motion, gyro, mode, initial_error: UnitQuaternion::identity(), cache: None, single_tone }
     }
 
     /// The propagation mode.
@@ -259,28 +241,17 @@ where
         self.mode
     }
 
-    /// The initial attitude `M(t_ref)`.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::*;
-    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
-    /// let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
-    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
-    /// assert_eq!(est.initial(), &gyro.reference_attitude(&m)); // θ(0) = 0: the base attitude
-    /// assert!(est.initial().angle_to(&base) < 1e-15);
-    /// # Ok::<(), ThreeAxisError>(())
-    /// ```
-    pub fn initial(&self) -> &UnitQuaternion<T> {
-        &self.initial
+    /// The constant starting-attitude error (identity for [`exact`](Self::exact)).
+    pub fn initial_error(&self) -> &UnitQuaternion<T> {
+        &self.initial_error
     }
 
     #[inline]
     fn samples(&mut self, k0: i64) -> (GyroSample3<T>, GyroSample3<T>) {
-        let sample = |k: i64| (self.sampler)(&self.gyro, &self.motion, k, &self.initial);
+        let sample = |k: i64| {
+            let s = self.gyro.sample(&self.motion, k);
+            GyroSample3 { index: s.index, time: s.time, rotation: s.angle }
+        };
         let pair = match self.cache {
             Some((a, b)) if a.index == k0 => (a, b),
             Some((_, b)) if b.index == k0 => (b, sample(k0.saturating_add(1))),
@@ -291,55 +262,23 @@ where
     }
 }
 
-impl<T: Real, M: AttitudeMotion<T>> GyroPropagated<T, M, Gyro3<T>> {
-    /// The paper's case: the initial attitude is the exact truth at the gyro's reference epoch,
-    /// [`Gyro3::reference_attitude`], evaluated once here and reused by every gyro sample
-    /// ([`Gyro3::sample_with_reference`]): each sample costs one true-attitude evaluation.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::*;
-    /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
-    /// let a = 1e-4; // rad, θ(t) = A sin(2π t)
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(a, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// let mut est = GyroPropagated::exact(&m, gyro, Propagation::Extrapolate);
-    /// // At 0.375 s the last two samples are θ(0) = 0 and θ(0.25) = A: eq. 4 extrapolates to 1.5 A,
-    /// // the truth is A sin(3π/4), so the error is |p| = A(1.5 − √2/2).
-    /// let t = Time::new(0.375);
-    /// let p = a * (1.5 - 0.5_f64.sqrt());
-    /// assert!((est.attitude(t).angle_to(&m.attitude(t)) - p).abs() < 1e-15);
-    /// # Ok::<(), ThreeAxisError>(())
-    /// ```
-    pub fn exact(motion: M, gyro: Gyro3<T>, mode: Propagation) -> Self {
-        let initial = gyro.reference_attitude(&motion);
-        let single_tone = if gyro.is_ideal() {
-            motion.single_tone_oscillation().map(|o| (o, *gyro.schedule()))
-        } else {
-            None
-        };
-        Self { motion, gyro, mode, initial, cache: None, sampler: sample_exact::<T, M>, single_tone }
-    }
-}
-
 impl<T, M, G> AttitudeEstimate<T> for GyroPropagated<T, M, G>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    G: RateSensor<T, M, Sample = GyroSample3<T>>,
+    G: RateSensor<T, UnitQuaternion<T>>,
 {
     #[inline]
     fn attitude(&mut self, t: Time<T>) -> UnitQuaternion<T> {
-        let (k0, _) = self.mode.sample_indices(self.gyro.schedule(), t);
+        let (k0, _) = self.gyro.schedule().sample_indices(self.mode, t);
         let (s0, s1) = self.samples(k0);
-        propagate_rotation(&s0, &s1, t) * self.initial
+        propagate_rotation(&s0, &s1, t) * self.initial_error
     }
 
     fn check_coverage(&self, first: Time<T>, last: Time<T>) -> Result<(), ThreeAxisError> {
         let gs = self.gyro.schedule();
         for t in [first, last] {
-            let (k0, k1) = self.mode.sample_indices(gs, t);
+            let (k0, k1) = gs.sample_indices(self.mode, t);
             // As for the 1-D residuals: an unbounded schedule still has only i64 indices and
             // finite times, so the chosen samples must exist, be finite and reach `t`.
             let finite = gs.tag(k0).value().finite() && gs.tag(k1).value().finite();
@@ -355,8 +294,12 @@ where
         Ok(())
     }
 
+    #[allow(private_interfaces)]
     #[inline]
-    fn exact_single_tone_gyro(&self) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
+    fn exact_single_tone_gyro(
+        &self,
+        _: Token,
+    ) -> Option<(SingleToneOscillation<T>, Schedule<T>, Propagation)> {
         self.single_tone.map(|(o, s)| (o, s, self.mode))
     }
 }
@@ -535,8 +478,8 @@ impl<T: Real> SingleTone<T> {
         if T::epsilon().as_f64() > 2.3e-16 {
             return None;
         }
-        let truth = motion.single_tone_oscillation()?;
-        let (sampled, gyro_schedule, mode) = estimate.exact_single_tone_gyro()?;
+        let truth = motion.single_tone_oscillation(Token)?;
+        let (sampled, gyro_schedule, mode) = estimate.exact_single_tone_gyro(Token)?;
         if sampled != truth {
             return None;
         }
@@ -557,7 +500,7 @@ impl<T: Real> SingleTone<T> {
         let time = schedule.tag(j);
         let theta = amplitude * self.exposures.at(j).0;
         let gs = &self.gyro_schedule;
-        let (k0, _) = self.mode.sample_indices(gs, time);
+        let (k0, _) = gs.sample_indices(self.mode, time);
         let k1 = k0.saturating_add(1);
         let th0 = amplitude * self.gyro.at(k0).0;
         let th1 = amplitude * self.gyro.next_sin();
@@ -593,22 +536,24 @@ impl<T: Real> SingleTone<T> {
 /// # Ok::<(), ThreeAxisError>(())
 /// ```
 #[derive(Clone, Debug)]
-pub struct StarResiduals<'a, T: Real, M, C, E> {
+pub struct StarResiduals<'a, T: Real, M, S: StarSensor<T> + ?Sized, E> {
     motion: M,
-    tracker: &'a StarTracker<T, C>,
+    tracker: &'a S,
     estimate: E,
     next: i64,
     last: i64,
     done: bool,
-    current: Option<Current<'a, T>>,
+    current: Option<Current<T, S::Stars<'a>>>,
     /// The incremental truth and estimate, when the stream qualifies (see [`SingleTone`]).
     single_tone: Option<SingleTone<T>>,
+    /// The tracker's exposures are the truth at the exposure instants (a crate tracker).
+    exact_tracker: bool,
 }
 
 /// The exposure being iterated over.
 #[derive(Clone, Debug)]
-struct Current<'a, T: Real> {
-    observations: Observations<'a, T>,
+struct Current<T: Real, O> {
+    observations: O,
     exposure: i64,
     /// `A · M̂(t)`: GCI → tracker at the estimated attitude, as a rotation matrix (one
     /// matrix–vector product per star instead of a quaternion rotation).
@@ -645,22 +590,26 @@ struct Current<'a, T: Real> {
 /// assert!(off < 2e-3 * on);
 /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
 /// ```
-pub fn star_residuals<'a, T, M, C, E>(
+pub fn star_residuals<'a, T, M, S, E>(
     motion: M,
-    tracker: &'a StarTracker<T, C>,
+    tracker: &'a S,
     estimate: E,
     span: Span<T>,
-) -> Result<StarResiduals<'a, T, M, C, E>, ThreeAxisError>
+) -> Result<StarResiduals<'a, T, M, S, E>, ThreeAxisError>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    C: AsRef<[Unit<Vector3<T>>]>,
+    S: StarSensor<T> + ?Sized,
     E: AttitudeEstimate<T>,
 {
     let schedule = tracker.schedule();
     let (first, last) = span.resolve(schedule)?;
     estimate.check_coverage(schedule.tag(first), schedule.tag(last))?;
-    let single_tone = SingleTone::new(&motion, &estimate, schedule);
+    let single_tone = if tracker.samples_truth_exactly(Token) {
+        SingleTone::new(&motion, &estimate, schedule)
+    } else {
+        None
+    };
     Ok(StarResiduals {
         motion,
         tracker,
@@ -670,14 +619,15 @@ where
         done: false,
         current: None,
         single_tone,
+        exact_tracker: tracker.samples_truth_exactly(Token),
     })
 }
 
-impl<'a, T, M, C, E> StarResiduals<'a, T, M, C, E>
+impl<'a, T, M, S, E> StarResiduals<'a, T, M, S, E>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    C: AsRef<[Unit<Vector3<T>>]>,
+    S: StarSensor<T> + ?Sized,
     E: AttitudeEstimate<T>,
 {
     /// Consumes the stream into per-axis statistics.
@@ -718,15 +668,20 @@ where
         let (exposure, estimated, error) = match self.single_tone.as_mut() {
             Some(fast) => fast.exposure(self.tracker.schedule(), j),
             None => {
-                let exposure = AttitudeSensor::<T, M>::measure(self.tracker, &self.motion, j);
+                let exposure = self.tracker.expose(&self.motion, j);
                 let estimated = self.estimate.attitude(exposure.time);
-                let error =
-                    -small_scaled_axis(&(exposure.attitude * estimated.inverse())) * arcsec_per_rad::<T>();
+                // The attitude error is the truth's, whatever attitude the tracker sees.
+                let truth = if self.exact_tracker {
+                    exposure.attitude
+                } else {
+                    self.motion.attitude(self.tracker.schedule().time(j))
+                };
+                let error = -small_scaled_axis(&(truth * estimated.inverse())) * arcsec_per_rad::<T>();
                 (exposure, estimated, error)
             }
         };
         self.current = Some(Current {
-            observations: self.tracker.observations(&exposure),
+            observations: self.tracker.stars(&exposure),
             exposure: j,
             to_tracker: (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner(),
             attitude_error_arcsec: error,
@@ -735,11 +690,11 @@ where
     }
 }
 
-impl<'a, T, M, C, E> Iterator for StarResiduals<'a, T, M, C, E>
+impl<'a, T, M, S, E> Iterator for StarResiduals<'a, T, M, S, E>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    C: AsRef<[Unit<Vector3<T>>]>,
+    S: StarSensor<T> + ?Sized,
     E: AttitudeEstimate<T>,
 {
     type Item = StarResidual<T>;
@@ -780,7 +735,7 @@ where
     }
 }
 
-impl<T: Real> Current<'_, T> {
+impl<T: Real, O> Current<T, O> {
     /// The residual of one observation of this exposure.
     #[inline(always)]
     fn residual(&self, observation: StarObservation<T>) -> StarResidual<T> {
@@ -798,11 +753,11 @@ impl<T: Real> Current<'_, T> {
     }
 }
 
-impl<'a, T, M, C, E> core::iter::FusedIterator for StarResiduals<'a, T, M, C, E>
+impl<'a, T, M, S, E> core::iter::FusedIterator for StarResiduals<'a, T, M, S, E>
 where
     T: Real,
     M: AttitudeMotion<T>,
-    C: AsRef<[Unit<Vector3<T>>]>,
+    S: StarSensor<T> + ?Sized,
     E: AttitudeEstimate<T>,
 {
 }
@@ -963,7 +918,7 @@ impl<T: Real> FromIterator<StarResidual<T>> for ResidualSummary<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::three_axis::{SingleAxisOscillation, paper_trackers};
+    use crate::three_axis::{Gyro3, SingleAxisOscillation, paper_trackers};
     use crate::{Schedule, Sinusoid};
 
     #[test]
@@ -1074,7 +1029,7 @@ mod tests {
             assert_eq!(count, 5 * n as usize);
             let mut indices: alloc::vec::Vec<i64> = (0..n as i64)
                 .flat_map(|j| {
-                    let (k0, k1) = mode.sample_indices(g.schedule(), tracker_schedule.tag(j));
+                    let (k0, k1) = g.schedule().sample_indices(mode, tracker_schedule.tag(j));
                     [k0, k1]
                 })
                 .collect();
@@ -1251,7 +1206,7 @@ mod tests {
             GyroPropagated::exact(&m, g.with_bias(Vector3::new(1e-6, 0.0, 0.0)).unwrap(), mode)
         ));
         let given = GyroPropagated::new(&m, g, mode, UnitQuaternion::identity()).unwrap();
-        assert!(given.exact_single_tone_gyro().is_none());
+        assert!(given.exact_single_tone_gyro(Token).is_none());
         let r = star_residuals(&m, &t0, given, Span::first(3)).unwrap();
         assert!(r.single_tone.is_none());
     }

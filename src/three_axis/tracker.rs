@@ -2,10 +2,10 @@
 
 use super::data::StarObservation;
 use super::error::{self, ThreeAxisError};
-use super::motion::AttitudeMotion;
+use crate::attitude::Motion;
 use crate::noise;
 use crate::real::Real;
-use crate::sensor::{AttitudeSensor, Schedule};
+use crate::sensor::{AttitudeSensor, Declared, Sampled, Schedule, Token};
 use crate::time::Time;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 
@@ -52,12 +52,12 @@ fn from_focal_plane_angles<T: Real>(a: T, b: T) -> Unit<Vector3<T>> {
 /// # Example
 /// ```
 /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-/// use pseudonoise::three_axis::{AttitudeMotion, Exposure, SingleAxisOscillation, StarTracker};
-/// use pseudonoise::{AttitudeSensor, Schedule, Sinusoid};
+/// use pseudonoise::three_axis::{AttitudeMotion, Exposure, SingleAxisOscillation, StarSensor, StarTracker};
+/// use pseudonoise::{Schedule, Sinusoid};
 /// let base = UnitQuaternion::identity();
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.0)?)?;
 /// let tracker = StarTracker::new(Schedule::new(0.5, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?;
-/// let e: Exposure<f64> = tracker.measure(&m, 3);
+/// let e: Exposure<f64> = tracker.expose(&m, 3);
 /// assert_eq!((e.index, e.time.value()), (3, 6.5));
 /// assert_eq!(e.attitude, m.attitude(e.time)); // exact tags: the instant is the tag
 /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
@@ -69,7 +69,9 @@ pub struct Exposure<T: Real> {
     pub index: i64,
     /// Reported time tag (seconds).
     pub time: Time<T>,
-    /// True attitude `M(t_j)` (GCI → body, passive) at the exposure instant.
+    /// The attitude (GCI → body, passive) the stars are seen at: for a [`StarTracker`] the true
+    /// attitude `M(t_j)` at the exposure instant, for a [`CatalogTracker`] the attitude its
+    /// sensor measures.
     pub attitude: UnitQuaternion<T>,
 }
 
@@ -469,17 +471,233 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
     }
 }
 
-impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>, M: AttitudeMotion<T> + ?Sized> AttitudeSensor<T, M>
-    for StarTracker<T, C>
-{
-    type Measurement = Exposure<T>;
+/// A 3-axis star sensor: what the star residual generator ([`star_residuals`]) and the
+/// estimators consume. At exposure `j` it sees the truth at one attitude
+/// ([`expose`](StarSensor::expose)) and reports the tracker-frame directions of the stars it
+/// observes there ([`stars`](StarSensor::stars)), as a real tracker's star list.
+///
+/// [`StarTracker`] is the crate's implementation; [`CatalogTracker`] turns any
+/// [`AttitudeSensor`] of rotations (for example a user's tracker with a bias, written once for 1-D
+/// and 3-axis use) into one; a user's tracker with its own detector model (distortion, a
+/// different noise) implements this trait directly, usually around a [`StarTracker`].
+///
+/// [`star_residuals`]: super::star_residuals
+///
+/// # Example
+/// ```
+/// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+/// use pseudonoise::attitude::Motion;
+/// use pseudonoise::three_axis::*;
+/// use pseudonoise::{Sampled, Schedule, Sinusoid};
+///
+/// /// A tracker whose focal plane is rotated by a small roll `roll` rad about its boresight
+/// /// that the alignment does not know of (a simple distortion).
+/// struct Rolled<'a> {
+///     inner: &'a StarTracker<f64, [nalgebra::Unit<Vector3<f64>>; 5]>,
+///     roll: f64,
+/// }
+/// impl Sampled<f64> for Rolled<'_> {
+///     fn schedule(&self) -> &Schedule<f64> {
+///         self.inner.schedule()
+///     }
+/// }
+/// impl StarSensor<f64> for Rolled<'_> {
+///     type Stars<'b> = core::iter::Map<Observations<'b, f64>, Box<dyn Fn(StarObservation<f64>) -> StarObservation<f64> + 'b>> where Self: 'b;
+///     fn id(&self) -> usize { self.inner.id() }
+///     fn alignment(&self) -> &UnitQuaternion<f64> { self.inner.alignment() }
+///     fn expose<M: Motion<f64, UnitQuaternion<f64>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<f64> {
+///         self.inner.expose(truth, j)
+///     }
+///     fn stars<'b>(&'b self, exposure: &Exposure<f64>) -> Self::Stars<'b> {
+///         let roll = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.roll);
+///         self.inner.stars(exposure).map(Box::new(move |o| StarObservation { measured: roll * o.measured, ..o }))
+///     }
+/// }
+/// let base = UnitQuaternion::identity();
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(0.0, 0.1, 0.0)?)?; // at rest
+/// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let rolled = Rolled { inner: &t0, roll: 1e-4 };
+/// let est = GyroPropagated::exact(&m, gyro, pseudonoise::Propagation::Interpolate);
+/// let s = star_residuals(&m, &rolled, est, pseudonoise::Span::first(10))?.summary();
+/// // No motion, so the residuals are the roll alone: zero on the boresight star, up to
+/// // 1e-4 · 0.05 rad ≈ 1″ for the outermost one.
+/// let worst = s.focal_plane[0].max().unwrap_or(0.0).abs().max(s.focal_plane[1].max().unwrap_or(0.0).abs());
+/// assert!(worst > 0.5 && worst < 1.1, "{worst}");
+/// # Ok::<(), ThreeAxisError>(())
+/// ```
+pub trait StarSensor<T: Real>: Sampled<T> {
+    /// The observations of one exposure.
+    type Stars<'a>: Iterator<Item = StarObservation<T>>
+    where
+        Self: 'a;
+    /// The tracker's id, carried by its observations.
+    fn id(&self) -> usize;
+    /// The alignment `A`: body → tracker frame (passive, `v_tracker = A · v_body`).
+    fn alignment(&self) -> &UnitQuaternion<T>;
+    /// Exposure `j` of the truth: its time tag and the attitude the stars are seen at.
+    fn expose<M: Motion<T, UnitQuaternion<T>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<T>;
+    /// The star observations of `exposure`, in catalog order.
+    fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Self::Stars<'a>;
+}
+
+impl<T: Real, S: StarSensor<T> + ?Sized> StarSensor<T> for &S {
+    type Stars<'a>
+        = S::Stars<'a>
+    where
+        Self: 'a;
+    #[inline]
+    fn id(&self) -> usize {
+        (**self).id()
+    }
+    #[inline]
+    fn alignment(&self) -> &UnitQuaternion<T> {
+        (**self).alignment()
+    }
+    #[inline]
+    fn expose<M: Motion<T, UnitQuaternion<T>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<T> {
+        (**self).expose(truth, j)
+    }
+    #[inline]
+    fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Self::Stars<'a> {
+        (**self).stars(exposure)
+    }
+}
+
+impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> Sampled<T> for StarTracker<T, C> {
     #[inline]
     fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
+    /// The per-focal-plane-angle white noise (rad); no delay, bias or quantum.
+    fn declared(&self) -> Option<Declared<T>> {
+        Some(Declared { noise: self.noise, ..Declared::exact() })
+    }
+    /// Exposures are the truth at the exposure instants (the noise is in the star directions).
     #[inline]
-    fn measure(&self, truth: &M, j: i64) -> Exposure<T> {
-        Exposure { index: j, time: self.schedule.tag(j), attitude: truth.attitude(self.schedule.time(j)) }
+    fn samples_truth_exactly(&self, _: Token) -> bool {
+        true
+    }
+}
+
+impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarSensor<T> for StarTracker<T, C> {
+    type Stars<'a>
+        = Observations<'a, T>
+    where
+        Self: 'a;
+    #[inline]
+    fn id(&self) -> usize {
+        self.id
+    }
+    #[inline]
+    fn alignment(&self) -> &UnitQuaternion<T> {
+        &self.alignment
+    }
+    /// The true attitude at the exposure instant, tagged by the schedule.
+    #[inline]
+    fn expose<M: Motion<T, UnitQuaternion<T>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<T> {
+        Exposure { index: j, time: self.schedule.tag(j), attitude: truth.attitude_at(self.schedule.time(j)) }
+    }
+    #[inline]
+    fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Observations<'a, T> {
+        self.observations(exposure)
+    }
+}
+
+/// A [`StarSensor`] made of an [`AttitudeSensor`] of rotations and a [`StarTracker`]'s optics:
+/// exposure `j` is the attitude the sensor measures (with whatever bias, delay or noise it
+/// models), its stars those of `optics` (catalog, field of view, alignment, id and star noise) at
+/// that attitude; the sensor's schedule replaces the optics' own.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::attitude::{Attitude, Motion};
+/// use pseudonoise::three_axis::*;
+/// use pseudonoise::{AttitudeSensor, Measurement, Propagation, Sampled, Schedule, Sinusoid, Span};
+///
+/// /// An attitude sensor with a constant bias about body x, written once for every layer.
+/// struct Biased { schedule: Schedule<f64>, bias: f64 }
+/// impl Sampled<f64> for Biased {
+///     fn schedule(&self) -> &Schedule<f64> { &self.schedule }
+/// }
+/// impl<A: Attitude<f64>> AttitudeSensor<f64, A> for Biased {
+///     fn measure<M: Motion<f64, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<f64, A> {
+///         let time = self.schedule.tag(j);
+///         Measurement { index: j, time, value: truth.attitude_at(time).perturbed([self.bias, 0.0, 0.0]) }
+///     }
+/// }
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// let base = UnitQuaternion::identity();
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(0.0, 0.1, 0.0)?)?; // at rest
+/// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+/// let biased = CatalogTracker::new(Biased { schedule: Schedule::new(0.0, 1.0)?, bias: 2.0 * arcsec }, t0);
+/// let est = GyroPropagated::exact(&m, Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?, Propagation::Interpolate);
+/// let s = star_residuals(&m, &biased, est, Span::first(20))?.summary();
+/// // Tracker 0 sees body-x rotations on its y angle: the 2″ bias, star by star (to ρ²/2 ≈ 1e-3).
+/// let mean = s.focal_plane[1].mean().unwrap_or(0.0);
+/// assert!((mean - 2.0).abs() < 5e-3, "{mean}");
+/// # Ok::<(), ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct CatalogTracker<S, T: Real, C> {
+    sensor: S,
+    optics: StarTracker<T, C>,
+}
+
+impl<S, T: Real, C> CatalogTracker<S, T, C> {
+    /// The star sensor that measures its exposures' attitudes with `sensor` and sees stars
+    /// through `optics` (borrow the catalog, `C = &[_]`, to share it with other trackers).
+    pub fn new(sensor: S, optics: StarTracker<T, C>) -> Self {
+        Self { sensor, optics }
+    }
+    /// The attitude sensor.
+    pub fn sensor(&self) -> &S {
+        &self.sensor
+    }
+    /// The optics.
+    pub fn optics(&self) -> &StarTracker<T, C> {
+        &self.optics
+    }
+}
+
+impl<T: Real, S: Sampled<T>, C> Sampled<T> for CatalogTracker<S, T, C> {
+    #[inline]
+    fn schedule(&self) -> &Schedule<T> {
+        self.sensor.schedule()
+    }
+    #[inline]
+    fn declared(&self) -> Option<Declared<T>> {
+        self.sensor.declared()
+    }
+}
+
+impl<T, S, C> StarSensor<T> for CatalogTracker<S, T, C>
+where
+    T: Real,
+    S: AttitudeSensor<T, UnitQuaternion<T>>,
+    C: AsRef<[Unit<Vector3<T>>]>,
+{
+    type Stars<'a>
+        = Observations<'a, T>
+    where
+        Self: 'a;
+    #[inline]
+    fn id(&self) -> usize {
+        self.optics.id()
+    }
+    #[inline]
+    fn alignment(&self) -> &UnitQuaternion<T> {
+        self.optics.alignment()
+    }
+    #[inline]
+    fn expose<M: Motion<T, UnitQuaternion<T>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<T> {
+        let m = self.sensor.measure(truth, j);
+        Exposure { index: m.index, time: m.time, attitude: m.value }
+    }
+    #[inline]
+    fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Observations<'a, T> {
+        self.optics.observations(exposure)
     }
 }
 
@@ -732,7 +950,7 @@ mod tests {
             StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 6.0 * DEG, stars, &base)
                 .unwrap();
         let seen = |j: i64| {
-            let e = AttitudeSensor::<f64, _>::measure(&t, &m, j);
+            let e = t.expose(&m, j);
             t.observations(&e).map(|o| o.star).collect::<Vec<_>>()
         };
         assert_eq!(seen(0), vec![0, 1]); // θ = 0
