@@ -659,16 +659,8 @@ fn summary_prediction_matches_the_realised_residuals() {
     for t in &trackers {
         let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
         let r: ResidualSummary<f64> = star_residuals(&motion, t, est, Span::first(1800)).unwrap().summary();
-        let s = tracker_summary(
-            &vib,
-            &Vector3::x_axis(),
-            gyro.schedule(),
-            Propagation::Interpolate,
-            t,
-            3600.0,
-            r.focal_plane,
-        )
-        .unwrap();
+        let s =
+            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 3600.0, r.focal_plane).unwrap();
         let p = s.perturbed_axis;
         assert_eq!(p, if t.id() == 0 { 1 } else { 0 });
         let realised = s.realised[p].std_arcsec.unwrap();
@@ -677,9 +669,14 @@ fn summary_prediction_matches_the_realised_residuals() {
             "{realised} vs {}",
             s.predicted_std_arcsec[p]
         );
-        // The other axis has zero gain to rounding (the tracker axes are built from unit
-        // vectors: gain ~1e-16).
-        assert!(s.predicted_std_arcsec[1 - p] < 1e-12 * s.predicted_std_arcsec[p]);
+        // The other axis carries only the cross terms x·y/(x² + z²) of the off-boresight stars
+        // (docs/theory.md, "3-axis prediction per tracker axis"): pooled over this layout's five
+        // stars, √⟨g²⟩ = 7.165e-4 (a hand computation of the formula). The realised std there
+        // follows the same deterministic sequence as the perturbed axis (0.5%), and the
+        // second-order terms neglected add at most ~A/ρ ≈ 1.5e-3 of it.
+        let off = s.realised[1 - p].std_arcsec.unwrap();
+        assert!((s.predicted_std_arcsec[1 - p] / s.predicted_std_arcsec[p] - 7.165e-4).abs() < 1e-6);
+        assert!((off / s.predicted_std_arcsec[1 - p] - 1.0).abs() < 0.01, "{off} vs {}", s.predicted_std_arcsec[1 - p]);
         assert_eq!(s.realised[p].count, r.count());
         assert!(s.prediction.rate_resonance.is_some());
     }

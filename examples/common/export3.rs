@@ -152,7 +152,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> R
         let realised = star_residuals(run.motion, t, est, Span::first(run.exposures))
             .map_err(|e| e.to_string())?
             .summary();
-        let s = tracker_summary(vib, &axis, run.gyro.schedule(), run.mode, t, span, realised.focal_plane)
+        let s = tracker_summary(run.motion, run.gyro.schedule(), run.mode, t, span, realised.focal_plane)
             .map_err(|e| format!("summary: {e}"))?;
         trackers.push(json!({
             "id": s.tracker,

@@ -1,16 +1,13 @@
 //! What a data set should show, beside what it shows: the analytic prediction per tracker axis,
 //! the resonance classification and the realised statistics, as a plain struct for JSON.
 
-use crate::analytic::{AnalyticError, Prediction, Window, predict};
+use crate::analytic::{Prediction, Window};
 use crate::propagation::Propagation;
 use crate::sensor::Schedule;
 use crate::stats::Summary;
-use crate::three_axis::StarTracker;
+use crate::three_axis::{SingleAxisOscillation, StarTracker, TrackerPredictionError, predict_star_tracker};
 use crate::vibration::Vibration;
 use nalgebra::{Unit, Vector3};
-
-/// Arcseconds per radian, `648000/π`.
-const ARCSEC_PER_RAD: f64 = 648_000.0 / core::f64::consts::PI;
 
 /// Realised statistics of one focal-plane axis (arcsec; std about the mean with `n − 1`, RMS
 /// about zero). All `None` without data.
@@ -52,17 +49,19 @@ impl From<&Summary<f64>> for AxisStatistics {
 /// ```
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// use pseudonoise::io::{TrackerSummary, tracker_summary};
-/// use pseudonoise::three_axis::paper_trackers;
+/// use pseudonoise::three_axis::{SingleAxisOscillation, paper_trackers};
 /// use pseudonoise::{Propagation, Schedule, Sinusoid, Summary};
 /// let arcsec = core::f64::consts::PI / 648_000.0;
+/// let base = UnitQuaternion::identity();
 /// let v = Sinusoid::new(15.0 * arcsec, 1.0 / 6.0, 0.0)?;
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), v)?;
 /// let gyro = Schedule::new(0.0, 0.37 * v.period())?;
-/// let [_, t1] = paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
-/// let s: TrackerSummary = tracker_summary(&v, &Vector3::x_axis(), &gyro, Propagation::Interpolate, &t1, 10_800.0, [Summary::new(); 2])?;
+/// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+/// let s: TrackerSummary = tracker_summary(&m, &gyro, Propagation::Interpolate, &t1, 10_800.0, [Summary::new(); 2])?;
 /// // Tracker 1 has its y axis along the oscillation axis: stars move on its x angle, gain −1.
 /// assert_eq!((s.tracker, s.perturbed_axis), (1, 0));
 /// assert!((s.gain[0] + 1.0).abs() < 1e-15 && s.gain[1].abs() < 1e-15);
-/// // The predicted std is |gain| times the 1-D prediction, in arcsec.
+/// // Every star has gain −1 there, so the predicted std is the 1-D prediction, in arcsec.
 /// assert!((s.predicted_std_arcsec[0] - s.prediction.std / arcsec).abs() < 1e-9);
 /// assert_eq!(s.realised[0].count, 0); // nothing realised yet
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -71,15 +70,18 @@ impl From<&Summary<f64>> for AxisStatistics {
 pub struct TrackerSummary {
     /// Tracker id.
     pub tracker: usize,
-    /// Focal-plane motion per unit rotation about the oscillation axis,
-    /// [`StarTracker::focal_plane_motion`] (rad per rad, `[x angle, y angle]`).
+    /// Focal-plane motion of a star on the boresight per unit rotation about the oscillation
+    /// axis, [`StarTracker::focal_plane_motion`] (rad per rad, `[x angle, y angle]`).
     pub gain: [f64; 2],
     /// The axis (0 = `atan2(x, z)`, 1 = `atan2(y, z)`) with the larger gain: the perturbed axis.
     pub perturbed_axis: usize,
-    /// Predicted pseudonoise std per focal-plane axis, arcsec: `|gain| · σ` with `σ` the 1-D
-    /// prediction (first order in the amplitude, docs/theory.md).
+    /// Predicted residual std per focal-plane axis, arcsec: the 1-D prediction projected on
+    /// every catalog star and pooled, with the tracker noise in quadrature
+    /// ([`TrackerPrediction::std_arcsec`](crate::three_axis::TrackerPrediction::std_arcsec); first order in the amplitude, docs/theory.md,
+    /// "3-axis prediction per tracker axis").
     pub predicted_std_arcsec: [f64; 2],
-    /// Predicted mean per axis, arcsec: `gain · mean`.
+    /// Predicted mean per axis, arcsec: the catalog's mean gain times the 1-D mean
+    /// ([`TrackerPrediction::mean_arcsec`](crate::three_axis::TrackerPrediction::mean_arcsec)).
     pub predicted_mean_arcsec: [f64; 2],
     /// The analytic layer's prediction for this tracker's schedule (radians; includes the rate
     /// and sensor resonance classifications and the method used).
@@ -88,56 +90,58 @@ pub struct TrackerSummary {
     pub realised: [AxisStatistics; 2],
 }
 
-/// Summarises one tracker: the analytic prediction ([`predict`]) for the vibration, the gyro
-/// schedule and this tracker's schedule over a span of `span_s` seconds, projected on its
-/// focal-plane axes through the gain for an oscillation about `axis` (body frame), beside the
-/// realised statistics `realised` (arcsec, `[x angle, y angle]`, e.g.
-/// `ResidualSummary::focal_plane` or an estimator's `AxisSummaries`).
+/// Summarises one tracker observing the oscillation `motion`: the 3-axis prediction
+/// ([`predict_star_tracker`]: [`predict`](crate::analytic::predict) for the vibration, the gyro
+/// schedule and this tracker's schedule over a span of `span_s` seconds, projected on the
+/// tracker's stars, with its noise) beside the realised statistics `realised` (arcsec,
+/// `[x angle, y angle]`, e.g. `ResidualSummary::focal_plane` or an estimator's
+/// `AxisSummaries`).
 ///
 /// # Errors
-/// Those of [`predict`] (e.g. a non-positive span).
+/// Those of [`predict_star_tracker`]: the analytic layer's (e.g. a non-positive span) and the
+/// geometry's (a catalog star behind the tracker at the motion's base attitude).
 ///
 /// # Example
 /// ```
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// use pseudonoise::io::tracker_summary;
-/// use pseudonoise::three_axis::paper_trackers;
+/// use pseudonoise::three_axis::{SingleAxisOscillation, paper_trackers};
 /// use pseudonoise::{Propagation, Schedule, Sinusoid, Summary};
 /// let arcsec = std::f64::consts::PI / 648_000.0;
+/// let base = UnitQuaternion::identity();
 /// let v = Sinusoid::new(15.0 * arcsec, std::f64::consts::PI / 3.0, 0.0)?;
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), v)?;
 /// let gyro = Schedule::new(0.0, 0.37 * v.period())?;
-/// let [t0, _] = paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
-/// let s = tracker_summary(&v, &Vector3::x_axis(), &gyro, Propagation::Interpolate, &t0, 10_800.0, [Summary::new(); 2])?;
+/// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+/// let s = tracker_summary(&m, &gyro, Propagation::Interpolate, &t0, 10_800.0, [Summary::new(); 2])?;
 /// assert_eq!(s.perturbed_axis, 1);
 /// // Close to 0.3096 · 15″ (docs/theory.md, incommensurate interpolation at c = 0.37).
 /// assert!((s.predicted_std_arcsec[1] / 15.0 - 0.3096).abs() < 2e-3);
-/// assert_eq!(s.predicted_std_arcsec[0], 0.0);
+/// // The other axis sees only the cross terms of the off-boresight stars, ≤ ρ²/2 ≈ 1.3e-3 of it.
+/// assert!(s.predicted_std_arcsec[0] > 0.0 && s.predicted_std_arcsec[0] < 1.3e-3 * s.predicted_std_arcsec[1]);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn tracker_summary<V, C>(
-    vibration: &V,
-    axis: &Unit<Vector3<f64>>,
+    motion: &SingleAxisOscillation<f64, V>,
     gyro: &Schedule<f64>,
     mode: Propagation,
     tracker: &StarTracker<f64, C>,
     span_s: f64,
     realised: [Summary<f64>; 2],
-) -> Result<TrackerSummary, AnalyticError>
+) -> Result<TrackerSummary, TrackerPredictionError>
 where
     V: Vibration<f64>,
     C: AsRef<[Unit<Vector3<f64>>]>,
 {
-    let prediction = predict(vibration, gyro, Some(tracker.schedule()), mode, Window::Span(span_s))?;
-    let g = tracker.focal_plane_motion(axis);
-    let gain = [g.x, g.y];
-    let perturbed_axis = if g.x.abs() > g.y.abs() { 0 } else { 1 };
+    let p = predict_star_tracker(motion, gyro, mode, Window::Span(span_s), tracker)?;
+    let g = p.boresight_gain;
     Ok(TrackerSummary {
         tracker: tracker.id(),
-        gain,
-        perturbed_axis,
-        predicted_std_arcsec: gain.map(|k| k.abs() * prediction.std * ARCSEC_PER_RAD),
-        predicted_mean_arcsec: gain.map(|k| k * prediction.mean * ARCSEC_PER_RAD),
-        prediction,
+        gain: [g.x, g.y],
+        perturbed_axis: if g.x.abs() > g.y.abs() { 0 } else { 1 },
+        predicted_std_arcsec: [p.std_arcsec.x, p.std_arcsec.y],
+        predicted_mean_arcsec: [p.mean_arcsec.x, p.mean_arcsec.y],
+        prediction: p.pseudonoise,
         realised: [AxisStatistics::from(&realised[0]), AxisStatistics::from(&realised[1])],
     })
 }

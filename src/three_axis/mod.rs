@@ -42,6 +42,7 @@ pub mod data;
 pub mod error;
 pub mod gyro;
 pub mod motion;
+pub mod predict;
 pub mod propagation;
 pub mod residual;
 pub mod tracker;
@@ -50,6 +51,10 @@ pub use data::{GyroSample3, StarObservation};
 pub use error::ThreeAxisError;
 pub use gyro::Gyro3;
 pub use motion::{AttitudeMotion, SingleAxisOscillation, SingleToneOscillation};
+pub use predict::{
+    TrackerGeometry, TrackerPrediction, TrackerPredictionError, focal_plane_gain, predict_star_tracker,
+    predict_tracker,
+};
 pub use propagation::propagate_rotation;
 pub use residual::{
     AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals, star_residuals,

@@ -1,0 +1,480 @@
+//! The analytic prediction per tracker axis: the 1-D pseudonoise statistics of the rotation
+//! angle ([`analytic::predict`](crate::analytic::predict)) projected on the two focal-plane
+//! angles of every catalog star, pooled over the catalog, with the tracker's own white noise.
+//!
+//! The derivation is in `docs/theory.md`, "3-axis prediction per tracker axis". In short: a body
+//! rotation by a small angle δ about the body axis `a` moves a star seen at the tracker-frame
+//! direction `s` by `δ · s × (A a)` (`A` the alignment, body → tracker), so its focal-plane angles
+//! move by `δ · g(s)` with the gain [`focal_plane_gain`]. The residual of star `i` at exposure `k`
+//! is then `gᵢ · p_k + nᵢₖ` to first order in the amplitude, `p` the 1-D pseudonoise and `n` the
+//! tracker noise, and the statistics pooled over the catalog (what
+//! [`ResidualSummary`](super::ResidualSummary) accumulates) are, per focal-plane axis,
+//! `mean = ḡ · m_p` and `std² = ⟨g²⟩ σ_p² + Var(g) m_p² + σ_t²` (averages over the stars).
+//! Nothing here allocates; it works in `no_std` and for `f32` and `f64`.
+//!
+//! # Example
+//! ```
+//! use nalgebra::{UnitQuaternion, Vector3};
+//! use pseudonoise::analytic::Window;
+//! use pseudonoise::three_axis::*;
+//! use pseudonoise::{Propagation, Schedule, Sinusoid, Span};
+//! let arcsec = core::f64::consts::PI / 648_000.0;
+//! let base = UnitQuaternion::identity();
+//! let vib = Sinusoid::new(15.0 * arcsec, core::f64::consts::PI / 3.0, 0.0)?;
+//! let motion = SingleAxisOscillation::new(base, Vector3::x(), vib)?;
+//! let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period())?, 0.0)?;
+//! let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+//! let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, Window::Unbounded, &t0)?;
+//! // Tracker 0 moves on its y angle with gain 1 for every star: 0.3096 · 15″ (docs/theory.md).
+//! assert!((p.std_arcsec.y / 15.0 - 0.3096).abs() < 2e-3);
+//! let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
+//! let s = star_residuals(&motion, &t0, est, Span::first(2000))?.summary();
+//! assert!((s.focal_plane[1].std().unwrap_or(0.0) / p.std_arcsec.y - 1.0).abs() < 0.01);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use super::error::{self, ThreeAxisError};
+use super::motion::SingleAxisOscillation;
+use super::tracker::{StarTracker, arcsec_per_rad};
+use crate::analytic::{AnalyticError, Prediction, Window, predict};
+use crate::propagation::Propagation;
+use crate::real::Real;
+use crate::sensor::Schedule;
+use crate::vibration::Vibration;
+use nalgebra::{Unit, UnitQuaternion, Vector2, Vector3};
+
+/// What can go wrong in [`predict_tracker`]: bad geometry or a refused 1-D prediction.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::{AnalyticError, Window};
+/// use pseudonoise::three_axis::{TrackerGeometry, TrackerPredictionError, ThreeAxisError, predict_tracker};
+/// use pseudonoise::{Error, Propagation, Schedule, Sinusoid};
+/// let q = UnitQuaternion::identity();
+/// let stars = [Vector3::z_axis()];
+/// let geometry = TrackerGeometry::new(&q, &q, &stars, 0.0)?;
+/// let v = Sinusoid::new(1e-4, 1.0, 0.0)?;
+/// let gyro = Schedule::new(0.0, 0.37)?;
+/// let run = |axis, window| predict_tracker(&v, &axis, &gyro, None, Propagation::Interpolate, window, &geometry);
+/// // A non-positive span is the analytic layer's refusal ...
+/// let e = run(Vector3::x_axis(), Window::Span(-1.0)).unwrap_err();
+/// assert!(matches!(e, TrackerPredictionError::Analytic(AnalyticError::Model(Error::NonPositive { .. }))));
+/// // ... a non-unit axis the 3-axis model's.
+/// let e = run(Unit::new_unchecked(Vector3::new(2.0, 0.0, 0.0)), Window::Unbounded).unwrap_err();
+/// assert!(matches!(e, TrackerPredictionError::Geometry(ThreeAxisError::NonUnitVector { parameter: "axis", .. })));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[non_exhaustive]
+pub enum TrackerPredictionError {
+    /// The geometry (axis, alignment, base attitude, catalog, noise) was refused.
+    #[error(transparent)]
+    Geometry(#[from] ThreeAxisError),
+    /// The 1-D prediction ([`predict`]) was refused.
+    #[error(transparent)]
+    Analytic(#[from] AnalyticError),
+}
+
+/// First-order gain of the two focal-plane angles (`[atan2(x, z), atan2(y, z)]`, rad per rad) of
+/// a star at the tracker-frame direction `star` when the body turns by a small angle about the
+/// tracker-frame unit vector `axis` (the oscillation axis mapped by the alignment, `A · a`).
+///
+/// With `s = star` (any length; the gain depends on its direction only) and `a = axis`:
+/// `g = (−a_y + s_y (s_x a_x + s_z a_z)/(s_x² + s_z²), a_x − s_x (s_y a_y + s_z a_z)/(s_y² + s_z²))`,
+/// the Jacobian of the focal-plane angles applied to the star's motion `s × a` per unit body
+/// rotation (docs/theory.md, "3-axis prediction per tracker axis"). On the boresight it is
+/// [`StarTracker::focal_plane_motion`], `(−a_y, a_x)`; off it the roll component `a_z` adds the
+/// tangential motion `ρ a_z` and the cross terms add `O(ρ²)`.
+///
+/// # Errors
+/// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis`;
+/// [`ThreeAxisError::ZeroVector`] naming `star` for a zero or non-finite star and
+/// [`ThreeAxisError::StarOutsideFieldOfView`] (star 0, half-angle π/2) for a star not in front
+/// of the tracker (`z ≤ 0`).
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, Vector2, Vector3};
+/// use pseudonoise::three_axis::focal_plane_gain;
+/// // Roll about the boresight: a star ρ = 0.1 rad off it along +x moves on the y angle by
+/// // −tan ρ per unit rotation (the body turns by +δ, the star's coordinates by −δ).
+/// let rho = 0.1_f64;
+/// let star = Vector3::new(rho.sin(), 0.0, rho.cos());
+/// let g = focal_plane_gain(&star, &Vector3::z_axis())?;
+/// assert!(g.x.abs() < 1e-17 && (g.y + rho.tan()).abs() < 1e-15);
+/// // The boresight star does not move under roll; about tracker x it moves on its y angle.
+/// assert_eq!(focal_plane_gain(&Vector3::z(), &Vector3::z_axis())?, Vector2::zeros());
+/// assert_eq!(focal_plane_gain(&Vector3::z(), &Vector3::x_axis())?, Vector2::new(0.0, 1.0));
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+pub fn focal_plane_gain<T: Real>(
+    star: &Vector3<T>,
+    axis: &Unit<Vector3<T>>,
+) -> Result<Vector2<T>, ThreeAxisError> {
+    let a = error::unit_vector("axis", axis.into_inner())?;
+    let norm = star.norm();
+    if !(norm.finite() && norm > T::zero()) {
+        return Err(ThreeAxisError::ZeroVector { parameter: "star", norm: norm.as_f64() });
+    }
+    in_front(0, star)?;
+    Ok(gain(star, &a))
+}
+
+/// Refuses a tracker-frame direction not in front of the tracker (`z ≤ 0`), naming `star`.
+fn in_front<T: Real>(star: usize, s: &Vector3<T>) -> Result<(), ThreeAxisError> {
+    if s.z > T::zero() {
+        Ok(())
+    } else {
+        Err(ThreeAxisError::StarOutsideFieldOfView {
+            star,
+            angle: s.xy().norm().atan2(s.z).as_f64(),
+            half_angle: core::f64::consts::FRAC_PI_2,
+        })
+    }
+}
+
+/// [`focal_plane_gain`] without the checks: `s` finite with `s.z > 0`, `a` a unit vector.
+#[inline]
+fn gain<T: Real>(s: &Vector3<T>, a: &Vector3<T>) -> Vector2<T> {
+    let xz = s.x * s.x + s.z * s.z;
+    let yz = s.y * s.y + s.z * s.z;
+    Vector2::new(-a.y + s.y * (s.x * a.x + s.z * a.z) / xz, a.x - s.x * (s.y * a.y + s.z * a.z) / yz)
+}
+
+/// What the prediction needs of a star tracker, independent of its concrete type: the alignment
+/// (body → tracker), the catalog (GCI) with the base attitude that places it in the field of
+/// view, and the white noise of each focal-plane angle. Borrows the catalog; no allocation.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::TrackerGeometry;
+/// let q = UnitQuaternion::identity();
+/// let stars = [Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.05, 0.0, 1.0))];
+/// let g = TrackerGeometry::new(&q, &q, &stars, 2.0)?;
+/// assert_eq!((g.catalog().len(), g.noise_arcsec()), (2, 2.0));
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerGeometry<'a, T: Real> {
+    alignment: UnitQuaternion<T>,
+    /// `A · M_base`: GCI → tracker at the base attitude.
+    to_tracker: UnitQuaternion<T>,
+    catalog: &'a [Unit<Vector3<T>>],
+    /// Noise per focal-plane angle, radians.
+    noise: T,
+}
+
+impl<'a, T: Real> TrackerGeometry<'a, T> {
+    /// A tracker aligned by `alignment` (body → tracker, passive), seeing the GCI directions
+    /// `catalog` from the base attitude `base` (GCI → body), with white noise of standard
+    /// deviation `noise_arcsec` on each focal-plane angle (as
+    /// [`StarTracker::with_noise_arcsec`]).
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::NonUnitQuaternion`] naming `alignment` or `base`;
+    /// [`ThreeAxisError::NoStars`]; [`ThreeAxisError::ZeroVector`] /
+    /// [`ThreeAxisError::NonUnitVector`] naming `catalog`;
+    /// [`ThreeAxisError::StarOutsideFieldOfView`] (half-angle π/2) for a star behind the tracker
+    /// at `base`; [`crate::Error::Negative`] / [`crate::Error::NonFinite`] naming `noise_arcsec`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{ThreeAxisError, TrackerGeometry};
+    /// let q = UnitQuaternion::identity();
+    /// // Body −z is behind a tracker looking along body +z.
+    /// let behind = [-Vector3::z_axis()];
+    /// assert!(matches!(TrackerGeometry::new(&q, &q, &behind, 0.0), Err(ThreeAxisError::StarOutsideFieldOfView { star: 0, .. })));
+    /// assert!(matches!(TrackerGeometry::<f64>::new(&q, &q, &[], 0.0), Err(ThreeAxisError::NoStars)));
+    /// assert!(TrackerGeometry::new(&q, &q, &[Vector3::z_axis()], -1.0).is_err());
+    /// ```
+    pub fn new(
+        alignment: &UnitQuaternion<T>,
+        base: &UnitQuaternion<T>,
+        catalog: &'a [Unit<Vector3<T>>],
+        noise_arcsec: T,
+    ) -> Result<Self, ThreeAxisError> {
+        let alignment = error::unit_quaternion("alignment", *alignment)?;
+        let noise = crate::error::non_negative("noise_arcsec", noise_arcsec)? / arcsec_per_rad::<T>();
+        Self::checked(alignment, base, catalog, noise)
+    }
+
+    /// The geometry of `tracker` for the base attitude `base` (GCI → body): its alignment,
+    /// catalog and noise ([`StarTracker::noise`]).
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::NonUnitQuaternion`] naming `base`;
+    /// [`ThreeAxisError::StarOutsideFieldOfView`] (half-angle π/2) for a star behind the tracker
+    /// at `base` (a tracker checks its catalog against the base it was built for only).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{StarTracker, TrackerGeometry};
+    /// use pseudonoise::Schedule;
+    /// let base = UnitQuaternion::identity();
+    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?
+    ///     .with_noise_arcsec(3.0, 1)?;
+    /// let g = TrackerGeometry::of_tracker(&tracker, &base)?;
+    /// assert!((g.noise_arcsec() - 3.0).abs() < 1e-14);
+    /// assert_eq!(g.alignment(), tracker.alignment());
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    pub fn of_tracker<C: AsRef<[Unit<Vector3<T>>]>>(
+        tracker: &'a StarTracker<T, C>,
+        base: &UnitQuaternion<T>,
+    ) -> Result<Self, ThreeAxisError> {
+        Self::checked(*tracker.alignment(), base, tracker.catalog(), tracker.noise())
+    }
+
+    fn checked(
+        alignment: UnitQuaternion<T>,
+        base: &UnitQuaternion<T>,
+        catalog: &'a [Unit<Vector3<T>>],
+        noise: T,
+    ) -> Result<Self, ThreeAxisError> {
+        let base = error::unit_quaternion("base", *base)?;
+        if catalog.is_empty() {
+            return Err(ThreeAxisError::NoStars);
+        }
+        let to_tracker = alignment * base;
+        for (star, r) in catalog.iter().enumerate() {
+            let r = error::unit_vector("catalog", r.into_inner())?;
+            in_front(star, &(to_tracker * r.into_inner()))?;
+        }
+        Ok(Self { alignment, to_tracker, catalog, noise })
+    }
+
+    /// The alignment, body → tracker (passive).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::TrackerGeometry;
+    /// let a = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.3);
+    /// let stars = [Vector3::z_axis()];
+    /// let g = TrackerGeometry::new(&a, &a.inverse(), &stars, 0.0)?;
+    /// assert!(g.alignment().angle_to(&a) < 1e-15);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    #[inline]
+    pub fn alignment(&self) -> &UnitQuaternion<T> {
+        &self.alignment
+    }
+
+    /// The catalog (GCI directions).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::TrackerGeometry;
+    /// let q = UnitQuaternion::identity();
+    /// let stars = [Vector3::z_axis()];
+    /// assert_eq!(TrackerGeometry::new(&q, &q, &stars, 0.0)?.catalog(), &stars[..]);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    #[inline]
+    pub fn catalog(&self) -> &'a [Unit<Vector3<T>>] {
+        self.catalog
+    }
+
+    /// The noise of each focal-plane angle, arcseconds (1σ).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::TrackerGeometry;
+    /// let q = UnitQuaternion::identity();
+    /// let g = TrackerGeometry::new(&q, &q, &[Vector3::z_axis()], 1.5)?;
+    /// assert!((g.noise_arcsec() - 1.5).abs() < 1e-15);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    #[inline]
+    pub fn noise_arcsec(&self) -> T {
+        self.noise * arcsec_per_rad::<T>()
+    }
+
+    /// Projects the 1-D pseudonoise statistics `pseudonoise` (radians, of the rotation angle
+    /// about `axis`, body frame; e.g. from [`predict`]) on this tracker's focal-plane angles,
+    /// pooled over the catalog, with the tracker noise added in quadrature (module docs,
+    /// docs/theory.md). First order in the amplitude.
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis`;
+    /// [`crate::Error::NonFinite`] naming `pseudonoise.mean`, [`crate::Error::Negative`] /
+    /// [`crate::Error::NonFinite`] naming `pseudonoise.std` (wrapped in
+    /// [`ThreeAxisError::Model`]).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::analytic::{Method, Prediction};
+    /// use pseudonoise::three_axis::TrackerGeometry;
+    /// let arcsec = core::f64::consts::PI / 648_000.0;
+    /// let q = UnitQuaternion::identity();
+    /// let stars = [Vector3::z_axis()];
+    /// let g = TrackerGeometry::new(&q, &q, &stars, 4.0)?;
+    /// let p = Prediction { mean: 1.0 * arcsec, std: 3.0 * arcsec, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    /// // About tracker x the boresight star moves on its y angle: 3″ ⊕ 4″ = 5″ there, 4″ on x.
+    /// let t = g.project(&Vector3::x_axis(), &p)?;
+    /// assert!((t.std_arcsec.y - 5.0).abs() < 1e-12 && (t.std_arcsec.x - 4.0).abs() < 1e-12);
+    /// assert!((t.mean_arcsec.y - 1.0).abs() < 1e-12 && t.mean_arcsec.x == 0.0);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    pub fn project(
+        &self,
+        axis: &Unit<Vector3<T>>,
+        pseudonoise: &Prediction<T>,
+    ) -> Result<TrackerPrediction<T>, ThreeAxisError> {
+        let axis = error::unit_vector("axis", axis.into_inner())?;
+        let mean_p = crate::error::finite("pseudonoise.mean", pseudonoise.mean)?;
+        let std_p = crate::error::non_negative("pseudonoise.std", pseudonoise.std)?;
+        let a = self.alignment * axis.into_inner();
+        let gains = || self.catalog.iter().map(move |r| gain(&(self.to_tracker * r.into_inner()), &a));
+        let n = T::of(self.catalog.len() as f64);
+        // Two passes over the catalog (no storage): the mean gain, then the mean square and the
+        // spread about the mean (not the difference of the two, which would cancel).
+        let mean_gain = gains().fold(Vector2::zeros(), |acc, g| acc + g) / n;
+        let (square, spread) = gains().fold((Vector2::zeros(), Vector2::zeros()), |(sq, sp), g| {
+            let d = g - mean_gain;
+            (sq + g.component_mul(&g), sp + d.component_mul(&d))
+        });
+        let (square, spread) = (square / n, spread / n);
+        let k = arcsec_per_rad::<T>();
+        let (sp, mp, st) = (std_p * k, mean_p * k, self.noise * k);
+        let std = |i: usize| (square[i] * sp * sp + spread[i] * mp * mp + st * st).sqrt();
+        Ok(TrackerPrediction {
+            pseudonoise: *pseudonoise,
+            boresight_gain: Vector2::new(-a.y, a.x),
+            mean_gain,
+            rms_gain: square.map(|x| x.sqrt()),
+            mean_arcsec: mean_gain * mp,
+            std_arcsec: Vector2::new(std(0), std(1)),
+        })
+    }
+}
+
+/// The predicted statistics of one tracker's star residuals per focal-plane axis
+/// (`[atan2(x, z), atan2(y, z)]`), pooled over its catalog: what
+/// [`ResidualSummary::focal_plane`](super::ResidualSummary) should show over a long record.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::{Method, Prediction};
+/// use pseudonoise::three_axis::TrackerGeometry;
+/// let q = UnitQuaternion::identity();
+/// // Two stars 0.1 rad either side of the boresight along x, roll about the boresight.
+/// let stars = [Unit::new_normalize(Vector3::new(0.1, 0.0, 1.0)), Unit::new_normalize(Vector3::new(-0.1, 0.0, 1.0))];
+/// let p = Prediction { mean: 0.0, std: 1e-5, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+/// let t = TrackerGeometry::new(&q, &q, &stars, 0.0)?.project(&Vector3::z_axis(), &p)?;
+/// // They move in opposite directions on the y angle by 0.1 per unit roll: mean gain 0, rms 0.1.
+/// assert!(t.boresight_gain.norm() == 0.0 && t.mean_gain.y.abs() < 1e-17);
+/// assert!((t.rms_gain.y - 0.1).abs() < 1e-15 && t.rms_gain.x == 0.0);
+/// assert!((t.std_arcsec.y - 0.1 * 1e-5 * 648_000.0 / core::f64::consts::PI).abs() < 1e-12);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct TrackerPrediction<T: Real> {
+    /// The 1-D prediction of the rotation angle's pseudonoise (radians) that was projected.
+    pub pseudonoise: Prediction<T>,
+    /// Gain of a star on the boresight, rad per rad
+    /// ([`StarTracker::focal_plane_motion`]).
+    pub boresight_gain: Vector2<T>,
+    /// Mean gain over the catalog, `ḡ`, rad per rad.
+    pub mean_gain: Vector2<T>,
+    /// Root mean square gain over the catalog, `√⟨g²⟩`, rad per rad.
+    pub rms_gain: Vector2<T>,
+    /// Predicted mean residual, arcsec: `ḡ · m_p`.
+    pub mean_arcsec: Vector2<T>,
+    /// Predicted residual standard deviation, arcsec: `√(⟨g²⟩ σ_p² + Var(g) m_p² + σ_t²)`.
+    pub std_arcsec: Vector2<T>,
+}
+
+/// Predicts one tracker's residual statistics per focal-plane axis: [`predict`] for the
+/// oscillation `vibration` (rad) sampled by an ideal gyro on `gyro`, the tracker exposing on
+/// `exposures` (`None`: incommensurate with the vibration), propagated by `mode` over `window`,
+/// projected by [`TrackerGeometry::project`] for the oscillation about the body axis `axis`.
+///
+/// # Errors
+/// [`TrackerPredictionError::Analytic`] for what [`predict`] refuses;
+/// [`TrackerPredictionError::Geometry`] for what [`TrackerGeometry::project`] refuses.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::Window;
+/// use pseudonoise::three_axis::{TrackerGeometry, predict_tracker};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// // A tracker turned 60° from the oscillation axis (body x): boresight gain sin 60° on y.
+/// let alignment = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -core::f64::consts::FRAC_PI_6);
+/// let base = UnitQuaternion::identity();
+/// let boresight = alignment.inverse() * Vector3::z_axis();
+/// let stars = [boresight];
+/// let geometry = TrackerGeometry::new(&alignment, &base, &stars, 0.0)?;
+/// let v = Sinusoid::new(15.0 * arcsec, 1.0 / 6.0, 0.0)?;
+/// let gyro = Schedule::new(0.0, 0.37 * 6.0)?;
+/// let p = predict_tracker(&v, &Vector3::x_axis(), &gyro, None, Propagation::Interpolate, Window::Unbounded, &geometry)?;
+/// assert!((p.boresight_gain.y - 0.75_f64.sqrt()).abs() < 1e-15);
+/// assert!((p.std_arcsec.y - 0.75_f64.sqrt() * p.pseudonoise.std / arcsec).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn predict_tracker<T: Real, V: Vibration<T>>(
+    vibration: &V,
+    axis: &Unit<Vector3<T>>,
+    gyro: &Schedule<T>,
+    exposures: Option<&Schedule<T>>,
+    mode: Propagation,
+    window: Window<T>,
+    geometry: &TrackerGeometry<'_, T>,
+) -> Result<TrackerPrediction<T>, TrackerPredictionError> {
+    let pseudonoise = predict(vibration, gyro, exposures, mode, window)?;
+    Ok(geometry.project(axis, &pseudonoise)?)
+}
+
+/// [`predict_tracker`] for a [`StarTracker`] observing the oscillation `motion` (its vibration,
+/// axis and base attitude) on its own schedule, with its noise.
+///
+/// # Errors
+/// As [`predict_tracker`] and [`TrackerGeometry::of_tracker`].
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::Window;
+/// use pseudonoise::three_axis::{SingleAxisOscillation, paper_trackers, predict_star_tracker};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// let base = UnitQuaternion::identity();
+/// let v = Sinusoid::new(15.0 * arcsec, 1.0 / 6.0, 0.0)?;
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), v)?;
+/// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+/// let t1 = t1.with_noise_arcsec(2.0, 7)?;
+/// let p = predict_star_tracker(&m, &Schedule::new(0.0, 2.22)?, Propagation::Interpolate, Window::Span(3600.0), &t1)?;
+/// // Tracker 1 moves on its x angle (gain −1); its y angle shows the noise and the small cross
+/// // terms of the off-boresight stars (≤ ρ²/2 of the pseudonoise).
+/// let sigma = p.pseudonoise.std / arcsec;
+/// assert!((p.std_arcsec.x - (sigma * sigma + 4.0).sqrt()).abs() < 1e-9);
+/// assert!(p.std_arcsec.y >= 2.0 && p.std_arcsec.y < 2.0 + 1e-3 * sigma);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn predict_star_tracker<T, V, C>(
+    motion: &SingleAxisOscillation<T, V>,
+    gyro: &Schedule<T>,
+    mode: Propagation,
+    window: Window<T>,
+    tracker: &StarTracker<T, C>,
+) -> Result<TrackerPrediction<T>, TrackerPredictionError>
+where
+    T: Real,
+    V: Vibration<T>,
+    C: AsRef<[Unit<Vector3<T>>]>,
+{
+    let geometry = TrackerGeometry::of_tracker(tracker, motion.base())?;
+    predict_tracker(motion.vibration(), motion.axis(), gyro, Some(tracker.schedule()), mode, window, &geometry)
+}
