@@ -1,10 +1,8 @@
 //! Analytic prediction of the 1-D model's pseudonoise statistics (the `simulate` example's model,
 //! unbounded data span), as one JSON object.
 //!
-//! ```text
-//! cargo run --release --example predict -- --rate-cadence C [--sensor-cadence S]
-//!     [--rate-phase DEG] [--sensor-phase DEG] --mode interpolate|extrapolate
-//! ```
+//! `cargo run --release --example predict -- ARGS`; the arguments, their units and defaults are
+//! [`USAGE`], which `--help` prints.
 //!
 //! Model (as `simulate`): θ = sin φ; gyro samples at phases `rate_phase + 2π·C·k`, measurements at
 //! `sensor_phase + 2π·S·j`; without `--sensor-cadence` the measurement phases are uniformly
@@ -32,22 +30,66 @@
 #[path = "common/args.rs"]
 mod args;
 
+/// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
+const USAGE: &str = "\
+Usage: predict --rate-cadence C [--sensor-cadence S] [--rate-phase DEG] [--sensor-phase DEG]
+               --mode interpolate|extrapolate
+
+Analytic long-run statistics of the pseudonoise of the 1-D model of the simulate example
+(unbounded data span), in units of the vibration amplitude. Prints one line:
+{\"mean\":..,\"rate_resonance\":{\"kind\":\"none\"|\"exact\"|\"near\",\"p\":..,\"q\":..},
+ \"sensor_resonance\":{..},\"std\":..}
+
+Options:
+  --rate-cadence C      gyro sample interval, vibration periods (> 0; required)
+  --sensor-cadence S    measurement interval, vibration periods (> 0; default: none, the
+                        measurement phases are then uniformly distributed)
+  --rate-phase DEG      vibration phase at gyro sample 0, degrees (default 0)
+  --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
+  --mode interpolate|extrapolate
+                        how the attitude between gyro samples is formed (required)
+  -h, --help            print this help on stdout and exit
+
+Phases the case does not need are ignored. Bad arguments: one line on stderr, exit status 2,
+nothing on stdout.
+";
+
 use pseudonoise::analytic::{Prediction, Resonance, Verdict, Window, predict};
 use pseudonoise::{Propagation, Schedule, Sinusoid};
-use serde_json::{Value, json};
+use serde::Serialize;
 
-fn resonance_json(r: Option<Resonance<f64>>) -> Value {
-    match r {
-        Some(r) if r.verdict() != Verdict::None => {
-            let kind = if r.verdict() == Verdict::Exact { "exact" } else { "near" };
-            json!({"kind": kind, "p": r.nearest().p, "q": r.nearest().q})
-        }
-        _ => json!({"kind": "none", "p": null, "q": null}),
+/// The JSON object printed on stdout (keys in alphabetical order, as the output has always had
+/// them).
+#[derive(Serialize)]
+struct Output {
+    mean: f64,
+    rate_resonance: ResonanceOut,
+    sensor_resonance: ResonanceOut,
+    std: f64,
+}
+
+/// A resonance classification: `p` and `q` are `null` exactly when `kind` is `none`.
+#[derive(Serialize)]
+struct ResonanceOut {
+    kind: &'static str,
+    p: Option<u64>,
+    q: Option<u64>,
+}
+
+impl From<Option<Resonance<f64>>> for ResonanceOut {
+    fn from(r: Option<Resonance<f64>>) -> Self {
+        let kind = match r.map(|r| r.verdict()) {
+            None | Some(Verdict::None) => return Self { kind: "none", p: None, q: None },
+            Some(Verdict::Exact) => "exact",
+            Some(Verdict::Near) => "near",
+        };
+        let nearest = r.map(|r| r.nearest());
+        Self { kind, p: nearest.map(|n| n.p), q: nearest.map(|n| n.q) }
     }
 }
 
 fn run() -> Result<Prediction<f64>, String> {
-    let a = args::Args::from_env(&["rate-cadence", "sensor-cadence", "rate-phase", "sensor-phase", "mode"])?;
+    let a = args::Args::from_env(USAGE)?;
     let c = a.required_positive_f64("rate-cadence")?;
     let s = a.positive_f64("sensor-cadence")?;
     let rate_phase = a.f64("rate-phase")?.unwrap_or(0.0);
@@ -73,13 +115,16 @@ fn run() -> Result<Prediction<f64>, String> {
 fn main() {
     match run() {
         Ok(p) => {
-            let out = json!({
-                "std": p.std,
-                "mean": p.mean,
-                "rate_resonance": resonance_json(p.rate_resonance),
-                "sensor_resonance": resonance_json(p.sensor_resonance),
-            });
-            println!("{out}");
+            let out = Output {
+                mean: p.mean,
+                rate_resonance: p.rate_resonance.into(),
+                sensor_resonance: p.sensor_resonance.into(),
+                std: p.std,
+            };
+            match serde_json::to_string(&out) {
+                Ok(json) => println!("{json}"),
+                Err(e) => args::fail(format!("cannot format the result: {e}")),
+            }
         }
         Err(e) => args::fail(e),
     }

@@ -1,9 +1,7 @@
 //! Pseudonoise statistics of the deterministic 1-D model, as one JSON object.
 //!
-//! ```text
-//! cargo run --release --example simulate -- --rate-cadence C --sensor-cadence S \
-//!     [--rate-phase DEG] [--sensor-phase DEG] --mode interpolate|extrapolate --count N
-//! ```
+//! `cargo run --release --example simulate -- ARGS`; the arguments, their units and defaults are
+//! [`USAGE`], which `--help` prints.
 //!
 //! The model is the paper's unit vibration θ = sin φ (eq. 1), everything in units of the
 //! vibration amplitude. Gyro samples are taken at the phases `rate_phase + 2π·C·k` for every
@@ -32,6 +30,30 @@
 
 #[path = "common/args.rs"]
 mod args;
+
+/// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
+const USAGE: &str = "\
+Usage: simulate --rate-cadence C --sensor-cadence S [--rate-phase DEG] [--sensor-phase DEG]
+                --mode interpolate|extrapolate --count N
+
+Pseudonoise statistics of the deterministic 1-D model: the unit vibration theta = sin(phi),
+gyro samples at the phases rate_phase + 2*pi*C*k (every integer k), measurements at the phases
+sensor_phase + 2*pi*S*j (j = 0 .. N-1). Everything is in units of the vibration amplitude.
+Prints one line: {\"count\":N,\"mean\":..,\"std\":..,\"rms\":..,\"min\":..,\"max\":..}
+(std about the mean with N-1, 0 when N = 1; rms about zero).
+
+Options:
+  --rate-cadence C      gyro sample interval, vibration periods (> 0; required)
+  --sensor-cadence S    measurement interval, vibration periods (> 0; required)
+  --rate-phase DEG      vibration phase at gyro sample 0, degrees (default 0)
+  --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
+  --mode interpolate|extrapolate
+                        how the attitude between gyro samples is formed (required)
+  --count N             number of measurements, an integer >= 1 (required)
+  -h, --help            print this help on stdout and exit
+
+Bad arguments: one line on stderr, exit status 2, nothing on stdout.
+";
 
 use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, residuals};
 use serde::Serialize;
@@ -141,14 +163,7 @@ fn exact_setup(texts: [&str; 4], count: u64) -> Option<Setup> {
 }
 
 fn run() -> Result<String, String> {
-    let args = args::Args::from_env(&[
-        "rate-cadence",
-        "sensor-cadence",
-        "rate-phase",
-        "sensor-phase",
-        "mode",
-        "count",
-    ])?;
+    let args = args::Args::from_env(USAGE)?;
     let rate_cadence = args.required_positive_f64("rate-cadence")?;
     let sensor_cadence = args.required_positive_f64("sensor-cadence")?;
     let rate_phase = args.f64("rate-phase")?.unwrap_or(0.0);

@@ -1,12 +1,8 @@
 //! The paper's 3-axis simulation (section "Simulations"): star-tracker residuals against the
 //! gyro-propagated attitude, as one JSON object on stdout.
 //!
-//! ```text
-//! cargo run --release --example three_axis -- --rate-cadence C --mode interpolate|extrapolate
-//!     [--hours H (3)] [--star-interval SECONDS (2)] [--amplitude-arcsec A (15)]
-//!     [--frequency-hz F (π/3)] [--rate-phase DEG (0)] [--seed N (0)] [--star-noise-arcsec S (0)]
-//!     [--estimator none|bls|ekf (none)] [--export DIR] [--epoch YYYY-MM-DDThh:mm:ss]
-//! ```
+//! `cargo run --release --example three_axis -- ARGS`; the arguments, their units and defaults
+//! are [`USAGE`], which `--help` prints.
 //!
 //! Configuration: θ(t) = A sin(ωt) about body x on the identity base attitude; an exact 3-axis
 //! gyro sampling at every t = t₀ + k·C·P (all integers k, P = 1/F the vibration period, t₀ the
@@ -85,22 +81,47 @@ use pseudonoise::three_axis::{
     AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, StarTracker, paper_trackers, star_residuals,
 };
 use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Time};
-use serde_json::json;
+use serde::Serialize;
 
-const KNOWN: &[&str] = &[
-    "rate-cadence",
-    "mode",
-    "hours",
-    "star-interval",
-    "amplitude-arcsec",
-    "frequency-hz",
-    "rate-phase",
-    "seed",
-    "star-noise-arcsec",
-    "estimator",
-    "export",
-    "epoch",
-];
+/// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
+const USAGE: &str = "\
+Usage: three_axis --rate-cadence C --mode interpolate|extrapolate [--hours H]
+                  [--star-interval SECONDS] [--amplitude-arcsec A] [--frequency-hz F]
+                  [--rate-phase DEG] [--seed N] [--star-noise-arcsec S]
+                  [--estimator none|bls|ekf] [--export DIR] [--epoch YYYY-MM-DDThh:mm:ss]
+
+The paper's 3-axis simulation: a vibration A sin(wt) about body x, an exact 3-axis gyro and two
+star trackers (boresights along body y and z); prints the statistics of the star-tracker
+residuals as one line: {\"offaxis_ratio\":q,\"perturbed_std_over_amplitude\":r,
+\"trackers\":[{\"count\":n,\"mean_arcsec\":[mx,my],\"std_arcsec\":[sx,sy]},..]}.
+
+Options:
+  --rate-cadence C      gyro sample interval, vibration periods (> 0; required)
+  --mode interpolate|extrapolate
+                        how the attitude between gyro samples is formed (required)
+  --hours H             length of the run, hours (> 0; default 3)
+  --star-interval SECONDS
+                        star-tracker exposure interval, s (> 0; default 2)
+  --amplitude-arcsec A  vibration amplitude, arcsec (at least 1e-6, below 324000; default 15)
+  --frequency-hz F      vibration frequency, Hz (> 0; default pi/3 = 1.0471975...)
+  --rate-phase DEG      vibration phase at the first gyro sample, degrees (default 0)
+  --seed N              seed of the star-tracker noise, an integer >= 0 (default 0)
+  --star-noise-arcsec S
+                        white star-tracker noise per focal-plane axis, 1 sigma, arcsec
+                        (>= 0; default 0: exact trackers)
+  --estimator none|bls|ekf
+                        the attitude the residuals are taken against: the gyro-propagated one
+                        (none), batch least squares (bls) or the multiplicative EKF after its
+                        200 s convergence window (ekf) (default none)
+  --export DIR          also write the run's data into DIR, created if missing
+                        (docs/formats.md)
+  --epoch YYYY-MM-DDThh:mm:ss[.f]
+                        UTC epoch of t = 0 in the exported AEMs (needs --export;
+                        default 2000-01-01T12:00:00)
+  -h, --help            print this help on stdout and exit
+
+Bad arguments: one line on stderr, exit status 2, nothing on stdout.
+";
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -133,7 +154,7 @@ struct Config {
 
 impl Config {
     fn parse() -> Result<Self, String> {
-        let a = args::Args::from_env(KNOWN)?;
+        let a = args::Args::from_env(USAGE)?;
         let mode = match a.choice("mode", &["interpolate", "extrapolate"])? {
             Some("interpolate") => Propagation::Interpolate,
             Some(_) => Propagation::Extrapolate,
@@ -208,6 +229,23 @@ impl Config {
     }
 }
 
+/// The JSON object printed on stdout (keys in alphabetical order, as the output has always had
+/// them).
+#[derive(Serialize)]
+struct Printed {
+    offaxis_ratio: f64,
+    perturbed_std_over_amplitude: f64,
+    trackers: Vec<PrintedTracker>,
+}
+
+/// One entry of [`Printed::trackers`].
+#[derive(Serialize)]
+struct PrintedTracker {
+    count: u64,
+    mean_arcsec: [f64; 2],
+    std_arcsec: [f64; 2],
+}
+
 /// Statistics of one tracker: `(std, mean)` per focal-plane axis (arcsec) and the count.
 struct TrackerStats {
     std: [f64; 2],
@@ -247,7 +285,7 @@ where
     Ok(TrackerStats { std, mean, count: summary.count(), perturbed })
 }
 
-fn run(cfg: &Config) -> Result<serde_json::Value, String> {
+fn run(cfg: &Config) -> Result<Printed, String> {
     let err = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
     let vibration =
         Sinusoid::new(cfg.amplitude_arcsec * ARCSEC, cfg.frequency_hz, 0.0).map_err(|e| e.to_string())?;
@@ -303,10 +341,10 @@ fn run(cfg: &Config) -> Result<serde_json::Value, String> {
         ratio_sum += s.std[p] / cfg.amplitude_arcsec;
         let q = if s.std[p] > 0.0 { s.std[o] / s.std[p] } else { 0.0 };
         offaxis = offaxis.max(q);
-        out.push(json!({"std_arcsec": s.std, "mean_arcsec": s.mean, "count": s.count}));
+        out.push(PrintedTracker { count: s.count, mean_arcsec: s.mean, std_arcsec: s.std });
     }
     let r = ratio_sum / out.len() as f64;
-    let value = json!({"trackers": out, "perturbed_std_over_amplitude": r, "offaxis_ratio": offaxis});
+    let value = Printed { offaxis_ratio: offaxis, perturbed_std_over_amplitude: r, trackers: out };
     if let Some((dir, epoch)) = &cfg.export {
         export(cfg, dir, *epoch, &motion, &gyro, &trackers, exposures, &value)?;
     }
@@ -323,7 +361,7 @@ fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
     gyro: &Gyro3<f64>,
     trackers: &[StarTracker<f64, C>],
     exposures: u64,
-    printed: &serde_json::Value,
+    printed: &Printed,
 ) -> Result<(), String> {
     if exposures > MAX_ESTIMATED_EXPOSURES {
         return Err(format!(
@@ -382,5 +420,8 @@ where
 fn main() {
     let cfg = Config::parse().unwrap_or_else(|e| args::fail(e));
     let value = run(&cfg).unwrap_or_else(|e| args::fail(e));
-    println!("{value}");
+    match serde_json::to_string(&value) {
+        Ok(json) => println!("{json}"),
+        Err(e) => args::fail(format!("cannot format the result: {e}")),
+    }
 }

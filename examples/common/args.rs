@@ -4,6 +4,11 @@
 //! or unparsable is refused with one line naming the argument; [`fail`] prints it on stderr and
 //! exits with status 2, so nothing reaches stdout. Arguments and values are quoted in messages
 //! with control characters escaped, so a message stays on one line whatever the input.
+//!
+//! Each example describes its command line in one `USAGE` text, the single source of its flags:
+//! the accepted names are exactly the flags its `Options:` section lists ([`flags`]), `--help`
+//! or `-h` in place of an argument prints the text on stdout and exits with status 0, and asking
+//! [`Args`] for a name the text does not list is a bug in the example, caught on its first run.
 
 #![allow(dead_code)] // each example uses part of it
 
@@ -12,6 +17,8 @@ use std::collections::BTreeMap;
 /// Parsed `--name value` pairs.
 pub struct Args {
     values: BTreeMap<String, String>,
+    /// The names the usage text lists (without `--`).
+    known: Vec<&'static str>,
 }
 
 /// Prints `error: {message}` on stderr, as one line (control characters escaped), and exits
@@ -21,30 +28,75 @@ pub fn fail(message: impl std::fmt::Display) -> ! {
     std::process::exit(2)
 }
 
+/// The flags (names without `--`, in order) that the `Options:` section of `usage` lists: every
+/// line of that section that starts with two spaces and a dash names one flag with its first
+/// `--name` (wrapped descriptions are indented further). `--help` is not among them: it is
+/// recognised by [`Args::from_env`] itself.
+pub fn flags(usage: &'static str) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    let mut in_options = false;
+    for line in usage.lines() {
+        if !line.starts_with(' ') {
+            in_options = line.trim_end() == "Options:";
+            continue;
+        }
+        let Some(entry) = line.strip_prefix("  -").filter(|_| in_options) else { continue };
+        // `--name …`, or `-x, --name …`: the first word spelled with two dashes.
+        let Some(start) = format!("-{entry}").find("--") else { continue };
+        let name = &entry[start + 1..];
+        let end = name.find(|c: char| !(c.is_ascii_alphanumeric() || c == '-')).unwrap_or(name.len());
+        let name = &name[..end];
+        if name != "help" && !name.is_empty() {
+            out.push(name);
+        }
+    }
+    out
+}
+
+/// Whether `args` asks for help: `--help` or `-h` where an argument name is expected (the value
+/// of a `--name value` pair is skipped, so a value spelled `--help` is still a value).
+fn wants_help(args: &[String], known: &[&str]) -> bool {
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        if arg == "--help" || arg == "-h" {
+            return true;
+        }
+        if let Some(name) = arg.strip_prefix("--")
+            && !name.contains('=')
+            && known.contains(&name)
+        {
+            it.next();
+        }
+    }
+    false
+}
+
 impl Args {
-    /// Parses the process arguments; `known` lists the accepted names (without `--`).
-    pub fn from_env(known: &[&str]) -> Result<Self, String> {
-        Self::parse_os(std::env::args_os().skip(1), known)
+    /// Parses the process arguments against `usage` (the example's `USAGE`): the accepted names
+    /// are its [`flags`]. On `--help` or `-h` prints `usage` on stdout and exits with status 0.
+    pub fn from_env(usage: &'static str) -> Result<Self, String> {
+        let known = flags(usage);
+        let args = Self::utf8(std::env::args_os().skip(1))?;
+        if wants_help(&args, &known) {
+            print!("{usage}");
+            std::process::exit(0);
+        }
+        Self::parse(args, known)
     }
 
-    /// Parses `args` as given by the operating system: an argument that is not valid UTF-8 is
-    /// refused (`std::env::args` would panic on it).
-    pub fn parse_os(
-        args: impl IntoIterator<Item = std::ffi::OsString>,
-        known: &[&str],
-    ) -> Result<Self, String> {
-        let args = args
-            .into_iter()
+    /// The arguments as given by the operating system, as strings: an argument that is not
+    /// valid UTF-8 is refused (`std::env::args` would panic on it).
+    fn utf8(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<Vec<String>, String> {
+        args.into_iter()
             .map(|a| {
                 a.into_string()
                     .map_err(|a| format!("argument `{}` is not valid UTF-8", shown(&a.to_string_lossy())))
             })
-            .collect::<Result<Vec<_>, _>>()?;
-        Self::parse(args, known)
+            .collect()
     }
 
     /// Parses `args`; `known` lists the accepted names (without `--`).
-    pub fn parse(args: impl IntoIterator<Item = String>, known: &[&str]) -> Result<Self, String> {
+    fn parse(args: Vec<String>, known: Vec<&'static str>) -> Result<Self, String> {
         let mut values = BTreeMap::new();
         let mut it = args.into_iter();
         while let Some(arg) = it.next() {
@@ -71,11 +123,17 @@ impl Args {
                 return Err(format!("argument `--{name}` given more than once"));
             }
         }
-        Ok(Self { values })
+        Ok(Self { values, known })
     }
 
     /// The raw value of `--name`, if given.
+    ///
+    /// # Panics
+    /// When the usage text does not list `--name`: the example reads a flag it does not
+    /// document (and could never be given). Every successful run of an example asks for all of
+    /// its flags, so this fails the example's first run, whatever the command line.
     pub fn raw(&self, name: &str) -> Option<&str> {
+        assert!(self.known.contains(&name), "bug: the example reads `--{name}`, which its USAGE does not list");
         self.values.get(name).map(String::as_str)
     }
 

@@ -9,7 +9,7 @@
 
 use super::plot::write_atomically;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
-use pseudonoise::analytic::Resonance;
+use pseudonoise::analytic::{Method, Resonance, Verdict};
 use pseudonoise::io::{
     AemHeader, AxisStatistics, Epoch, FormatError, RunConfig, TrackerConfig, tracker_summary, write_aem,
     write_attitude_csv, write_config_csv, write_gyro_csv, write_stars_csv,
@@ -19,11 +19,11 @@ use pseudonoise::three_axis::{
     star_residuals,
 };
 use pseudonoise::{Propagation, Sinusoid, Span, Time};
-use serde_json::{Value, json};
+use serde::Serialize;
 use std::path::Path;
 
 /// Everything the export needs from the run.
-pub struct Run<'a, C> {
+pub struct Run<'a, C, P> {
     /// The truth.
     pub motion: &'a SingleAxisOscillation<f64, Sinusoid<f64>>,
     /// The gyro.
@@ -39,28 +39,126 @@ pub struct Run<'a, C> {
     /// The instant of t = 0 for the AEM epochs.
     pub epoch: Epoch,
     /// The JSON object the example prints.
-    pub printed: &'a Value,
+    pub printed: &'a P,
+}
+
+// `summary.json` (docs/formats.md). The fields of every object are declared in alphabetical
+// order: the order in which the file has always listed its keys (a sorted JSON map), so that
+// the file stays byte for byte what it was.
+
+/// The whole file.
+#[derive(Serialize)]
+struct SummaryFile<'a, P> {
+    configuration: Configuration,
+    format: &'static str,
+    run: &'a P,
+    trackers: Vec<TrackerEntry>,
+}
+
+/// `configuration`: the run's parameters and the size of its data.
+#[derive(Serialize)]
+struct Configuration {
+    amplitude_arcsec: f64,
+    epoch: String,
+    frequency_hz: f64,
+    gyro_samples: usize,
+    mode: &'static str,
+    rate_cadence: f64,
+    rate_phase_rad: f64,
+    seed: u64,
+    sensor_cadence: f64,
+    sensor_phase_rad: f64,
+    span_s: f64,
+    star_observations: usize,
+}
+
+/// One entry of `trackers`, from [`pseudonoise::io::TrackerSummary`].
+#[derive(Serialize)]
+struct TrackerEntry {
+    gain: [f64; 2],
+    id: usize,
+    perturbed_axis: usize,
+    predicted: Predicted,
+    realised: [Axis; 2],
+}
+
+/// `predicted`: the analytic prediction projected on the focal-plane axes.
+#[derive(Serialize)]
+struct Predicted {
+    mean_arcsec: [f64; 2],
+    method: String,
+    rate_resonance: Option<ResonanceEntry>,
+    sensor_resonance: Option<ResonanceEntry>,
+    std_arcsec: [f64; 2],
+    std_over_amplitude: f64,
+}
+
+/// A resonance classification (`null` when there is none).
+#[derive(Serialize)]
+struct ResonanceEntry {
+    beat_period_s: Option<f64>,
+    detuning: f64,
+    p: u64,
+    q: u64,
+    verdict: &'static str,
+}
+
+impl From<Resonance<f64>> for ResonanceEntry {
+    fn from(r: Resonance<f64>) -> Self {
+        Self {
+            beat_period_s: r.beat_period(),
+            detuning: r.detuning(),
+            p: r.nearest().p,
+            q: r.nearest().q,
+            verdict: match r.verdict() {
+                Verdict::None => "none",
+                Verdict::Near => "near",
+                Verdict::Exact => "exact",
+            },
+        }
+    }
+}
+
+/// One realised focal-plane axis, from [`AxisStatistics`] (same keys as its serde form).
+#[derive(Serialize)]
+struct Axis {
+    count: u64,
+    mean_arcsec: Option<f64>,
+    rms_arcsec: Option<f64>,
+    std_arcsec: Option<f64>,
+}
+
+impl From<&AxisStatistics> for Axis {
+    fn from(s: &AxisStatistics) -> Self {
+        Self { count: s.count, mean_arcsec: s.mean_arcsec, rms_arcsec: s.rms_arcsec, std_arcsec: s.std_arcsec }
+    }
+}
+
+/// The name of a prediction method as `summary.json` spells it: the variant's name, followed by
+/// its field in braces for the variants that carry one (`GyroSensorLock { positions: 2 }`).
+fn method_name(m: Method) -> String {
+    match m {
+        Method::Incommensurate => "Incommensurate".into(),
+        Method::RateResonance => "RateResonance".into(),
+        Method::SensorResonance => "SensorResonance".into(),
+        Method::GyroSensorLock { positions } => format!("GyroSensorLock {{ positions: {positions} }}"),
+        Method::Enumeration { count } => format!("Enumeration {{ count: {count} }}"),
+        Method::Simulation { count } => format!("Simulation {{ count: {count} }}"),
+        Method::MultiTone { tones } => format!("MultiTone {{ tones: {tones} }}"),
+        // `Method` may gain variants: name them the same way (their `Debug` form has that shape).
+        other => format!("{other:?}"),
+    }
+}
+
+fn mode_name(mode: Propagation) -> &'static str {
+    match mode {
+        Propagation::Interpolate => "interpolate",
+        Propagation::Extrapolate => "extrapolate",
+    }
 }
 
 fn io(file: &str) -> impl Fn(FormatError) -> String + '_ {
     move |e| format!("{file}: {e}")
-}
-
-fn resonance(r: Option<Resonance<f64>>) -> Value {
-    match r {
-        None => Value::Null,
-        Some(r) => json!({
-            "p": r.nearest().p,
-            "q": r.nearest().q,
-            "detuning": r.detuning(),
-            "verdict": format!("{:?}", r.verdict()).to_lowercase(),
-            "beat_period_s": r.beat_period(),
-        }),
-    }
-}
-
-fn axis_json(s: &AxisStatistics) -> Value {
-    json!({"count": s.count, "mean_arcsec": s.mean_arcsec, "std_arcsec": s.std_arcsec, "rms_arcsec": s.rms_arcsec})
 }
 
 /// The creation date: now, from the system clock.
@@ -74,7 +172,7 @@ fn now() -> Result<Epoch, String> {
 }
 
 /// Writes the seven files into `dir` (created if missing).
-pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> Result<(), String> {
+pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(dir: &Path, run: &Run<'_, C, P>) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let data = super::estimate3::collect(run.motion, run.gyro, run.trackers, run.exposures)?;
     let vib = run.motion.vibration();
@@ -154,40 +252,40 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>>(dir: &Path, run: &Run<'_, C>) -> R
             .summary();
         let s = tracker_summary(vib, &axis, run.gyro.schedule(), run.mode, t, span, realised.focal_plane)
             .map_err(|e| format!("summary: {e}"))?;
-        trackers.push(json!({
-            "id": s.tracker,
-            "perturbed_axis": s.perturbed_axis,
-            "gain": s.gain,
-            "predicted": {
-                "std_arcsec": s.predicted_std_arcsec,
-                "mean_arcsec": s.predicted_mean_arcsec,
-                "std_over_amplitude": s.prediction.std / vib.amplitude(),
-                "method": format!("{:?}", s.prediction.method),
-                "rate_resonance": resonance(s.prediction.rate_resonance),
-                "sensor_resonance": resonance(s.prediction.sensor_resonance),
+        trackers.push(TrackerEntry {
+            gain: s.gain,
+            id: s.tracker,
+            perturbed_axis: s.perturbed_axis,
+            predicted: Predicted {
+                mean_arcsec: s.predicted_mean_arcsec,
+                method: method_name(s.prediction.method),
+                rate_resonance: s.prediction.rate_resonance.map(ResonanceEntry::from),
+                sensor_resonance: s.prediction.sensor_resonance.map(ResonanceEntry::from),
+                std_arcsec: s.predicted_std_arcsec,
+                std_over_amplitude: s.prediction.std / vib.amplitude(),
             },
-            "realised": [axis_json(&s.realised[0]), axis_json(&s.realised[1])],
-        }));
+            realised: [Axis::from(&s.realised[0]), Axis::from(&s.realised[1])],
+        });
     }
-    let summary = json!({
-        "format": "pseudonoise summary 1",
-        "configuration": {
-            "amplitude_arcsec": vib.amplitude() * 648_000.0 / std::f64::consts::PI,
-            "frequency_hz": vib.frequency(),
-            "rate_cadence": config.rate_cadence(),
-            "sensor_cadence": config.sensor_cadence(),
-            "rate_phase_rad": config.rate_phase_rad(),
-            "sensor_phase_rad": config.sensor_phase_rad(),
-            "mode": match run.mode { Propagation::Interpolate => "interpolate", Propagation::Extrapolate => "extrapolate" },
-            "span_s": span,
-            "seed": run.seed,
-            "epoch": run.epoch.to_string(),
-            "gyro_samples": data.gyro.len(),
-            "star_observations": data.observations.len(),
+    let summary = SummaryFile {
+        configuration: Configuration {
+            amplitude_arcsec: vib.amplitude() * 648_000.0 / std::f64::consts::PI,
+            epoch: run.epoch.to_string(),
+            frequency_hz: vib.frequency(),
+            gyro_samples: data.gyro.len(),
+            mode: mode_name(run.mode),
+            rate_cadence: config.rate_cadence(),
+            rate_phase_rad: config.rate_phase_rad(),
+            seed: run.seed,
+            sensor_cadence: config.sensor_cadence(),
+            sensor_phase_rad: config.sensor_phase_rad(),
+            span_s: span,
+            star_observations: data.observations.len(),
         },
-        "trackers": trackers,
-        "run": run.printed,
-    });
+        format: "pseudonoise summary 1",
+        run: run.printed,
+        trackers,
+    };
     let summary_json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())? + "\n";
 
     for (name, bytes) in [

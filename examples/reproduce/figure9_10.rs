@@ -121,6 +121,15 @@ pub struct Beat {
     pub verdict: Verdict,
 }
 
+/// A verdict as the CSV and the table spell it.
+fn verdict_name(v: Verdict) -> &'static str {
+    match v {
+        Verdict::None => "none",
+        Verdict::Near => "near",
+        Verdict::Exact => "exact",
+    }
+}
+
 fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
     let r =
         analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
@@ -408,7 +417,7 @@ pub fn run(options: &Options) -> Result<(), String> {
             p.beat.q.to_string(),
             plot::num(p.beat.detuning),
             plot::num(p.beat.beat_period),
-            format!("{:?}", p.beat.verdict).to_lowercase(),
+            verdict_name(p.beat.verdict).to_string(),
             plot::num(analytic_std(p.cadence)),
             plot::num(p.bls.perturbed),
             plot::num(p.ekf.perturbed),
@@ -513,7 +522,7 @@ fn print_tables(points: &[Point]) {
             format!("{}/{}", p.beat.p, p.beat.q),
             p.beat.detuning,
             p.beat.beat_period,
-            format!("{:?}", p.beat.verdict).to_lowercase(),
+            verdict_name(p.beat.verdict),
             analytic_std(p.cadence),
             p.bls.perturbed,
             p.ekf.perturbed,

@@ -1,8 +1,7 @@
 //! Reproduces the paper's figures, by time-domain simulation and from the analytic layer.
 //!
-//! ```text
-//! cargo run --release --example reproduce -- [--out DIR] [--cycles N] [--points N]
-//! ```
+//! `cargo run --release --example reproduce -- ARGS`; the arguments, their units and defaults
+//! are [`USAGE`], which `--help` prints.
 //!
 //! Each figure is a module with a `run(&Options)` function that writes its CSV and SVG files into
 //! `--out` (default `figures/`, created if missing) and prints a short table; `main` runs them in
@@ -26,6 +25,25 @@ mod figure9_10;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
+const USAGE: &str = "\
+Usage: reproduce [--out DIR] [--cycles N] [--points N]
+
+Reproduces the paper's figures 4, 5, 8, 9 and 10 by time-domain simulation and from the analytic
+layer: writes their CSV and SVG files into the output directory and prints a short table per
+figure, then the total wall time (docs/reproduction.md).
+
+Options:
+  --out DIR             output directory, created if missing (default figures)
+  --cycles N            vibration cycles simulated per point (> 0, at most 1e6; default 1000)
+  --points N            log-spaced rate cadences on a sweep's axis, an integer from 4 to 100000
+                        (default 601)
+  -h, --help            print this help on stdout and exit
+
+Bad arguments or an output directory that cannot be written: one line on stderr, exit status
+2, nothing printed or written.
+";
+
 /// Settings shared by every figure.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -39,7 +57,7 @@ pub struct Options {
 
 impl Options {
     fn from_args() -> Result<Self, String> {
-        let args = args::Args::from_env(&["out", "cycles", "points"])?;
+        let args = args::Args::from_env(USAGE)?;
         let out = match args.raw("out") {
             Some("") => return Err("argument `--out` needs a directory".into()),
             Some(dir) => PathBuf::from(dir),
