@@ -36,6 +36,16 @@ pub trait Attitude<T>: Copy + PartialEq + core::fmt::Debug {
     /// In 1-D this is `θ + δ₀`; for a rotation `M` (GCI → body, passive) it is
     /// `exp(−[δ]ₓ) · M`, the same sign convention, so that a single-axis oscillation about body
     /// x perturbed by `[δ, 0, 0]` is the oscillation at angle `θ + δ` (see `docs/conventions.md`).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::attitude::Attitude;
+    /// use pseudonoise::nalgebra::{UnitQuaternion, Vector3};
+    /// // The body turns by +0.1 rad about x: GCI vectors seen from it turn by −0.1 rad.
+    /// let m = UnitQuaternion::<f64>::identity().perturbed([0.1, 0.0, 0.0]);
+    /// assert!((m.scaled_axis() - Vector3::new(-0.1, 0.0, 0.0)).norm() < 1e-16);
+    /// assert_eq!(1.0_f64.perturbed([0.1, 0.0, 0.0]), 1.1);
+    /// ```
     #[must_use]
     fn perturbed(self, delta: [T; 3]) -> Self;
 }
@@ -74,6 +84,21 @@ impl Attitude<f32> for f32 {
 /// ```
 pub trait Motion<T: Real, A> {
     /// The true attitude at time `t` (seconds).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::attitude::Motion;
+    /// use pseudonoise::nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::SingleAxisOscillation;
+    /// use pseudonoise::{Sinusoid, Time};
+    /// let v = Sinusoid::new(0.2_f64, 1.0, 0.0)?;
+    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v)?;
+    /// // The same instant through both truths: θ = 0.2 rad, and a rotation by 0.2 rad about x.
+    /// let t = Time::new(0.25);
+    /// let (theta, q): (f64, UnitQuaternion<f64>) = (v.attitude_at(t), m.attitude_at(t));
+    /// assert!((theta - 0.2).abs() < 1e-15 && (q.angle() - 0.2).abs() < 1e-15);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     fn attitude_at(&self, t: Time<T>) -> A;
 }
 

@@ -490,6 +490,7 @@ impl<T: Real> Declared<T> {
 mod sealed {
     /// Names the crate-private fast-path switches of the sensor traits: a type outside the crate
     /// cannot name it, so it cannot override them (and so cannot switch a fast path on wrongly).
+    #[doc(hidden)]
     #[derive(Clone, Copy, Debug)]
     pub struct Token;
 }
@@ -510,12 +511,29 @@ pub(crate) use sealed::Token;
 /// ```
 pub trait Sampled<T: Real> {
     /// When samples are taken and how they are tagged.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{DisplacementSensor, Sampled, Schedule};
+    /// let s = DisplacementSensor::exact(Schedule::new(0.5_f64, 0.2)?);
+    /// assert_eq!(s.schedule().time(5).value(), 1.5); // no annotation of the truth type needed
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
     fn schedule(&self) -> &Schedule<T>;
 
     /// The sensor's errors, as far as it declares them; `None` (the default) declares nothing.
     ///
     /// The analytic prediction trusts this: a sensor whose samples do not follow its
     /// declaration gets a prediction of the declared sensor. Residual streams never read it.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Gyro, Sampled, Schedule};
+    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?).with_delay(0.01)?.with_angle_noise(1e-6, 7)?;
+    /// let d = g.declared().ok_or("the crate's gyro declares its errors")?;
+    /// assert_eq!((d.delay, d.noise, d.rate_bias), (0.01, 1e-6, 0.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     fn declared(&self) -> Option<Declared<T>> {
         None
@@ -1124,15 +1142,45 @@ impl<T: Real> DisplacementSensor<T> {
         Ok(self)
     }
 
-    /// Constant measurement bias in rad.
+    /// Constant measurement bias in rad (see [`with_bias`](Self::with_bias)).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+    /// let still = Sinusoid::new(0.0_f64, 1.0, 0.0)?; // no motion: a measurement is the bias
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?).with_bias(-4e-6)?;
+    /// assert_eq!(s.measure(&still, 3).value, s.bias());
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
     pub fn bias(&self) -> T {
         self.bias
     }
-    /// Time-tag latency in seconds.
+    /// Time-tag latency in seconds (see [`with_delay`](Self::with_delay)).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid, Vibration};
+    /// let v = Sinusoid::unit(0.1_f64)?;
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?).with_delay(0.03)?;
+    /// let m = s.measure(&v, 7);
+    /// assert_eq!(m.value, v.displacement(m.time.value() - s.delay()));
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
     pub fn delay(&self) -> T {
         self.delay
     }
-    /// Measurement quantum in rad, if any.
+    /// Measurement quantum in rad, if any (see [`with_quantum`](Self::with_quantum)).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{AttitudeSensor, DisplacementSensor, Schedule, Sinusoid};
+    /// let v = Sinusoid::unit(0.1_f64)?;
+    /// let s = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?).with_quantum(0.25)?;
+    /// let q = s.quantum().ok_or("quantized")?;
+    /// let x = s.measure(&v, 4).value / q;
+    /// assert_eq!(x, x.round()); // every measurement is a whole number of quanta
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn quantum(&self) -> Option<T> {
         self.quantum
     }

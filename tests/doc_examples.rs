@@ -87,11 +87,27 @@ fn has_example(lines: &[&str], index: usize) -> bool {
             if l.contains("```") {
                 return true;
             }
+        } else if l == ")]" {
+            // The end of an attribute rustfmt split over several lines: skip to its start.
+            while j > 0 && !lines[j].trim().starts_with("#[") {
+                j -= 1;
+            }
         } else if !(l.starts_with("#[") || l.starts_with("#![") || l.ends_with(")]") || l.ends_with(',')) {
             return false;
         }
     }
     false
+}
+
+/// Whether the item at `lines[index]` carries `#[doc(hidden)]` (a crate-private switch of a
+/// public trait, or a type only the crate can name): not part of the documented API.
+fn is_hidden(lines: &[&str], index: usize) -> bool {
+    lines[..index]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .take_while(|l| l.starts_with("#[") || l.starts_with("///"))
+        .any(|l| l == "#[doc(hidden)]")
 }
 
 #[test]
@@ -144,7 +160,7 @@ fn every_public_item_has_a_doctest() {
                 } else if before == d + 1 && (line.starts_with("fn ") || line.starts_with("unsafe fn ")) {
                     checked += 1;
                     let name = name_of(line.trim_start_matches("unsafe ").trim_start_matches("fn "));
-                    if !has_example(&lines, i) {
+                    if !has_example(&lines, i) && !is_hidden(&lines, i) {
                         missing.push(format!("{}:{}: {name} (trait method)", rel(file), i + 1));
                     }
                     continue;
@@ -152,7 +168,7 @@ fn every_public_item_has_a_doctest() {
             }
             if let Some(name) = public_item(line) {
                 checked += 1;
-                if !has_example(&lines, i) {
+                if !has_example(&lines, i) && !is_hidden(&lines, i) {
                     missing.push(format!("{}:{}: {name}", rel(file), i + 1));
                 }
                 if line.starts_with("pub trait ") {

@@ -290,7 +290,7 @@ proptest! {
         for span in spans {
             let est = match GyroPropagated::new(&m, gyro, mode, initial) {
                 Ok(est) => est,
-                Err(e) => { typed(&e, &["initial"])?; continue; }
+                Err(e) => { typed(&e, &["initial_error"])?; continue; }
             };
             let exact = GyroPropagated::exact(&m, gyro, mode);
             for which in [0, 1] {

@@ -160,7 +160,7 @@ impl<T: Real> Gyro3<T> {
     /// let steps = phi / q;
     /// assert!(steps.iter().all(|s: &f64| (s - s.round()).abs() < 1e-6));
     /// // Rounding each axis moves the rotation by at most (√3/2)·q.
-    /// assert!(g.relative_sample(&m, 4).rotation.angle_to(&exact.sample(&m, 4).rotation) <= 0.87 * q);
+    /// assert!(g.relative_sample(&m, 4).rotation.angle_to(&exact.relative_sample(&m, 4).rotation) <= 0.87 * q);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
     pub fn with_angle_quantum(mut self, quantum: T) -> Result<Self, ThreeAxisError> {

@@ -242,6 +242,20 @@ where
     }
 
     /// The constant starting-attitude error (identity for [`exact`](Self::exact)).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::*;
+    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
+    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4_f64, 1.0, 0.0)?)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let off = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 2e-6);
+    /// let est = GyroPropagated::new(&m, gyro, Propagation::Interpolate, off)?;
+    /// assert!((est.initial_error().angle() - 2e-6).abs() < 1e-20);
+    /// assert_eq!(GyroPropagated::exact(&m, gyro, Propagation::Interpolate).initial_error().angle(), 0.0);
+    /// # Ok::<(), ThreeAxisError>(())
+    /// ```
     pub fn initial_error(&self) -> &UnitQuaternion<T> {
         &self.initial_error
     }
@@ -978,10 +992,11 @@ mod tests {
     }
 
     #[test]
-    fn exact_matches_the_generic_sampler() {
-        // `exact` reuses M(t_ref) for every gyro sample; `new` with the same initial attitude
-        // goes through `RateSensor::sample`, which re-evaluates it. Same operations on the same
-        // values: the attitudes must agree bit for bit, for an ideal and a corrupted gyro.
+    fn absolute_samples_match_the_telemetry_route() {
+        // `exact` propagates the gyro's absolute attitudes (`RateSensor::sample`); the telemetry
+        // route propagates the relative rotations (`Gyro3::relative_sample`) and applies M(t_ref)
+        // afterwards. The two agree to rounding (a few ulps of the quaternion products), for an
+        // ideal and a corrupted gyro, in both modes; `new` with an identity error is `exact`.
         let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
         let m =
             SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.4).unwrap()).unwrap();
@@ -989,12 +1004,18 @@ mod tests {
         let noisy =
             ideal.with_bias(Vector3::new(2e-6, 0.0, -1e-6)).unwrap().with_angle_noise(1e-6, 3).unwrap();
         for g in [ideal, noisy] {
+            let m_ref = g.reference_attitude(&m);
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
                 let mut fast = GyroPropagated::exact(&m, g, mode);
-                let mut generic = GyroPropagated::new(&m, g, mode, g.reference_attitude(&m)).unwrap();
+                let mut given = GyroPropagated::new(&m, g, mode, UnitQuaternion::identity()).unwrap();
                 for j in 0..300 {
                     let t = Time::new(j as f64 * 0.13);
-                    assert_eq!(fast.attitude(t), generic.attitude(t));
+                    let (k0, k1) = g.schedule().sample_indices(mode, t);
+                    let (s0, s1) = (g.relative_sample(&m, k0), g.relative_sample(&m, k1));
+                    let telemetry = propagate_rotation(&s0, &s1, t) * m_ref;
+                    let a = fast.attitude(t);
+                    assert!(a.angle_to(&telemetry) < 1e-15, "{mode:?} t = {t:?}");
+                    assert_eq!(a, given.attitude(t));
                 }
             }
         }
@@ -1003,9 +1024,8 @@ mod tests {
     #[test]
     fn one_truth_evaluation_per_exposure_and_per_gyro_sample() {
         // Count the true-attitude evaluations of a stream: one per exposure plus one per distinct
-        // gyro sample the exposures select (counted independently from `sample_indices`), plus
-        // the single M(t_ref) of `GyroPropagated::exact`. Before the cached reference it was one
-        // more per gyro sample.
+        // gyro sample the exposures select (counted independently from `sample_indices`); an
+        // ideal gyro's absolute sample is the truth itself, so no reference attitude is needed.
         struct Counting<'a>(&'a SingleAxisOscillation<f64, Sinusoid<f64>>, &'a core::cell::Cell<u64>);
         impl AttitudeMotion<f64> for Counting<'_> {
             fn attitude(&self, t: Time<f64>) -> UnitQuaternion<f64> {
@@ -1035,7 +1055,7 @@ mod tests {
                 .collect();
             indices.sort_unstable();
             indices.dedup();
-            assert_eq!(calls.get(), 1 + n + indices.len() as u64, "{mode:?}");
+            assert_eq!(calls.get(), n + indices.len() as u64, "{mode:?}");
         }
     }
 

@@ -531,13 +531,82 @@ pub trait StarSensor<T: Real>: Sampled<T> {
     type Stars<'a>: Iterator<Item = StarObservation<T>>
     where
         Self: 'a;
-    /// The tracker's id, carried by its observations.
+    /// The tracker's id, carried by its observations (see [`expose`](StarSensor::expose)).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
+    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// let e = t1.expose(&m, 2);
+    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
+    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
+    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
+    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
+    /// assert_eq!(t1.stars(&e).count(), 5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     fn id(&self) -> usize;
-    /// The alignment `A`: body → tracker frame (passive, `v_tracker = A · v_body`).
+    /// The alignment `A`: body → tracker frame (passive, `v_tracker = A · v_body`); see
+    /// [`expose`](StarSensor::expose).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
+    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// let e = t1.expose(&m, 2);
+    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
+    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
+    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
+    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
+    /// assert_eq!(t1.stars(&e).count(), 5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     fn alignment(&self) -> &UnitQuaternion<T>;
     /// Exposure `j` of the truth: its time tag and the attitude the stars are seen at.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
+    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// let e = t1.expose(&m, 2);
+    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
+    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
+    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
+    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
+    /// assert_eq!(t1.stars(&e).count(), 5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     fn expose<M: Motion<T, UnitQuaternion<T>> + ?Sized>(&self, truth: &M, j: i64) -> Exposure<T>;
-    /// The star observations of `exposure`, in catalog order.
+    /// The star observations of `exposure`, in catalog order (see [`expose`](StarSensor::expose)).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
+    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// let e = t1.expose(&m, 2);
+    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
+    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
+    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
+    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
+    /// assert_eq!(t1.stars(&e).count(), 5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Self::Stars<'a>;
 }
 
@@ -648,14 +717,59 @@ pub struct CatalogTracker<S, T: Real, C> {
 impl<S, T: Real, C> CatalogTracker<S, T, C> {
     /// The star sensor that measures its exposures' attitudes with `sensor` and sees stars
     /// through `optics` (borrow the catalog, `C = &[_]`, to share it with other trackers).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{CatalogTracker, StarSensor, paper_trackers};
+    /// use pseudonoise::{Sampled, Schedule};
+    /// let base = UnitQuaternion::identity();
+    /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// // A perfect attitude sensor on a faster schedule, seeing stars through tracker 0's optics.
+    /// let c = CatalogTracker::new(Schedule::new(0.0, 0.5)?, t0);
+    /// assert_eq!(c.schedule().interval(), 0.5); // the sensor's schedule, not the optics'
+    /// assert_eq!((c.id(), c.optics().catalog().len()), (0, 5));
+    /// assert_eq!(c.sensor().interval(), 0.5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     pub fn new(sensor: S, optics: StarTracker<T, C>) -> Self {
         Self { sensor, optics }
     }
-    /// The attitude sensor.
+    /// The attitude sensor (see [`new`](Self::new)).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{CatalogTracker, StarSensor, paper_trackers};
+    /// use pseudonoise::{Sampled, Schedule};
+    /// let base = UnitQuaternion::identity();
+    /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// // A perfect attitude sensor on a faster schedule, seeing stars through tracker 0's optics.
+    /// let c = CatalogTracker::new(Schedule::new(0.0, 0.5)?, t0);
+    /// assert_eq!(c.schedule().interval(), 0.5); // the sensor's schedule, not the optics'
+    /// assert_eq!((c.id(), c.optics().catalog().len()), (0, 5));
+    /// assert_eq!(c.sensor().interval(), 0.5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     pub fn sensor(&self) -> &S {
         &self.sensor
     }
-    /// The optics.
+    /// The optics (see [`new`](Self::new)).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{CatalogTracker, StarSensor, paper_trackers};
+    /// use pseudonoise::{Sampled, Schedule};
+    /// let base = UnitQuaternion::identity();
+    /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
+    /// // A perfect attitude sensor on a faster schedule, seeing stars through tracker 0's optics.
+    /// let c = CatalogTracker::new(Schedule::new(0.0, 0.5)?, t0);
+    /// assert_eq!(c.schedule().interval(), 0.5); // the sensor's schedule, not the optics'
+    /// assert_eq!((c.id(), c.optics().catalog().len()), (0, 5));
+    /// assert_eq!(c.sensor().interval(), 0.5);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     pub fn optics(&self) -> &StarTracker<T, C> {
         &self.optics
     }
