@@ -105,8 +105,8 @@ pub enum TrackerPredictionError {
 /// let g = focal_plane_gain(&star, &Vector3::z_axis())?;
 /// assert!(g.x.abs() < 1e-17 && (g.y + rho.tan()).abs() < 1e-15);
 /// // The boresight star does not move under roll; about tracker x it moves on its y angle.
-/// assert_eq!(focal_plane_gain(&Vector3::z(), &Vector3::z_axis())?, Vector2::zeros());
-/// assert_eq!(focal_plane_gain(&Vector3::z(), &Vector3::x_axis())?, Vector2::new(0.0, 1.0));
+/// assert_eq!(focal_plane_gain(&Vector3::<f64>::z(), &Vector3::z_axis())?, Vector2::zeros());
+/// assert_eq!(focal_plane_gain(&Vector3::<f64>::z(), &Vector3::x_axis())?, Vector2::new(0.0, 1.0));
 /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
 /// ```
 pub fn focal_plane_gain<T: Real>(
