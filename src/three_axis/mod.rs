@@ -13,7 +13,10 @@
 //!   [`StarTracker`] (an [`AttitudeSensor`](crate::AttitudeSensor) whose [`Exposure`]s yield
 //!   [`StarObservation`]s), with [`paper_trackers`] for the paper's layout;
 //! - residuals: [`star_residuals`] streams [`StarResidual`]s against an [`AttitudeEstimate`]
-//!   such as [`GyroPropagated`]; [`ResidualSummary`] gathers their statistics.
+//!   such as [`GyroPropagated`]; [`ResidualSummary`] gathers their statistics;
+//! - prediction: [`predict_tracker`] / [`predict_star_tracker`] give what those statistics
+//!   should be per focal-plane axis, from the analytic 1-D prediction and each star's
+//!   [`focal_plane_gain`].
 //!
 //! # Example
 //! ```
