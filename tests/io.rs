@@ -659,8 +659,8 @@ fn summary_prediction_matches_the_realised_residuals() {
     for t in &trackers {
         let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
         let r: ResidualSummary<f64> = star_residuals(&motion, t, est, Span::first(1800)).unwrap().summary();
-        let s =
-            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 3600.0, r.focal_plane).unwrap();
+        let s = tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 3600.0, r.focal_plane)
+            .unwrap();
         let p = s.perturbed_axis;
         assert_eq!(p, if t.id() == 0 { 1 } else { 0 });
         let realised = s.realised[p].std_arcsec.unwrap();
@@ -676,7 +676,11 @@ fn summary_prediction_matches_the_realised_residuals() {
         // second-order terms neglected add at most ~A/ρ ≈ 1.5e-3 of it.
         let off = s.realised[1 - p].std_arcsec.unwrap();
         assert!((s.predicted_std_arcsec[1 - p] / s.predicted_std_arcsec[p] - 7.165e-4).abs() < 1e-6);
-        assert!((off / s.predicted_std_arcsec[1 - p] - 1.0).abs() < 0.01, "{off} vs {}", s.predicted_std_arcsec[1 - p]);
+        assert!(
+            (off / s.predicted_std_arcsec[1 - p] - 1.0).abs() < 0.01,
+            "{off} vs {}",
+            s.predicted_std_arcsec[1 - p]
+        );
         assert_eq!(s.realised[p].count, r.count());
         assert!(s.prediction.rate_resonance.is_some());
     }

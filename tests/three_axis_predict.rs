@@ -29,7 +29,11 @@ const STAR_INTERVAL: f64 = 2.0;
 
 /// Star directions in the tracker frame by their focal-plane angles (rad): one on the boresight,
 /// five spread up to 0.1 rad (5.7°) from it in both angles.
-const PATTERN: [(f64, f64); 6] = [(0.0, 0.0), (0.08, 0.03), (-0.06, 0.09), (0.02, -0.1), (-0.09, -0.05), (0.1, 0.1)];
+const PATTERN: [(f64, f64); 6] =
+    [(0.0, 0.0), (0.08, 0.03), (-0.06, 0.09), (0.02, -0.1), (-0.09, -0.05), (0.1, 0.1)];
+
+/// The trackers of these tests: six stars in a fixed-size catalog.
+type Tracker = StarTracker<f64, [Unit<Vector3<f64>>; 6]>;
 
 fn from_angles(a: f64, b: f64) -> Vector3<f64> {
     Vector3::new(a.tan(), b.tan(), 1.0).normalize()
@@ -44,7 +48,7 @@ fn tilted_tracker(
     roll: f64,
     base: &UnitQuaternion<f64>,
     noise_arcsec: f64,
-) -> (StarTracker<f64, [Unit<Vector3<f64>>; 6]>, Matrix3<f64>) {
+) -> (Tracker, Matrix3<f64>) {
     let a = axis.normalize();
     let e = a.cross(&Vector3::new(0.3, -0.2, 0.9)).normalize(); // any unit vector ⟂ a
     let b = a * tilt.cos() + e * tilt.sin(); // boresight, `tilt` from a
@@ -76,7 +80,7 @@ struct Pooled {
 /// exposures, against the exact propagation of an ideal gyro on `gyro`.
 fn simulate<V: Vibration<f64>>(
     motion: &SingleAxisOscillation<f64, V>,
-    tracker: &StarTracker<f64, [Unit<Vector3<f64>>; 6]>,
+    tracker: &Tracker,
     gyro: &Gyro3<f64>,
     mode: Propagation,
     n: u64,
@@ -195,7 +199,12 @@ fn oblique_axis_and_tilted_tracker_match_the_simulation() {
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 0.0);
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let p = predict_star_tracker(&motion, gyro.schedule(), mode, span(n), &tracker).unwrap();
-        assert!((p.boresight_gain - Vector2::new(0.75_f64.sqrt() * (2.0 * DEG).sin(), 0.75_f64.sqrt() * (2.0 * DEG).cos())).norm() < 1e-12);
+        assert!(
+            (p.boresight_gain
+                - Vector2::new(0.75_f64.sqrt() * (2.0 * DEG).sin(), 0.75_f64.sqrt() * (2.0 * DEG).cos()))
+            .norm()
+                < 1e-12
+        );
         let s = simulate(&motion, &tracker, &gyro, mode, n);
         let tol = check(&p, &s, n, vib.amplitude());
         // The boresight-gain model misses the roll terms of the off-axis stars on the x angle.
@@ -215,7 +224,8 @@ fn roll_about_the_boresight_moves_only_the_off_axis_stars() {
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, 1.53 * vib.period()).unwrap(), 0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 0.0, 0.0, &base(), 0.0);
-    let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
+    let p =
+        predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
     assert!(p.boresight_gain.norm() < 1e-15);
     let s = simulate(&motion, &tracker, &gyro, Propagation::Interpolate, n);
     let tol = check(&p, &s, n, vib.amplitude());
@@ -235,7 +245,8 @@ fn tracker_noise_adds_in_quadrature() {
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * vib.period()).unwrap(), 0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 3.0);
-    let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
+    let p =
+        predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
     let s = simulate(&motion, &tracker, &gyro, Propagation::Interpolate, n);
     let tol = check(&p, &s, n, vib.amplitude());
     // The same geometry without the noise predicts too little on both axes.
@@ -244,7 +255,12 @@ fn tracker_noise_adds_in_quadrature() {
         .project(&Unit::new_normalize(axis), &p.pseudonoise)
         .unwrap();
     for i in 0..2 {
-        assert!(s[i].std - quiet.std_arcsec[i] > 2.0 * tol[i], "axis {i}: {} vs {}", s[i].std, quiet.std_arcsec[i]);
+        assert!(
+            s[i].std - quiet.std_arcsec[i] > 2.0 * tol[i],
+            "axis {i}: {} vs {}",
+            s[i].std,
+            quiet.std_arcsec[i]
+        );
     }
 }
 
@@ -262,7 +278,8 @@ fn two_tone_vibration() {
     let motion = SingleAxisOscillation::new(base(), axis, vib.clone()).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * 6.0 / std::f64::consts::PI).unwrap(), 0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 0.0);
-    let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
+    let p =
+        predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
     assert_eq!(p.pseudonoise.method, Method::MultiTone { tones: 2 });
     let s = simulate(&motion, &tracker, &gyro, Propagation::Interpolate, n);
     let tol = check(&p, &s, n, 21.0 * ARCSEC);
@@ -283,7 +300,8 @@ fn mean_at_a_rate_resonance_is_spread_by_the_gains() {
     let period = vib.period();
     let gyro = Gyro3::ideal(Schedule::new(period / 12.0, period).unwrap(), period / 12.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 0.0, 0.0, &base(), 0.0);
-    let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
+    let p =
+        predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
     assert_eq!(p.pseudonoise.method, Method::RateResonance);
     assert!((p.pseudonoise.mean / vib.amplitude() + 0.5).abs() < 1e-9);
     let s = simulate(&motion, &tracker, &gyro, Propagation::Interpolate, n);
@@ -306,11 +324,19 @@ fn single_precision() {
     let motion = SingleAxisOscillation::new(base, axis, vib).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
     let (t64, alignment) = tilted_tracker(&oblique_axis(), 60.0 * DEG, 2.0 * DEG, &self::base(), 0.0);
-    let stars = t64.catalog().iter().map(|r| Unit::new_normalize(r.into_inner().cast::<f32>())).collect::<Vec<_>>();
+    let stars =
+        t64.catalog().iter().map(|r| Unit::new_normalize(r.into_inner().cast::<f32>())).collect::<Vec<_>>();
     let tracker =
-        StarTracker::new(Schedule::new(0.0, 2.0_f32).unwrap(), alignment.cast::<f32>(), 0.2, stars, &base).unwrap();
-    let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, Window::Span(2.0 * n as f32), &tracker)
-        .unwrap();
+        StarTracker::new(Schedule::new(0.0, 2.0_f32).unwrap(), alignment.cast::<f32>(), 0.2, stars, &base)
+            .unwrap();
+    let p = predict_star_tracker(
+        &motion,
+        gyro.schedule(),
+        Propagation::Interpolate,
+        Window::Span(2.0 * n as f32),
+        &tracker,
+    )
+    .unwrap();
     let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
     let r: Vec<f64> = star_residuals(&motion, &tracker, est, Span::first(n))
         .unwrap()
@@ -375,13 +401,15 @@ fn bad_input_is_refused() {
     ));
     // A tracker is checked against the base it was built for; another base may put a star
     // behind it.
-    let tracker = StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 0.1, stars, &q).unwrap();
+    let tracker =
+        StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 0.1, stars, &q).unwrap();
     let flipped = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     assert!(matches!(
         TrackerGeometry::of_tracker(&tracker, &flipped),
         Err(ThreeAxisError::StarOutsideFieldOfView { star: 0, .. })
     ));
-    let m = SingleAxisOscillation::new(flipped, Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0).unwrap()).unwrap();
+    let m =
+        SingleAxisOscillation::new(flipped, Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0).unwrap()).unwrap();
     let gyro = Schedule::new(0.0, 0.37).unwrap();
     assert!(matches!(
         predict_star_tracker(&m, &gyro, Propagation::Interpolate, Window::Unbounded, &tracker),
@@ -391,12 +419,18 @@ fn bad_input_is_refused() {
     let m = SingleAxisOscillation::new(q, Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0).unwrap()).unwrap();
     assert!(matches!(
         predict_star_tracker(&m, &gyro, Propagation::Interpolate, Window::Span(0.0), &tracker),
-        Err(TrackerPredictionError::Analytic(AnalyticError::Model(Error::NonPositive { parameter: "span", .. })))
+        Err(TrackerPredictionError::Analytic(AnalyticError::Model(Error::NonPositive {
+            parameter: "span",
+            ..
+        })))
     ));
     // Gains: a star behind the tracker or of zero length.
     assert!(matches!(
         focal_plane_gain(&Vector3::new(0.0, 0.0, -1.0), &x),
         Err(ThreeAxisError::StarOutsideFieldOfView { .. })
     ));
-    assert!(matches!(focal_plane_gain(&Vector3::zeros(), &x), Err(ThreeAxisError::ZeroVector { parameter: "star", .. })));
+    assert!(matches!(
+        focal_plane_gain(&Vector3::zeros(), &x),
+        Err(ThreeAxisError::ZeroVector { parameter: "star", .. })
+    ));
 }

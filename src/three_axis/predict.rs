@@ -476,5 +476,13 @@ where
     C: AsRef<[Unit<Vector3<T>>]>,
 {
     let geometry = TrackerGeometry::of_tracker(tracker, motion.base())?;
-    predict_tracker(motion.vibration(), motion.axis(), gyro, Some(tracker.schedule()), mode, window, &geometry)
+    predict_tracker(
+        motion.vibration(),
+        motion.axis(),
+        gyro,
+        Some(tracker.schedule()),
+        mode,
+        window,
+        &geometry,
+    )
 }
