@@ -216,7 +216,7 @@ impl<'a, T: Real> TrackerGeometry<'a, T> {
     /// use pseudonoise::three_axis::{StarTracker, TrackerGeometry};
     /// use pseudonoise::Schedule;
     /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?
+    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0_f64)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?
     ///     .with_noise_arcsec(3.0, 1)?;
     /// let g = TrackerGeometry::of_tracker(&tracker, &base)?;
     /// assert!((g.noise_arcsec() - 3.0).abs() < 1e-14);
@@ -288,7 +288,8 @@ impl<'a, T: Real> TrackerGeometry<'a, T> {
     /// use nalgebra::{UnitQuaternion, Vector3};
     /// use pseudonoise::three_axis::TrackerGeometry;
     /// let q = UnitQuaternion::identity();
-    /// let g = TrackerGeometry::new(&q, &q, &[Vector3::z_axis()], 1.5)?;
+    /// let stars = [Vector3::z_axis()];
+    /// let g = TrackerGeometry::new(&q, &q, &stars, 1.5_f64)?;
     /// assert!((g.noise_arcsec() - 1.5).abs() < 1e-15);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
@@ -366,7 +367,7 @@ impl<'a, T: Real> TrackerGeometry<'a, T> {
 /// use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// use pseudonoise::analytic::{Method, Prediction};
 /// use pseudonoise::three_axis::TrackerGeometry;
-/// let q = UnitQuaternion::identity();
+/// let q = UnitQuaternion::<f64>::identity();
 /// // Two stars 0.1 rad either side of the boresight along x, roll about the boresight.
 /// let stars = [Unit::new_normalize(Vector3::new(0.1, 0.0, 1.0)), Unit::new_normalize(Vector3::new(-0.1, 0.0, 1.0))];
 /// let p = Prediction { mean: 0.0, std: 1e-5, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
