@@ -141,8 +141,14 @@ fn export_writes_the_contract_files_matching_the_library() {
         assert_eq!(t["id"], id);
         let p = t["perturbed_axis"].as_u64().unwrap() as usize;
         let predicted = t["predicted"]["std_arcsec"][p].as_f64().unwrap();
-        // 0.30962·15″ for incommensurate interpolation at c = 0.37 (docs/theory.md).
-        assert!((predicted / 15.0 - 0.30962).abs() < 1e-4, "{predicted}");
+        // The 1-D pseudonoise: 0.30962·15″ for incommensurate interpolation at c = 0.37
+        // (docs/theory.md); every star has gain ±1 on the perturbed axis, and the 1″ tracker
+        // noise adds in quadrature (docs/theory.md, "3-axis prediction per tracker axis"). The
+        // 1e-4 allowed on the ratio is 1.5e-3″ on the std.
+        let one_d = t["predicted"]["std_over_amplitude"].as_f64().unwrap();
+        assert!((one_d - 0.30962).abs() < 1e-4, "{one_d}");
+        let expected = ((0.30962_f64 * 15.0).powi(2) + 1.0).sqrt();
+        assert!((predicted - expected).abs() < 2e-3, "{predicted} vs {expected}");
         assert_eq!(t["predicted"]["rate_resonance"]["verdict"], "none");
         assert_eq!(t["predicted"]["rate_resonance"]["q"], 2);
         let realised = t["realised"][p]["std_arcsec"].as_f64().unwrap();
