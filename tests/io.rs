@@ -671,7 +671,8 @@ fn summary_prediction_matches_the_realised_residuals() {
         );
         // The other axis carries only the cross terms x·y/(x² + z²) of the off-boresight stars
         // (docs/theory.md, "3-axis prediction per tracker axis"): pooled over this layout's five
-        // stars, √⟨g²⟩ = 7.165e-4 (a hand computation of the formula). The realised std there
+        // stars, √⟨g²⟩ = 7.1652e-4 (the formula evaluated separately, in Python, at the five
+        // star positions of `paper_trackers` with a 3° spread). The realised std there
         // follows the same deterministic sequence as the perturbed axis (0.5%), and the
         // second-order terms neglected add at most ~A/ρ ≈ 1.5e-3 of it.
         let off = s.realised[1 - p].std_arcsec.unwrap();
