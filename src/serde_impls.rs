@@ -6,9 +6,14 @@
 //! therefore always one the constructor could have produced, and invalid input is refused with
 //! the constructor's own error (its `Display` text becomes the serde error message).
 //!
-//! Fields the type derives from others (e.g. [`Sinusoid`]'s reduced phase) are serialised but
-//! ignored on input and recomputed. Round trips are bit-exact except for
-//! [`SingleAxisOscillation`], whose constructor renormalises its axis and base (a few ulps).
+//! Fields the type derives from others (e.g. [`Sinusoid`]'s reduced phase, the projected
+//! predictions of [`crate::io::TrackerSummary`]) are serialised but ignored on input and
+//! recomputed. Round trips are bit-exact except for [`SingleAxisOscillation`], whose constructor
+//! renormalises its axis and base (a few ulps).
+//!
+//! The `io` summary and configuration types (with `std`) have no constructor to re-run; their
+//! raw structs check what their readers and producers guarantee instead (finite numbers, unit
+//! directions and rotations, the shape of [`crate::io::AxisStatistics`]).
 
 use crate::error::Error;
 use crate::real::Real;
@@ -360,3 +365,169 @@ mod estimation {
 
 #[cfg(feature = "alloc")]
 pub(crate) use estimation::{BlsRepr, MeasurementNoiseRepr, MekfRepr, ProcessNoiseRepr};
+
+/// The `io` summary and configuration types (`std` only).
+#[cfg(feature = "std")]
+mod io {
+    use super::{unit_quaternion, unit_vector};
+    use crate::analytic::Prediction;
+    use crate::error::Error;
+    use crate::io::{AxisStatistics, RunConfig, TrackerConfig, TrackerSummary};
+    use crate::propagation::Propagation;
+    use crate::three_axis::ThreeAxisError;
+    use nalgebra::{Quaternion, Vector3};
+    use serde::Deserialize;
+
+    /// Why a deserialised `io` value was refused.
+    #[derive(Debug, thiserror::Error)]
+    pub(crate) enum IoValueError {
+        /// A number out of its range (non-finite, negative).
+        #[error(transparent)]
+        Value(#[from] Error),
+        /// A direction or rotation that is not of unit norm.
+        #[error(transparent)]
+        Geometry(#[from] ThreeAxisError),
+        /// Axis statistics whose present values do not fit their count.
+        #[error("axis statistics of {count} residuals: `{field}` must be {must_be}, as in a summary of that many")]
+        Shape {
+            /// The number of residuals given.
+            count: u64,
+            /// The field whose presence is wrong.
+            field: &'static str,
+            /// `present` or `absent (null)`.
+            must_be: &'static str,
+        },
+    }
+
+    fn finite(parameter: &'static str, value: f64) -> Result<f64, Error> {
+        if value.is_finite() { Ok(value) } else { Err(Error::NonFinite { parameter, value }) }
+    }
+
+    fn non_negative(parameter: &'static str, value: f64) -> Result<f64, Error> {
+        if finite(parameter, value)? < 0.0 { Err(Error::Negative { parameter, value }) } else { Ok(value) }
+    }
+
+    /// Raw fields of [`AxisStatistics`].
+    #[derive(Deserialize)]
+    pub(crate) struct AxisStatisticsRepr {
+        count: u64,
+        mean_arcsec: Option<f64>,
+        std_arcsec: Option<f64>,
+        rms_arcsec: Option<f64>,
+    }
+
+    impl TryFrom<AxisStatisticsRepr> for AxisStatistics {
+        type Error = IoValueError;
+        fn try_from(r: AxisStatisticsRepr) -> Result<Self, IoValueError> {
+            let count = r.count;
+            let shape = |field: &'static str, value: Option<f64>, minimum: u64| {
+                let present = count >= minimum;
+                if value.is_some() == present {
+                    Ok(())
+                } else {
+                    let must_be = if present { "present" } else { "absent (null)" };
+                    Err(IoValueError::Shape { count, field, must_be })
+                }
+            };
+            shape("mean_arcsec", r.mean_arcsec, 1)?;
+            shape("std_arcsec", r.std_arcsec, 2)?;
+            shape("rms_arcsec", r.rms_arcsec, 1)?;
+            Ok(Self {
+                count,
+                mean_arcsec: r.mean_arcsec.map(|m| finite("mean_arcsec", m)).transpose()?,
+                std_arcsec: r.std_arcsec.map(|s| non_negative("std_arcsec", s)).transpose()?,
+                rms_arcsec: r.rms_arcsec.map(|s| non_negative("rms_arcsec", s)).transpose()?,
+            })
+        }
+    }
+
+    /// Raw fields of [`TrackerSummary`] (the derived ones are recomputed).
+    #[derive(Deserialize)]
+    pub(crate) struct TrackerSummaryRepr {
+        tracker: usize,
+        gain: [f64; 2],
+        prediction: Prediction<f64>,
+        realised: [AxisStatistics; 2],
+    }
+
+    impl TryFrom<TrackerSummaryRepr> for TrackerSummary {
+        type Error = IoValueError;
+        fn try_from(r: TrackerSummaryRepr) -> Result<Self, IoValueError> {
+            finite("gain", r.gain[0])?;
+            finite("gain", r.gain[1])?;
+            Ok(TrackerSummary::project(r.tracker, r.gain, r.prediction, r.realised))
+        }
+    }
+
+    /// Raw fields of [`TrackerConfig`].
+    #[derive(Deserialize)]
+    pub(crate) struct TrackerConfigRepr {
+        alignment: Quaternion<f64>,
+        half_fov_rad: f64,
+        noise_arcsec: f64,
+    }
+
+    impl TryFrom<TrackerConfigRepr> for TrackerConfig {
+        type Error = IoValueError;
+        fn try_from(r: TrackerConfigRepr) -> Result<Self, IoValueError> {
+            Ok(TrackerConfig {
+                alignment: unit_quaternion("alignment", r.alignment)?,
+                half_fov_rad: finite("half_fov_rad", r.half_fov_rad)?,
+                noise_arcsec: finite("noise_arcsec", r.noise_arcsec)?,
+            })
+        }
+    }
+
+    /// Raw fields of [`RunConfig`].
+    #[derive(Deserialize)]
+    pub(crate) struct RunConfigRepr {
+        amplitude_rad: f64,
+        frequency_hz: f64,
+        phase_rad: f64,
+        axis: Vector3<f64>,
+        base_attitude: Quaternion<f64>,
+        mode: Propagation,
+        gyro_start_s: f64,
+        gyro_interval_s: f64,
+        gyro_reference_s: f64,
+        gyro_bias_rad_s: Vector3<f64>,
+        gyro_angle_noise_rad: f64,
+        gyro_angle_quantum_rad: f64,
+        star_start_s: f64,
+        star_interval_s: f64,
+        span_s: f64,
+        seed: u64,
+        trackers: Vec<TrackerConfig>,
+    }
+
+    impl TryFrom<RunConfigRepr> for RunConfig {
+        type Error = IoValueError;
+        fn try_from(r: RunConfigRepr) -> Result<Self, IoValueError> {
+            for &x in r.gyro_bias_rad_s.iter() {
+                finite("gyro_bias_rad_s", x)?;
+            }
+            Ok(RunConfig {
+                amplitude_rad: finite("amplitude_rad", r.amplitude_rad)?,
+                frequency_hz: finite("frequency_hz", r.frequency_hz)?,
+                phase_rad: finite("phase_rad", r.phase_rad)?,
+                axis: unit_vector("axis", r.axis)?.into_inner(),
+                base_attitude: unit_quaternion("base_attitude", r.base_attitude)?,
+                mode: r.mode,
+                gyro_start_s: finite("gyro_start_s", r.gyro_start_s)?,
+                gyro_interval_s: finite("gyro_interval_s", r.gyro_interval_s)?,
+                gyro_reference_s: finite("gyro_reference_s", r.gyro_reference_s)?,
+                gyro_bias_rad_s: r.gyro_bias_rad_s,
+                gyro_angle_noise_rad: finite("gyro_angle_noise_rad", r.gyro_angle_noise_rad)?,
+                gyro_angle_quantum_rad: finite("gyro_angle_quantum_rad", r.gyro_angle_quantum_rad)?,
+                star_start_s: finite("star_start_s", r.star_start_s)?,
+                star_interval_s: finite("star_interval_s", r.star_interval_s)?,
+                span_s: finite("span_s", r.span_s)?,
+                seed: r.seed,
+                trackers: r.trackers,
+            })
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+pub(crate) use io::{AxisStatisticsRepr, RunConfigRepr, TrackerConfigRepr, TrackerSummaryRepr};

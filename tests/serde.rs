@@ -16,6 +16,10 @@ mod star_data;
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Method, PsdOptions, Verdict, Window};
 use pseudonoise::estimation::{Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise};
+use pseudonoise::io::{
+    AxisStatistics, RunConfig, TrackerConfig, TrackerSummary, read_config_csv, tracker_summary,
+    write_config_csv,
+};
 use pseudonoise::three_axis::{
     Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation, StarObservation, ThreeAxisError,
     paper_trackers, star_residuals,
@@ -388,4 +392,159 @@ fn oscillation_round_trips_within_the_renormalisation() {
     assert!(count > 400);
     assert!(worst <= MAX_ULPS, "renormalisation moved a component by {worst} ulps");
     println!("{exact} of {count} oscillations round-trip bit-exactly; worst component {worst} ulps");
+}
+
+/// A run configuration with awkward numbers in every field (two trackers, a tilted base, a
+/// non-axis-aligned oscillation axis and a bias on every axis).
+fn run_config() -> RunConfig {
+    let [x, y, z, w] = AWKWARD;
+    let axis = Vector3::new(0.6, 0.8, 0.0);
+    RunConfig {
+        amplitude_rad: 15.0 * std::f64::consts::PI / 648_000.0,
+        frequency_hz: y,
+        phase_rad: -x,
+        axis,
+        base_attitude: UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3),
+        mode: Propagation::Extrapolate,
+        gyro_start_s: -z,
+        gyro_interval_s: 0.37 / y,
+        gyro_reference_s: z,
+        gyro_bias_rad_s: Vector3::new(w, -w, 1e-6),
+        gyro_angle_noise_rad: w * 1e-2,
+        gyro_angle_quantum_rad: w * 1e-3,
+        star_start_s: 0.0,
+        star_interval_s: 2.0,
+        span_s: 10_800.0,
+        seed: u64::MAX,
+        trackers: vec![
+            TrackerConfig {
+                alignment: UnitQuaternion::from_euler_angles(x, -y, z),
+                half_fov_rad: 8f64.to_radians(),
+                noise_arcsec: 0.0,
+            },
+            TrackerConfig {
+                alignment: UnitQuaternion::from_euler_angles(-0.3, 1.2, -2.9),
+                half_fov_rad: x / 10.0,
+                noise_arcsec: w * 1e7,
+            },
+        ],
+    }
+}
+
+#[test]
+fn io_configurations_round_trip() {
+    let config = run_config();
+    let json = round_trip(&config);
+    // The fields keep their Rust names (the primary values only: the derived cadences and
+    // phases are methods, not written).
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(keys.len(), 17, "{keys:?}");
+    for k in ["amplitude_rad", "axis", "base_attitude", "mode", "gyro_bias_rad_s", "seed", "trackers"] {
+        assert!(keys.contains(&k), "{k} missing from {keys:?}");
+    }
+    assert_eq!(v["seed"], u64::MAX);
+    // Both trackers round-trip on their own too; the quaternions come back bit for bit.
+    for t in &config.trackers {
+        round_trip(t);
+    }
+    let back: RunConfig = serde_json::from_str(&json).unwrap();
+    for (a, b) in back.trackers.iter().zip(&config.trackers) {
+        assert_eq!(a.alignment.coords.map(f64::to_bits), b.alignment.coords.map(f64::to_bits));
+    }
+    // The serde form carries the same configuration as the CSV form: reading the CSV of the
+    // deserialised value gives the original back.
+    let mut csv = Vec::new();
+    write_config_csv(&mut csv, &back).unwrap();
+    assert_eq!(read_config_csv(csv.as_slice()).unwrap(), config);
+}
+
+#[test]
+fn io_summaries_round_trip() {
+    // Axis statistics of 0, 1, 2 and many residuals (std needs two, mean and RMS one).
+    let mut s = Summary::new();
+    round_trip(&AxisStatistics::from(&s));
+    for (i, x) in AWKWARD.iter().enumerate() {
+        s.push(*x);
+        let a = AxisStatistics::from(&s);
+        let json = round_trip(&a);
+        assert_eq!(a.std_arcsec.is_some(), i >= 1, "{json}");
+    }
+    // A tracker summary of the paper layout (rate cadence 0.37, 15″, 3 h span), with realised
+    // statistics from a short simulation.
+    let (motion, gyro) = three_axis_scenario();
+    let deg = std::f64::consts::PI / 180.0;
+    let trackers =
+        paper_trackers(motion.base(), motion.axis(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * deg, 3.0 * deg)
+            .unwrap();
+    for t in &trackers {
+        let estimate = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
+        let realised = star_residuals(&motion, t, estimate, Span::first(50)).unwrap().summary().focal_plane;
+        let axis = *motion.axis();
+        let summary =
+            tracker_summary(motion.vibration(), &axis, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised)
+                .unwrap();
+        // 50 exposures of the five stars of a paper tracker.
+        assert_eq!(summary.realised[summary.perturbed_axis].count, 250);
+        let json = round_trip(&summary);
+        // The derived fields are written but recomputed on input: edited ones do not survive.
+        let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        v["perturbed_axis"] = serde_json::json!(1 - summary.perturbed_axis);
+        v["predicted_std_arcsec"] = serde_json::json!([1.0, 2.0]);
+        v["predicted_mean_arcsec"] = serde_json::json!([3.0, 4.0]);
+        let back: TrackerSummary = serde_json::from_value(v).unwrap();
+        assert_eq!(back, summary);
+    }
+}
+
+#[test]
+fn invalid_io_values_are_refused() {
+    let config = serde_json::to_value(run_config()).unwrap();
+    let edited = |path: &[&str], value: serde_json::Value| {
+        let mut v = config.clone();
+        let mut at = &mut v;
+        for p in path {
+            at = match p.parse::<usize>() {
+                Ok(i) => &mut at[i],
+                Err(_) => &mut at[*p],
+            };
+        }
+        *at = value;
+        v.to_string()
+    };
+    // Not unit: the messages are those of the 3-axis constructors' errors.
+    let norm2 = ThreeAxisError::NonUnitVector { parameter: "axis", norm: 2.0 }.to_string();
+    refused::<RunConfig>(&edited(&["axis"], serde_json::json!([1.2, 1.6, 0.0])), &norm2);
+    let q = ThreeAxisError::NonUnitQuaternion { parameter: "base_attitude", norm: 2.0 }.to_string();
+    refused::<RunConfig>(&edited(&["base_attitude"], serde_json::json!([0.0, 0.0, 0.0, 2.0])), &q);
+    let q = ThreeAxisError::NonUnitQuaternion { parameter: "alignment", norm: 0.5 }.to_string();
+    refused::<RunConfig>(&edited(&["trackers", "1", "alignment"], serde_json::json!([0.0, 0.0, 0.0, 0.5])), &q);
+    refused::<RunConfig>(&edited(&["mode"], serde_json::json!("Spline")), "unknown variant `Spline`");
+    refused::<RunConfig>(&edited(&["seed"], serde_json::json!(-1)), "invalid value");
+    refused::<RunConfig>(&edited(&["span_s"], serde_json::Value::Null), "invalid type: null");
+    // JSON has no NaN or infinity; a number too large for an f64 is refused by the parser.
+    refused::<RunConfig>(&edited(&["frequency_hz"], serde_json::json!("inf")), "invalid type: string");
+    refused::<TrackerConfig>(
+        r#"{"alignment":[0.0,0.0,0.0,1.0],"half_fov_rad":1e999,"noise_arcsec":0.0}"#,
+        "number out of range",
+    );
+
+    // Axis statistics whose shape no summary has, or negative spreads.
+    let axis = |count: u64, mean: &str, std: &str, rms: &str| {
+        format!(r#"{{"count":{count},"mean_arcsec":{mean},"std_arcsec":{std},"rms_arcsec":{rms}}}"#)
+    };
+    let shape = "axis statistics of";
+    refused::<AxisStatistics>(&axis(0, "1.0", "null", "null"), shape); // mean without data
+    refused::<AxisStatistics>(&axis(1, "1.0", "0.0", "1.0"), "`std_arcsec` must be absent");
+    refused::<AxisStatistics>(&axis(2, "1.0", "null", "1.0"), "`std_arcsec` must be present");
+    refused::<AxisStatistics>(&axis(3, "null", "1.0", "1.0"), "`mean_arcsec` must be present");
+    refused::<AxisStatistics>(&axis(3, "1.0", "1.0", "null"), "`rms_arcsec` must be present");
+    let negative = |p: &'static str| Error::Negative { parameter: p, value: -1.0 }.to_string();
+    refused::<AxisStatistics>(&axis(3, "1.0", "-1.0", "1.0"), &negative("std_arcsec"));
+    refused::<AxisStatistics>(&axis(3, "1.0", "1.0", "-1.0"), &negative("rms_arcsec"));
+    // The accepted shapes, as `From<&Summary>` gives them.
+    let ok = |json: &str| serde_json::from_str::<AxisStatistics>(json).unwrap();
+    assert_eq!(ok(&axis(0, "null", "null", "null")), AxisStatistics::from(&Summary::new()));
+    let one: Summary<f64> = [-2.0].into_iter().collect();
+    assert_eq!(ok(&axis(1, "-2.0", "null", "2.0")), AxisStatistics::from(&one));
 }

@@ -55,7 +55,13 @@ pub const CONFIG_HEADER: &str = "parameter,value,unit";
 /// assert!((t.alignment * Vector3::y() - Vector3::z()).norm() < 1e-15); // v_tracker = alignment · v_body
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// With the `serde` feature it serialises with these field names (the alignment as nalgebra's
+/// `[x, y, z, w]`); deserialisation requires finite numbers and an alignment of norm within
+/// `√ε` of 1 (kept bit for bit, as the other serde types do).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TrackerConfigRepr"))]
 pub struct TrackerConfig {
     /// Alignment, body → tracker (passive, nalgebra: `v_tracker = alignment * v_body`).
     pub alignment: UnitQuaternion<f64>,
@@ -102,7 +108,14 @@ pub struct TrackerConfig {
 /// assert_eq!(read_config_csv(file.as_slice())?, config); // bit for bit
 /// # Ok::<(), pseudonoise::io::FormatError>(())
 /// ```
+///
+/// With the `serde` feature it serialises with these field names (the derived cadences and
+/// phases are not written); deserialisation requires what [`read_config_csv`] requires: finite
+/// numbers, a unit `axis` and unit quaternions (norms within `√ε` of 1, kept bit for bit), and
+/// valid [`TrackerConfig`]s.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::RunConfigRepr"))]
 pub struct RunConfig {
     /// Vibration amplitude A, rad (eq. 8).
     pub amplitude_rad: f64,

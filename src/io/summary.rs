@@ -28,7 +28,13 @@ const ARCSEC_PER_RAD: f64 = 648_000.0 / core::f64::consts::PI;
 /// assert!((a.rms_arcsec.unwrap_or(0.0) - (14.0_f64 / 3.0).sqrt()).abs() < 1e-15);
 /// assert_eq!(AxisStatistics::from(&Summary::new()).mean_arcsec, None);
 /// ```
+///
+/// With the `serde` feature it serialises with these field names; deserialisation checks the
+/// shape [`From<&Summary>`] gives (mean and RMS present exactly when `count ≥ 1`, std exactly
+/// when `count ≥ 2`), a finite mean and a finite, non-negative std and RMS.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::AxisStatisticsRepr"))]
 pub struct AxisStatistics {
     /// Number of residuals.
     pub count: u64,
@@ -67,7 +73,14 @@ impl From<&Summary<f64>> for AxisStatistics {
 /// assert_eq!(s.realised[0].count, 0); // nothing realised yet
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// With the `serde` feature it serialises with these field names (the prediction as
+/// [`Prediction`]'s serde form); on input the derived fields (`perturbed_axis`,
+/// `predicted_std_arcsec`, `predicted_mean_arcsec`) are ignored and recomputed from `gain` and
+/// `prediction`, as [`tracker_summary`] computes them, and `gain` must be finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TrackerSummaryRepr"))]
 pub struct TrackerSummary {
     /// Tracker id.
     pub tracker: usize,
@@ -129,15 +142,31 @@ where
 {
     let prediction = predict(vibration, gyro, Some(tracker.schedule()), mode, Window::Span(span_s))?;
     let g = tracker.focal_plane_motion(axis);
-    let gain = [g.x, g.y];
-    let perturbed_axis = if g.x.abs() > g.y.abs() { 0 } else { 1 };
-    Ok(TrackerSummary {
-        tracker: tracker.id(),
-        gain,
-        perturbed_axis,
-        predicted_std_arcsec: gain.map(|k| k.abs() * prediction.std * ARCSEC_PER_RAD),
-        predicted_mean_arcsec: gain.map(|k| k * prediction.mean * ARCSEC_PER_RAD),
+    Ok(TrackerSummary::project(
+        tracker.id(),
+        [g.x, g.y],
         prediction,
-        realised: [AxisStatistics::from(&realised[0]), AxisStatistics::from(&realised[1])],
-    })
+        [AxisStatistics::from(&realised[0]), AxisStatistics::from(&realised[1])],
+    ))
+}
+
+impl TrackerSummary {
+    /// The summary with the derived fields (perturbed axis, predicted std and mean per axis)
+    /// computed from `gain` and `prediction`.
+    pub(crate) fn project(
+        tracker: usize,
+        gain: [f64; 2],
+        prediction: Prediction<f64>,
+        realised: [AxisStatistics; 2],
+    ) -> Self {
+        Self {
+            tracker,
+            gain,
+            perturbed_axis: if gain[0].abs() > gain[1].abs() { 0 } else { 1 },
+            predicted_std_arcsec: gain.map(|k| k.abs() * prediction.std * ARCSEC_PER_RAD),
+            predicted_mean_arcsec: gain.map(|k| k * prediction.mean * ARCSEC_PER_RAD),
+            prediction,
+            realised,
+        }
+    }
 }
