@@ -46,24 +46,25 @@ pub struct Bls<T> {
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-/// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// let noise = MeasurementNoise::new(2.0)?; // arcsec per focal-plane angle
 /// let start = UnitQuaternion::from_euler_angles(1e-3, -2e-3, 5e-4);
 /// let sol: BlsSolution<f64> = Bls::new(noise).solve(&problem, start, Vector3::zeros())?;
@@ -107,24 +108,25 @@ impl<T: Real> BlsSolution<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
     /// assert_eq!(sol.measurements(), 2 * problem.observation_count()); // two angles per star
     /// # Ok::<(), EstimationError>(())
@@ -205,24 +207,25 @@ impl<T: Real> Bls<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let bls = Bls::new(MeasurementNoise::new(1.0)?).with_epoch(Time::new(5.0));
     /// let sol = bls.solve(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
     /// assert_eq!(sol.epoch, Time::new(5.0));
@@ -241,24 +244,25 @@ impl<T: Real> Bls<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let start = UnitQuaternion::from_euler_angles(1e-3, 0.0, 0.0); // 1 mrad off
     /// // One Gauss–Newton step cannot meet the default 1.8e-12 rad tolerance from 1 mrad away.
     /// let once = Bls::new(MeasurementNoise::new(1.0)?).with_max_iterations(1);
@@ -280,24 +284,25 @@ impl<T: Real> Bls<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let start = UnitQuaternion::from_euler_angles(1e-3, 0.0, 0.0); // 1 mrad off
     /// // The first step is about 1 mrad: a 0.01 rad tolerance accepts it at once.
     /// let loose = Bls::new(MeasurementNoise::new(1.0)?).with_tolerance(1e-2)?;
@@ -318,24 +323,25 @@ impl<T: Real> Bls<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
     /// // Jacobi scaling leaves the correlations: each epoch's normal matrix has diagonal
     /// // (3, 3, 0.05² + 0.04²) and couples roll (z) to x by 0.05 and to y by 0.04 (the stars'

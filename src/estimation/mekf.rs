@@ -150,24 +150,25 @@ pub struct Mekf<T> {
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-/// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// let out = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default()).run(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
 /// let states: &[MekfState<f64>] = &out.states;
 /// assert_eq!(states.len(), problem.epoch_count()); // one state per observation time
@@ -194,24 +195,25 @@ pub struct MekfState<T: Real> {
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-/// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default()).with_convergence_window(4.0)?;
 /// let out: MekfOutput<f64> = ekf.run(&problem, UnitQuaternion::from_euler_angles(0.0, 2e-4, 0.0), Vector3::zeros())?;
 /// assert_eq!((out.pre_update.len(), out.post_update.len()), (15, 15));
@@ -244,24 +246,25 @@ impl<T: Real> MekfOutput<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let out = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default()).run(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
     /// assert_eq!(out.last().time, Time::new(8.0));
     /// assert_eq!(out.last(), &out.states[out.states.len() - 1]);
@@ -308,24 +311,25 @@ impl<T: Real> Mekf<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default()).with_initial_sigmas(1e-2, 1e-5)?;
     /// let out = ekf.run(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
     /// // After the first update the attitude variance has dropped below the prior 1e-4 rad²; the
@@ -349,24 +353,25 @@ impl<T: Real> Mekf<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default());
     /// let count = |window: f64| -> Result<u64, Box<dyn std::error::Error>> {
     ///     let out = ekf.with_convergence_window(window)?.run(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
@@ -387,24 +392,25 @@ impl<T: Real> Mekf<T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// // `problem`: a spacecraft at rest at the identity attitude; gyro every 1 s for 10 s; one tracker
-    /// // along body z sees three stars (0, 0.05 and 0.04 rad off its boresight) every 2 s from 0 to 8 s.
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// // Start 5 mrad off: one EKF pass leaves a linearisation error, iterating removes it.
     /// let start = UnitQuaternion::from_euler_angles(5e-3, -5e-3, 0.0);
     /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default());

@@ -173,23 +173,25 @@ impl<T: Real> Default for MeasurementNoise<T> {
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: at rest at the identity attitude, one tracker along body z, three stars every 2 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// // Predict from an estimate turned by −1e-5 rad about body (= tracker) x: that shifts
 /// // atan2(y, z) of every star by exactly +1e-5 rad, so each residual is −1e-5 rad ≈ −2.06″ on
 /// // y, and on x at most second order (0.05 · (1e-5)²/2 rad ≈ 5e-7″).
@@ -311,24 +313,25 @@ pub(crate) struct Epoch<T> {
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: gyro every 1 s for 10 s at rest; one tracker along body z sees three stars every
-/// // 2 s from 0 to 8 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// assert_eq!((problem.trackers(), problem.observation_count(), problem.epoch_count()), (1, 15, 5));
 /// // Interpolation needs a gyro sample after each observation: one at 10.5 s has none.
 /// let late = [StarObservation { time: Time::new(10.5), ..obs[0] }];
@@ -500,22 +503,25 @@ impl<'a, T: Real> Problem<'a, T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// assert_eq!(problem.mode(), Propagation::Interpolate);
     /// # Ok::<(), EstimationError>(())
     /// ```
@@ -527,22 +533,25 @@ impl<'a, T: Real> Problem<'a, T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// // One alignment given, hence one tracker (observations may name only tracker 0).
     /// assert_eq!(problem.trackers(), 1);
     /// # Ok::<(), EstimationError>(())
@@ -555,22 +564,25 @@ impl<'a, T: Real> Problem<'a, T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// // Three stars at each of five times.
     /// assert_eq!(problem.observation_count(), 15);
     /// # Ok::<(), EstimationError>(())
@@ -583,22 +595,25 @@ impl<'a, T: Real> Problem<'a, T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// // Observations at 0, 2, 4, 6 and 8 s: five distinct time tags.
     /// assert_eq!(problem.epoch_count(), 5);
     /// # Ok::<(), EstimationError>(())
@@ -611,22 +626,25 @@ impl<'a, T: Real> Problem<'a, T> {
     ///
     /// # Example
     /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::*;
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Propagation, Time};
+    /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+    /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+    /// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+    /// let gyro: Vec<_> = (0..=10)
+    ///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+    ///     .collect();
+    /// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+    /// let mut obs = Vec::new();
+    /// for k in 0..5 {
+    ///     for (n, s) in stars.iter().enumerate() {
+    ///         let d = Unit::new_normalize(*s);
+    ///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+    ///     }
+    /// }
+    /// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
     /// // The earliest tag, whatever the order of the observations given.
     /// let mut reversed = obs.clone();
     /// reversed.reverse();

@@ -12,23 +12,25 @@ use nalgebra::{UnitQuaternion, Vector3};
 ///
 /// # Example
 /// ```
-/// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// # use pseudonoise::estimation::*;
-/// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-/// # use pseudonoise::{Propagation, Time};
-/// # let gyro: Vec<_> = (0..=10)
-/// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-/// #     .collect();
-/// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-/// # let mut obs = Vec::new();
-/// # for k in 0..5 {
-/// #     for (n, s) in stars.iter().enumerate() {
-/// #         let d = Unit::new_normalize(*s);
-/// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-/// #     }
-/// # }
-/// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// // `problem`: at rest at the identity attitude, three stars every 2 s from 0 to 8 s.
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
+/// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
+/// // boresight, every 2 s from 0 to 8 s, exactly where the catalogue puts them.
+/// let gyro: Vec<_> = (0..=10)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
+/// let mut obs = Vec::new();
+/// for k in 0..5 {
+///     for (n, s) in stars.iter().enumerate() {
+///         let d = Unit::new_normalize(*s);
+///         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
+///     }
+/// }
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
 /// let noise = MeasurementNoise::new(1.0)?;
 /// let start = UnitQuaternion::from_euler_angles(2e-4, -1e-4, 0.0);
 /// for estimator in [Estimator::Bls(Bls::new(noise)), Estimator::Mekf(Mekf::new(noise, ProcessNoise::default()).with_convergence_window(4.0)?)] {
