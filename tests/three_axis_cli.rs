@@ -202,3 +202,76 @@ fn bad_estimators_are_refused() {
         "--estimator bls",
     );
 }
+
+/// The sorted key list of a JSON object.
+fn keys(v: &Value) -> Vec<&str> {
+    let mut k: Vec<&str> = v.as_object().expect("a JSON object").keys().map(String::as_str).collect();
+    k.sort_unstable();
+    k
+}
+
+/// `summary.json` keeps the layout of `docs/formats.md` key for key, and its text is exactly
+/// serde_json's pretty form of the parsed value: keys in alphabetical order in every object (the
+/// order the file has always had; `serde_json::Value` keeps a sorted map), numbers in their
+/// shortest round-trip form. The printed line is likewise serde_json's compact form.
+#[test]
+fn summary_json_layout_is_unchanged() {
+    let exe = std::env::current_exe().expect("test executable path");
+    let dir = exe.parent().expect("deps dir").join(format!("three_axis_cli-summary-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let args = ["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "0.05"];
+    let printed = json(&args);
+    let mut with_export = args.to_vec();
+    with_export.extend(["--export", dir.to_str().expect("UTF-8 path")]);
+    let out = run(&with_export);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8(out.stdout.clone()).unwrap(), serde_json::to_string(&printed).unwrap() + "\n");
+
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    let v: Value = serde_json::from_str(&text).expect("valid JSON");
+    assert_eq!(text, serde_json::to_string_pretty(&v).unwrap() + "\n", "not in sorted, pretty form");
+    assert_eq!(keys(&v), ["configuration", "format", "run", "trackers"]);
+    assert_eq!(v["format"], "pseudonoise summary 1");
+    assert_eq!(v["run"], printed);
+    assert_eq!(
+        keys(&v["configuration"]),
+        [
+            "amplitude_arcsec",
+            "epoch",
+            "frequency_hz",
+            "gyro_samples",
+            "mode",
+            "rate_cadence",
+            "rate_phase_rad",
+            "seed",
+            "sensor_cadence",
+            "sensor_phase_rad",
+            "span_s",
+            "star_observations",
+        ]
+    );
+    assert_eq!(v["configuration"]["mode"], "interpolate");
+    assert_eq!(v["configuration"]["epoch"], "2000-01-01T12:00:00.000000000");
+    let trackers = v["trackers"].as_array().expect("trackers");
+    assert_eq!(trackers.len(), 2);
+    for t in trackers {
+        assert_eq!(keys(t), ["gain", "id", "perturbed_axis", "predicted", "realised"]);
+        let p = &t["predicted"];
+        assert_eq!(
+            keys(p),
+            ["mean_arcsec", "method", "rate_resonance", "sensor_resonance", "std_arcsec", "std_over_amplitude"]
+        );
+        // c = 0.37 with stars every 2 s of a π/3 Hz vibration: incommensurate, the closed form.
+        assert_eq!(p["method"], "Incommensurate");
+        for r in [&p["rate_resonance"], &p["sensor_resonance"]] {
+            assert_eq!(keys(r), ["beat_period_s", "detuning", "p", "q", "verdict"]);
+            assert_eq!(r["verdict"], "none");
+        }
+        let realised = t["realised"].as_array().expect("realised");
+        assert_eq!(realised.len(), 2);
+        for a in realised {
+            assert_eq!(keys(a), ["count", "mean_arcsec", "rms_arcsec", "std_arcsec"]);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
