@@ -388,7 +388,9 @@ mod io {
         #[error(transparent)]
         Geometry(#[from] ThreeAxisError),
         /// Axis statistics whose present values do not fit their count.
-        #[error("axis statistics of {count} residuals: `{field}` must be {must_be}, as in a summary of that many")]
+        #[error(
+            "axis statistics of {count} residuals: `{field}` must be {must_be}, as in a summary of that many"
+        )]
         Shape {
             /// The number of residuals given.
             count: u64,

@@ -153,7 +153,10 @@ fn every_flag_read_is_listed() {
         assert!(out.status.success(), "{name} {args:?}: {}", String::from_utf8_lossy(&out.stderr));
         assert!(!out.stdout.is_empty());
     };
-    ok("simulate", &["--rate-cadence", "0.37", "--sensor-cadence", "1.1", "--mode", "interpolate", "--count", "5"]);
+    ok(
+        "simulate",
+        &["--rate-cadence", "0.37", "--sensor-cadence", "1.1", "--mode", "interpolate", "--count", "5"],
+    );
     ok("predict", &["--rate-cadence", "0.37", "--mode", "extrapolate"]);
     ok("three_axis", &["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "0.01"]);
     // `reproduce` reads its three flags before checking them: a refused `--points` has read all.

@@ -481,9 +481,16 @@ fn io_summaries_round_trip() {
         let estimate = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
         let realised = star_residuals(&motion, t, estimate, Span::first(50)).unwrap().summary().focal_plane;
         let axis = *motion.axis();
-        let summary =
-            tracker_summary(motion.vibration(), &axis, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised)
-                .unwrap();
+        let summary = tracker_summary(
+            motion.vibration(),
+            &axis,
+            gyro.schedule(),
+            Propagation::Interpolate,
+            t,
+            10_800.0,
+            realised,
+        )
+        .unwrap();
         // 50 exposures of the five stars of a paper tracker.
         assert_eq!(summary.realised[summary.perturbed_axis].count, 250);
         let json = round_trip(&summary);
@@ -518,7 +525,10 @@ fn invalid_io_values_are_refused() {
     let q = ThreeAxisError::NonUnitQuaternion { parameter: "base_attitude", norm: 2.0 }.to_string();
     refused::<RunConfig>(&edited(&["base_attitude"], serde_json::json!([0.0, 0.0, 0.0, 2.0])), &q);
     let q = ThreeAxisError::NonUnitQuaternion { parameter: "alignment", norm: 0.5 }.to_string();
-    refused::<RunConfig>(&edited(&["trackers", "1", "alignment"], serde_json::json!([0.0, 0.0, 0.0, 0.5])), &q);
+    refused::<RunConfig>(
+        &edited(&["trackers", "1", "alignment"], serde_json::json!([0.0, 0.0, 0.0, 0.5])),
+        &q,
+    );
     refused::<RunConfig>(&edited(&["mode"], serde_json::json!("Spline")), "unknown variant `Spline`");
     refused::<RunConfig>(&edited(&["seed"], serde_json::json!(-1)), "invalid value");
     refused::<RunConfig>(&edited(&["span_s"], serde_json::Value::Null), "invalid type: null");

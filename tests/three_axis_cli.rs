@@ -225,7 +225,10 @@ fn summary_json_layout_is_unchanged() {
     with_export.extend(["--export", dir.to_str().expect("UTF-8 path")]);
     let out = run(&with_export);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(String::from_utf8(out.stdout.clone()).unwrap(), serde_json::to_string(&printed).unwrap() + "\n");
+    assert_eq!(
+        String::from_utf8(out.stdout.clone()).unwrap(),
+        serde_json::to_string(&printed).unwrap() + "\n"
+    );
 
     let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
     let v: Value = serde_json::from_str(&text).expect("valid JSON");
@@ -259,7 +262,14 @@ fn summary_json_layout_is_unchanged() {
         let p = &t["predicted"];
         assert_eq!(
             keys(p),
-            ["mean_arcsec", "method", "rate_resonance", "sensor_resonance", "std_arcsec", "std_over_amplitude"]
+            [
+                "mean_arcsec",
+                "method",
+                "rate_resonance",
+                "sensor_resonance",
+                "std_arcsec",
+                "std_over_amplitude"
+            ]
         );
         // c = 0.37 with stars every 2 s of a π/3 Hz vibration: incommensurate, the closed form.
         assert_eq!(p["method"], "Incommensurate");

@@ -133,7 +133,10 @@ impl Args {
     /// document (and could never be given). Every successful run of an example asks for all of
     /// its flags, so this fails the example's first run, whatever the command line.
     pub fn raw(&self, name: &str) -> Option<&str> {
-        assert!(self.known.contains(&name), "bug: the example reads `--{name}`, which its USAGE does not list");
+        assert!(
+            self.known.contains(&name),
+            "bug: the example reads `--{name}`, which its USAGE does not list"
+        );
         self.values.get(name).map(String::as_str)
     }
 

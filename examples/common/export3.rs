@@ -130,7 +130,12 @@ struct Axis {
 
 impl From<&AxisStatistics> for Axis {
     fn from(s: &AxisStatistics) -> Self {
-        Self { count: s.count, mean_arcsec: s.mean_arcsec, rms_arcsec: s.rms_arcsec, std_arcsec: s.std_arcsec }
+        Self {
+            count: s.count,
+            mean_arcsec: s.mean_arcsec,
+            rms_arcsec: s.rms_arcsec,
+            std_arcsec: s.std_arcsec,
+        }
     }
 }
 
@@ -172,7 +177,10 @@ fn now() -> Result<Epoch, String> {
 }
 
 /// Writes the seven files into `dir` (created if missing).
-pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(dir: &Path, run: &Run<'_, C, P>) -> Result<(), String> {
+pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
+    dir: &Path,
+    run: &Run<'_, C, P>,
+) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let data = super::estimate3::collect(run.motion, run.gyro, run.trackers, run.exposures)?;
     let vib = run.motion.vibration();
