@@ -25,7 +25,13 @@ use nalgebra::{Unit, Vector3};
 /// assert!((a.rms_arcsec.unwrap_or(0.0) - (14.0_f64 / 3.0).sqrt()).abs() < 1e-15);
 /// assert_eq!(AxisStatistics::from(&Summary::new()).mean_arcsec, None);
 /// ```
+///
+/// With the `serde` feature it serialises with these field names; deserialisation checks the
+/// shape [`From<&Summary>`] gives (mean and RMS present exactly when `count ≥ 1`, std exactly
+/// when `count ≥ 2`), a finite mean and a finite, non-negative std and RMS.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::AxisStatisticsRepr"))]
 pub struct AxisStatistics {
     /// Number of residuals.
     pub count: u64,
@@ -66,7 +72,14 @@ impl From<&Summary<f64>> for AxisStatistics {
 /// assert_eq!(s.realised[0].count, 0); // nothing realised yet
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// With the `serde` feature it serialises with these field names (the prediction as
+/// [`Prediction`]'s serde form); on input the derived fields (`perturbed_axis`,
+/// `predicted_std_arcsec`, `predicted_mean_arcsec`) are ignored and recomputed from `gain` and
+/// `prediction`, as [`tracker_summary`] computes them, and `gain` must be finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TrackerSummaryRepr"))]
 pub struct TrackerSummary {
     /// Tracker id.
     pub tracker: usize,
