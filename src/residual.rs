@@ -150,9 +150,9 @@ pub struct Residual<T> {
 /// the measurement step crosses.
 ///
 /// **Incremental path.** When the vibration is a single tone ([`Vibration::tones`] returns one
-/// [`Sinusoid`]), the gyro and the sensor promise exact samples
-/// ([`RateSensor::samples_truth_exactly`], [`AttitudeSensor::measures_truth_exactly`]: an ideal
-/// [`Gyro`](crate::Gyro), a noise-free [`DisplacementSensor`](crate::DisplacementSensor)), both
+/// [`Sinusoid`]), the gyro and the sensor are crate sensors known to sample the truth exactly (an
+/// ideal [`Gyro`](crate::Gyro), an exact [`DisplacementSensor`](crate::DisplacementSensor), a
+/// bare [`Schedule`]: a user's sensor always takes the direct path, `docs/design.md`), both
 /// schedules have exact tags and `T` has at least `f64` precision, the sinusoid is evaluated by
 /// rotation recurrences re-anchored to the exact phase every 512 measurements and next to every
 /// gyro tag, a few flops per residual instead of a `sin` (`docs/performance.md`). Values differ

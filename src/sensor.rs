@@ -1,8 +1,9 @@
 //! Sampling schedules and the sensor traits, with the 1-D gyro and displacement sensor.
 //!
-//! The traits are generic over the *truth* they observe, so the same abstractions serve the 1-D
-//! model (truth: a [`Vibration`]) and the 3-axis model (truth: an attitude motion, in
-//! `three_axis`). A sensor is immutable and its `k`-th output is a pure function of `k`
+//! The traits are generic over the *attitude representation* they report (a 1-D angle, or a
+//! rotation in `three_axis`) and read any truth of that representation ([`Motion`]: a
+//! [`Vibration`](crate::Vibration), or an attitude motion), so one implementation serves the 1-D
+//! and the 3-axis model (`docs/design.md`). A sensor is immutable and its `k`-th output is a pure function of `k`
 //! (noise included, see the crate docs on reproducibility), so samples can be drawn in any order
 //! and from any thread.
 
@@ -835,8 +836,7 @@ impl<T: Real> Gyro<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`RateSensor::schedule`], which needs the
-    /// truth type spelled out).
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     ///
     /// # Example
     /// ```
@@ -1058,7 +1058,7 @@ impl<T: Real> DisplacementSensor<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`AttitudeSensor::schedule`]).
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     ///
     /// # Example
     /// ```

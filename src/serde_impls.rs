@@ -126,6 +126,9 @@ impl<T: Real> TryFrom<ScheduleRepr<T>> for Schedule<T> {
 #[derive(Deserialize)]
 pub(crate) struct GyroRepr<T: Real> {
     schedule: Schedule<T>,
+    /// Absent in files written before 0.2.0: no delay.
+    #[serde(default = "zero")]
+    delay: T,
     bias: T,
     angle_noise: T,
     angle_quantum: Option<T>,
@@ -135,7 +138,10 @@ pub(crate) struct GyroRepr<T: Real> {
 impl<T: Real> TryFrom<GyroRepr<T>> for Gyro<T> {
     type Error = Error;
     fn try_from(r: GyroRepr<T>) -> Result<Self, Error> {
-        let mut g = Gyro::ideal(r.schedule).with_bias(r.bias)?.with_angle_noise(r.angle_noise, r.seed)?;
+        let mut g = Gyro::ideal(r.schedule)
+            .with_delay(r.delay)?
+            .with_bias(r.bias)?
+            .with_angle_noise(r.angle_noise, r.seed)?;
         if let Some(q) = r.angle_quantum {
             g = g.with_angle_quantum(q)?;
         }
@@ -149,12 +155,34 @@ pub(crate) struct DisplacementSensorRepr<T: Real> {
     schedule: Schedule<T>,
     noise: T,
     seed: u64,
+    /// The fields below are absent in files written before 0.2.0: no error.
+    #[serde(default = "zero")]
+    delay: T,
+    #[serde(default = "zero")]
+    bias: T,
+    #[serde(default = "none")]
+    quantum: Option<T>,
+}
+
+/// The defaults of the error fields added in 0.2.0.
+fn zero<T: Real>() -> T {
+    T::zero()
+}
+fn none<T>() -> Option<T> {
+    None
 }
 
 impl<T: Real> TryFrom<DisplacementSensorRepr<T>> for DisplacementSensor<T> {
     type Error = Error;
     fn try_from(r: DisplacementSensorRepr<T>) -> Result<Self, Error> {
-        DisplacementSensor::exact(r.schedule).with_noise(r.noise, r.seed)
+        let s = DisplacementSensor::exact(r.schedule)
+            .with_noise(r.noise, r.seed)?
+            .with_delay(r.delay)?
+            .with_bias(r.bias)?;
+        match r.quantum {
+            Some(q) => s.with_quantum(q),
+            None => Ok(s),
+        }
     }
 }
 

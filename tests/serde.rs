@@ -67,11 +67,23 @@ fn one_dimensional_configurations_round_trip() {
             .with_angle_noise(x * 1e-3, 0xdead_beef_cafe)
             .unwrap()
             .with_angle_quantum(x * 1e-5)
+            .unwrap()
+            .with_delay(x * 1e-2)
             .unwrap();
         round_trip(&gyro);
         round_trip(&DisplacementSensor::exact(schedule).with_noise(x, u64::MAX).unwrap());
+        let declared = DisplacementSensor::exact(schedule)
+            .with_bias(-x * 1e-3)
+            .and_then(|s| s.with_delay(x * 1e-2))
+            .and_then(|s| s.with_quantum(x * 1e-4))
+            .unwrap();
+        round_trip(&declared);
         round_trip(&Time::on_grid(x, 0.1, 1_000_000_007));
     }
+    // Files from before 0.2.0 (no delay, bias or quantum fields) still read, as error-free.
+    let old = r#"{"schedule":{"start":0.0,"interval":0.5,"count":null,"tag_resolution":null},"noise":0.0,"seed":0}"#;
+    let s: DisplacementSensor<f64> = serde_json::from_str(old).unwrap();
+    assert!(s.is_exact());
     // f32 models round-trip too (serde_json writes f32 with its own shortest form).
     round_trip(&Sinusoid::new(0.1_f32, 0.3, 1.0 / 3.0).unwrap());
     round_trip(&Time::on_grid(0.25_f32, 0.1, 1_000_007));
@@ -481,7 +493,8 @@ fn io_summaries_round_trip() {
         let estimate = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
         let realised = star_residuals(&motion, t, estimate, Span::first(50)).unwrap().summary().focal_plane;
         let summary =
-            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised).unwrap();
+            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised)
+                .unwrap();
         // 50 exposures of the five stars of a paper tracker.
         assert_eq!(summary.realised[summary.perturbed_axis].count, 250);
         let json = round_trip(&summary);

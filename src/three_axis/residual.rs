@@ -122,14 +122,15 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 }
 
 /// The paper's reference estimate ("a perfect filter with zero sensor weight"): the attitude
-/// propagated from an exact initial attitude with the gyro's accumulated rotations alone.
+/// propagated with a gyro's samples alone.
 ///
-/// `M̂(t) = R(t) · M(t_ref)`, where `R(t)` is [`propagate_rotation`] on the two gyro samples that
-/// [`Schedule::sample_indices`](crate::Schedule::sample_indices) selects for `t` (interpolation between the bracketing samples
-/// or extrapolation from the last two) and `M(t_ref)` is the initial attitude. The two samples in
-/// use are cached, so each gyro sample is evaluated once while the times advance; built by
-/// [`exact`](GyroPropagated::exact), the estimate also evaluates the truth at the gyro's
-/// reference epoch only once (not once per gyro sample, see [`Gyro3::sample_with_reference`]).
+/// `M̂(t) = R(t) · E`, where `R(t)` is [`propagate_rotation`] on the two gyro samples (the
+/// attitudes [`RateSensor::sample`] reports: the truth at the gyro instants for an ideal gyro)
+/// that [`Schedule::sample_indices`] selects for `t` (interpolation between the bracketing
+/// samples or extrapolation from the last two) and `E` a constant starting-attitude error
+/// (identity for [`exact`](GyroPropagated::exact)). The two samples in use are cached, so each
+/// gyro sample is evaluated once while the times advance. Any [`RateSensor`] of rotations works,
+/// a user's gyro included.
 ///
 /// # Example
 /// ```
