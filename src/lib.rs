@@ -13,25 +13,25 @@ compile_error!("pseudonoise needs float math: enable the `std` (default) or the 
 pub mod analytic;
 mod approx_impls;
 pub mod attitude;
-pub mod error;
+mod error;
 #[cfg(feature = "alloc")]
 pub mod estimation;
 #[cfg(feature = "std")]
 pub mod io;
 mod noise;
-pub mod propagation;
-pub mod real;
-pub mod residual;
+mod propagation;
+mod real;
+mod residual;
 mod sample;
-pub mod sensor;
+mod sensor;
 #[cfg(feature = "serde")]
 mod serde_impls;
-pub mod stats;
+mod stats;
 #[cfg(feature = "alloc")]
 pub mod sweep;
 pub mod three_axis;
-pub mod time;
-pub mod vibration;
+mod time;
+mod vibration;
 
 pub use error::Error;
 /// The linear-algebra crate of the 3-axis types (`UnitQuaternion`, `Vector3`, …), re-exported so

@@ -85,32 +85,6 @@ pub trait Real: RealField + Copy + FromPrimitive + ToPrimitive + Attitude<Self> 
     fn finite(self) -> bool {
         nalgebra::ComplexField::is_finite(&self)
     }
-
-    /// Dekker's splitting constant `2^ceil(p/2) + 1` for a `p`-bit significand, used by the
-    /// error-free product in [`crate::time`].
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Real;
-    /// // 53-bit significand: 2^27 + 1; 24-bit significand: 2^12 + 1.
-    /// assert_eq!(f64::split_factor(), 2f64.powi(27) + 1.0);
-    /// assert_eq!(f32::split_factor(), 2f32.powi(12) + 1.0);
-    /// // Dekker's split of a = 0.1 into a high part of 26 bits and an exact remainder.
-    /// let a = 0.1_f64;
-    /// let c = f64::split_factor() * a;
-    /// let hi = c - (c - a);
-    /// let lo = a - hi;
-    /// assert_eq!(hi + lo, a);
-    /// assert_eq!(hi.to_bits() & ((1 << 27) - 1), 0); // the low 27 significand bits of hi are zero
-    /// ```
-    #[inline]
-    fn split_factor() -> Self {
-        // epsilon = 2^(1-p): read p off the binary exponent (exact, no libm needed).
-        let exponent = ((Self::epsilon().as_f64().to_bits() >> 52) & 0x7ff) as i64 - 1023;
-        let bits = 1 - exponent;
-        let half = (bits + 1) / 2;
-        Self::of(f64::from_bits(((half + 1023) as u64) << 52) + 1.0)
-    }
 }
 
 impl<T: RealField + Copy + FromPrimitive + ToPrimitive + Attitude<T>> Real for T {}

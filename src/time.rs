@@ -42,13 +42,23 @@ pub(crate) fn two_sum<T: Real>(a: T, b: T) -> (T, T) {
     (s, if e.finite() { e } else { T::zero() })
 }
 
+/// Dekker's splitting constant `2^⌈p/2⌉ + 1` for a `p`-bit significand (`2^27 + 1` for `f64`,
+/// `2^12 + 1` for `f32`), read off the type's epsilon `2^(1−p)` exactly (no libm needed).
+#[inline]
+fn split_factor<T: Real>() -> T {
+    let exponent = ((T::epsilon().as_f64().to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let bits = 1 - exponent;
+    let half = (bits + 1) / 2;
+    T::of(f64::from_bits(((half + 1023) as u64) << 52) + 1.0)
+}
+
 /// Error-free product: `a · b = p + e` exactly (Dekker's TwoProduct, no FMA required).
 ///
 /// Falls back to `(a·b, 0)` when the splitting or the partial products would overflow.
 #[inline]
 pub(crate) fn two_prod<T: Real>(a: T, b: T) -> (T, T) {
     let p = a * b;
-    let split = T::split_factor();
+    let split = split_factor::<T>();
     let ca = split * a;
     let cb = split * b;
     if !(ca.finite() && cb.finite() && p.finite()) {
@@ -353,7 +363,7 @@ mod tests {
 
     #[test]
     fn split_factors() {
-        assert_eq!(f64::split_factor(), 134_217_729.0);
-        assert_eq!(f32::split_factor(), 4097.0);
+        assert_eq!(split_factor::<f64>(), 134_217_729.0);
+        assert_eq!(split_factor::<f32>(), 4097.0);
     }
 }

@@ -41,14 +41,14 @@
 //! # Ok::<(), ThreeAxisError>(())
 //! ```
 
-pub mod data;
-pub mod error;
-pub mod gyro;
-pub mod motion;
-pub mod predict;
-pub mod propagation;
-pub mod residual;
-pub mod tracker;
+mod data;
+mod error;
+mod gyro;
+mod motion;
+mod predict;
+mod propagation;
+mod residual;
+mod tracker;
 
 pub use data::{GyroSample3, StarObservation};
 pub use error::ThreeAxisError;
