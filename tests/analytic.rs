@@ -6,6 +6,9 @@
 //! error of a sample std, `σ·√((κ−1)/(4N))` with kurtosis `κ ≤ 3` for these bounded values, is a
 //! conservative scale: `σ/√(2N)` (0.0035σ at N = 40 000). Each tolerance below states its margin.
 
+mod common;
+
+use common::reference as r;
 use proptest::prelude::*;
 use pseudonoise::analytic::{
     AnalyticError, MaxInterval, Method, PhaseLaw, PsdOptions, Ratio, Verdict, Window, classify,
@@ -114,12 +117,27 @@ proptest! {
         }
     }
 
-    /// Sensor noise and EKF measurement noise are inverse to each other.
+    /// Sensor noise and EKF measurement noise are inverse to each other. `ekf_measurement_noise`
+    /// returns `r = √(σ² + p²)` to a relative error of ≤ 4ε (two divisions, the sum of squares,
+    /// the root, the rescaling). Going back, `sensor_noise` forms `1 − p/r`, whose true value is
+    /// `σ²/(r(r + p))`: the ≤ 5ε relative error of `p/r` (r's 4ε and the division's ε) is an
+    /// absolute error of 5ε there, i.e. a relative error of ≤ 10ε·r²/σ², halved by the root:
+    /// `5ε·r²/σ` absolute in σ. This is the condition number `∂σ/∂r = r/σ` of the inverse, large
+    /// when `σ ≪ p`. With ≤ 4ε·σ for the remaining roundings and a factor 2 of margin, allowed:
+    /// `16ε·(r²/σ + σ)`. The other direction, `ekf(sensor_noise(o, p), p) = o`, is
+    /// well-conditioned (`∂r/∂σ = σ/r ≤ 1` turns the 5ε·o²/σ error of σ into 5ε·o, plus 4ε·o
+    /// of its own): allowed `16ε·o`.
     #[test]
-    fn evaluation_helpers_round_trip(sigma in 0.0f64..1e3, pn in 0.0f64..1e3) {
+    fn evaluation_helpers_round_trip(sigma in 0.0f64..1e3, pn in 0.0f64..1e3, extra in 0.0f64..1e3) {
+        let eps = f64::EPSILON;
         let r = ekf_measurement_noise(sigma, pn).unwrap();
         let back = sensor_noise(r, pn).unwrap();
-        prop_assert!((back - sigma).abs() <= 1e-12 * r.max(1.0), "{} vs {}", back, sigma);
+        let allowed = if sigma == 0.0 { 0.0 } else { 16.0 * eps * (r * r / sigma + sigma) };
+        prop_assert!((back - sigma).abs() <= allowed, "{} vs {} (allowed {})", back, sigma, allowed);
+        let observed = pn + extra;
+        let sensor = sensor_noise(observed, pn).unwrap();
+        let again = ekf_measurement_noise(sensor, pn).unwrap();
+        prop_assert!((again - observed).abs() <= 16.0 * eps * observed, "{} vs {}", again, observed);
     }
 }
 
@@ -242,9 +260,12 @@ fn near_resonance_windows_follow_the_drifting_phase() {
     }
     // Figure 8's range 0.15 … 0.71 is swept as the phase drifts through π.
     assert!(hi - lo > 0.4, "{lo} {hi}");
-    // Over the unbounded record the drift averages out: the incommensurate value.
+    // Over the unbounded record the drift averages out: the incommensurate value, here the
+    // closed form of tests/common/reference.rs (docs/theory.md), evaluated independently of the
+    // crate; both sides round a handful of cosines and quotients of size ≤ 2 (1e-14 is ~50 ulps).
     let p = predict(&v, &gyro, Some(&sensor), mode, Window::Unbounded).unwrap();
-    assert!((p.std - incommensurate_std(c, mode).unwrap()).abs() < 1e-15);
+    let reference = r::variance_interpolate(c).sqrt();
+    assert!((p.std - reference).abs() < 1e-14, "{} vs {reference}", p.std);
 }
 
 /// The classifier on exact, near, none, and clock-quantized cadences; and the paper's open
@@ -286,7 +307,8 @@ fn classifier_cases_and_the_papers_observation() {
     assert!((beat - 490.0).abs() < 5.0, "{beat}");
     let sensor = Schedule::new(0.0, 0.2 * 2f64.sqrt()).unwrap();
     let mode = Propagation::Interpolate;
-    let average = incommensurate_std(v.cadence(clock.interval()), mode).unwrap();
+    // The incommensurate value from the independent closed form (tests/common/reference.rs).
+    let average = r::variance_interpolate(clock.interval() * v.frequency()).sqrt();
     // Batch estimator: 3 hours = 22 beats, within 3% of the incommensurate value.
     let bls = predict(&v, &clock, Some(&sensor), mode, Window::Span(3.0 * 3600.0)).unwrap();
     assert!((bls.std - average).abs() < 0.03 * average, "{} vs {average}", bls.std);
@@ -410,19 +432,28 @@ fn toneless_vibration_is_simulated() {
     let sensor = Schedule::new(0.0, 0.07).unwrap();
     let mode = Propagation::Interpolate;
     let p = predict(&Chirp, &gyro, Some(&sensor), mode, Window::Span(50.0)).unwrap();
-    let sim = residuals(
-        &Chirp,
-        &Gyro::ideal(gyro),
-        &DisplacementSensor::exact(sensor),
-        mode,
-        Span::Window { start: 0.0, end: 50.0 },
-    )
-    .unwrap()
-    .summary()
-    .statistics()
-    .unwrap();
-    assert_eq!(p.method, Method::Simulation { count: sim.count });
-    assert_eq!((p.mean, p.std), (sim.mean, sim.std));
+    // Independent reference: eqs. 2–4 by hand on the 715 measurements t_j = 0.07 j ≤ 50 (50/0.07
+    // = 714.3, so no measurement sits on the window's end), interpolating between the gyro
+    // samples 0.3 k ≤ t_j < 0.3 (k + 1); mean and std (n − 1) summed directly. Where t_j falls on
+    // a gyro sample both neighbouring intervals give p = 0, so the choice of k there is
+    // immaterial. Rounding: the sample times differ from the crate's exactly rounded grid by
+    // ~1e-16 s, the displacements are O(1) and the sums are over 715 terms: 1e-12 is ample.
+    let theta = |t: f64| (t * (1.0 + 0.01 * t)).sin();
+    let ps: Vec<f64> = (0..715)
+        .map(|j| {
+            let t = 0.07 * f64::from(j);
+            let k = (t / 0.3).floor();
+            let (t0, t1) = (0.3 * k, 0.3 * (k + 1.0));
+            let expected = theta(t0) + (theta(t1) - theta(t0)) * (t - t0) / (t1 - t0);
+            theta(t) - expected
+        })
+        .collect();
+    let n = ps.len() as f64;
+    let mean = ps.iter().sum::<f64>() / n;
+    let std = (ps.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    assert_eq!(p.method, Method::Simulation { count: 715 });
+    assert!((p.mean - mean).abs() < 1e-12 && (p.std - std).abs() < 1e-12, "{p:?} vs {mean} {std}");
+    assert!(std > 1e-3, "the chirp is not trivially reproduced: std {std}");
     assert_eq!(predict(&Chirp, &gyro, None, mode, Window::Span(50.0)), Err(AnalyticError::NeedsSimulation));
 }
 
@@ -487,9 +518,25 @@ fn phase_law_arguments_and_exact_spans() {
         let b = predict(&v, &gyro, None, mode, Window::Span(1e4)).unwrap();
         assert_eq!(a.method, Method::RateResonance);
         assert!((a.std - b.std).abs() < 1e-15 && (a.mean - b.mean).abs() < 1e-15);
-        // φ_g = 2π·0.1: the law at that phase.
-        let law = PhaseLaw::rate(3, 2, mode).unwrap().at(TAU * 0.1);
-        assert!((a.std - law.std).abs() < 1e-12);
+        // φ_g = 2π·0.1 at c = 3/2 (Δ = 3π): the gyro phases alternate between φ_g and φ_g + π,
+        // and an incommensurate sensor spreads u uniformly over the interval (interpolation
+        // [0, 1], extrapolation [1, 2]). Reference: the two parities averaged and u integrated
+        // by an n-node midpoint rule of eq. 4 (tests/common/reference.rs). With |p| ≤ 4,
+        // |p'| ≤ Δ + 2 and |p''| ≤ Δ² (the linear part has no curvature), |(p²)''| ≤
+        // 2(|p'|² + |p||p''|) < 1000, so the rule's error is ≤ 1000/(24 n²) < 5e-9 at n = 10⁵.
+        let (phi_g, delta, n) = (TAU * 0.1, 3.0 * PI, 100_000_u32);
+        let offset = if mode == Propagation::Interpolate { 0.0 } else { 1.0 };
+        let (mut m1, mut m2) = (0.0, 0.0);
+        for phi0 in [phi_g, phi_g + PI] {
+            for u in r::nodes(n, offset) {
+                let p = r::eq4_pseudonoise(phi0, delta, u);
+                m1 += p;
+                m2 += p * p;
+            }
+        }
+        let (m1, m2) = (m1 / (2.0 * f64::from(n)), m2 / (2.0 * f64::from(n)));
+        assert!((a.mean - m1).abs() < 1e-8, "{mode:?}: mean {} vs {m1}", a.mean);
+        assert!((a.std * a.std - (m2 - m1 * m1)).abs() < 1e-8, "{mode:?}: std {} vs {}", a.std, (m2 - m1 * m1).sqrt());
     }
 }
 
