@@ -215,28 +215,104 @@ proptest! {
         prop_assert!((ratio - 1.0).abs() <= allowed, "c={} ratio {} allowed {}", c, ratio, allowed);
     }
 
-    /// Low rate cadence (eq. 7): θ_m has variance ½, and θ_m and θ_expected are uncorrelated, so
-    /// var p = var θ_m + var θ_expected up to twice their covariance, whose closed form
-    /// (interpolation 2(1−cos Δ)/Δ², extrapolation ≤ 3/Δ + 4/Δ²) vanishes as c grows.
+    /// Low rate cadence (the paper's "Low Rate Cadence" section): many vibration periods between
+    /// gyro samples, so θ_m and θ_expected are uncorrelated and var p is the sum of
+    /// var θ_m = ½ (eq. 7) and the variance of θ_expected, derived here independently of the
+    /// crate. θ_expected lies on the line through (φ0, sin φ0) and (φ0 + Δ, sin(φ0 + Δ)),
+    /// Δ = 2πc; averaging over a uniform φ0 (E sin² = ½, E sin φ0 sin(φ0 + Δ) = ½ cos Δ) and a
+    /// uniform position w on the line:
+    /// - interpolation, θ_exp = (1 − w) sin φ0 + w sin φ1, w ∈ [0, 1]:
+    ///   ½[E(1 − w)² + E w²] + E[w(1 − w)] cos Δ = 1/3 + cos Δ/6 (Figure 4's phase average);
+    /// - extrapolation, θ_exp = (1 + w) sin φ1 − w sin φ0, w ∈ [0, 1]:
+    ///   ½[E(1 + w)² + E w²] − E[w(1 + w)] cos Δ = 4/3 − (5/6) cos Δ.
+    ///
+    /// Truncation of the limit: the neglected covariance −2 cov(θ_m, θ_exp) is
+    /// 2(1 − cos Δ)/Δ² ≤ 4/Δ² (interpolation) and ≤ 3/Δ + 4/Δ² (extrapolation), from
+    /// integrating E[sin φ_m θ_exp] over w. The generator keeps 2c at least 0.1 from an integer
+    /// (at 2c ∈ ℤ the gyro phases take one or two values and do not average: resonance) and
+    /// c ≥ 30 (Δ ≥ 188). Sampling: N = 200 000 measurements at a sensor cadence S = c·κ,
+    /// κ = (√5 − 1)/9 (≈ 7.3 measurements per gyro interval, positions u a golden-ratio Weyl
+    /// sequence), S kept with |sin 2πS|, |sin πS| ≥ 0.1 so the measurement phases average. The
+    /// statistical tolerance is five iid standard errors of a sample variance (CLT):
+    /// sd(s²) ≤ √(E p⁴/N) ≤ max|p|·√(E p²/N), with max|p| ≤ 2 (interpolation) or 4
+    /// (extrapolation) and E p² ≤ 1 or 3.
     #[test]
-    fn low_cadence_variances_add(m in (60 * 16)..=(200 * 16), mode in mode()) {
-        let c = f64::from(m) / 16.0 + 0.3125; // frac(2c) = 0.625: away from resonance
-        // Sensor cadence incommensurate with the vibration and with c: (√5 − 1)/20.
-        let sensor = (5.0_f64.sqrt() - 1.0) / 20.0;
-        let count = 100_000;
-        let run = simulate::<f64>(c, 0.0, sensor, 0.0123, count, mode);
+    fn low_cadence_limit(m in (30 * 1024)..=(200 * 1024), rate_deg in 0.0_f64..360.0, mode in mode()) {
+        let c = f64::from(m) / 1024.0;
+        let f2 = (2.0 * c).fract();
+        prop_assume!((0.1..=0.9).contains(&f2), "2c near an integer: resonance");
+        let sensor = c * (5.0_f64.sqrt() - 1.0) / 9.0;
+        prop_assume!((TAU * sensor).sin().abs() >= 0.1 && (PI * sensor).sin().abs() >= 0.1);
+        let count = 200_000_u64;
+        let run = simulate::<f64>(c, rate_deg / 360.0, sensor, 0.0123, count, mode);
         let n = count as f64;
-        // var θ_m = ½: the measurement phases 2πSj average e^{2iφ} to within D(2S) and e^{iφ}
-        // to within D(S) (a geometric sum over the N measurements).
+        let d = TAU * c;
+        // Eq. 7: var θ_m → ½; the deviation is bounded by the phase sums of the N measurements
+        // (a geometric sum, tol::dirichlet) and the n − 1 normalisation.
         let dm = 0.5 * tol::dirichlet(count, 2.0 * sensor) + tol::dirichlet(count, sensor).powi(2) + 1.0 / n;
         let vm = run.measured.std.powi(2);
-        prop_assert!((vm - 0.5).abs() <= dm + 1e-12, "var θ_m = {}", vm);
-        let d = TAU * c;
-        let cov2 = 3.0 / d + 4.0 / (d * d);
-        let sum = vm + run.expected.std.powi(2);
+        prop_assert!((vm - 0.5).abs() <= dm + 1e-12, "var θ_m = {} (eq. 7: ½)", vm);
+        let (var_exp, truncation, p_max, ms_max) = match mode {
+            Propagation::Interpolate => (1.0 / 3.0 + d.cos() / 6.0, 4.0 / (d * d), 2.0, 1.0),
+            Propagation::Extrapolate => (4.0 / 3.0 - 5.0 / 6.0 * d.cos(), 3.0 / d + 4.0 / (d * d), 4.0, 3.0),
+        };
+        let se = p_max * (ms_max / n).sqrt();
+        let ve = run.expected.std.powi(2);
+        prop_assert!((ve - var_exp).abs() <= 5.0 * se, "var θ_exp {} vs {} (c = {})", ve, var_exp, c);
         let vp = run.p.std.powi(2);
-        // The sample covariance fluctuates about its mean by the measurement-phase bound too.
-        prop_assert!((vp - sum).abs() <= cov2 + 4.0 * dm, "var p {} vs sum {} (c = {})", vp, sum, c);
+        let limit = 0.5 + var_exp;
+        prop_assert!(
+            (vp - limit).abs() <= truncation + 5.0 * se,
+            "{:?} c = {}: var p {} vs low-cadence limit {} (truncation {}, se {})", mode, c, vp, limit, truncation, se
+        );
+    }
+
+    /// High rate cadence (the paper's eqs. 5–6): p → 0 quadratically in the gyro interval h.
+    /// Linear interpolation of θ = A sin(ωt + φ) errs by θ''(ξ)/2·(t − t0)(t − t1), so
+    /// |p| ≤ A ω² h²/8 (the product peaks at h²/4 mid-interval); extrapolation to t ∈ [t1, t1 + h]
+    /// errs by at most A ω² h²/2 · 2h² / h² = A ω² h². Both are attained to first order: at the
+    /// interval's midpoint (u = ½, resp. 1.5 for extrapolation from the previous interval) the
+    /// weight is h²/8 (resp. 3h²/8) and θ''(ξ) differs from θ''(t) by at most A ω²·|ω(ξ − t)|
+    /// ≤ Aω²·Δ/2 (resp. 1.5Δ), Δ = ωh; over 1000 intervals of phase step Δ ≥ 0.01 the
+    /// midpoints pass within Δ/2 of a peak of |sin|, so max|p| ≥ weight·Aω²(1 − Δ²/8 − 1.5Δ).
+    /// Rounding: 64ε·A per residual (tol::rounding).
+    #[test]
+    fn high_cadence_limit(
+        a in 1e-6_f64..10.0,
+        f in 0.01_f64..100.0,
+        delta in 0.01_f64..0.3,
+        phase in 0.0..TAU,
+        start in -5.0_f64..5.0,
+        s_frac in 0.01_f64..3.0,
+        s_off in 0.0_f64..1.0,
+        mode in mode(),
+    ) {
+        let v = Sinusoid::new(a, f, phase).unwrap();
+        let w = TAU * f;
+        let h = delta / w;
+        let g = Gyro::ideal(Schedule::new(start, h).unwrap());
+        let (bound, weight) = match mode {
+            Propagation::Interpolate => (a * w * w * h * h / 8.0, 1.0 / 8.0),
+            Propagation::Extrapolate => (a * w * w * h * h, 3.0 / 8.0),
+        };
+        let rounding = tol::rounding::<f64>() * a;
+        // Any sensor schedule: the bound holds measurement by measurement.
+        let s = DisplacementSensor::exact(Schedule::new(start + s_off * h, s_frac * h).unwrap());
+        for r in residuals(&v, &g, &s, mode, Span::first(2000)).unwrap() {
+            prop_assert!(r.pseudonoise.abs() <= bound + rounding, "{:?}: |p| = {} > {}", mode, r.pseudonoise.abs(), bound);
+        }
+        // Mid-interval sensor: the bound's leading term is attained.
+        let mid = DisplacementSensor::exact(Schedule::new(start + h / 2.0, h).unwrap());
+        let worst = residuals(&v, &g, &mid, mode, Span::first(1000))
+            .unwrap()
+            .map(|r| r.pseudonoise.abs())
+            .fold(0.0, f64::max);
+        let slack = match mode {
+            Propagation::Interpolate => delta / 2.0,
+            Propagation::Extrapolate => 1.5 * delta,
+        };
+        let floor = weight * a * delta * delta * (1.0 - delta * delta / 8.0 - slack) - rounding;
+        prop_assert!(worst >= floor, "{:?} Δ = {}: max|p| = {} < {}", mode, delta, worst, floor);
     }
 
     /// Integer rate cadence: every gyro sample sees the same displacement, so the rates are zero,
@@ -355,8 +431,14 @@ fn exact_at_samples<T: Real>(c: f64, every: u32, start: f64, phase: f64) {
             assert_eq!(res.pseudonoise, T::zero(), "{mode:?} at index {}", res.index);
         }
     }
-    // Half-way between samples interpolation is not exact (unless the vibration happens to be
-    // linear there): the property above is not vacuous.
+    // Half-way between samples interpolation is not exact, so the property above is not vacuous.
+    // Mid-interval, p = sin(φ_mid)(1 − cos πc) (eq. 4 at u = ½), and the mid phases step by 2πc:
+    // unless 2c is an integer they are not all multiples of π, and 1 − cos πc > 0. At 2c ∈ ℤ
+    // the midpoints alias onto at most two phases, which may be zeros of sin (e.g. c = 2,
+    // phase 0), so the check is skipped there.
+    if (2.0 * c).fract() == 0.0 {
+        return;
+    }
     let mid = DisplacementSensor::exact(Schedule::new(T::of(start + c / 2.0), T::of(c)).unwrap());
     let worst = residuals(&v, &g, &mid, Propagation::Interpolate, Span::first(64))
         .unwrap()
