@@ -122,22 +122,87 @@ fn series_and_closed_form_join_continuously() {
     }
 }
 
+/// `½∫|g(u)|² du` over `[lo, lo + 1]` by composite Simpson with `panels` (even) panels and
+/// Neumaier-compensated sums, written independently of the crate. `g(u) = e^{iuΔ} − (1 − u) −
+/// u e^{iΔ}` (the pseudonoise of a measurement at position `u`, phase-averaged: `E p² = ½|g|²`,
+/// tests/common/reference.rs) is evaluated as `(e^{iuΔ} − 1) − u(e^{iΔ} − 1)` with
+/// `e^{ix} − 1 = −2 sin²(x/2) + i sin x`, so its real part carries no cancellation as Δ → 0:
+/// the relative error of `|g|²` stays ~100ε even at Δ ~ 1e-3.
+fn quadrature_variance(c: f64, lo: f64, panels: u32) -> f64 {
+    let d = 2.0 * std::f64::consts::PI * c;
+    let em1 = |x: f64| (-2.0 * (x / 2.0).sin().powi(2), x.sin());
+    let (dr, di) = em1(d);
+    let g2 = |u: f64| {
+        let (er, ei) = em1(u * d);
+        (er - u * dr).powi(2) + (ei - u * di).powi(2)
+    };
+    let h = 1.0 / f64::from(panels);
+    let (mut sum, mut comp) = (0.0_f64, 0.0_f64);
+    for i in 0..=panels {
+        let w = if i == 0 || i == panels { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let x = w * g2(lo + f64::from(i) * h);
+        let t = sum + x;
+        comp += if sum.abs() >= x.abs() { (sum - t) + x } else { (x - t) + sum };
+        sum = t;
+    }
+    0.5 * (sum + comp) * h / 3.0
+}
+
+/// The asymptotes against independent references: the leading terms derived by hand and the
+/// Simpson quadrature above, with the limits' truncation errors bounded independently.
 #[test]
 fn asymptotes() {
-    for mode in [Interpolate, Extrapolate] {
-        // High cadence: the leading term; relative deviation is O(Δ²) (series coefficient ratio
-        // s₁/s₀ = −0.044 (int), −0.136 (ext)), so at c = 1e-4 below 1e-7.
-        let c = 1e-4_f64;
-        let r = incommensurate_std(c, mode).unwrap() / high_cadence_asymptote(c, mode).unwrap();
-        assert!((r - 1.0).abs() < 1e-7, "{mode:?} {r}");
-        // Low cadence: the difference is the 1/Δ terms, ≤ 4/Δ in the variance.
-        for &c in &[1e4_f64 + 0.3, 1e6 + 0.77] {
-            let a = incommensurate_std(c, mode).unwrap();
+    use std::f64::consts::TAU;
+    for (mode, lo, leading) in [(Interpolate, 0.0, 1.0_f64 / 240.0), (Extrapolate, 1.0, 31.0 / 240.0)] {
+        // High cadence: |g(u)|² = Δ⁴ [u(1 − u)/2]² + O(Δ⁶) for interpolation (Taylor of e^{ix} − 1
+        // to second order: the real part is u(1 − u)Δ²/2, the imaginary part O(Δ³)), and
+        // ½∫₀¹ u²(1 − u)²/4 du = 1/240; over [1, 2] the same real part gives
+        // ½∫₁² u²(u − 1)²/4 du = 31/240. So std → √leading·Δ², with a relative correction
+        // O(Δ²): check the value, and that the correction shrinks 100-fold from c = 1e-3 to
+        // 1e-4 (quadratic convergence). Simpson with 2000 panels integrates the degree-4 leading
+        // term exactly; the reference's rounding is ~1e-14 relative.
+        let mut deviation = [0.0; 2];
+        for (i, c) in [1e-3_f64, 1e-4].into_iter().enumerate() {
+            let d = TAU * c;
+            let a = high_cadence_asymptote(c, mode).unwrap();
+            assert!((a / (leading.sqrt() * d * d) - 1.0).abs() < 1e-14, "{mode:?} {c}: {a}");
+            let reference = quadrature_variance(c, lo, 2000).sqrt();
+            deviation[i] = (a / reference - 1.0).abs();
+            // The O(Δ²) correction: Δ² = 4e-5 at c = 1e-3; its coefficient is below 1 (the
+            // series of docs/theory.md has −0.044 and −0.136), so 4e-5 bounds it.
+            assert!(deviation[i] < d * d, "{mode:?} c = {c}: relative deviation {}", deviation[i]);
+        }
+        let ratio = deviation[0] / deviation[1];
+        assert!((ratio - 100.0).abs() < 1.0, "{mode:?}: deviation ratio {ratio} (quadratic: 100)");
+        // Low cadence (the paper's "Low Rate Cadence" section, eq. 7): var p → ½ + var θ_exp,
+        // var θ_exp = 1/3 + cos Δ/6 (interpolation) and 4/3 − 5 cos Δ/6 (extrapolation), the
+        // phase averages of the line through two uncorrelated samples (derived in
+        // tests/model_1d.rs `low_cadence_limit`). The neglected covariance of θ_m and θ_exp is
+        // 2(1 − cos Δ)/Δ² ≤ 4/Δ² (interpolation) and ≤ 3/Δ + 4/Δ² (extrapolation), which bounds
+        // |var − limit²|; the std differs by that over (std + limit) ≥ 1.
+        for &c in &[100.3_f64, 2000.77] {
+            let d = TAU * c;
+            let (limit_var, truncation) = match mode {
+                Interpolate => (0.5 + 1.0 / 3.0 + d.cos() / 6.0, 4.0 / (d * d)),
+                Extrapolate => (0.5 + 4.0 / 3.0 - 5.0 * d.cos() / 6.0, 3.0 / d + 4.0 / (d * d)),
+            };
             let b = low_cadence_limit(c, mode).unwrap();
-            assert!((a - b).abs() < 4.0 / (2.0 * std::f64::consts::PI * c), "{mode:?} {c}");
+            // Both sides round a cosine of a ~1e4 rad argument (ε·Δ ≈ 3e-12): 1e-10.
+            assert!((b - limit_var.sqrt()).abs() < 1e-10, "{mode:?} {c}: {b} vs {}", limit_var.sqrt());
+            // Simpson with 400 nodes per vibration period: error ≤ h⁴/180·max|(|g|²)⁗| with
+            // |(|g|²)⁗| ≤ 8Δ⁴ (the cos(uΔ)-type terms, amplitudes ≤ 2·2), h = 1/(400c):
+            // 8(2π)⁴/(180·400⁴) ≈ 2.7e-9, plus ~1e-11 for the arguments' rounding.
+            let reference = quadrature_variance(c, lo, (400.0 * c) as u32 & !1).sqrt();
+            assert!(
+                (b - reference).abs() <= truncation + 1e-8,
+                "{mode:?} c = {c}: limit {b} vs quadrature {reference} (truncation {truncation})"
+            );
+            // The limit is the large-c behaviour of the closed form as well.
+            let a = incommensurate_std(c, mode).unwrap();
+            assert!((a - reference).abs() < 1e-8, "{mode:?} c = {c}: closed form {a} vs {reference}");
         }
     }
     // The large-c extremes quoted by the paper: 0.816 at half-integers (interpolation, "roughly
-    // 0.8") and the minima of 1 at integers.
+    // 0.8"): √(½ + 1/3 − 1/6) = √(2/3).
     assert!((low_cadence_limit(1e6 + 0.5, Interpolate).unwrap() - (2.0_f64 / 3.0).sqrt()).abs() < 1e-9);
 }
