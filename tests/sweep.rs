@@ -1,10 +1,14 @@
 //! Deterministic sweeps: the same results, bit for bit, for any number of threads.
 //!
-//! Without the `rayon` feature the sweeps are sequential and these tests check order and
-//! chunking against plain loops; with it (`cargo test --features rayon --test sweep`) they also
-//! run every sweep on pools of 1, 2 and 7 threads and compare the results bit for bit.
+//! Without the `rayon` feature the sweeps are sequential and these tests check their outputs,
+//! element by element and in order, against independent values (the closed form of
+//! tests/common/reference.rs) and chunking against one pass; with it (`cargo test --features
+//! rayon --test sweep`) they also run every sweep on pools of 1, 2 and 7 threads and compare the
+//! results bit for bit.
 
-use pseudonoise::analytic::incommensurate_std;
+mod common;
+
+use common::reference as r;
 use pseudonoise::{
     DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary, residuals, sweep,
 };
@@ -36,27 +40,37 @@ fn cadences() -> Vec<f64> {
     (1..=64).map(|i| 0.0173 * f64::from(i)).collect()
 }
 
-#[test]
-fn map_keeps_input_order() {
+/// Checks `stds[i]` (the simulated std at `cadences()[i]`) against the closed form of
+/// docs/theory.md as written in tests/common/reference.rs, away from the half-integer resonance
+/// (near c = ½ the gyro phase drifts too slowly for 63 periods to average it): 2·10⁴ samples
+/// over 63 periods, 2 % allowed for the incomplete averaging. Below c = 0.4 the closed form rises
+/// strictly (0.0003 … 0.39 over the 23 cadences there), so an output out of order fails.
+fn check_against_closed_form(stds: &[f64]) {
     let cs = cadences();
-    let got = sweep::map(&cs, |&c| simulated_std(c));
-    let want: Vec<f64> = cs.iter().map(|&c| simulated_std(c)).collect();
-    assert_eq!(got, want);
-    // And the simulation is the physics, not noise: the closed form of docs/theory.md, away from
-    // the half-integer resonance (near c = ½ the gyro phase drifts too slowly for 63 periods to
-    // average it); 2·10⁴ samples over 63 periods: 2 % allowed for the incomplete averaging.
-    for (&c, &s) in cs.iter().zip(&got).filter(|&(&c, _)| c < 0.4) {
-        let closed = incommensurate_std(c, Propagation::Interpolate).expect("positive cadence");
+    assert_eq!(stds.len(), cs.len());
+    let mut checked = 0;
+    for (&c, &s) in cs.iter().zip(stds).filter(|&(&c, _)| c < 0.4) {
+        let closed = r::variance_interpolate(c).sqrt();
         assert!((s - closed).abs() <= 0.02 * closed + 1e-9, "c = {c}: {s} vs {closed}");
+        checked += 1;
     }
+    assert_eq!(checked, 23);
+    assert!(stds[..23].windows(2).all(|w| w[0] < w[1]), "not in input order: {stds:?}");
 }
 
 #[test]
-fn map_indexed_matches_map() {
+fn map_keeps_input_order() {
     let cs = cadences();
-    let a = sweep::map_indexed(cs.len(), |i| simulated_std(cs[i]));
-    let b = sweep::map(&cs, |&c| simulated_std(c));
-    assert_eq!(a, b);
+    check_against_closed_form(&sweep::map(&cs, |&c| simulated_std(c)));
+    assert!(sweep::map(&[] as &[f64], |&c| simulated_std(c)).is_empty());
+}
+
+#[test]
+fn map_indexed_keeps_indices() {
+    let cs = cadences();
+    let out = sweep::map_indexed(cs.len(), |i| (i, simulated_std(cs[i])));
+    assert!(out.iter().enumerate().all(|(pos, &(i, _))| pos == i), "indices out of place");
+    check_against_closed_form(&out.iter().map(|&(_, s)| s).collect::<Vec<_>>());
     assert!(sweep::map_indexed(0, |i| i).is_empty());
 }
 
