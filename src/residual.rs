@@ -338,9 +338,10 @@ impl<T: Real> Fast<T> {
             return None;
         }
         let dt = gs.interval();
-        // The slope `(θ₁ − θ₀)/dt` is held as a number: it must not overflow (tiny intervals,
-        // huge amplitudes); the exact path evaluates the line without it.
-        if !(tone.amplitude() * T::of(2.0) / dt).finite() {
+        // The slope `(θ₁ − θ₀)/dt` is held as a number, `(θ₁ − θ₀)·(1/dt)`: neither it nor
+        // `1/dt` may overflow (tiny intervals, huge amplitudes; at zero amplitude `0·∞` would
+        // be NaN); the exact path evaluates the line without them.
+        if !(T::one() / dt).finite() || !(tone.amplitude() * T::of(2.0) / dt).finite() {
             return None;
         }
         let zero = T::zero();

@@ -114,10 +114,32 @@ impl<T: Real> Time<T> {
         let (p, ep) = two_prod(interval, k);
         let (s, es) = two_sum(start, p);
         if !s.finite() {
+            if !p.finite() && start.finite() && interval.finite() {
+                // `k·interval` overflowed although `start` may bring the sum back into range.
+                return Self::on_grid_halved(start, interval, k);
+            }
             // Beyond the float range the time is ±∞ (the error terms would be ∞ − ∞ = NaN).
             return Self::new(s);
         }
         Self::normalized(s, es + ep)
+    }
+
+    /// `start + k·interval` evaluated at half scale and doubled, for a product `k·interval` that
+    /// overflows while the sum may not (a start near `−MAX` and a product just beyond `MAX`).
+    /// Halving is exact here: the overflowing interval is far from the subnormals, and a start
+    /// that halving could round is negligible next to the product.
+    #[cold]
+    #[inline(never)]
+    fn on_grid_halved(start: T, interval: T, k: T) -> Self {
+        let half = T::of(0.5);
+        let (p, ep) = two_prod(interval * half, k);
+        let (s, es) = two_sum(start * half, p);
+        let two = T::of(2.0);
+        let hi = s * two;
+        if !hi.finite() {
+            return Self::new(hi);
+        }
+        Self::normalized(hi, (es + ep) * two)
     }
 
     /// Adds to `t` what the conversion of `index` to `k` dropped (at most three rounds for

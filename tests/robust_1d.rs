@@ -660,3 +660,38 @@ fn trait_accessors_agree() {
 fn unresolvable(time: f64, interval: f64) -> bool {
     time.abs() * f64::EPSILON * f64::EPSILON > interval / 1_048_576.0
 }
+
+/// Regression (found by fresh proptest seeds 51 and 271): `k·interval` overflowed to ±∞ although
+/// `start + k·interval` is representable (a start near ∓MAX and a product just beyond ±MAX), so
+/// the grid time came out infinite. Reference: the sum in f64, where neither overflows.
+#[test]
+fn grid_time_with_an_overflowing_product() {
+    for (start, interval, k) in
+        [(-f32::MAX, 7.398_172_3e33_f32, 45_996_i64), (f32::MAX, 9.607_721_5e32, -354_176)]
+    {
+        let t = Schedule::new(start, interval).expect("valid").time(k);
+        let exact = f64::from(start) + k as f64 * f64::from(interval);
+        assert!(t.value().is_finite(), "time({k}) = {t:?}");
+        // f32 keeps 24 bits of the result; the f64 reference is exact to 2⁻⁵³ relative of MAX.
+        assert!((f64::from(t.value()) - exact).abs() <= 1e-7 * f64::from(f32::MAX), "{t:?} vs {exact}");
+    }
+    let t = Time::on_grid(-f64::MAX, f64::MAX / 1e6, 1_500_000);
+    assert!((t.value() - 0.5 * f64::MAX).abs() <= 1e-15 * f64::MAX, "{t:?}");
+}
+
+/// Regression (fresh proptest seed 296): a zero-amplitude tone sampled by a gyro with a subnormal
+/// interval (1/interval overflows) gave NaN expected displacements on the incremental path
+/// (slope `0·∞`); the residuals of a zero vibration are exactly zero.
+#[test]
+fn zero_tone_on_a_subnormal_gyro_interval() {
+    let v = Sinusoid::new(0.0, 2.2250738585072014e-308, 0.3).expect("valid tone");
+    let g = Gyro::ideal(Schedule::new(0.0, 1e-310).expect("valid"));
+    let s = DisplacementSensor::exact(Schedule::new(0.0, 5e-324).expect("valid"));
+    for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+        let n = residuals(&v, &g, &s, mode, Span::first(50)).expect("covered").fold(0, |n, r| {
+            assert_eq!((r.expected, r.pseudonoise), (0.0, 0.0), "{mode:?} {r:?}");
+            n + 1
+        });
+        assert_eq!(n, 50);
+    }
+}

@@ -265,7 +265,13 @@ proptest! {
                     let c = tone.cadence(dt);
                     if c > 0.0 {
                         let s = a * incommensurate_std(c, mode).expect("positive cadence");
-                        prop_assert!(s <= budget * (1.0 + 1e-9), "σ {s} > budget {budget}");
+                        // The budget is met relative to the amplitude: budget/A, which may be
+                        // subnormal (budget 1e-198 with A 1e124, or a subnormal budget), where
+                        // the float grid is absolute with spacing 2⁻¹⁰⁷⁴ and a rounding moves
+                        // the ratio by up to that, i.e. σ by A·2⁻¹⁰⁷⁴ per rounding. Allowed:
+                        // 1e-9 relative plus four such steps.
+                        let floor = 4.0 * a * f64::from_bits(1);
+                        prop_assert!(s <= budget * (1.0 + 1e-9) + floor, "σ {s} > budget {budget}");
                     }
                 }
                 Ok(MaxInterval::Unlimited) => {

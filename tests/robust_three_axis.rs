@@ -88,10 +88,18 @@ fn tracker_case<T: Real>(
                 prop_assert_eq!(tr.observations(&e).count(), 2, "both stars lie in the field at base");
                 match tr.with_noise_arcsec(sigma, 3) {
                     Ok(noisy) => {
+                        // The noise is added to each focal-plane angle; a star of the field has
+                        // both angles within half_fov, and the crate's Box–Muller normals are
+                        // bounded by √(−2 ln 2⁻⁵³) < 8.58 (uniforms of 53 bits, never 0). So the
+                        // noisy direction stays in front of the tracker (both angles below π/2)
+                        // whenever half_fov + 8.58σ < π/2; beyond, a noise of ≳ 1 rad may
+                        // legitimately wrap an angle past π/2.
+                        let sigma_rad = sigma.as_f64() * std::f64::consts::PI / 648_000.0;
+                        let in_front = half_fov.as_f64() + 8.58 * sigma_rad < std::f64::consts::FRAC_PI_2;
                         for o in noisy.observations(&e) {
                             let n = o.measured.norm().as_f64();
                             prop_assert!(
-                                (n - 1.0).abs() <= unit_tol::<T>() && o.measured.z > T::zero(),
+                                (n - 1.0).abs() <= unit_tol::<T>() && (!in_front || o.measured.z > T::zero()),
                                 "{o:?}"
                             );
                             let a = focal_plane_angles(&o.measured.into_inner());
@@ -185,13 +193,35 @@ fn gyro_case<T: Real>(
 proptest! {
     #![proptest_config(robust_support::config())]
 
-    /// Focal-plane angles of any finite vector are finite; in front of the tracker they lie in
-    /// (−π/2, π/2].
+    /// Focal-plane angles of any finite vector: finite; the angle `a` of the x (y) axis is the
+    /// one whose direction in the x–z (y–z) plane is the vector's: `x cos a = z sin a` (to the
+    /// rounding of one `atan2` (≤ 1 ulp of |a| ≤ π, times |(x, z)| ≤ √2 after scaling the larger
+    /// component to 1), `sin`, `cos`, two products and a difference: < 16ε) and
+    /// `z cos a + x sin a = |(x, z)| ≥ 1` (pointing along, not against); unchanged when the
+    /// vector is scaled by ½ (exact in binary, away from subnormals) and odd under mirroring of
+    /// x or y; and in front of the tracker (`z > 0`) within (−π/2, π/2).
     #[test]
     fn focal_plane_any(v in vec3(any_f64())) {
         let a = focal_plane_angles(&v);
         if v.iter().all(|x| x.is_finite()) {
             prop_assert!(a.x.is_finite() && a.y.is_finite());
+            let eps = f64::EPSILON;
+            for (c, ang) in [(v.x, a.x), (v.y, a.y)] {
+                let size = c.abs().max(v.z.abs());
+                if size > 0.0 && size < 1e300 {
+                    let (c, z) = (c / size, v.z / size);
+                    prop_assert!((c * ang.cos() - z * ang.sin()).abs() <= 16.0 * eps, "{v:?}: angle {ang}");
+                    prop_assert!(z * ang.cos() + c * ang.sin() >= 1.0 - 16.0 * eps, "{v:?}: angle {ang} points away");
+                }
+            }
+            if v.iter().all(|x| *x == 0.0 || x.abs() > 1e-300) {
+                prop_assert_eq!(focal_plane_angles(&(v * 0.5)), a);
+            }
+            let m = focal_plane_angles(&Vector3::new(-v.x, -v.y, v.z));
+            // A zero component behind the tracker sits on the branch cut (±π): either sign.
+            let cut = |c: f64| c == 0.0 && v.z.is_sign_negative();
+            prop_assert!(m.x == -a.x || cut(v.x), "{v:?}: mirrored x {} vs {}", m.x, a.x);
+            prop_assert!(m.y == -a.y || cut(v.y), "{v:?}: mirrored y {} vs {}", m.y, a.y);
             if v.z > 0.0 {
                 prop_assert!(a.x.abs() <= std::f64::consts::FRAC_PI_2 && a.y.abs() <= std::f64::consts::FRAC_PI_2);
             }

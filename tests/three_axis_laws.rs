@@ -63,10 +63,16 @@ proptest! {
             let expected = th(t1) + (th(t1) - th(t0)) / (t1 - t0) * (t - t1); // eq. 4
             let p = th(t) - expected; // eq. 2
             let q = GyroPropagated::exact(&m, g, mode).attitude(Time::new(t));
-            // e = −log(M M̂ᵀ) (docs/conventions.md); rounding ~1e-16 rad plus the grid-time
-            // rounding of t0, t1 here (~1e-15 s times a rate ≤ 1e-4·2π·0.7/s).
+            // e = −log(M M̂ᵀ) (docs/conventions.md). Rounding: M and M̂ are each a product of
+            // unit quaternions (base, oscillation; for M̂ also the gyro samples' and the
+            // propagation's increments), ≤ 4ε per component per product, about four products
+            // deep; the relative rotation M M̂ᵀ adds one more, and the angle is twice its vector
+            // part: ≲ 2·(4·4 + 4)ε = 40ε ≈ 9e-15 rad, whatever the base attitude. (The previous
+            // 1e-15 assumed ~1e-16 and failed for ≈ 8% of fresh seeds at 1e-15…1.1e-15.) The
+            // grid-time rounding of t0, t1 here (~1e-15 s times a rate ≤ 1e-4·2π·0.7/s) adds
+            // < 1e-18. Allowed: 1e-14.
             let e = -(m.attitude(Time::new(t)) * q.inverse()).scaled_axis();
-            prop_assert!((e - axis * p).norm() < 1e-15, "{e} vs {}", axis * p);
+            prop_assert!((e - axis * p).norm() < 1e-14, "{e} vs {}", axis * p);
         }
     }
 }
