@@ -701,10 +701,19 @@ fn writers_refuse_what_cannot_be_written() {
         write_aem(Vec::new(), &bad, [(Time::new(0.0), m)]),
         Err(FormatError::BadText { field: "OBJECT_NAME", .. })
     ));
-    // Saturating epoch arithmetic: no panic for absurd offsets.
+    // Saturating epoch arithmetic: absurd offsets saturate at ±2⁶³ s (±2.9·10¹¹ years) instead
+    // of panicking or wrapping, so the far future stays after and the far past before `e`, and
+    // the saturated instants still format (with a whole second: the fraction is kept in [0, 1)).
     let e = Epoch::new(2000, 1, 1, 0, 0, 0.0).unwrap();
-    let _ = e.offset(Time::new(1e300)).to_string();
-    let _ = e.offset(Time::new(-1e300)).seconds_since(&e);
+    let (future, past) = (e.offset(Time::new(1e300)), e.offset(Time::new(-1e300)));
+    let limit = 2f64.powi(63);
+    assert!(future.seconds_since(&e) > 0.99 * limit && future.seconds_since(&e) <= limit, "{future}");
+    assert!(past.seconds_since(&e) < -0.99 * limit, "{past}");
+    assert!(future.seconds_since(&past) > 0.0);
+    for far in [future, past] {
+        let text = far.to_string();
+        assert!(text.contains('T') && text.ends_with(".000000000"), "{text}");
+    }
 }
 
 #[test]

@@ -148,7 +148,11 @@ proptest! {
                 // The covariance is σ²·N⁻¹: finite unless σ² itself overflows.
                 if sigma < 1e150 { psd(&s.covariance)?; }
                 prop_assert_eq!(s.measurements(), 2 * d.observations.len());
-                let _ = summarize(&s.residuals, problem.trackers(), None);
+                // One summary per tracker, each residual counted once on each axis.
+                let sums = summarize(&s.residuals, problem.trackers(), None);
+                prop_assert_eq!(sums.len(), problem.trackers());
+                prop_assert!(sums.iter().all(|a| a.x.count() == a.y.count()));
+                prop_assert_eq!(sums.iter().map(|a| a.x.count()).sum::<u64>(), s.residuals.len() as u64);
             }
             Err(EstimationError::NotConverged { .. } | EstimationError::IllConditioned { .. }) => {}
             Err(e) => model(&e, &["initial_bias", "initial_attitude"])?,
