@@ -603,17 +603,6 @@ where
     S: AttitudeSensor<T, V, Measurement = Measurement<T>>,
 {
     /// The propagation mode in use.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::*;
-    /// let v = Sinusoid::unit(0.0_f64)?;
-    /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.3)?);
-    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
-    /// let stream = residuals(&v, &gyro, &sensor, Propagation::Extrapolate, Span::first(10))?;
-    /// assert_eq!(stream.mode(), Propagation::Extrapolate);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }

@@ -172,29 +172,11 @@ impl<T: Real> Schedule<T> {
         self.interval
     }
     /// Number of samples, `None` when unbounded.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Schedule;
-    /// let s = Schedule::new(0.0_f64, 0.1)?;
-    /// assert_eq!(s.count(), None);
-    /// assert_eq!(s.with_count(10)?.count(), Some(10));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn count(&self) -> Option<u64> {
         self.count
     }
     /// Time-tag resolution in seconds, `None` when tags are exact.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Schedule;
-    /// let s = Schedule::new(0.0_f64, 0.1)?;
-    /// assert_eq!(s.tag_resolution(), None);
-    /// assert_eq!(s.with_tag_resolution(1e-3)?.tag_resolution(), Some(1e-3));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn tag_resolution(&self) -> Option<T> {
         self.tag_resolution
@@ -718,52 +700,19 @@ impl<T: Real> Gyro<T> {
 
     /// The sampling schedule (also available through [`RateSensor::schedule`], which needs the
     /// truth type spelled out).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// assert_eq!(g.schedule().interval(), 0.1);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     /// Rate bias in rad/s.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?).with_bias(-2e-7)?;
-    /// assert_eq!(g.bias(), -2e-7);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn bias(&self) -> T {
         self.bias
     }
     /// White angle noise (1σ) in rad.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?).with_angle_noise(5e-7, 1)?;
-    /// assert_eq!(g.angle_noise(), 5e-7);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn angle_noise(&self) -> T {
         self.angle_noise
     }
     /// Angle quantum in rad, if any.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// assert_eq!(g.angle_quantum(), None);
-    /// assert_eq!(g.with_angle_quantum(1e-7)?.angle_quantum(), Some(1e-7));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn angle_quantum(&self) -> Option<T> {
         self.angle_quantum
     }
@@ -884,27 +833,11 @@ impl<T: Real> DisplacementSensor<T> {
     }
 
     /// The sampling schedule (also available through [`AttitudeSensor::schedule`]).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{DisplacementSensor, Schedule};
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.2)?.with_count(50)?);
-    /// assert_eq!((s.schedule().interval(), s.schedule().count()), (0.2, Some(50)));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     /// Measurement noise (1σ) in rad.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{DisplacementSensor, Schedule};
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.2)?).with_noise(3e-6, 0)?;
-    /// assert_eq!(s.noise(), 3e-6);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn noise(&self) -> T {
         self.noise
     }

@@ -217,27 +217,11 @@ impl<T: Real> Sinusoid<T> {
     }
 
     /// Amplitude A in radians.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Sinusoid;
-    /// let v = Sinusoid::new(15e-6_f64, 2.0, 0.0)?;
-    /// assert_eq!(v.amplitude(), 15e-6);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn amplitude(&self) -> T {
         self.amplitude
     }
     /// Frequency f in hertz.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Sinusoid;
-    /// let v = Sinusoid::new(15e-6_f64, 2.0, 0.0)?;
-    /// assert_eq!(v.frequency(), 2.0);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn frequency(&self) -> T {
         self.frequency

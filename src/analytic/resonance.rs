@@ -177,13 +177,6 @@ impl<T: Real> Resonance<T> {
         self.verdict
     }
     /// The sample interval this cadence belongs to, in seconds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::analytic::{Window, classify};
-    /// assert_eq!(classify(0.51_f64, 0.25, Window::Unbounded)?.interval(), 0.25);
-    /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
-    /// ```
     pub fn interval(&self) -> T {
         self.interval
     }

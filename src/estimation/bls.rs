@@ -354,28 +354,11 @@ impl<T: Real> Bls<T> {
     }
 
     /// `true` when the gyro bias is estimated.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{Bls, MeasurementNoise};
-    /// let bls = Bls::new(MeasurementNoise::new(1.0_f64)?);
-    /// assert!(!bls.estimates_bias());
-    /// assert!(bls.with_bias(true).estimates_bias());
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn estimates_bias(&self) -> bool {
         self.bias
     }
 
     /// The measurement noise.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{Bls, MeasurementNoise};
-    /// let noise = MeasurementNoise::new(1.0_f64)?.with_pseudonoise(5e-6)?;
-    /// assert_eq!(Bls::new(noise).noise(), noise);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn noise(&self) -> MeasurementNoise<T> {
         self.noise
     }

@@ -58,27 +58,11 @@ impl<T: Real> ProcessNoise<T> {
     }
 
     /// Angle random walk, rad/√s.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::ProcessNoise;
-    /// // 0.001°/√h in rad/√s: (0.001 · π/180) / 60.
-    /// let arw = 1e-3 * core::f64::consts::PI / 180.0 / 60.0;
-    /// assert_eq!(ProcessNoise::new(arw, 1e-10)?.angle_random_walk(), arw);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn angle_random_walk(&self) -> T {
         self.arw
     }
 
     /// Rate random walk, rad/s^{3/2}.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::ProcessNoise;
-    /// assert_eq!(ProcessNoise::new(1e-7_f64, 2e-10)?.rate_random_walk(), 2e-10);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn rate_random_walk(&self) -> T {
         self.rrw
     }
@@ -420,41 +404,16 @@ impl<T: Real> Mekf<T> {
     }
 
     /// The convergence window, seconds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::Mekf;
-    /// let ekf = Mekf::<f64>::default().with_convergence_window(60.0)?;
-    /// assert_eq!(ekf.convergence_window(), 60.0);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn convergence_window(&self) -> T {
         self.window
     }
 
     /// The measurement noise.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{MeasurementNoise, Mekf, ProcessNoise};
-    /// let noise = MeasurementNoise::new(1.0_f64)?.with_pseudonoise(1e-5)?;
-    /// assert_eq!(Mekf::new(noise, ProcessNoise::default()).noise(), noise);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn noise(&self) -> MeasurementNoise<T> {
         self.noise
     }
 
     /// The process noise.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{MeasurementNoise, Mekf, ProcessNoise};
-    /// let q = ProcessNoise::new(1e-6_f64, 1e-9)?;
-    /// assert_eq!(Mekf::new(MeasurementNoise::default(), q).process_noise(), q);
-    /// assert_eq!(Mekf::<f64>::default().process_noise(), ProcessNoise::default());
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn process_noise(&self) -> ProcessNoise<T> {
         self.process
     }

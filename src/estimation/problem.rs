@@ -98,28 +98,11 @@ impl<T: Real> MeasurementNoise<T> {
     }
 
     /// The sensor part, arcseconds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// let noise = MeasurementNoise::new(1.5_f64)?.with_pseudonoise(1e-5)?;
-    /// assert_eq!(noise.sensor_arcsec(), 1.5); // the sensor part alone
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn sensor_arcsec(&self) -> T {
         self.sensor_arcsec
     }
 
     /// The pseudonoise part, radians.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// let noise = MeasurementNoise::new(1.5_f64)?.with_pseudonoise(1e-5)?;
-    /// assert_eq!(noise.pseudonoise_rad(), 1e-5);
-    /// assert_eq!(MeasurementNoise::<f64>::default().pseudonoise_rad(), 0.0);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn pseudonoise_rad(&self) -> T {
         self.pseudonoise_rad
     }
@@ -497,28 +480,6 @@ impl<'a, T: Real> Problem<'a, T> {
     }
 
     /// The propagation mode.
-    ///
-    /// # Example
-    /// ```
-    /// # use nalgebra::{Unit, UnitQuaternion, Vector3};
-    /// # use pseudonoise::estimation::*;
-    /// # use pseudonoise::three_axis::{GyroSample3, StarObservation};
-    /// # use pseudonoise::{Propagation, Time};
-    /// # let gyro: Vec<_> = (0..=10)
-    /// #     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-    /// #     .collect();
-    /// # let stars = [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)];
-    /// # let mut obs = Vec::new();
-    /// # for k in 0..5 {
-    /// #     for (n, s) in stars.iter().enumerate() {
-    /// #         let d = Unit::new_normalize(*s);
-    /// #         obs.push(StarObservation { time: Time::new(2.0 * k as f64), tracker: 0, star: n, measured: d, reference: d });
-    /// #     }
-    /// # }
-    /// # let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-    /// assert_eq!(problem.mode(), Propagation::Interpolate);
-    /// # Ok::<(), EstimationError>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }

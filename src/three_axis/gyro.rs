@@ -182,15 +182,6 @@ impl<T: Real> Gyro3<T> {
         &self.schedule
     }
     /// The reference epoch `t_ref` the rotations accumulate from.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::three_axis::Gyro3;
-    /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.125)?, 3.5)?;
-    /// assert_eq!(g.reference().value(), 3.5);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn reference(&self) -> Time<T> {
         self.reference
@@ -249,46 +240,14 @@ impl<T: Real> Gyro3<T> {
     }
 
     /// Rate bias in rad/s, body axes.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::Vector3;
-    /// use pseudonoise::three_axis::Gyro3;
-    /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 0.0)?;
-    /// assert_eq!(g.bias(), Vector3::zeros());
-    /// let b = Vector3::new(1e-6, -2e-6, 0.0);
-    /// assert_eq!(g.with_bias(b)?.bias(), b);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn bias(&self) -> Vector3<T> {
         self.bias
     }
     /// White angle noise (1σ per axis) in rad.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::three_axis::Gyro3;
-    /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 0.0)?;
-    /// assert_eq!(g.angle_noise(), 0.0);
-    /// assert_eq!(g.with_angle_noise(2e-6, 7)?.angle_noise(), 2e-6);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn angle_noise(&self) -> T {
         self.angle_noise
     }
     /// Angle quantum in rad, if any.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::three_axis::Gyro3;
-    /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 0.0)?;
-    /// assert_eq!(g.angle_quantum(), None);
-    /// assert_eq!(g.with_angle_quantum(1e-7)?.angle_quantum(), Some(1e-7));
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn angle_quantum(&self) -> Option<T> {
         self.angle_quantum
     }

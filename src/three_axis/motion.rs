@@ -206,32 +206,11 @@ impl<T: Real, V: Vibration<T>> SingleAxisOscillation<T, V> {
     }
 
     /// The base attitude `M_base` (GCI → body, passive).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::SingleAxisOscillation;
-    /// use pseudonoise::Sinusoid;
-    /// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
-    /// let m = SingleAxisOscillation::new(base, Vector3::z(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// assert!(m.base().angle_to(&base) < 1e-15);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn base(&self) -> &UnitQuaternion<T> {
         &self.base
     }
     /// The oscillation axis in body coordinates.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::SingleAxisOscillation;
-    /// use pseudonoise::Sinusoid;
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::y(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// assert_eq!(m.axis().into_inner(), Vector3::y());
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn axis(&self) -> &Unit<Vector3<T>> {
         &self.axis

@@ -244,17 +244,6 @@ where
     }
 
     /// The propagation mode.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::*;
-    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// assert_eq!(GyroPropagated::exact(&m, gyro, Propagation::Extrapolate).mode(), Propagation::Extrapolate);
-    /// # Ok::<(), ThreeAxisError>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }

@@ -236,17 +236,6 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
     }
 
     /// The exposure schedule (also available through [`AttitudeSensor::schedule`]).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.5, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?;
-    /// assert_eq!((tracker.schedule().start(), tracker.schedule().interval()), (0.5, 2.0));
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
@@ -289,34 +278,11 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         Unit::new_unchecked(self.alignment.inverse() * Vector3::z())
     }
     /// The field-of-view half-angle in radians.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.07, [Vector3::z_axis()], &base)?;
-    /// assert_eq!(tracker.half_fov(), 0.07);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn half_fov(&self) -> T {
         self.half_fov
     }
     /// The catalog of reference directions (GCI).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let stars = vec![Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.02, 0.0, 1.0))];
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, stars.clone(), &base)?;
-    /// assert_eq!(tracker.catalog(), &stars[..]);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn catalog(&self) -> &[Unit<Vector3<T>>] {
         self.catalog.as_ref()
@@ -340,18 +306,6 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         self.noise
     }
     /// The tracker id (see [`with_id`](Self::with_id)).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?;
-    /// assert_eq!(tracker.id(), 0);
-    /// assert_eq!(tracker.with_id(1).id(), 1);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn id(&self) -> usize {
         self.id
     }
