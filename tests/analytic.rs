@@ -536,7 +536,12 @@ fn phase_law_arguments_and_exact_spans() {
         }
         let (m1, m2) = (m1 / (2.0 * f64::from(n)), m2 / (2.0 * f64::from(n)));
         assert!((a.mean - m1).abs() < 1e-8, "{mode:?}: mean {} vs {m1}", a.mean);
-        assert!((a.std * a.std - (m2 - m1 * m1)).abs() < 1e-8, "{mode:?}: std {} vs {}", a.std, (m2 - m1 * m1).sqrt());
+        assert!(
+            (a.std * a.std - (m2 - m1 * m1)).abs() < 1e-8,
+            "{mode:?}: std {} vs {}",
+            a.std,
+            (m2 - m1 * m1).sqrt()
+        );
     }
 }
 

@@ -139,7 +139,13 @@ fn quadrature_variance(c: f64, lo: f64, panels: u32) -> f64 {
     let h = 1.0 / f64::from(panels);
     let (mut sum, mut comp) = (0.0_f64, 0.0_f64);
     for i in 0..=panels {
-        let w = if i == 0 || i == panels { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let w = if i == 0 || i == panels {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         let x = w * g2(lo + f64::from(i) * h);
         let t = sum + x;
         comp += if sum.abs() >= x.abs() { (sum - t) + x } else { (x - t) + sum };

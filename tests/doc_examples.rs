@@ -311,6 +311,7 @@ fn the_rules_on_examples() {
         check(&src(echo_literal, "pub fn amplitude(&self) -> T {"), "amplitude"),
         Some("getter example only echoes its input")
     );
-    let derived = "/// ```\n/// let v = Sinusoid::new(1.0_f64, 4.0, 0.0)?;\n/// assert_eq!(v.period(), 0.25);\n/// ```";
+    let derived =
+        "/// ```\n/// let v = Sinusoid::new(1.0_f64, 4.0, 0.0)?;\n/// assert_eq!(v.period(), 0.25);\n/// ```";
     assert_eq!(check(&src(derived, "pub fn period(&self) -> T {"), "period"), None);
 }

@@ -68,7 +68,8 @@ fn normal_cdf(x: f64) -> f64 {
                 + t * (0.096_784_18
                     + t * (-0.186_288_06
                         + t * (0.278_868_07
-                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
     let erfc = t * poly.exp();
     if x >= 0.0 { 1.0 - 0.5 * erfc } else { 0.5 * erfc }
 }
@@ -128,10 +129,16 @@ fn seeded_noise_is_standard_normal() {
 
     // The tracker of `tracker_noise_is_stable`: a star on the boresight, 10″ of noise per angle.
     let base = UnitQuaternion::identity();
-    let t = StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)
-        .unwrap()
-        .with_noise_arcsec(10.0, 7)
-        .unwrap();
+    let t = StarTracker::new(
+        Schedule::new(0.0, 1.0).unwrap(),
+        Matrix3::identity(),
+        0.1,
+        [Vector3::z_axis()],
+        &base,
+    )
+    .unwrap()
+    .with_noise_arcsec(10.0, 7)
+    .unwrap();
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for j in 0..20_000 {
         let e = Exposure { index: j, time: Time::new(j as f64), attitude: base };
