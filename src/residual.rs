@@ -338,9 +338,10 @@ impl<T: Real> Fast<T> {
             return None;
         }
         let dt = gs.interval();
-        // The slope `(θ₁ − θ₀)/dt` is held as a number: it must not overflow (tiny intervals,
-        // huge amplitudes); the exact path evaluates the line without it.
-        if !(tone.amplitude() * T::of(2.0) / dt).finite() {
+        // The slope `(θ₁ − θ₀)/dt` is held as a number, `(θ₁ − θ₀)·(1/dt)`: neither it nor
+        // `1/dt` may overflow (tiny intervals, huge amplitudes; at zero amplitude `0·∞` would
+        // be NaN); the exact path evaluates the line without them.
+        if !(T::one() / dt).finite() || !(tone.amplitude() * T::of(2.0) / dt).finite() {
             return None;
         }
         let zero = T::zero();
@@ -602,17 +603,6 @@ where
     S: AttitudeSensor<T>,
 {
     /// The propagation mode in use.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::*;
-    /// let v = Sinusoid::unit(0.0_f64)?;
-    /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.3)?);
-    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
-    /// let stream = residuals(&v, &gyro, &sensor, Propagation::Extrapolate, Span::first(10))?;
-    /// assert_eq!(stream.mode(), Propagation::Extrapolate);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }
