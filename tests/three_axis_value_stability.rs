@@ -155,7 +155,7 @@ fn seeded_noise_is_standard_normal() {
     let g = Gyro3::ideal(Schedule::new(0.0, 1.0).unwrap(), 0.0).unwrap().with_angle_noise(1e-5, 7).unwrap();
     let mut axes = [Vec::new(), Vec::new(), Vec::new()];
     for k in 0..20_000 {
-        let v = -g.sample(&m, k).rotation.scaled_axis() / 1e-5;
+        let v = -g.relative_sample(&m, k).rotation.scaled_axis() / 1e-5;
         for (axis, draws) in axes.iter_mut().enumerate() {
             draws.push(v[axis]);
         }
