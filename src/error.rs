@@ -1,6 +1,7 @@
 //! Errors of the 1-D model: bad parameters, impossible spans, missing gyro data.
 
 use crate::propagation::Propagation;
+use crate::real::compact;
 
 /// What can go wrong when building a model or asking it for residuals.
 ///
@@ -29,7 +30,7 @@ use crate::propagation::Propagation;
 #[non_exhaustive]
 pub enum Error {
     /// A parameter was NaN or infinite.
-    #[error("`{parameter}` must be finite, got {value}")]
+    #[error("`{parameter}` must be finite, got {}", compact(.value))]
     NonFinite {
         /// The parameter's name.
         parameter: &'static str,
@@ -37,7 +38,7 @@ pub enum Error {
         value: f64,
     },
     /// A parameter that must be strictly positive was zero or negative.
-    #[error("`{parameter}` must be positive, got {value}")]
+    #[error("`{parameter}` must be positive, got {}", compact(.value))]
     NonPositive {
         /// The parameter's name.
         parameter: &'static str,
@@ -45,7 +46,7 @@ pub enum Error {
         value: f64,
     },
     /// A parameter that must not be negative was negative.
-    #[error("`{parameter}` must not be negative, got {value}")]
+    #[error("`{parameter}` must not be negative, got {}", compact(.value))]
     Negative {
         /// The parameter's name.
         parameter: &'static str,
@@ -54,7 +55,7 @@ pub enum Error {
     },
     /// A sample or time-tag resolution coarser than the sample interval: consecutive samples could
     /// share a time tag, and no rate could be computed from them.
-    #[error("time-tag resolution {resolution} s exceeds the sample interval {interval} s")]
+    #[error("time-tag resolution {} s exceeds the sample interval {} s", compact(.resolution), compact(.interval))]
     ResolutionTooCoarse {
         /// The clock resolution in seconds.
         resolution: f64,
@@ -65,7 +66,7 @@ pub enum Error {
     #[error("the span contains no measurement")]
     EmptySpan,
     /// A time window whose end is not after its start.
-    #[error("span end {end} s is not after its start {start} s")]
+    #[error("span end {} s is not after its start {} s", compact(.end), compact(.start))]
     InvertedSpan {
         /// Start of the window in seconds.
         start: f64,
@@ -81,7 +82,7 @@ pub enum Error {
         count: u64,
     },
     /// The gyro schedule does not cover a measurement with the samples its propagation needs.
-    #[error("{mode:?} needs gyro samples around t = {time} s that the gyro schedule does not have")]
+    #[error("{mode:?} needs gyro samples around t = {} s that the gyro schedule does not have", compact(.time))]
     InsufficientGyroData {
         /// The propagation mode that needed them.
         mode: Propagation,
@@ -90,7 +91,12 @@ pub enum Error {
     },
     /// A finite parameter whose value lies outside the range the model can represent (e.g. a
     /// frequency whose period `1/f` overflows): the bounds are the representable limits.
-    #[error("`{parameter}` = {value} is outside the representable range [{min}, {max}]")]
+    #[error(
+        "`{parameter}` = {} is outside the representable range [{}, {}]",
+        compact(.value),
+        compact(.min),
+        compact(.max)
+    )]
     OutOfRange {
         /// The parameter's name.
         parameter: &'static str,
@@ -108,12 +114,29 @@ pub enum Error {
     /// interval: compensated times are exact to about `ε²·|t|`, and this is refused once that
     /// exceeds `2⁻²⁰` times the interval (far enough out, two gyro samples would share a time).
     #[error(
-        "sample {index} at t = {time} s is too far out for this float type to resolve the gyro interval of {interval} s"
+        "sample {index} at t = {} s is too far out for this float type to resolve the gyro interval of {} s",
+        compact(.time),
+        compact(.interval)
     )]
     Unresolvable {
         /// Index of the offending sample (gyro or sensor).
         index: i64,
         /// Its time tag in seconds.
+        time: f64,
+        /// The gyro interval in seconds.
+        interval: f64,
+    },
+    /// A measurement beyond the reach of an unbounded gyro schedule: the gyro samples around it
+    /// would need an index beyond the `i64` range or a time beyond the float range (e.g. a
+    /// `1e-300` s interval holds only `2⁶³` samples, about `9e-282` s, before its indices run
+    /// out).
+    #[error(
+        "t = {} s is out of reach of the gyro schedule with interval {} s: the samples around it would need an index beyond the i64 range or a time beyond the float range",
+        compact(.time),
+        compact(.interval)
+    )]
+    OutOfReach {
+        /// Time tag of the first measurement that cannot be reached, in seconds.
         time: f64,
         /// The gyro interval in seconds.
         interval: f64,

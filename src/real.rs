@@ -110,6 +110,77 @@ pub trait Real: RealField + Copy + FromPrimitive + ToPrimitive {
         let half = (bits + 1) / 2;
         Self::of(f64::from_bits(((half + 1023) as u64) << 52) + 1.0)
     }
+
+    /// The largest finite value of the type: `f64::MAX` and `f32::MAX` exactly.
+    ///
+    /// A [`RealField`] need not have a maximum (`RealField::max_value` may be `None`, e.g. for
+    /// an arbitrary-precision type); such a type gets `f64::MAX` converted to it, a large finite
+    /// value that the crate's range checks (periods, cadences, weights) then use as their limit.
+    /// This never panics.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::Real;
+    /// assert_eq!(f64::max_finite(), f64::MAX);
+    /// assert_eq!(f32::max_finite(), f32::MAX);
+    /// assert!((f64::max_finite() * 2.0).is_infinite()); // nothing finite lies above it
+    /// ```
+    #[inline]
+    fn max_finite() -> Self {
+        Self::max_value().unwrap_or_else(|| Self::of(f64::MAX))
+    }
 }
 
 impl<T: RealField + Copy + FromPrimitive + ToPrimitive> Real for T {}
+
+/// Prints an `f64` compactly for error messages: the shortest decimal that reads back as the
+/// same value, positional for `1e-4 ≤ |x| < 1e15` (and 0, ±∞, NaN), in scientific notation
+/// otherwise (`1e-300`, `1.7976931348623157e308`), never a 300-digit expansion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Compact(pub(crate) f64);
+
+impl core::fmt::Display for Compact {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let x = self.0;
+        let a = x.abs();
+        // Both forms are Rust's shortest round-trip representations.
+        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) { write!(f, "{x}") } else { write!(f, "{x:e}") }
+    }
+}
+
+/// [`Compact`] of a field borrowed by a `thiserror` message.
+#[inline]
+pub(crate) fn compact(x: &f64) -> Compact {
+    Compact(*x)
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+    use alloc::string::ToString;
+
+    /// Each expected string is the value's shortest round-trip decimal written out by hand, in
+    /// the form the rule picks (positional in [1e-4, 1e15), scientific outside).
+    #[test]
+    fn compact_printing() {
+        let cases: [(f64, &str); 14] = [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1.0, "1"),
+            (-0.1, "-0.1"),
+            (1e-4, "0.0001"),
+            (9.99e-5, "9.99e-5"),
+            (123456.789, "123456.789"),
+            (999_999_999_999_999.0, "999999999999999"),
+            (1e15, "1e15"),
+            (1e-300, "1e-300"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (5e-324, "5e-324"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ];
+        for (x, text) in cases {
+            assert_eq!(Compact(x).to_string(), text, "{x:?}");
+        }
+    }
+}

@@ -67,10 +67,15 @@ impl<T: Real> Span<T> {
                 if count == 0 {
                     return Err(Error::EmptySpan);
                 }
-                let last = i64::try_from(count - 1)
-                    .ok()
-                    .and_then(|c| first.checked_add(c))
-                    .ok_or(Error::OutsideSchedule { index: i64::MAX, count })?;
+                // A last index beyond i64 is not a schedule's size problem: the span is too long.
+                let last = i64::try_from(count - 1).ok().and_then(|c| first.checked_add(c)).ok_or(
+                    Error::OutOfRange {
+                        parameter: "count",
+                        value: count as f64,
+                        min: 1.0,
+                        max: (i128::from(i64::MAX) - i128::from(first) + 1) as f64,
+                    },
+                )?;
                 (first, last)
             }
             Span::Window { start, end } => {
@@ -508,7 +513,9 @@ impl<T: Real> Fast<T> {
 /// `2·10²⁵` s in `f64`); [`Error::InsufficientGyroData`] when
 /// a bounded gyro schedule lacks the samples a measurement needs (for extrapolation: two samples
 /// at or before the first measurement; for interpolation: one at or before the first and one at or
-/// after the last).
+/// after the last); [`Error::OutOfReach`] when an unbounded gyro schedule cannot place samples
+/// around a measurement (their index would exceed `i64` or their time the float range);
+/// [`Error::OutOfRange`] naming `count` for a [`Span::Indices`] whose last index exceeds `i64`.
 ///
 /// # Example
 /// ```
@@ -555,7 +562,7 @@ where
                 Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
             };
         if !reached && gs.count().is_none() {
-            return Err(Error::InsufficientGyroData { mode, time: t.value().as_f64() });
+            return Err(Error::OutOfReach { time: t.value().as_f64(), interval: gs.interval().as_f64() });
         }
     }
     // The compensated time tags must resolve the gyro interval: a `Time` carries about

@@ -23,6 +23,10 @@ use crate::real::Real;
 /// Conventions (see `docs/conventions.md`): the standard deviation is about the mean with `n − 1`
 /// in the denominator; the RMS is about zero, `√(Σx²/n)`.
 ///
+/// Non-finite samples (NaN, ±∞, e.g. from a user [`Vibration`](crate::Vibration) that returns
+/// NaN) are counted ([`Summary::non_finite`]) and make every statistic NaN, so that they cannot
+/// pass unnoticed.
+///
 /// # Example
 /// ```
 /// use pseudonoise::Summary;
@@ -37,6 +41,9 @@ use crate::real::Real;
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
 pub struct Summary<T> {
     count: u64,
+    /// How many of the `count` values were NaN or infinite.
+    #[cfg_attr(feature = "serde", serde(default))]
+    non_finite: u64,
     mean: T,
     mean_c: T,
     m2: T,
@@ -86,6 +93,8 @@ fn block_len<T: Real>() -> u32 {
 struct Block<T> {
     /// Number of values (0 for an empty block).
     n: u32,
+    /// How many of them are NaN or infinite.
+    bad: u32,
     /// The first value, `x₀`.
     shift: T,
     /// `Σ (x − x₀)`.
@@ -100,7 +109,7 @@ impl<T: Real> Block<T> {
     /// A block holding `x` alone.
     #[inline]
     fn start(x: T) -> Self {
-        Self { n: 1, shift: x, s1: T::zero(), s2: T::zero(), min: x, max: x }
+        Self { n: 1, bad: u32::from(!x.finite()), shift: x, s1: T::zero(), s2: T::zero(), min: x, max: x }
     }
 
     /// Adds a value to a non-empty block.
@@ -116,6 +125,8 @@ impl<T: Real> Block<T> {
             self.max = x;
         }
         self.n += 1;
+        // Branch-free: a compare and an add, independent of the sums' dependency chains.
+        self.bad += u32::from(!x.finite());
     }
 }
 
@@ -149,6 +160,7 @@ impl<T: Real> Summary<T> {
     pub fn new() -> Self {
         Self {
             count: 0,
+            non_finite: 0,
             mean: T::zero(),
             mean_c: T::zero(),
             m2: T::zero(),
@@ -183,6 +195,8 @@ impl<T: Real> Summary<T> {
             }
         }
         self.count += 1;
+        // Branch-free: a compare and an add beside the update's floating-point work.
+        self.non_finite += u64::from(!x.finite());
         let n = T::of(self.count as f64);
         let mean = self.mean + self.mean_c;
         let delta = x - mean;
@@ -226,6 +240,7 @@ impl<T: Real> Summary<T> {
         if b.n == 0 {
             return self;
         }
+        self.non_finite += u64::from(b.bad);
         let nb = T::of(f64::from(b.n));
         // The block's mean minus its shift, and its sum of squared deviations from its mean.
         let offset = b.s1 / nb;
@@ -291,6 +306,7 @@ impl<T: Real> Summary<T> {
         let m2 = (self.m2 + self.m2_c) + (other.m2 + other.m2_c) + delta * delta * na * nb / n;
         let mean = ma + delta * nb / n;
         self.count += other.count;
+        self.non_finite += other.non_finite;
         self.mean = mean;
         self.mean_c = T::zero();
         self.m2 = m2;
@@ -316,7 +332,37 @@ impl<T: Real> Summary<T> {
         self.count
     }
 
-    /// Mean, `None` when empty.
+    /// How many of the samples were NaN or infinite (0 for finite data).
+    ///
+    /// A non-finite sample makes every statistic of the summary NaN ([`mean`](Self::mean),
+    /// [`variance`](Self::variance), [`std`](Self::std), [`rms`](Self::rms), [`min`](Self::min),
+    /// [`max`](Self::max), [`statistics`](Self::statistics)): none of them describes the data
+    /// then, and this count says why. It is kept by [`push`](Self::push), the block path and
+    /// [`merge`](Self::merge) alike, at the cost of one compare and one integer add per value.
+    /// (A statistic can also overflow to ±∞ or NaN from finite samples beyond about `√MAX`;
+    /// this count is 0 then.)
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::Summary;
+    /// let s: Summary<f64> = [1.0, f64::NAN, 3.0, f64::INFINITY].into_iter().collect();
+    /// assert_eq!((s.count(), s.non_finite()), (4, 2));
+    /// assert!(s.mean().is_some_and(f64::is_nan) && s.std().is_some_and(f64::is_nan));
+    /// let clean: Summary<f64> = [1.0, 3.0].into_iter().collect();
+    /// assert_eq!((clean.non_finite(), clean.mean()), (0, Some(2.0)));
+    /// ```
+    #[inline]
+    pub fn non_finite(&self) -> u64 {
+        self.non_finite
+    }
+
+    /// `NaN` once a non-finite sample was pushed, `x` otherwise.
+    #[inline]
+    fn reported(&self, x: T) -> T {
+        if self.non_finite > 0 { T::zero() / T::zero() } else { x }
+    }
+
+    /// Mean, `None` when empty (NaN after a non-finite sample: see [`non_finite`](Self::non_finite)).
     ///
     /// # Example
     /// ```
@@ -327,7 +373,7 @@ impl<T: Real> Summary<T> {
     /// assert_eq!(Summary::<f64>::new().mean(), None);
     /// ```
     pub fn mean(&self) -> Option<T> {
-        (self.count > 0).then(|| self.mean + self.mean_c)
+        (self.count > 0).then(|| self.reported(self.mean + self.mean_c))
     }
 
     /// Sum of squared deviations from the mean.
@@ -338,7 +384,8 @@ impl<T: Real> Summary<T> {
         if m2 < T::zero() { T::zero() } else { m2 }
     }
 
-    /// Variance about the mean with `n − 1`, `None` with fewer than two samples.
+    /// Variance about the mean with `n − 1`, `None` with fewer than two samples (NaN after a
+    /// non-finite sample).
     ///
     /// # Example
     /// ```
@@ -349,10 +396,11 @@ impl<T: Real> Summary<T> {
     /// assert_eq!([1.0_f64].into_iter().collect::<Summary<f64>>().variance(), None);
     /// ```
     pub fn variance(&self) -> Option<T> {
-        (self.count > 1).then(|| self.m2() / T::of((self.count - 1) as f64))
+        (self.count > 1).then(|| self.reported(self.m2() / T::of((self.count - 1) as f64)))
     }
 
-    /// Standard deviation about the mean with `n − 1`, `None` with fewer than two samples.
+    /// Standard deviation about the mean with `n − 1`, `None` with fewer than two samples (NaN
+    /// after a non-finite sample).
     ///
     /// # Example
     /// ```
@@ -367,7 +415,7 @@ impl<T: Real> Summary<T> {
         self.variance().map(|v| v.sqrt())
     }
 
-    /// Root mean square about zero, `None` when empty.
+    /// Root mean square about zero, `None` when empty (NaN after a non-finite sample).
     ///
     /// # Example
     /// ```
@@ -384,7 +432,7 @@ impl<T: Real> Summary<T> {
         })
     }
 
-    /// Smallest sample, `None` when empty.
+    /// Smallest sample, `None` when empty (NaN after a non-finite sample).
     ///
     /// # Example
     /// ```
@@ -394,10 +442,10 @@ impl<T: Real> Summary<T> {
     /// assert_eq!(Summary::<f64>::new().min(), None);
     /// ```
     pub fn min(&self) -> Option<T> {
-        (self.count > 0).then_some(self.min)
+        (self.count > 0).then(|| self.reported(self.min))
     }
 
-    /// Largest sample, `None` when empty.
+    /// Largest sample, `None` when empty (NaN after a non-finite sample).
     ///
     /// # Example
     /// ```
@@ -407,7 +455,7 @@ impl<T: Real> Summary<T> {
     /// assert_eq!(Summary::<f64>::new().max(), None);
     /// ```
     pub fn max(&self) -> Option<T> {
-        (self.count > 0).then_some(self.max)
+        (self.count > 0).then(|| self.reported(self.max))
     }
 
     /// All statistics at once, `None` when empty (the std of a single sample is reported as 0).
@@ -427,8 +475,8 @@ impl<T: Real> Summary<T> {
             mean: self.mean()?,
             std: self.std().unwrap_or_else(T::zero),
             rms: self.rms()?,
-            min: self.min,
-            max: self.max,
+            min: self.min()?,
+            max: self.max()?,
         })
     }
 }
@@ -436,8 +484,15 @@ impl<T: Real> Summary<T> {
 /// By the block path (see [`Summary`]), driving the iterator with `fold`.
 impl<T: Real> Extend<T> for Summary<T> {
     fn extend<I: IntoIterator<Item = T>>(&mut self, iter: I) {
-        let empty =
-            Block { n: 0, shift: T::zero(), s1: T::zero(), s2: T::zero(), min: T::zero(), max: T::zero() };
+        let empty = Block {
+            n: 0,
+            bad: 0,
+            shift: T::zero(),
+            s1: T::zero(),
+            s2: T::zero(),
+            min: T::zero(),
+            max: T::zero(),
+        };
         let len = block_len::<T>();
         // Only the block is the fold's state (it stays in registers); the summary is touched once
         // per block.

@@ -22,7 +22,25 @@ use crate::real::Real;
 /// assert_eq!(t.value(), 0.25 + 0.1 * 1e9);
 /// assert!(t.lo() != 0.0);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+///
+/// # Order
+/// Times compare by value (`PartialOrd`): lexicographically by `(hi, lo)`, which for the
+/// normalized pairs every constructor produces (`hi` is the float nearest `hi + lo`) is exactly
+/// the order of the sums, down to the trailing part. The order is total on every time that is
+/// not NaN (±∞ included: schedule tags beyond the float range saturate there); only a time built
+/// from NaN by [`Time::new`] is unordered (`partial_cmp` gives `None`, every comparison `false`).
+///
+/// ```
+/// use pseudonoise::Time;
+/// let a = Time::new(1.0_f64);
+/// let b = a.offset(1e-20); // later by less than any f64 step near 1
+/// assert!(a < b && b > a && a.value() == b.value());
+/// assert!(Time::new(f64::NEG_INFINITY) < a && a < Time::new(f64::INFINITY));
+/// let nan = Time::new(f64::NAN);
+/// assert_eq!(nan.partial_cmp(&a), None);
+/// assert!(!(nan < a) && !(nan >= a));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TimeRepr<T>"))]
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]

@@ -61,6 +61,9 @@ pub trait Vibration<T: Real> {
 
     /// The sinusoidal components when the vibration is a finite sum of them, `None` otherwise.
     ///
+    /// The list should not be empty (a vibration without motion has no tone to describe it):
+    /// the analytic layer refuses `Some(&[])` with [`Error::NoTones`] rather than guess.
+    ///
     /// # Example
     /// ```
     /// use pseudonoise::{MultiTone, Sinusoid, Vibration};
@@ -159,9 +162,7 @@ impl<T: Real> Sinusoid<T> {
         let amplitude = error::non_negative("amplitude", amplitude)?;
         let frequency = error::positive("frequency_hz", frequency_hz)?;
         // The period 1/f and the angular frequency 2πf must be representable too.
-        let (min, max) = (T::one() / T::max_value().expect("a float type has a maximum"), {
-            T::max_value().expect("a float type has a maximum") / T::two_pi()
-        });
+        let (min, max) = (T::one() / T::max_finite(), T::max_finite() / T::two_pi());
         if !(frequency >= min && frequency <= max) {
             return Err(Error::OutOfRange {
                 parameter: "frequency_hz",
@@ -316,7 +317,10 @@ impl<T: Real> Sinusoid<T> {
     }
 
     /// The cadence of a sampler with interval `interval` seconds against this tone: interval
-    /// divided by the vibration period (the paper's Figure 5 abscissa).
+    /// divided by the vibration period (the paper's Figure 5 abscissa), `interval · f`.
+    ///
+    /// It accepts exactly the intervals the free [`cadence`] accepts (finite and positive), so
+    /// `tone.cadence(dt)` and `cadence(dt, tone.period())` succeed or fail together.
     ///
     /// A product beyond the float range saturates at the largest float: the exact product of two
     /// floats that large is a whole number, and so is every float that large, so the cadence keeps
@@ -324,19 +328,33 @@ impl<T: Real> Sinusoid<T> {
     /// product that underflows to 0 saturates at `1/MAX` (where every statistic is 0 anyway,
     /// pseudonoise vanishing as `c²`), so a positive interval always has a positive cadence.
     ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `interval`.
+    ///
     /// # Example
     /// ```
-    /// use pseudonoise::Sinusoid;
+    /// use pseudonoise::{Error, Sinusoid};
     /// // A 2 Hz vibration and a 10 Hz gyro: one gyro interval is a fifth of a period.
     /// let v = Sinusoid::new(1e-5_f64, 2.0, 0.0)?;
-    /// assert!((v.cadence(0.1) - 0.2).abs() < 1e-15);
-    /// assert_eq!(v.cadence(v.period()), 1.0);
-    /// # Ok::<(), pseudonoise::Error>(())
+    /// assert!((v.cadence(0.1)? - 0.2).abs() < 1e-15);
+    /// assert_eq!(v.cadence(v.period())?, 1.0);
+    /// // A negative interval is refused, as by the free `cadence`.
+    /// assert_eq!(v.cadence(-0.256), Err(Error::NonPositive { parameter: "interval", value: -0.256 }));
+    /// assert_eq!(pseudonoise::cadence(-0.256, v.period()), v.cadence(-0.256));
+    /// # Ok::<(), Error>(())
     /// ```
     #[inline]
-    pub fn cadence(&self, interval: T) -> T {
+    pub fn cadence(&self, interval: T) -> Result<T, Error> {
+        let interval = error::positive("interval", interval)?;
+        Ok(self.cadence_unchecked(interval))
+    }
+
+    /// [`Sinusoid::cadence`] without the check: for an interval known to be finite and positive
+    /// (a schedule's), or 0 (cadence 0).
+    #[inline]
+    pub(crate) fn cadence_unchecked(&self, interval: T) -> T {
         let c = interval * self.frequency;
-        let max = T::max_value().expect("a float type has a maximum");
+        let max = T::max_finite();
         if !c.finite() && interval.finite() {
             max
         } else if c == T::zero() && interval > T::zero() {

@@ -4,6 +4,7 @@
 //! `c = gyro interval / vibration period` (see `docs/conventions.md`); `Δ = 2πc` is the vibration
 //! phase advance between two gyro samples.
 
+use super::error::AnalyticError;
 use crate::error::{self, Error};
 use crate::propagation::Propagation;
 use crate::real::Real;
@@ -25,7 +26,7 @@ use crate::real::Real;
 /// let exact = 5.0 / 6.0 - 8.0 / (PI * PI);
 /// assert!((at / exact - 1.0).abs() < 1e-13); // the subtraction above loses about 1.5 digits
 /// assert!((above / at - 1.0).abs() < 1e-10);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 pub const SERIES_SWITCH: f64 = 0.25;
 
@@ -162,7 +163,8 @@ pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
 /// statistics) and the long-run std at a near resonance.
 ///
 /// # Errors
-/// [`Error::NonFinite`] / [`Error::NonPositive`] naming `cadence`.
+/// [`Error::NonFinite`] / [`Error::NonPositive`] naming `cadence` (wrapped in
+/// [`AnalyticError::Model`], as every model error of this module).
 ///
 /// # Example
 /// ```
@@ -175,9 +177,9 @@ pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
 /// let d = 2.0 * std::f64::consts::PI * c;
 /// let s = analytic::incommensurate_std(c, Propagation::Interpolate)?;
 /// assert!((s / (d * d / 240f64.sqrt()) - 1.0).abs() < 1e-4);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     Ok(std_unchecked(c, mode))
 }
@@ -202,9 +204,9 @@ pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, E
 /// // It is the square of the std.
 /// let s = incommensurate_std(0.37_f64, mode)?;
 /// assert!((incommensurate_variance(0.37_f64, mode)? - s * s).abs() < 1e-15);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     if c <= T::of(SERIES_SWITCH) {
         let delta = c * T::two_pi();
@@ -237,9 +239,9 @@ pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result
 /// // Halving the gyro interval divides the pseudonoise by about four.
 /// let quarter = high_cadence_asymptote(0.005_f64, mode)? / high_cadence_asymptote(0.01_f64, mode)?;
 /// assert!((quarter - 0.25).abs() < 1e-15);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     let delta = c * T::two_pi();
     let k = T::of(match mode {
@@ -249,13 +251,14 @@ pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<
     let s = (delta * k.sqrt()) * delta;
     if !s.finite() {
         // Δ²√k beyond the float range: c above √(MAX/√k)/2π.
-        let max = T::max_value().expect("a float type has a maximum").sqrt() / k.sqrt().sqrt() / T::two_pi();
+        let max = T::max_finite().sqrt() / k.sqrt().sqrt() / T::two_pi();
         return Err(Error::OutOfRange {
             parameter: "cadence",
             value: c.as_f64(),
             min: 0.0,
             max: max.as_f64(),
-        });
+        }
+        .into());
     }
     Ok(s)
 }
@@ -281,9 +284,9 @@ pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<
 /// assert!((e - (8.0_f64 / 3.0).sqrt()).abs() < 1e-15);
 /// // The full closed form differs by its 1/Δ² term, 4/Δ² ≈ 1e-7 in variance here.
 /// assert!((incommensurate_std(1000.5_f64, Propagation::Interpolate)? - i).abs() < 1e-6);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn low_cadence_limit<T: Real>(cadence: T, mode: Propagation) -> Result<T, Error> {
+pub fn low_cadence_limit<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     let (theta, _) = reduced_angle(c);
     let (_, cos, _) = trig(theta);
@@ -362,16 +365,16 @@ pub(crate) fn h_scaled<T: Real>(u: T, delta: T) -> (T, T) {
 /// // Gyro samples at phases 0 and π/2 (c = 1/4), measurement half-way: sin(π/4) − 1/2.
 /// let p = pseudonoise(0.0_f64, 0.5, 0.25)?;
 /// assert!((p - (std::f64::consts::FRAC_1_SQRT_2 - 0.5)).abs() < 1e-15);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Error> {
+pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, AnalyticError> {
     let phi0 = error::finite("phase_older", phase_older)?;
     let u = error::finite("u", u)?;
     if !(u >= T::zero() && u <= T::of(2.0)) {
-        return Err(Error::OutOfRange { parameter: "u", value: u.as_f64(), min: 0.0, max: 2.0 });
+        return Err(Error::OutOfRange { parameter: "u", value: u.as_f64(), min: 0.0, max: 2.0 }.into());
     }
     let c = error::positive("cadence", cadence)?;
-    let max = T::max_value().expect("a float type has a maximum") * T::of(0.5);
+    let max = T::max_finite() * T::of(0.5);
     if c > max {
         // u·c must stay representable for u ≤ 2.
         return Err(Error::OutOfRange {
@@ -379,7 +382,8 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Error
             value: c.as_f64(),
             min: 0.0,
             max: max.as_f64(),
-        });
+        }
+        .into());
     }
     let phi_m = phi0 + reduced_angles(u, c).0;
     let (re, im) = h_full(u, c);
@@ -416,9 +420,9 @@ pub(crate) fn h_full<T: Real>(u: T, c: T) -> (T, T) {
 /// // A whole cycle between samples at phase π/2: the line is the constant 1.
 /// let r = interpolated_rms(std::f64::consts::FRAC_PI_2, 2.0 * std::f64::consts::PI)?;
 /// assert!((r - 1.0).abs() < 1e-15);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn interpolated_rms<T: Real>(phi0: T, delta_phi: T) -> Result<T, Error> {
+pub fn interpolated_rms<T: Real>(phi0: T, delta_phi: T) -> Result<T, AnalyticError> {
     let phi0 = error::finite("phi0", phi0)?;
     let delta_phi = error::finite("delta_phi", delta_phi)?;
     let a = phi0.sin();

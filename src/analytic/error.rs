@@ -1,6 +1,7 @@
 //! Errors of the analytic layer.
 
 use crate::error::Error;
+use crate::real::compact;
 
 /// What can go wrong in an analytic prediction or an evaluation helper.
 ///
@@ -37,7 +38,11 @@ pub enum AnalyticError {
     Model(#[from] Error),
     /// The observed residual standard deviation is smaller than the predicted pseudonoise alone,
     /// so no non-negative sensor noise explains it (the prediction or the observation is wrong).
-    #[error("observed residual std {observed} is below the predicted pseudonoise std {predicted}")]
+    #[error(
+        "observed residual std {} is below the predicted pseudonoise std {}",
+        compact(.observed),
+        compact(.predicted)
+    )]
     ObservedBelowPseudonoise {
         /// The observed residual standard deviation.
         observed: f64,
@@ -58,7 +63,7 @@ pub enum AnalyticError {
     #[error("the vibration has no closed form: give a sensor schedule and a finite span to simulate it")]
     NeedsSimulation,
     /// A frequency band whose upper edge is not above its lower edge.
-    #[error("frequency band [{low}, {high}] Hz is empty")]
+    #[error("frequency band [{}, {}] Hz is empty", compact(.low), compact(.high))]
     EmptyBand {
         /// Lower edge in hertz.
         low: f64,
@@ -66,7 +71,7 @@ pub enum AnalyticError {
         high: f64,
     },
     /// The power spectral density returned a negative or non-finite value.
-    #[error("the PSD is negative or non-finite at {frequency} Hz: {value}")]
+    #[error("the PSD is negative or non-finite at {} Hz: {}", compact(.frequency), compact(.value))]
     InvalidDensity {
         /// Frequency in hertz at which the PSD was evaluated.
         frequency: f64,
@@ -76,7 +81,10 @@ pub enum AnalyticError {
     /// The adaptive quadrature of a PSD did not reach the requested tolerance within its
     /// evaluation budget.
     #[error(
-        "PSD integral did not converge: estimate {estimate}, error bound {error_bound} > tolerance {tolerance}"
+        "PSD integral did not converge: estimate {}, error bound {} > tolerance {}",
+        compact(.estimate),
+        compact(.error_bound),
+        compact(.tolerance)
     )]
     NotConverged {
         /// The variance estimate reached.
@@ -85,5 +93,32 @@ pub enum AnalyticError {
         error_bound: f64,
         /// The absolute tolerance asked for.
         tolerance: f64,
+    },
+    /// A vibration without tones whose displacement is NaN or infinite at some sample: the
+    /// simulated pseudonoise of the measurement at `time` is `value`, and no statistic of it
+    /// means anything.
+    #[error(
+        "the vibration is not finite: the pseudonoise of the measurement at t = {} s is {}",
+        compact(.time),
+        compact(.value)
+    )]
+    NonFiniteVibration {
+        /// Time tag of the first measurement with a non-finite pseudonoise, in seconds.
+        time: f64,
+        /// Its pseudonoise (NaN or ±∞).
+        value: f64,
+    },
+    /// A cadence of `2⁶⁴` or more: it is a whole number (so exactly at an integer resonance
+    /// `p/1`), but `p` does not fit the `u64` numerator of a [`Ratio`](super::Ratio).
+    #[error(
+        "cadence {} is the integer resonance p/1 with p beyond the u64 range: cadences must be below {}",
+        compact(.cadence),
+        compact(.limit)
+    )]
+    ResonanceBeyondRange {
+        /// The cadence given.
+        cadence: f64,
+        /// The exclusive upper limit, `2⁶⁴`.
+        limit: f64,
     },
 }

@@ -184,7 +184,7 @@ pub fn longest_interval<T: Real>(
     let mut dt = lo / tone.frequency();
     let tiny = T::of(f64::from_bits(1)); // the smallest subnormal (0 when `T` is narrower)
     for _ in 0..64 {
-        let c = tone.cadence(dt);
+        let c = tone.cadence_unchecked(dt);
         if !(c > T::zero() && std_unchecked(c, mode) > b) {
             break;
         }

@@ -15,7 +15,7 @@ use crate::real::Real;
 /// use std::f64::consts::{FRAC_1_SQRT_2, PI};
 /// // Gyro interval equal to the period (c = 1), gyro samples at phase π/6: the computed rate
 /// // vanishes, so the mean is −sin(π/6) = −0.5 and the std 1/√2.
-/// let m = PhaseLaw::rate(1, 1, Propagation::Extrapolate)?.at(PI / 6.0);
+/// let m = PhaseLaw::rate(1, 1, Propagation::Extrapolate)?.at(PI / 6.0)?;
 /// assert!((m.mean + 0.5).abs() < 1e-15);
 /// assert!((m.std - FRAC_1_SQRT_2).abs() < 1e-15);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
@@ -71,10 +71,10 @@ pub enum LawKind {
 /// use pseudonoise::{analytic::PhaseLaw, Propagation};
 /// // Figure 8: c = 0.5, interpolation. Phase 0: rates vanish, std = 1/√2.
 /// let law = PhaseLaw::rate(1, 2, Propagation::Interpolate)?;
-/// assert!((law.at(0.0_f64).std - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15);
+/// assert!((law.at(0.0_f64)?.std - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15);
 /// // Phase π/2: std = √(5/6 − 8/π²).
 /// let s = (5.0 / 6.0 - 8.0 / std::f64::consts::PI.powi(2)).sqrt();
-/// assert!((law.at(std::f64::consts::FRAC_PI_2).std - s).abs() < 1e-14);
+/// assert!((law.at(std::f64::consts::FRAC_PI_2)?.std - s).abs() < 1e-14);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -172,7 +172,7 @@ impl<T: Real> PhaseLaw<T> {
     /// // c = 1/2, extrapolation, gyro samples at phase π/4 (sin²φ = sin φ cos φ = 1/2, Δ = π):
     /// // E[p²] = ½ + ½(13/3 + 8/π²) − 4/π, mean 0.
     /// let law = PhaseLaw::rate(1, 2, Propagation::Extrapolate)?;
-    /// let m = law.at(FRAC_PI_4);
+    /// let m = law.at(FRAC_PI_4)?;
     /// let expected = (0.5 + 0.5 * (13.0 / 3.0 + 8.0 / (PI * PI)) - 4.0 / PI).sqrt();
     /// assert!(m.mean.abs() < 1e-15 && (m.std - expected).abs() < 1e-14);
     /// // 4/2 is the integer resonance 2/1, not a half-integer one.
@@ -226,7 +226,8 @@ impl<T: Real> PhaseLaw<T> {
     /// `E[p²](φ) = ½G₂ − ½ Re(e^{2iφ} H₂)`. For interpolation `H₁ = 1 − sinc²(Δ/2)` is real.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `rate_cadence`.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] naming `rate_cadence` (wrapped in
+    /// [`AnalyticError::Model`]).
     ///
     /// # Example
     /// ```
@@ -237,13 +238,13 @@ impl<T: Real> PhaseLaw<T> {
     /// let law = PhaseLaw::sensor(0.3_f64, false, Propagation::Interpolate)?;
     /// let x = 0.3 * PI; // Δ/2
     /// let h1 = 1.0 - (x.sin() / x).powi(2);
-    /// assert!((law.at(FRAC_PI_2).mean - h1).abs() < 1e-14);
+    /// assert!((law.at(FRAC_PI_2)?.mean - h1).abs() < 1e-14);
     /// // Half-integer sensor cadence: the measurements alternate between φ and φ + π, mean 0.
     /// let alternating = PhaseLaw::sensor(0.3_f64, true, Propagation::Interpolate)?;
-    /// assert!(alternating.at(FRAC_PI_2).mean.abs() < 1e-15);
-    /// # Ok::<(), pseudonoise::Error>(())
+    /// assert!(alternating.at(FRAC_PI_2)?.mean.abs() < 1e-15);
+    /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
     /// ```
-    pub fn sensor(rate_cadence: T, half_integer: bool, mode: Propagation) -> Result<Self, Error> {
+    pub fn sensor(rate_cadence: T, half_integer: bool, mode: Propagation) -> Result<Self, AnalyticError> {
         let c = error::positive("rate_cadence", rate_cadence)?;
         let half = T::of(0.5);
         let (scale, mean_sin, mean_cos, m2) = if c <= T::of(SENSOR_QUADRATURE_MAX) {
@@ -292,6 +293,10 @@ impl<T: Real> PhaseLaw<T> {
 
     /// Mean and std at the phase `phase` (rad).
     ///
+    /// # Errors
+    /// [`Error::NonFinite`] naming `phase` (wrapped in [`AnalyticError::Model`]) for a NaN or
+    /// infinite phase, whose sine is undefined.
+    ///
     /// # Example
     /// ```
     /// use pseudonoise::analytic::PhaseLaw;
@@ -299,7 +304,7 @@ impl<T: Real> PhaseLaw<T> {
     /// use std::f64::consts::PI;
     /// // Figure 8 at gyro phase π/3 (gyro every half period from t = 1/6), against the engine.
     /// let law = PhaseLaw::rate(1, 2, Propagation::Interpolate)?;
-    /// let predicted = law.at(PI / 3.0);
+    /// let predicted = law.at(PI / 3.0)?;
     /// // E[p²] = ½ + sin²φ (1/3 − 8/Δ²), Δ = π, mean 0.
     /// assert!((predicted.std - (0.5 + 0.75 * (1.0 / 3.0 - 8.0 / (PI * PI))).sqrt()).abs() < 1e-14);
     /// let v = Sinusoid::unit(0.0_f64)?;
@@ -310,16 +315,23 @@ impl<T: Real> PhaseLaw<T> {
     /// assert!((s.std().unwrap_or(0.0) / predicted.std - 1.0).abs() < 1e-3);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn at(&self, phase: T) -> Moments<T> {
+    pub fn at(&self, phase: T) -> Result<Moments<T>, AnalyticError> {
+        let phase = error::finite("phase", phase)?;
         let (s, c) = (phase.sin(), phase.cos());
         // sin 2φ, cos 2φ from sin φ, cos φ: `phase + phase` overflows for |φ| > MAX/2.
         let (s2, c2) = (T::of(2.0) * s * c, (c - s) * (c + s));
-        self.combine(s, c, s2, c2)
+        Ok(self.combine(s, c, s2, c2))
     }
 
     /// Mean and std over measurements whose phase argument drifts uniformly from `from` to `to`
     /// (rad): the moments are averaged over the drift, then combined (a near resonance seen over a
-    /// data span). Equal to [`at`](Self::at) when `from == to`.
+    /// data span). Equal to [`at`](Self::at) when `from == to`. A drift beyond the float range
+    /// (an infinite end, or ends whose difference overflows) averages the phase away: the moments
+    /// of a uniformly distributed phase.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] naming `from` or `to` (wrapped in [`AnalyticError::Model`]) for a NaN
+    /// end.
     ///
     /// # Example
     /// ```
@@ -330,22 +342,28 @@ impl<T: Real> PhaseLaw<T> {
     /// assert_eq!(law.averaged(0.3_f64, 0.3), law.at(0.3));
     /// // A drift through a whole cycle of the phase (π for q = 2) gives the incommensurate value
     /// // (the q = 2 law averaged over φ is 2/3 − 4/π², the closed form at c = 1/2).
-    /// let whole = law.averaged(0.0, PI);
+    /// let whole = law.averaged(0.0, PI)?;
     /// assert!((whole.std - incommensurate_std(0.5, Propagation::Interpolate)?).abs() < 1e-12);
     /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
     /// ```
-    pub fn averaged(&self, from: T, to: T) -> Moments<T> {
+    pub fn averaged(&self, from: T, to: T) -> Result<Moments<T>, AnalyticError> {
+        for (parameter, value) in [("from", from), ("to", to)] {
+            if value.as_f64().is_nan() {
+                return Err(Error::NonFinite { parameter, value: value.as_f64() }.into());
+            }
+        }
         let half = T::of(0.5);
         let mid = from * half + to * half;
         let width = to - from;
         if !width.finite() {
-            // A drift beyond the float range averages the phase terms away (sinc → 0).
-            return self.combine(T::zero(), T::zero(), T::zero(), T::zero());
+            // A drift beyond the float range (an infinite end, or finite ends whose difference
+            // overflows) averages the phase terms away (sinc → 0).
+            return Ok(self.combine(T::zero(), T::zero(), T::zero(), T::zero()));
         }
         let k1 = sinc(width * half);
         let k2 = sinc(width);
         let (s, c) = (mid.sin(), mid.cos());
-        self.combine(s * k1, c * k1, T::of(2.0) * s * c * k2, (c - s) * (c + s) * k2)
+        Ok(self.combine(s * k1, c * k1, T::of(2.0) * s * c * k2, (c - s) * (c + s) * k2))
     }
 
     #[inline]
@@ -453,7 +471,7 @@ mod tests {
             let above = PhaseLaw::sensor(SENSOR_QUADRATURE_MAX * (1.0 + 1e-12), false, mode).unwrap();
             for k in 0..12 {
                 let phi = k as f64 * 0.5;
-                let (a, b) = (below.at(phi), above.at(phi));
+                let (a, b) = (below.at(phi).unwrap(), above.at(phi).unwrap());
                 assert!((a.mean - b.mean).abs() < 1e-11 && (a.std - b.std).abs() < 1e-11, "{mode:?} {phi}");
             }
         }
@@ -462,7 +480,7 @@ mod tests {
     #[test]
     fn averaged_over_a_full_cycle_has_no_phase_dependence() {
         let law = PhaseLaw::<f64>::rate(1, 1, Interpolate).unwrap();
-        let m = law.averaged(0.3, 0.3 + core::f64::consts::TAU);
+        let m = law.averaged(0.3, 0.3 + core::f64::consts::TAU).unwrap();
         // Mean −sin φ averages to 0, E[p²] = ½ + sin²φ averages to 1: std 1.
         assert!(m.mean.abs() < 1e-15 && (m.std - 1.0).abs() < 1e-15);
     }

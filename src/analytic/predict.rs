@@ -155,7 +155,9 @@ pub struct Prediction<T> {
 ///
 /// # Errors
 /// [`AnalyticError::NeedsSimulation`] for a vibration without tones and no sensor or an
-/// unbounded window; [`AnalyticError::Model`] for a non-positive span or engine errors.
+/// unbounded window; [`AnalyticError::NonFiniteVibration`] when such a vibration's simulated
+/// pseudonoise is NaN or infinite; [`AnalyticError::Model`] for a non-positive span, an empty
+/// tone list ([`Error::NoTones`](crate::Error::NoTones)) or engine errors.
 ///
 /// # Example
 /// ```
@@ -268,7 +270,10 @@ fn predict_range<T: Real, V: Vibration<T>>(
             worst = Some((rank, tone.amplitude(), p));
         }
     }
-    let (_, _, w) = worst.expect("a vibration's tone list is not empty");
+    // An empty tone list (the trait allows one) leaves no tone to predict.
+    let Some((_, _, w)) = worst else {
+        return Err(error::Error::NoTones.into());
+    };
     Ok(Prediction {
         mean,
         std,
@@ -314,10 +319,10 @@ fn predict_tone<T: Real>(
 ) -> Result<Prediction<T>, AnalyticError> {
     let a = tone.amplitude();
     let span = range.map(|(s, e)| e - s);
-    let c = tone.cadence(gyro.interval());
+    let c = tone.cadence_unchecked(gyro.interval());
     let rate = classify_unchecked(c, gyro.interval(), span);
     let sensor_info = sensor.map(|s| {
-        let sc = tone.cadence(s.interval());
+        let sc = tone.cadence_unchecked(s.interval());
         (s, sc, classify_unchecked(sc, s.interval(), span))
     });
     let result = |mean: T, std: T, method| Prediction {
@@ -353,9 +358,11 @@ fn predict_tone<T: Real>(
                     // Sample times the float type cannot resolve or reach (beyond its range;
                     // the schedules are unbounded, so nothing else lacks gyro data): the
                     // enumeration is impossible, the analytic forms below still apply.
-                    Err(error::Error::Unresolvable { .. } | error::Error::InsufficientGyroData { .. }) => {
-                        None
-                    }
+                    Err(
+                        error::Error::Unresolvable { .. }
+                        | error::Error::InsufficientGyroData { .. }
+                        | error::Error::OutOfReach { .. },
+                    ) => None,
                     other => Some(other?),
                 }
             } else {
@@ -405,14 +412,14 @@ fn predict_tone<T: Real>(
         if rate.verdict() == verdict {
             let law = PhaseLaw::rate(rate.nearest().p, rate.nearest().q, mode)?;
             let phi = rate_phase();
-            return scaled(law.averaged(phi, phi + drift(&rate)), Method::RateResonance);
+            return scaled(law.averaged(phi, phi + drift(&rate))?, Method::RateResonance);
         }
         if let Some((ss, _, sr)) = sensor_info
             && sr.verdict() == verdict
         {
             let law = PhaseLaw::sensor(c, sr.nearest().q == 2, mode)?;
             let phi = sensor_phase(ss);
-            return scaled(law.averaged(phi, phi + drift(&sr)), Method::SensorResonance);
+            return scaled(law.averaged(phi, phi + drift(&sr))?, Method::SensorResonance);
         }
     }
 
@@ -478,7 +485,14 @@ fn simulate<T: Real, V: Vibration<T>>(
     };
     let g = Gyro::ideal(unbounded(gyro)?);
     let s = DisplacementSensor::exact(unbounded(ss)?);
-    let summary = residuals(vibration, &g, &s, mode, Span::Window { start, end })?.summary();
+    let span = Span::Window { start, end };
+    let summary = residuals(vibration, &g, &s, mode, span)?.summary();
+    if summary.non_finite() > 0 {
+        // Name the first culprit (a second pass, only on this error path).
+        let bad = residuals(vibration, &g, &s, mode, span)?.find(|r| !r.pseudonoise.finite());
+        let (time, value) = bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
+        return Err(AnalyticError::NonFiniteVibration { time, value });
+    }
     Ok(Prediction {
         mean: summary.mean().unwrap_or_else(T::zero),
         std: summary.std().unwrap_or_else(T::zero),

@@ -141,6 +141,10 @@ pub struct Resonance<T> {
 impl<T: Real> Resonance<T> {
     /// The nearest resonance `p/q` with `q ∈ {1, 2}` (in lowest terms, `p ≥ 1`).
     ///
+    /// [`classify`] refuses cadences of `2⁶⁴` or more, whose `p` exceeds `u64`; a
+    /// [`Prediction`](super::Prediction) for such a cadence (an exact integer resonance) reports
+    /// `p = u64::MAX`, `q = 1`.
+    ///
     /// # Example
     /// ```
     /// use pseudonoise::analytic::{Ratio, Window, classify};
@@ -201,7 +205,8 @@ impl<T: Real> Resonance<T> {
     pub fn drift_per_sample(&self) -> T {
         T::two_pi() * self.detuning
     }
-    /// Phase drift over `duration` seconds, in radians.
+    /// Phase drift over `duration` seconds, in radians (0 exactly at resonance, whatever the
+    /// duration).
     ///
     /// # Example
     /// ```
@@ -212,6 +217,10 @@ impl<T: Real> Resonance<T> {
     /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
     /// ```
     pub fn drift_over(&self, duration: T) -> T {
+        if self.detuning == T::zero() {
+            // Exactly at resonance nothing drifts, however many samples (0 · ∞ would be NaN).
+            return T::zero();
+        }
         // Samples first: the product `drift · duration` alone could overflow.
         self.drift_per_sample() * (duration / self.interval)
     }
@@ -261,8 +270,11 @@ pub fn classify_schedule<T: Real>(
     schedule: &Schedule<T>,
     window: Window<T>,
 ) -> Result<Resonance<T>, AnalyticError> {
-    classify(tone.cadence(schedule.interval()), schedule.interval(), window)
+    classify(tone.cadence_unchecked(schedule.interval()), schedule.interval(), window)
 }
+
+/// `2⁶⁴`: cadences from here on have a nearest resonance `p/1` whose `p` exceeds `u64`.
+const RATIO_LIMIT: f64 = 18_446_744_073_709_551_616.0;
 
 /// `true` when `detuning` is within the rounding of a cadence `c` (8 ulps).
 #[inline]
@@ -289,7 +301,8 @@ pub(crate) fn within_rounding<T: Real>(detuning: T, c: T) -> bool {
 ///
 /// # Errors
 /// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] (wrapped) naming `cadence`,
-/// `interval` or `span`.
+/// `interval` or `span`; [`AnalyticError::ResonanceBeyondRange`] for a cadence of `2⁶⁴` or more
+/// (whose nearest resonance has no `u64` numerator).
 ///
 /// # Example
 /// ```
@@ -305,6 +318,9 @@ pub(crate) fn within_rounding<T: Real>(detuning: T, c: T) -> bool {
 /// ```
 pub fn classify<T: Real>(cadence: T, interval: T, window: Window<T>) -> Result<Resonance<T>, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
+    if c.as_f64() >= RATIO_LIMIT {
+        return Err(AnalyticError::ResonanceBeyondRange { cadence: c.as_f64(), limit: RATIO_LIMIT });
+    }
     let interval = error::positive("interval", interval)?;
     let span = match window {
         Window::Unbounded => None,
@@ -336,8 +352,9 @@ pub(crate) fn classify_unchecked<T: Real>(c: T, interval: T, span: Option<T>) ->
     } else {
         Verdict::None
     };
-    // p is a float holding an integer up to 2^53 (cadences beyond that are all integers).
-    let p = if p >= 1.8e19 { u64::MAX } else { p as u64 };
+    // p is a float holding an integer (cadences beyond 2^53 are all integers); from 2^64 on
+    // (refused by `classify`, reached by `predict`) it saturates.
+    let p = if p >= RATIO_LIMIT { u64::MAX } else { p as u64 };
     Resonance { nearest: Ratio { p, q: q as u64 }, detuning, interval, verdict }
 }
 

@@ -18,7 +18,7 @@ use crate::real::Real;
 ///
 /// # Errors
 /// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] naming `frequency_hz` or
-/// `interval`.
+/// `interval` (wrapped in [`AnalyticError::Model`]).
 ///
 /// # Example
 /// ```
@@ -26,9 +26,9 @@ use crate::real::Real;
 /// // A tone at the gyro rate (cadence 1): pseudonoise std = displacement std × √2.
 /// let h = transfer(10.0_f64, 0.1, Propagation::Interpolate)?;
 /// assert!((h - 2f64.sqrt()).abs() < 1e-12);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn transfer<T: Real>(frequency_hz: T, interval: T, mode: Propagation) -> Result<T, crate::Error> {
+pub fn transfer<T: Real>(frequency_hz: T, interval: T, mode: Propagation) -> Result<T, AnalyticError> {
     let f = error::positive("frequency_hz", frequency_hz)?;
     let dt = error::positive("interval", interval)?;
     Ok(T::of(2.0).sqrt() * std_unchecked(cadence_of(f, dt), mode))
@@ -39,7 +39,7 @@ pub fn transfer<T: Real>(frequency_hz: T, interval: T, mode: Propagation) -> Res
 #[inline]
 fn cadence_of<T: Real>(f: T, dt: T) -> T {
     let c = f * dt;
-    if c.finite() { c } else { T::max_value().expect("a float type has a maximum") }
+    if c.finite() { c } else { T::max_finite() }
 }
 
 /// Error control of [`psd_std`].

@@ -392,8 +392,10 @@ impl<T: Real> Bls<T> {
     /// - [`EstimationError::NotConverged`] after the iteration limit;
     /// - [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) for an epoch outside the
     ///   gyro coverage, [`Error::NonFinite`] for a non-finite initial attitude or bias,
-    ///   [`Error::OutOfRange`] naming `initial_attitude` when its norm is not 1 to `√ε`, or
-    ///   `initial_bias` when `|b|` times the data span exceeds `1/ε` rad.
+    ///   [`Error::OutOfRange`] naming `initial_bias` when `|b|` times the data span exceeds
+    ///   `1/ε` rad;
+    /// - [`EstimationError::NonUnitQuaternion`] naming `initial_attitude` when its norm is not 1
+    ///   to `√ε`.
     ///
     /// # Example
     /// ```

@@ -1,6 +1,7 @@
 //! Errors of the attitude estimators.
 
 use crate::error::Error;
+use crate::real::compact;
 
 /// What can go wrong when setting up or solving an estimation problem.
 ///
@@ -37,6 +38,15 @@ pub enum EstimationError {
     /// A parameter was out of range, or the gyro data do not cover an observation.
     #[error(transparent)]
     Model(#[from] Error),
+    /// A quaternion that must be a unit quaternion is not, beyond the tolerance `√ε` (as
+    /// [`ThreeAxisError::NonUnitQuaternion`](crate::three_axis::ThreeAxisError::NonUnitQuaternion)).
+    #[error("`{parameter}` must be a unit quaternion, got norm {}", compact(.norm))]
+    NonUnitQuaternion {
+        /// The parameter's name.
+        parameter: &'static str,
+        /// The quaternion's norm as given.
+        norm: f64,
+    },
     /// Fewer than two gyro samples: no rate can be formed.
     #[error("need at least 2 gyro samples, got {count}")]
     TooFewGyroSamples {
@@ -69,7 +79,7 @@ pub enum EstimationError {
     },
     /// A measured star direction is not in front of its tracker (tracker-frame `z ≤ 0`), so its
     /// focal-plane angles are not defined.
-    #[error("observation {index} is not in front of its tracker (z = {z})")]
+    #[error("observation {index} is not in front of its tracker (z = {})", compact(.z))]
     BehindTracker {
         /// Position of the observation in the slice given.
         index: usize,
@@ -94,7 +104,7 @@ pub enum EstimationError {
     #[error("all star reference directions are collinear")]
     CollinearStars,
     /// The (scaled) normal matrix is singular or too badly conditioned to invert.
-    #[error("normal matrix condition number {condition:e} exceeds the limit {limit:e}")]
+    #[error("normal matrix condition number {} exceeds the limit {}", compact(.condition), compact(.limit))]
     IllConditioned {
         /// Condition number of the Jacobi-scaled normal matrix (infinite when singular).
         condition: f64,
@@ -102,7 +112,7 @@ pub enum EstimationError {
         limit: f64,
     },
     /// Gauss–Newton did not meet the convergence criterion within the iteration limit.
-    #[error("no convergence in {iterations} iterations (last step {step:e} rad)")]
+    #[error("no convergence in {iterations} iterations (last step {} rad)", compact(.step))]
     NotConverged {
         /// Iterations performed.
         iterations: usize,

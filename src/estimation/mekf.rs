@@ -466,8 +466,9 @@ impl<T: Real> Mekf<T> {
     /// [`EstimationError::IllConditioned`] when the initial attitude variance exceeds `1/ε` times
     /// the measurement variance (the covariance update would cancel to rounding);
     /// [`Error::NonFinite`] (in [`EstimationError::Model`]) for a non-finite initial attitude or bias,
-    /// [`Error::OutOfRange`] naming `initial_attitude` when its norm is not 1 to `√ε`, or
-    /// `initial_bias` when `|b|` times the data span exceeds `1/ε` rad.
+    /// [`EstimationError::NonUnitQuaternion`] naming `initial_attitude` when its norm is not 1 to
+    /// `√ε`, [`Error::OutOfRange`] naming `initial_bias` when `|b|` times the data span exceeds
+    /// `1/ε` rad.
     ///
     /// # Example
     /// ```

@@ -65,7 +65,7 @@ impl<T: Real> MeasurementNoise<T> {
     pub fn new(sensor_arcsec: T) -> Result<Self, Error> {
         let sensor_arcsec = error::positive("sensor_arcsec", sensor_arcsec)?;
         // The σ in radians must not underflow to 0 (it divides the weights).
-        let min = T::of(ARCSEC_PER_RAD) / T::max_value().expect("a float type has a maximum");
+        let min = T::of(ARCSEC_PER_RAD) / T::max_finite();
         if sensor_arcsec < min {
             return Err(Error::OutOfRange {
                 parameter: "sensor_arcsec",
@@ -804,13 +804,7 @@ pub(crate) fn initial_attitude<T: Real>(q: UnitQuaternion<T>) -> Result<UnitQuat
     let norm = q.quaternion().norm();
     let tol = T::epsilon().sqrt();
     if (norm - T::one()).abs() > tol {
-        return Err(Error::OutOfRange {
-            parameter: "initial_attitude",
-            value: norm.as_f64(),
-            min: (T::one() - tol).as_f64(),
-            max: (T::one() + tol).as_f64(),
-        }
-        .into());
+        return Err(EstimationError::NonUnitQuaternion { parameter: "initial_attitude", norm: norm.as_f64() });
     }
     Ok(UnitQuaternion::new_normalize(q.into_inner()))
 }

@@ -82,14 +82,18 @@ impl Epoch {
     /// fraction), years 1 to 9999.
     ///
     /// # Errors
-    /// [`FormatError::BadEpoch`] (field `epoch`) for a date or time out of range.
+    /// [`FormatError::EpochOutOfRange`] naming the first field out of range (no file position:
+    /// nothing was read).
     ///
     /// # Example
     /// ```
     /// use pseudonoise::io::{Epoch, FormatError};
     /// assert_eq!(Epoch::new(2024, 2, 29, 0, 0, 0.0)?.to_string(), "2024-02-29T00:00:00.000000000");
-    /// // 2026 is not a leap year.
-    /// assert!(matches!(Epoch::new(2026, 2, 29, 0, 0, 0.0), Err(FormatError::BadEpoch { field: "epoch", .. })));
+    /// // 2026 is not a leap year: February has days 1 to 28.
+    /// assert_eq!(
+    ///     Epoch::new(2026, 2, 29, 0, 0, 0.0),
+    ///     Err(FormatError::EpochOutOfRange { field: "day", value: 29.0, min: 1.0, max: 29.0 })
+    /// );
     /// assert!(Epoch::new(2026, 1, 1, 0, 0, 60.0).is_err()); // no leap seconds
     /// # Ok::<(), FormatError>(())
     /// ```
@@ -101,18 +105,21 @@ impl Epoch {
         minute: u32,
         second: f64,
     ) -> Result<Self, FormatError> {
-        let bad = || FormatError::BadEpoch {
-            at: Position::Record(0),
-            field: "epoch",
-            text: format!("{year:04}-{month:02}-{day:02}T{hour:02}:{minute:02}:{second}"),
+        let range = |field, value: f64, min: f64, max: f64| {
+            // Written so that a NaN second is refused too.
+            if value >= min && value < max {
+                Ok(())
+            } else {
+                Err(FormatError::EpochOutOfRange { field, value, min, max })
+            }
         };
         let (y, m, d) = (year as i64, month as i64, day as i64);
-        if !((1..=9999).contains(&y) && (1..=12).contains(&m) && d >= 1 && d <= days_in_month(y, m)) {
-            return Err(bad());
-        }
-        if !(hour < 24 && minute < 60 && (0.0..60.0).contains(&second)) {
-            return Err(bad());
-        }
+        range("year", f64::from(year), 1.0, 10_000.0)?;
+        range("month", f64::from(month), 1.0, 13.0)?;
+        range("day", f64::from(day), 1.0, (days_in_month(y, m) + 1) as f64)?;
+        range("hour", f64::from(hour), 0.0, 24.0)?;
+        range("minute", f64::from(minute), 0.0, 60.0)?;
+        range("second", second, 0.0, 60.0)?;
         let whole = second.floor();
         let seconds = days_from_civil(y, m, d) * SECONDS_PER_DAY
             + hour as i64 * 3600

@@ -2,6 +2,7 @@
 //! for a bad value, which field.
 
 use core::fmt;
+use crate::real::compact;
 
 /// Where a problem was found: a line of a file (1-based, the header is line 1 of a CSV) or a
 /// record of an in-memory slice or iterator (0-based).
@@ -101,7 +102,7 @@ pub enum FormatError {
         text: String,
     },
     /// A NaN or infinite value.
-    #[error("{at}, field `{field}`: must be finite, got {value}")]
+    #[error("{at}, field `{field}`: must be finite, got {}", compact(.value))]
     NonFinite {
         /// Where.
         at: Position,
@@ -111,7 +112,7 @@ pub enum FormatError {
         value: f64,
     },
     /// A direction that is not a unit vector to within `√ε` (1.5·10⁻⁸).
-    #[error("{at}, field `{field}`: must be a unit vector, norm {norm}")]
+    #[error("{at}, field `{field}`: must be a unit vector, norm {}", compact(.norm))]
     NonUnitVector {
         /// Where.
         at: Position,
@@ -121,7 +122,7 @@ pub enum FormatError {
         norm: f64,
     },
     /// A quaternion that is not of unit norm to within `√ε` (1.5·10⁻⁸).
-    #[error("{at}, field `{field}`: must be a unit quaternion, norm {norm}")]
+    #[error("{at}, field `{field}`: must be a unit quaternion, norm {}", compact(.norm))]
     NonUnitQuaternion {
         /// Where.
         at: Position,
@@ -132,7 +133,7 @@ pub enum FormatError {
     },
     /// A measured star direction not in front of its tracker (`z ≤ 0`): its focal-plane angles
     /// are undefined.
-    #[error("{at}, field `{field}`: direction is not in front of the tracker (z = {z})")]
+    #[error("{at}, field `{field}`: direction is not in front of the tracker (z = {})", compact(.z))]
     BehindTracker {
         /// Where.
         at: Position,
@@ -143,7 +144,7 @@ pub enum FormatError {
     },
     /// A redundant field (rotation vector, focal-plane angle, derived configuration value)
     /// disagrees with the value computed from the primary fields.
-    #[error("{at}, field `{field}`: {given} disagrees with {computed} computed from the other fields")]
+    #[error("{at}, field `{field}`: {} disagrees with {} computed from the other fields", compact(.given), compact(.computed))]
     Inconsistent {
         /// Where.
         at: Position,
@@ -155,7 +156,7 @@ pub enum FormatError {
         computed: f64,
     },
     /// A time tag (or sample index) earlier than the previous row's.
-    #[error("{at}, field `{field}`: {value} comes before {previous} on the previous row")]
+    #[error("{at}, field `{field}`: {} comes before {} on the previous row", compact(.value), compact(.previous))]
     OutOfOrder {
         /// Where.
         at: Position,
@@ -225,6 +226,20 @@ pub enum FormatError {
         field: &'static str,
         /// The text found.
         text: String,
+    },
+    /// A calendar field of [`Epoch::new`](super::Epoch::new) outside its range (not a parse
+    /// error: there is no file position). Every range is half-open, `[min, max)`; `day`'s upper
+    /// limit is one past the month's last day, `second`'s is 60 (no leap seconds).
+    #[error("epoch `{field}` = {} is outside [{}, {})", compact(.value), compact(.min), compact(.max))]
+    EpochOutOfRange {
+        /// The field: `year`, `month`, `day`, `hour`, `minute` or `second`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// Smallest accepted value.
+        min: f64,
+        /// Exclusive upper limit.
+        max: f64,
     },
     /// A header text value (object name, originator, frame) that is empty or contains a line
     /// break or a character outside printable ASCII.

@@ -2,6 +2,7 @@
 //! model's parameter errors.
 
 use crate::error::Error;
+use crate::real::compact;
 use crate::real::Real;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 
@@ -40,7 +41,7 @@ pub enum ThreeAxisError {
     #[error(transparent)]
     Model(#[from] Error),
     /// A vector that must be a unit vector has zero (or non-finite) length.
-    #[error("`{parameter}` must be a non-zero finite vector, got norm {norm}")]
+    #[error("`{parameter}` must be a non-zero finite vector, got norm {}", compact(.norm))]
     ZeroVector {
         /// The parameter's name.
         parameter: &'static str,
@@ -48,7 +49,7 @@ pub enum ThreeAxisError {
         norm: f64,
     },
     /// A vector that must be a unit vector is not, beyond the tolerance `√ε`.
-    #[error("`{parameter}` must be a unit vector, got norm {norm}")]
+    #[error("`{parameter}` must be a unit vector, got norm {}", compact(.norm))]
     NonUnitVector {
         /// The parameter's name.
         parameter: &'static str,
@@ -56,7 +57,7 @@ pub enum ThreeAxisError {
         norm: f64,
     },
     /// A quaternion that must be a unit quaternion is not, beyond the tolerance `√ε`.
-    #[error("`{parameter}` must be a unit quaternion, got norm {norm}")]
+    #[error("`{parameter}` must be a unit quaternion, got norm {}", compact(.norm))]
     NonUnitQuaternion {
         /// The parameter's name.
         parameter: &'static str,
@@ -64,7 +65,7 @@ pub enum ThreeAxisError {
         norm: f64,
     },
     /// A matrix that must be a proper rotation is not orthonormal with determinant +1.
-    #[error("`{parameter}` must be a rotation matrix: |MᵀM − I| = {deviation}, det = {determinant}")]
+    #[error("`{parameter}` must be a rotation matrix: |MᵀM − I| = {}, det = {}", compact(.deviation), compact(.determinant))]
     NonOrthonormal {
         /// The parameter's name.
         parameter: &'static str,
@@ -74,7 +75,7 @@ pub enum ThreeAxisError {
         determinant: f64,
     },
     /// A field-of-view half-angle outside `(0, π/2)` radians.
-    #[error("field-of-view half-angle must lie in (0, π/2) rad, got {half_angle}")]
+    #[error("field-of-view half-angle must lie in (0, π/2) rad, got {}", compact(.half_angle))]
     FieldOfView {
         /// The half-angle given, radians.
         half_angle: f64,
@@ -83,7 +84,7 @@ pub enum ThreeAxisError {
     #[error("a star tracker needs at least one star")]
     NoStars,
     /// A catalog star that is not inside its tracker's field of view at the base attitude.
-    #[error("star {star} lies {angle} rad from the boresight, outside the half-angle {half_angle} rad")]
+    #[error("star {star} lies {} rad from the boresight, outside the half-angle {} rad", compact(.angle), compact(.half_angle))]
     StarOutsideFieldOfView {
         /// Index of the star in the catalog.
         star: usize,
@@ -93,7 +94,7 @@ pub enum ThreeAxisError {
         half_angle: f64,
     },
     /// A star-pattern spread that does not fit inside the field of view.
-    #[error("star spread {spread} rad must be positive and below the half-angle {half_angle} rad")]
+    #[error("star spread {} rad must be positive and below the half-angle {} rad", compact(.spread), compact(.half_angle))]
     SpreadTooWide {
         /// The spread given, radians.
         spread: f64,

@@ -348,8 +348,12 @@ where
                     Propagation::Interpolate => gs.tag(k0).le(t) && t.le(gs.tag(k1)),
                     Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
                 };
-            if !(gs.contains(k0) && gs.contains(k1)) || (gs.count().is_none() && !reached) {
+            if !(gs.contains(k0) && gs.contains(k1)) {
                 return Err(Error::InsufficientGyroData { mode: self.mode, time: t.value().as_f64() }.into());
+            }
+            if gs.count().is_none() && !reached {
+                let (time, interval) = (t.value().as_f64(), gs.interval().as_f64());
+                return Err(Error::OutOfReach { time, interval }.into());
             }
         }
         Ok(())
@@ -623,7 +627,8 @@ struct Current<'a, T: Real> {
 /// [`Error::EmptySpan`], [`Error::InvertedSpan`] or [`Error::OutsideSchedule`] (wrapped in
 /// [`ThreeAxisError::Model`]) for a span that selects no exposure or one the tracker's schedule
 /// lacks; whatever [`AttitudeEstimate::check_coverage`] refuses (for [`GyroPropagated`] on a
-/// bounded gyro schedule, [`Error::InsufficientGyroData`]).
+/// bounded gyro schedule, [`Error::InsufficientGyroData`]; on an unbounded one that cannot reach
+/// an exposure, [`Error::OutOfReach`]).
 ///
 /// # Example
 /// ```
