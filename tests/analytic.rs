@@ -72,7 +72,7 @@ proptest! {
         let mode = mode_of(ext);
         let p = 2 * n as u64 + 1;
         let c = p as f64 / 2.0;
-        let law = PhaseLaw::rate(p, 2, mode).unwrap().at(phase);
+        let law = PhaseLaw::rate(p, 2, mode).unwrap().at(phase).unwrap();
         let sim = engine(c, phase, sensor_cadence(), 0.0, mode, 40_000);
         prop_assert!((sim.std - law.std).abs() < 0.02 * law.std + 3e-3, "c={} φ={} {:?}: {} vs {}", c, phase, mode, sim.std, law.std);
         prop_assert!(sim.mean.abs() < 0.01);
@@ -90,7 +90,7 @@ proptest! {
         let mode = mode_of(ext);
         let c = [0.0173 * 3f64.sqrt(), 0.37 * 3f64.sqrt(), 2.9 * 7f64.sqrt()][which];
         let s = [1.0, 2.0, 0.5, 1.5][sk];
-        let law = PhaseLaw::sensor(c, sk >= 2, mode).unwrap().at(phase);
+        let law = PhaseLaw::sensor(c, sk >= 2, mode).unwrap().at(phase).unwrap();
         let sim = engine(c, 0.3, s, phase, mode, 20_000);
         let scale = law.std.abs().max(law.mean.abs()).max(1e-300);
         prop_assert!((sim.std - law.std).abs() < 0.01 * scale, "c={} s={} φ={}: std {} vs {}", c, s, phase, sim.std, law.std);
@@ -286,7 +286,7 @@ fn classifier_cases_and_the_papers_observation() {
     assert!((beat - 490.0).abs() < 5.0, "{beat}");
     let sensor = Schedule::new(0.0, 0.2 * 2f64.sqrt()).unwrap();
     let mode = Propagation::Interpolate;
-    let average = incommensurate_std(v.cadence(clock.interval()), mode).unwrap();
+    let average = incommensurate_std(v.cadence(clock.interval()).unwrap(), mode).unwrap();
     // Batch estimator: 3 hours = 22 beats, within 3% of the incommensurate value.
     let bls = predict(&v, &clock, Some(&sensor), mode, Window::Span(3.0 * 3600.0)).unwrap();
     assert!((bls.std - average).abs() < 0.03 * average, "{} vs {average}", bls.std);
@@ -488,7 +488,7 @@ fn phase_law_arguments_and_exact_spans() {
         assert_eq!(a.method, Method::RateResonance);
         assert!((a.std - b.std).abs() < 1e-15 && (a.mean - b.mean).abs() < 1e-15);
         // φ_g = 2π·0.1: the law at that phase.
-        let law = PhaseLaw::rate(3, 2, mode).unwrap().at(TAU * 0.1);
+        let law = PhaseLaw::rate(3, 2, mode).unwrap().at(TAU * 0.1).unwrap();
         assert!((a.std - law.std).abs() < 1e-12);
     }
 }
@@ -513,12 +513,12 @@ proptest! {
         let (mut m1, mut m2) = (0.0, 0.0);
         for k in 0..n {
             let phi = from + width * (k as f64 + 0.5) / n as f64;
-            let m = law.at(phi);
+            let m = law.at(phi).unwrap();
             m1 += m.mean;
             m2 += m.std * m.std + m.mean * m.mean;
         }
         let (m1, m2) = (m1 / n as f64, m2 / n as f64);
-        let avg = law.averaged(from, from + width);
+        let avg = law.averaged(from, from + width).unwrap();
         prop_assert!((avg.mean - m1).abs() < 1e-6, "{} vs {}", avg.mean, m1);
         let var = (m2 - m1 * m1).max(0.0);
         prop_assert!((avg.std * avg.std - var).abs() < 1e-6, "{} vs {}", avg.std * avg.std, var);

@@ -64,12 +64,30 @@ fn check_tone<T: Real>(v: &Sinusoid<T>, t: T) -> Result<(), TestCaseError> {
 
 fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseError> {
     // The smallest frequency with a finite period and the largest with a finite 2πf.
-    let (tiny, huge) = (1.0 / T::max_value().expect("floats have a maximum").as_f64(), {
-        T::max_value().expect("floats have a maximum").as_f64() / (2.0 * std::f64::consts::PI)
-    });
+    let (tiny, huge) = (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
     let expected = sinusoid_expected(a.as_f64(), f.as_f64(), phase.as_f64(), tiny, huge);
     match (Sinusoid::new(a, f, phase), expected) {
-        (Ok(v), None) => check_tone(&v, t)?,
+        (Ok(v), None) => {
+            check_tone(&v, t)?;
+            // `cadence(t)` accepts exactly what the free `cadence(t, period)` accepts, and is
+            // finite and positive (saturating beyond the float range).
+            match v.cadence(t) {
+                Ok(c) => {
+                    prop_assert!(cadence(t, v.period()).is_ok());
+                    prop_assert!(c.finite() && c > T::zero(), "cadence({t:?}) = {c:?}");
+                }
+                Err(e) => {
+                    prop_assert_eq!(Err(e.clone()), cadence(t, v.period()));
+                    let expected = if t.finite() {
+                        Error::NonPositive { parameter: "interval", value: t.as_f64() }
+                    } else {
+                        Error::NonFinite { parameter: "interval", value: t.as_f64() }
+                    };
+                    // NaN ≠ NaN: compare the variant and the value's bits.
+                    prop_assert_eq!(format!("{e:?}"), format!("{expected:?}"));
+                }
+            }
+        }
         (Err(e), Some(p)) => names_one_of(&e, &[p])?,
         (r, x) => {
             prop_assert!(false, "Sinusoid::new({a:?}, {f:?}, {phase:?}) = {r:?}, expected error on {x:?}")
@@ -108,7 +126,7 @@ fn schedule_case<T: Real>(start: T, interval: T, q: T, k: i64) -> Result<(), Tes
             // Grid times are finite whenever start + k·interval is representable.
             let exact = start.as_f64() + (k as f64) * interval.as_f64();
             let t = s.time(k);
-            if exact.abs() < T::max_value().expect("max").as_f64() / 2.0 {
+            if exact.abs() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(t.value().finite(), "time({k}) = {t:?}");
                 // The tag at or before a sample's own time is that sample (or a later one with
                 // the same rounded time, for intervals below the time's ulp).
@@ -174,7 +192,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
             prop_assert!(x.finite());
             let angle = g.sample(&v, k).angle.as_f64();
             // θ + b·t with |t| ≤ 1e5 s: finite unless b·t itself overflows.
-            if (x.as_f64() * 1e5).abs() < T::max_value().expect("max").as_f64() / 2.0 {
+            if (x.as_f64() * 1e5).abs() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(angle.is_finite(), "angle {angle}");
             }
         }
@@ -185,7 +203,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
             prop_assert!(x.finite() && x >= T::zero());
             let angle = g.sample(&v, k).angle.as_f64();
             // A standard normal draw is below 40 in magnitude; σ·40 must fit.
-            if x.as_f64() * 40.0 < T::max_value().expect("max").as_f64() / 2.0 {
+            if x.as_f64() * 40.0 < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(angle.is_finite(), "angle {angle}");
             }
         }
@@ -206,7 +224,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
         Ok(d) => {
             prop_assert!(x.finite() && x >= T::zero());
             let m = d.measure(&v, k).value.as_f64();
-            if x.as_f64() * 40.0 < T::max_value().expect("max").as_f64() / 2.0 {
+            if x.as_f64() * 40.0 < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(m.is_finite(), "measurement {m}");
             }
         }
@@ -226,9 +244,12 @@ fn residuals_case(a: f64, f: f64, gi: f64, si: f64, g0: f64, s0: f64, n: u64) ->
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let stream = match residuals(&v, &g, &s, mode, Span::first(n)) {
             Ok(stream) => stream,
-            Err(Error::InsufficientGyroData { .. }) => {
+            Err(Error::OutOfReach { time, interval }) => {
                 // Only when the measurements lie beyond the gyro's i64 index range, or the gyro
-                // samples they need (up to two intervals away) beyond the float range.
+                // samples they need (up to two intervals away) beyond the float range; the
+                // error names the first or the last measurement and the gyro interval.
+                prop_assert_eq!(interval, gi);
+                prop_assert!(time == s0 || time == ss.time(n as i64 - 1).value(), "t = {time}");
                 let distance = (s0 - g0).abs() + n as f64 * si;
                 let reach = distance / gi;
                 prop_assert!(
@@ -433,7 +454,18 @@ proptest! {
                     prop_assert!(parameter == "start" && !start.is_finite() || parameter == "end" && !end.is_finite());
                 }
                 Err(Error::InvertedSpan { start: s0, end: e0 }) => prop_assert!(e0 <= s0),
-                Err(Error::EmptySpan) | Err(Error::OutsideSchedule { .. }) => {}
+                Err(Error::EmptySpan) => {}
+                // The schedule's size, not the span's.
+                Err(Error::OutsideSchedule { index, count: n }) => {
+                    prop_assert!(bounded && n == 1000 && !(0..1000).contains(&index));
+                }
+                // An index span whose last index is beyond i64.
+                Err(Error::OutOfRange { parameter: "count", value, min, max }) => {
+                    let Span::Indices { first, count } = span else { return Err(TestCaseError::fail("window")) };
+                    prop_assert!(i128::from(first) + i128::from(count) - 1 > i128::from(i64::MAX));
+                    prop_assert_eq!((value, min), (count as f64, 1.0));
+                    prop_assert_eq!(max, (i128::from(i64::MAX) - i128::from(first) + 1) as f64);
+                }
                 Err(Error::Unresolvable { time, interval, .. }) => prop_assert!(unresolvable(time, interval)),
                 Err(e) => prop_assert!(false, "unexpected {e:?}"),
             }
@@ -616,19 +648,21 @@ fn measurements_beyond_the_gyro_index_range_are_refused() {
     let v = Sinusoid::unit(0.0_f64).expect("valid");
     let s = DisplacementSensor::exact(Schedule::new(1e15, 0.1).expect("valid"));
     let g = Gyro::ideal(Schedule::new(0.0, 5e-324).expect("valid"));
+    // The schedule is unbounded, so nothing is missing from it: the error says the first
+    // measurement (t = 10¹⁵ s) is out of the reach of 5e-324 s intervals.
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-        assert!(matches!(
-            residuals(&v, &g, &s, mode, Span::first(2)),
-            Err(Error::InsufficientGyroData { mode: m, .. }) if m == mode
-        ));
+        assert_eq!(
+            residuals(&v, &g, &s, mode, Span::first(2)).err(),
+            Some(Error::OutOfReach { time: 1e15, interval: 5e-324 })
+        );
     }
     // Gyro samples needed at −2·MAX s do not exist either.
     let g = Gyro::ideal(Schedule::new(1e15, f64::MAX).expect("valid"));
     let s = DisplacementSensor::exact(Schedule::new(0.0, 1.0).expect("valid"));
-    assert!(matches!(
-        residuals(&v, &g, &s, Propagation::Extrapolate, Span::first(1)),
-        Err(Error::InsufficientGyroData { .. })
-    ));
+    assert_eq!(
+        residuals(&v, &g, &s, Propagation::Extrapolate, Span::first(1)).err(),
+        Some(Error::OutOfReach { time: 0.0, interval: f64::MAX })
+    );
 }
 
 /// Regression: the error-free sum and product lost their error term to NaN/∞ near the overflow

@@ -145,7 +145,7 @@ fn evaluation_case<T: Real>(a: T, b: T) -> Result<(), TestCaseError> {
             prop_assert!(ok(a) && ok(b));
             // √(s² + p²) ∈ [max, √2·max]: finite unless √2·max itself overflows.
             let m = a.max(b);
-            if m.as_f64() < T::max_value().expect("max").as_f64() / 2.0 {
+            if m.as_f64() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(s.finite() && s >= m);
             }
         }
@@ -179,9 +179,17 @@ fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<()
                     prop_assert!(b > T::zero());
                 }
             }
+            // A whole-number cadence of 2⁶⁴ or more: its p/1 has no u64 numerator. Checked first
+            // (before the interval and span).
+            Err(AnalyticError::ResonanceBeyondRange { cadence, limit }) => {
+                prop_assert_eq!((cadence, limit), (c.as_f64(), 2f64.powi(64)));
+                prop_assert!(class(cadence) == Class::Positive && cadence >= limit);
+            }
             Err(e) => {
                 let e = model(&e).ok_or_else(|| TestCaseError::fail(format!("{e:?}")))?;
                 names_one_of(e, &["cadence", "interval", "span"])?;
+                // A cadence of 2⁶⁴ or more is refused as such even with a bad interval or span.
+                prop_assert!(!(c.finite() && c.as_f64() >= 2f64.powi(64)));
             }
         }
     }
@@ -189,8 +197,32 @@ fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<()
 }
 
 fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError> {
-    let check = |m: analytic::Moments<T>| -> Result<(), TestCaseError> {
-        prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+    // Every law at any phase and over any drift: finite moments with std ≥ 0, or (for a NaN or
+    // infinite phase, a NaN end of the drift) the typed error naming that argument with its
+    // value. Infinite drift ends are valid: the phase is averaged away.
+    let same = |a: f64, b: T| a == b.as_f64() || (a.is_nan() && b.as_f64().is_nan());
+    let check_laws = |law: PhaseLaw<T>| -> Result<(), TestCaseError> {
+        match law.at(phase) {
+            Ok(m) => {
+                prop_assert!(phase.finite());
+                prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+            }
+            Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value })) => {
+                prop_assert!(!phase.finite() && same(value, phase));
+            }
+            Err(e) => prop_assert!(false, "at({phase:?}): {e:?}"),
+        }
+        match law.averaged(phase, to) {
+            Ok(m) => {
+                prop_assert!(!phase.as_f64().is_nan() && !to.as_f64().is_nan());
+                prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+            }
+            Err(AnalyticError::Model(Error::NonFinite { parameter, value })) => {
+                let expected = if phase.as_f64().is_nan() { ("from", phase) } else { ("to", to) };
+                prop_assert!(parameter == expected.0 && same(value, expected.1) && value.is_nan());
+            }
+            Err(e) => prop_assert!(false, "averaged({phase:?}, {to:?}): {e:?}"),
+        }
         Ok(())
     };
     for mode in MODES {
@@ -198,12 +230,7 @@ fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError>
             match PhaseLaw::<T>::rate(p, q, mode) {
                 Ok(law) => {
                     prop_assert!(p >= 1 && (q == 1 || q == 2 && p % 2 == 1));
-                    if phase.finite() {
-                        check(law.at(phase))?;
-                        if to.finite() {
-                            check(law.averaged(phase, to))?;
-                        }
-                    }
+                    check_laws(law)?;
                 }
                 Err(AnalyticError::NotAResonance { p: pp, q: qq }) => prop_assert_eq!((pp, qq), (p, q)),
                 Err(e) => prop_assert!(false, "{e:?}"),
@@ -213,12 +240,7 @@ fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError>
             match PhaseLaw::sensor(c, half, mode) {
                 Ok(law) => {
                     prop_assert!(class(c.as_f64()) == Class::Positive);
-                    if phase.finite() {
-                        check(law.at(phase))?;
-                        if to.finite() {
-                            check(law.averaged(phase, to))?;
-                        }
-                    }
+                    check_laws(law)?;
                 }
                 Err(e) => names_one_of(&e, &["rate_cadence"])?,
             }
@@ -262,8 +284,8 @@ proptest! {
             match longest_interval(&tone, budget, mode) {
                 Ok(MaxInterval::Limited(dt)) => {
                     prop_assert!(dt.is_finite() && dt >= 0.0, "dt {dt}");
-                    let c = tone.cadence(dt);
-                    if c > 0.0 {
+                    // dt = 0 (cadence 0) always meets the budget; the cadence refuses it.
+                    if let Ok(c) = tone.cadence(dt) {
                         let s = a * incommensurate_std(c, mode).expect("positive cadence");
                         prop_assert!(s <= budget * (1.0 + 1e-9), "σ {s} > budget {budget}");
                     }
@@ -351,7 +373,16 @@ proptest! {
         let Ok(gyro) = Schedule::new(0.0, gi) else { return Ok(()) };
         let Ok(sensor) = Schedule::new(0.0, si) else { return Ok(()) };
         let sensor = with_sensor.then_some(&sensor);
-        let _ = classify_schedule(&tone, &gyro, Window::Unbounded).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        // The tone's cadence on the schedule is valid (saturating at MAX), so only a cadence of
+        // 2⁶⁴ or more is refused, as such.
+        match classify_schedule(&tone, &gyro, Window::Unbounded) {
+            Ok(r) => prop_assert!(tone.cadence(gi).expect("valid interval") < 2f64.powi(64), "{r:?}"),
+            Err(AnalyticError::ResonanceBeyondRange { cadence, .. }) => {
+                prop_assert_eq!(cadence, tone.cadence(gi).expect("valid interval"));
+                prop_assert!(cadence >= 2f64.powi(64));
+            }
+            Err(e) => prop_assert!(false, "{e:?}"),
+        }
         let check = |r: Result<analytic::Prediction<f64>, AnalyticError>, what: &str| -> Result<(), TestCaseError> {
             match r {
                 Ok(p) => {
@@ -400,7 +431,7 @@ fn psd_band_beyond_breakpoint_resolution_terminates() {
 #[test]
 fn asymptote_refuses_overflowing_cadence() {
     let e = high_cadence_asymptote(2.188182967451992e235_f64, Propagation::Interpolate).unwrap_err();
-    assert!(matches!(e, Error::OutOfRange { parameter: "cadence", max, .. } if max > 1e153 && max < 1e154));
+    assert!(matches!(e, AnalyticError::Model(Error::OutOfRange { parameter: "cadence", max, .. }) if max > 1e153 && max < 1e154));
     assert!(high_cadence_asymptote(1e150_f64, Propagation::Extrapolate).expect("representable").is_finite());
 }
 
@@ -422,16 +453,16 @@ fn sensor_noise_of_huge_values() {
 fn phase_laws_at_extreme_arguments() {
     for c in [f64::MAX, 1e300] {
         let law = PhaseLaw::sensor(c, false, Propagation::Extrapolate).expect("valid");
-        let m = law.at(0.0);
+        let m = law.at(0.0).expect("finite phase");
         assert!(m.mean.is_finite() && m.std.is_finite(), "{m:?}");
     }
     let law = PhaseLaw::<f64>::rate(1, 1, Propagation::Interpolate).expect("integer resonance");
     // q = 1: std 1/√2 at every phase (docs), mean −sin φ.
-    let m = law.at(f64::MAX);
+    let m = law.at(f64::MAX).expect("finite phase");
     assert!(
         (m.std - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15 && (m.mean + f64::MAX.sin()).abs() < 1e-15
     );
-    let m = law.averaged(-f64::MAX, f64::MAX);
+    let m = law.averaged(-f64::MAX, f64::MAX).expect("finite ends");
     // An infinite drift averages the phase away: mean 0, E[p²] = 1 (docs: 1 − ½cos 2φ averaged).
     assert!(m.mean == 0.0 && (m.std - 1.0).abs() < 1e-15, "{m:?}");
 }
@@ -439,12 +470,26 @@ fn phase_laws_at_extreme_arguments() {
 /// Regression: `classify` at cadences above MAX/2 computed `c + c = ∞` and a detuning of −∞.
 #[test]
 fn classify_huge_cadence() {
-    for c in [f64::MAX, 1e308] {
-        let r = classify(c, 1.0, Window::Unbounded).expect("valid");
-        assert_eq!(r.detuning(), 0.0);
-        assert_eq!(r.nearest().q, 1);
-        assert_eq!(r.verdict(), analytic::Verdict::Exact);
+    // `classify` refuses cadences from 2⁶⁴ on (issue 13: it reported p/q = u64::MAX/1).
+    for c in [f64::MAX, 1e308, 2e300, 2f64.powi(64)] {
+        assert_eq!(
+            classify(c, 1.0, Window::Unbounded),
+            Err(AnalyticError::ResonanceBeyondRange { cadence: c, limit: 2f64.powi(64) })
+        );
     }
+    // The largest f64 below 2⁶⁴ is a whole number, its own nearest resonance.
+    let below = 2f64.powi(64) - 2048.0;
+    let r = classify(below, 1.0, Window::Unbounded).expect("valid");
+    assert_eq!(r.nearest(), analytic::Ratio { p: 18_446_744_073_709_549_568, q: 1 });
+    assert_eq!((r.detuning(), r.verdict()), (0.0, analytic::Verdict::Exact));
+    // `predict` still classifies cadences near MAX (where `c + c` overflows) without a detuning
+    // of −∞, reporting the saturated numerator its docs state.
+    let tone = Sinusoid::new(1.0, 1.0, 0.0).expect("valid");
+    let gyro = Schedule::new(0.0, f64::MAX).expect("valid");
+    let p = predict(&tone, &gyro, None, Propagation::Interpolate, Window::Unbounded).expect("valid");
+    let rate = p.rate_resonance.expect("a tone");
+    assert_eq!((rate.detuning(), rate.verdict()), (0.0, analytic::Verdict::Exact));
+    assert_eq!(rate.nearest(), analytic::Ratio { p: u64::MAX, q: 1 });
 }
 
 /// Regression: a tone's cadence `f·Δt` overflowed to ∞ (then `classify_schedule` and `predict`
@@ -454,9 +499,9 @@ fn classify_huge_cadence() {
 #[test]
 fn cadence_products_beyond_the_float_range() {
     let tone = Sinusoid::new(1.0_f64, 1e94, 0.0).expect("valid");
-    assert_eq!(tone.cadence(8.759744140310738e214), f64::MAX);
+    assert_eq!(tone.cadence(8.759744140310738e214), Ok(f64::MAX));
     let tiny = Sinusoid::new(1.0_f64, 1e-24, 0.0).expect("valid");
-    assert!(tiny.cadence(5e-324) > 0.0);
+    assert!(tiny.cadence(5e-324).expect("positive interval") > 0.0);
     let gyro = Schedule::new(0.0, 8.759744140310738e214).expect("valid");
     let p = predict(&tone, &gyro, None, Propagation::Interpolate, Window::Unbounded).expect("valid");
     assert!(p.std.is_finite());
@@ -484,11 +529,11 @@ fn multitone_prediction_of_huge_amplitudes() {
 fn pseudonoise_refuses_u_outside_0_2() {
     assert!(matches!(
         analytic::pseudonoise(0.0_f64, 3.5, 0.3),
-        Err(Error::OutOfRange { parameter: "u", .. })
+        Err(AnalyticError::Model(Error::OutOfRange { parameter: "u", .. }))
     ));
     assert!(matches!(
         analytic::pseudonoise(0.0_f64, 1.03, f64::MAX),
-        Err(Error::OutOfRange { parameter: "cadence", .. })
+        Err(AnalyticError::Model(Error::OutOfRange { parameter: "cadence", .. }))
     ));
     assert!(analytic::pseudonoise(0.0_f64, 2.0, 1e300).expect("valid").is_finite());
 }
@@ -504,7 +549,8 @@ fn longest_interval_meets_the_budget_when_subnormal() {
         let Ok(MaxInterval::Limited(dt)) = longest_interval(&tone, budget, mode) else {
             panic!("a limited interval expected")
         };
-        let s = a * incommensurate_std(tone.cadence(dt), mode).expect("positive cadence");
+        let c = tone.cadence(dt).expect("positive interval");
+        let s = a * incommensurate_std(c, mode).expect("positive cadence");
         assert!(dt > 0.0 && s <= budget, "dt {dt:e}: σ {s:e} > budget {budget:e}");
     }
 }

@@ -34,8 +34,10 @@ pub fn run(options: &Options) -> Result<(), String> {
     for mode in modes {
         laws.push(PhaseLaw::<f64>::rate(1, 2, mode).map_err(|e| e.to_string())?);
     }
-    let analytic = |law: &PhaseLaw<f64>| -> Vec<(f64, f64)> {
-        (0..=360).map(|d| (d as f64, law.at(f64::from(d).to_radians()).std)).collect()
+    let analytic = |law: &PhaseLaw<f64>| -> Result<Vec<(f64, f64)>, String> {
+        (0..=360)
+            .map(|d| law.at(f64::from(d).to_radians()).map(|m| (d as f64, m.std)).map_err(|e| e.to_string()))
+            .collect()
     };
     let phases: Vec<f64> = (0..=36).map(|i| i as f64 * 10.0).collect();
     let simulated: Vec<Vec<(f64, f64)>> = std::thread::scope(|s| {
@@ -66,7 +68,10 @@ pub fn run(options: &Options) -> Result<(), String> {
     ]);
     let mut worst: f64 = 0.0;
     for (i, &p) in phases.iter().enumerate() {
-        let a: Vec<f64> = laws.iter().map(|l| l.at(p.to_radians()).std).collect();
+        let a = laws
+            .iter()
+            .map(|l| l.at(p.to_radians()).map(|m| m.std).map_err(|e| e.to_string()))
+            .collect::<Result<Vec<f64>, String>>()?;
         worst = worst.max((simulated[0][i].1 - a[0]).abs()).max((simulated[1][i].1 - a[1]).abs());
         table.push(vec![
             plot::num(p),
@@ -83,8 +88,8 @@ pub fn run(options: &Options) -> Result<(), String> {
         "pseudonoise std / vibration amplitude",
     )
     .x_range(0.0, 360.0)
-    .series(plot::Series::line("interpolation, closed form", analytic(&laws[0])))
-    .series(plot::Series::line("extrapolation, closed form", analytic(&laws[1])))
+    .series(plot::Series::line("interpolation, closed form", analytic(&laws[0])?))
+    .series(plot::Series::line("extrapolation, closed form", analytic(&laws[1])?))
     .series(plot::Series::open_points("interpolation, simulated", simulated[0].clone()))
     .series(plot::Series::points("extrapolation, simulated", simulated[1].clone()))
     .write_svg(&options.out.join("figure8.svg"))?;

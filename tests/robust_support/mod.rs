@@ -9,6 +9,7 @@
 
 use proptest::prelude::*;
 use pseudonoise::Error;
+use pseudonoise::analytic::AnalyticError;
 
 /// Cases per property: enough to hit every special value several times, small enough that each
 /// `robust_*` target runs in a few seconds in the dev profile.
@@ -101,9 +102,31 @@ pub fn positive_f64() -> impl Strategy<Value = f64> + Clone {
     ]
 }
 
-/// The parameter an [`Error`] names, if it is one of the per-parameter variants.
-pub fn named(e: &Error) -> Option<&'static str> {
-    match e {
+/// An error that may wrap a model [`Error`] (the model error itself, or a layer's error whose
+/// `Model` variant wraps one).
+pub trait ModelError: std::fmt::Debug {
+    /// The wrapped model error, if any.
+    fn model(&self) -> Option<&Error>;
+}
+
+impl ModelError for Error {
+    fn model(&self) -> Option<&Error> {
+        Some(self)
+    }
+}
+
+impl ModelError for AnalyticError {
+    fn model(&self) -> Option<&Error> {
+        match self {
+            AnalyticError::Model(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+/// The parameter a (wrapped) [`Error`] names, if it is one of the per-parameter variants.
+pub fn named<E: ModelError>(e: &E) -> Option<&'static str> {
+    match e.model()? {
         Error::NonFinite { parameter, .. }
         | Error::NonPositive { parameter, .. }
         | Error::Negative { parameter, .. }
@@ -113,7 +136,7 @@ pub fn named(e: &Error) -> Option<&'static str> {
 }
 
 /// `Ok(())` when `e` names one of `expected`; the reason otherwise.
-pub fn names_one_of(e: &Error, expected: &[&str]) -> Result<(), TestCaseError> {
+pub fn names_one_of<E: ModelError>(e: &E, expected: &[&str]) -> Result<(), TestCaseError> {
     match named(e) {
         Some(p) if expected.contains(&p) => Ok(()),
         _ => Err(TestCaseError::fail(format!("error {e:?} should name one of {expected:?}"))),
