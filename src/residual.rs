@@ -68,14 +68,14 @@ impl<T: Real> Span<T> {
                     return Err(Error::EmptySpan);
                 }
                 // A last index beyond i64 is not a schedule's size problem: the span is too long.
-                let last = i64::try_from(count - 1).ok().and_then(|c| first.checked_add(c)).ok_or(
+                let last = i64::try_from(i128::from(first) + i128::from(count) - 1).map_err(|_| {
                     Error::OutOfRange {
                         parameter: "count",
                         value: count as f64,
                         min: 1.0,
                         max: (i128::from(i64::MAX) - i128::from(first) + 1) as f64,
-                    },
-                )?;
+                    }
+                })?;
                 (first, last)
             }
             Span::Window { start, end } => {

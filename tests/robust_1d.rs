@@ -77,13 +77,13 @@ fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseErro
                     prop_assert!(c.finite() && c > T::zero(), "cadence({t:?}) = {c:?}");
                 }
                 Err(e) => {
-                    prop_assert_eq!(Err(e.clone()), cadence(t, v.period()));
+                    // NaN ≠ NaN: compare the variants and the values' bits through Debug.
+                    prop_assert_eq!(format!("{:?}", Err::<T, _>(e.clone())), format!("{:?}", cadence(t, v.period())));
                     let expected = if t.finite() {
                         Error::NonPositive { parameter: "interval", value: t.as_f64() }
                     } else {
                         Error::NonFinite { parameter: "interval", value: t.as_f64() }
                     };
-                    // NaN ≠ NaN: compare the variant and the value's bits.
                     prop_assert_eq!(format!("{e:?}"), format!("{expected:?}"));
                 }
             }

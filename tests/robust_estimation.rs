@@ -47,6 +47,21 @@ fn model(e: &EstimationError, names: &[&str]) -> Result<(), TestCaseError> {
     }
 }
 
+/// A solver's refusal of its initial attitude `raw` and bias: a non-unit (finite) quaternion is
+/// `NonUnitQuaternion` with its norm; the rest names `initial_bias` or `initial_attitude`.
+fn initial_refused(e: &EstimationError, raw: &Quaternion<f64>) -> Result<(), TestCaseError> {
+    match e {
+        EstimationError::NonUnitQuaternion { parameter, norm } => {
+            prop_assert_eq!(*parameter, "initial_attitude");
+            prop_assert!(raw.coords.iter().all(|x| x.is_finite()));
+            prop_assert_eq!(*norm, raw.norm());
+            prop_assert!((norm - 1.0).abs() > f64::EPSILON.sqrt(), "norm {norm}");
+            Ok(())
+        }
+        _ => model(e, &["initial_bias", "initial_attitude"]),
+    }
+}
+
 proptest! {
     #![proptest_config(robust_support::config())]
 
@@ -151,7 +166,7 @@ proptest! {
                 let _ = summarize(&s.residuals, problem.trackers(), None);
             }
             Err(EstimationError::NotConverged { .. } | EstimationError::IllConditioned { .. }) => {}
-            Err(e) => model(&e, &["initial_bias", "initial_attitude"])?,
+            Err(e) => initial_refused(&e, &raw)?,
         }
         let mekf = Mekf::new(noise, ProcessNoise::new(1e-7, 1e-10).expect("valid"));
         match mekf.run(&problem, initial, bias) {
@@ -167,13 +182,13 @@ proptest! {
                 let r = noise.sigma_rad() * noise.sigma_rad();
                 prop_assert!(condition > 1.0 / f64::EPSILON && (!r.is_normal() || (condition / (1e-6 / r) - 1.0).abs() < 1e-12));
             }
-            Err(e) => model(&e, &["initial_bias", "initial_attitude"])?,
+            Err(e) => initial_refused(&e, &raw)?,
         }
         for est in [Estimator::Bls(bls), Estimator::Mekf(mekf)] {
             match residual_statistics(&est, &problem, initial, bias) {
                 Ok(stats) => prop_assert_eq!(stats.len(), problem.trackers()),
                 Err(EstimationError::NotConverged { .. } | EstimationError::IllConditioned { .. }) => {}
-                Err(e) => model(&e, &["initial_bias", "initial_attitude"])?,
+                Err(e) => initial_refused(&e, &raw)?,
             }
         }
     }
@@ -188,16 +203,13 @@ fn zero_initial_attitude_is_refused() {
         Problem::new(&d.gyro, &d.observations, &d.alignments, Propagation::Interpolate).expect("valid");
     let zero = UnitQuaternion::new_unchecked(Quaternion::new(0.0, 0.0, 0.0, 0.0));
     let noise = MeasurementNoise::new(1.0).expect("positive");
-    let named = |e: EstimationError| {
-        matches!(
-            e,
-            EstimationError::Model(pseudonoise::Error::OutOfRange { parameter: "initial_attitude", .. })
-        )
-    };
-    assert!(named(Bls::new(noise).solve(&problem, zero, Vector3::zeros()).unwrap_err()));
-    assert!(named(
-        Mekf::new(noise, ProcessNoise::default()).run(&problem, zero, Vector3::zeros()).unwrap_err()
-    ));
+    // Issue 13: the same refusal as the 3-axis constructors' (`NonUnitQuaternion`, with the norm).
+    let expected = EstimationError::NonUnitQuaternion { parameter: "initial_attitude", norm: 0.0 };
+    assert_eq!(Bls::new(noise).solve(&problem, zero, Vector3::zeros()).err(), Some(expected.clone()));
+    assert_eq!(
+        Mekf::new(noise, ProcessNoise::default()).run(&problem, zero, Vector3::zeros()).err(),
+        Some(expected)
+    );
 }
 
 /// Regression: an initial bias of 1.8e308 rad/s overflowed the bias rotation (NaN states); a

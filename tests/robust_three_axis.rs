@@ -318,7 +318,9 @@ proptest! {
                         prop_assert_eq!(merged.count(), rs.len() as u64);
                     }
                     Err(ThreeAxisError::Model(e)) => {
+                        // OutOfReach: the gyro interval is that of this test's unbounded schedule.
                         let ok = matches!(e, Error::EmptySpan | Error::InvertedSpan { .. } | Error::InsufficientGyroData { .. } | Error::OutsideSchedule { .. })
+                            || matches!(e, Error::OutOfReach { interval, .. } if interval == gi)
                             || names_one_of(&e, &["start", "end"]).is_ok();
                         prop_assert!(ok, "{e:?}");
                     }
@@ -368,7 +370,9 @@ fn star_residuals_beyond_the_gyro_index_range() {
     let gyro = Gyro3::ideal(Schedule::new(0.0, 5e-324).expect("valid"), 0.0).expect("valid");
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let r = star_residuals(&m, &tracker, GyroPropagated::exact(&m, gyro, mode), Span::first(3));
-        assert!(matches!(r, Err(ThreeAxisError::Model(Error::InsufficientGyroData { .. }))), "{mode:?}");
+        // The unbounded schedule lacks nothing (issue 13): the last exposure, t = 4 s, is out of
+        // reach of 2⁶³ intervals of 5e-324 s (about 4.6e-305 s); the first, t = 0, is not.
+        assert_eq!(r.err(), Some(ThreeAxisError::Model(Error::OutOfReach { time: 4.0, interval: 5e-324 })));
     }
 }
 
