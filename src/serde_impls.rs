@@ -40,7 +40,8 @@ impl fmt::Display for UnnormalizedTime {
             f,
             "time parts hi = {} s, lo = {} s are not a normalised compensated sum (need lo = 0, or finite parts \
              with hi + lo == hi)",
-            self.hi, self.lo
+            crate::real::Compact(self.hi),
+            crate::real::Compact(self.lo)
         )
     }
 }

@@ -224,7 +224,8 @@ impl<T: Real> Time<T> {
         d + (e + (self.lo - earlier.lo))
     }
 
-    /// `self + dt` for a small offset `dt`.
+    /// `self + dt` for a small offset `dt`. A sum beyond the float range is ±∞ (`hi = ±∞`,
+    /// `lo = 0`), not NaN.
     ///
     /// # Example
     /// ```
@@ -233,10 +234,15 @@ impl<T: Real> Time<T> {
     /// let t = Time::new(86_400.0_f64).offset(1e-12);
     /// assert_eq!((t.hi(), t.lo()), (86_400.0, 1e-12));
     /// assert_eq!(t.since(Time::new(86_400.0)), 1e-12);
+    /// assert_eq!(Time::new(1.0_f64).offset(f64::INFINITY).value(), f64::INFINITY);
     /// ```
     #[inline]
     pub fn offset(self, dt: T) -> Self {
         let (s, e) = two_sum(self.hi, dt);
+        if !s.finite() {
+            // Beyond the float range the time is ±∞ (its error term would be ∞ − ∞ = NaN).
+            return Self::new(s);
+        }
         Self::normalized(s, e + self.lo)
     }
 

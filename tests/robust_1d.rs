@@ -9,7 +9,7 @@
 //! `DisplacementSensor::{exact, with_noise, measure}`; `time` — `Time::{on_grid, since, offset,
 //! cycles_fraction, quantized}`; `propagation` — `Propagation::sample_indices`, `propagate`;
 //! `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
-//! `Summary::{push, merge, statistics}`; `sweep` — `map`, `map_indexed`, `summary_by_chunks`.
+//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`, `summary_by_chunks`.
 //!
 //! The property of every entry point: either `Ok` with finite output satisfying the invariant
 //! stated at the property, or the typed error naming the offending parameter; never a panic.
@@ -291,6 +291,51 @@ fn residuals_case(a: f64, f: f64, gi: f64, si: f64, g0: f64, s0: f64, n: u64) ->
     Ok(())
 }
 
+/// A user vibration that is a unit tone until `from`, and `value` (NaN or ±∞) from then on:
+/// what a buggy `Vibration` implementation returns.
+struct Broken {
+    from: f64,
+    value: f64,
+}
+
+impl Vibration<f64> for Broken {
+    fn displacement(&self, t: f64) -> f64 {
+        if t >= self.from { self.value } else { (std::f64::consts::TAU * t).sin() }
+    }
+}
+
+/// The `Summary` invariants for non-finite samples: every path (push, block, merge) counts
+/// them exactly, and every statistic is NaN once there is one (finite otherwise, for samples
+/// of magnitude ≤ 1e150).
+fn summary_non_finite_case(xs: &[f64], split: usize) -> Result<(), TestCaseError> {
+    let bad = xs.iter().filter(|x| !x.is_finite()).count() as u64;
+    let blocked: Summary<f64> = xs.iter().copied().collect();
+    let mut pushed = Summary::new();
+    xs.iter().for_each(|&x| pushed.push(x));
+    let mut merged: Summary<f64> = xs[..split].iter().copied().collect();
+    merged.merge(&xs[split..].iter().copied().collect());
+    for s in [blocked, pushed, merged] {
+        prop_assert_eq!((s.count(), s.non_finite()), (xs.len() as u64, bad));
+        let stats = [s.mean(), s.variance(), s.std(), s.rms(), s.min(), s.max()];
+        for (i, x) in stats.into_iter().enumerate() {
+            // mean, rms, min, max exist from one sample on; variance and std from two.
+            prop_assert_eq!(x.is_some(), xs.len() > usize::from(i == 1 || i == 2));
+            if let Some(x) = x {
+                if bad > 0 {
+                    prop_assert!(x.is_nan(), "statistic {i} = {x} with {bad} non-finite samples");
+                } else if xs.iter().all(|x| x.abs() <= 1e150) {
+                    prop_assert!(x.is_finite(), "statistic {i} = {x} of finite samples");
+                }
+            }
+        }
+        if let Some(st) = s.statistics() {
+            prop_assert_eq!(st.count, xs.len() as u64);
+            prop_assert!(bad == 0 || [st.mean, st.std, st.rms, st.min, st.max].iter().all(|x| x.is_nan()));
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(robust_support::config())]
 
@@ -379,6 +424,67 @@ proptest! {
                 let q = t.quantized(interval);
                 prop_assert!(q.since(t).abs() <= 0.5 * interval * (1.0 + 1e-12), "{q:?} vs {t:?}");
             }
+        }
+    }
+
+    /// `Time`'s order (`PartialOrd`): for times off a grid and offsets, `a < b` exactly when
+    /// `b − a > 0` by `since` (compensated), `==` when the pairs are equal; total (exactly one of
+    /// `<`, `==`, `>`) for every time that is not NaN, ±∞ included; NaN is unordered.
+    #[test]
+    fn time_order(start in any_f64(), interval in positive_f64(), k in any::<i64>(), dt in any_f64(), other in any_f64()) {
+        let a = Time::on_grid(start, interval, k);
+        for b in [a.offset(dt), Time::new(other), a] {
+            let nan = a.value().is_nan() || b.value().is_nan() || a.hi().is_nan() || b.hi().is_nan();
+            if nan {
+                prop_assert_eq!(a.partial_cmp(&b), None);
+                prop_assert!(!(a < b) && !(a > b) && !(a <= b) && !(a >= b));
+                continue;
+            }
+            let relations = [a < b, a == b, a > b];
+            prop_assert_eq!(relations.iter().filter(|&&r| r).count(), 1, "{:?} vs {:?}", a, b);
+            prop_assert_eq!(a.partial_cmp(&b).map(|o| o.reverse()), b.partial_cmp(&a));
+            // Against the compensated difference where it is finite (no ±∞ involved).
+            let d = b.since(a);
+            if d.is_finite() && a.value().is_finite() && b.value().is_finite() {
+                prop_assert_eq!(a < b, d > 0.0, "{:?} vs {:?}: since {:e}", a, b, d);
+                prop_assert_eq!(a > b, d < 0.0, "{:?} vs {:?}: since {:e}", a, b, d);
+                prop_assert_eq!(a <= b, a.le(b));
+            }
+        }
+    }
+
+    /// `Summary::non_finite` and the NaN statistics, for samples of every class (NaN, ±∞,
+    /// subnormal, huge), on the push, block and merge paths.
+    #[test]
+    fn summary_non_finite(xs in proptest::collection::vec(any_f64(), 0..600), split in 0usize..600) {
+        summary_non_finite_case(&xs, split.min(xs.len()))?;
+    }
+
+    /// A user vibration that turns NaN or ±∞ (issue 13): the residual stream reports it through
+    /// its summary, which counts exactly the non-finite residuals (at least every measurement at
+    /// or after the switch, whose measured value is non-finite) and has NaN statistics.
+    #[test]
+    fn non_finite_user_vibration(
+        from in prop_oneof![Just(f64::NEG_INFINITY), Just(0.0), -1.0..30.0_f64],
+        value in proptest::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
+        n in 1u64..1000,
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let v = Broken { from, value };
+        let g = Gyro::ideal(Schedule::new(-1.0, 0.3).expect("valid"));
+        let ss = Schedule::new(0.0, 0.07).expect("valid");
+        let s = DisplacementSensor::exact(ss);
+        let stream = residuals(&v, &g, &s, mode, Span::first(n)).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        let bad = stream.filter(|r| !r.pseudonoise.is_finite()).count() as u64;
+        let at_or_after = (0..n as i64).filter(|&j| ss.time(j).value() >= from).count() as u64;
+        prop_assert!(bad >= at_or_after, "{bad} non-finite residuals, {at_or_after} measurements after the switch");
+        let summary = residuals(&v, &g, &s, mode, Span::first(n)).expect("as above").summary();
+        prop_assert_eq!((summary.count(), summary.non_finite()), (n, bad));
+        if bad > 0 {
+            prop_assert!(summary.mean().is_some_and(f64::is_nan) && summary.rms().is_some_and(f64::is_nan));
+        } else {
+            prop_assert!(summary.mean().is_some_and(f64::is_finite));
         }
     }
 

@@ -167,7 +167,32 @@ proptest! {
                 let shown = e.to_string();
                 prop_assert!(Epoch::parse(&shown, "epoch", Position::Record(0)).is_ok(), "{shown}");
             }
-            Err(e) => one_line(&e)?,
+            Err(e) => {
+                one_line(&e)?;
+                // Not a parse error (issue 13): the first calendar field out of its half-open
+                // range, with its value and range. Days per month from the Gregorian rule.
+                let leap = y % 4 == 0 && (y % 100 != 0 || y % 400 == 0);
+                let days = match mo { 2 if leap => 29, 2 => 28, 4 | 6 | 9 | 11 => 30, _ => 31 };
+                let fields = [
+                    ("year", f64::from(y), 1.0, 10_000.0),
+                    ("month", f64::from(mo), 1.0, 13.0),
+                    ("day", f64::from(d), 1.0, f64::from(days + 1)),
+                    ("hour", f64::from(h), 0.0, 24.0),
+                    ("minute", f64::from(mi), 0.0, 60.0),
+                    ("second", s, 0.0, 60.0),
+                ];
+                let first = fields.iter().find(|(_, v, lo, hi)| !(v >= lo && v < hi));
+                let Some(&(field, value, min, max)) = first else {
+                    return Err(TestCaseError::fail(format!("refused valid fields: {e:?}")));
+                };
+                match e {
+                    FormatError::EpochOutOfRange { field: f, value: v, min: lo, max: hi } => {
+                        prop_assert_eq!((f, lo, hi), (field, min, max));
+                        prop_assert!(v == value || v.is_nan() && value.is_nan());
+                    }
+                    other => prop_assert!(false, "{other:?}"),
+                }
+            }
         }
         if let Err(e) = Epoch::parse(&text, "epoch", Position::Line(1)) { one_line(&e)?; }
     }
