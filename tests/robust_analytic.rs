@@ -22,7 +22,7 @@ use pseudonoise::analytic::{
     interpolated_rms, longest_interval, low_cadence_limit, predict, predict_window, psd_std, sensor_noise,
     transfer,
 };
-use pseudonoise::{Error, MultiTone, Propagation, Real, Schedule, Sinusoid};
+use pseudonoise::{Error, MultiTone, Propagation, Real, Schedule, Sinusoid, Vibration};
 use robust_support::{Class, any_f32, any_f64, class, names_one_of, positive_f64};
 
 const MODES: [Propagation; 2] = [Propagation::Interpolate, Propagation::Extrapolate];
@@ -249,6 +249,31 @@ fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError>
     Ok(())
 }
 
+/// A vibration whose tone list is empty: the trait allows `Some(&[])` (issue 13: `predict`
+/// panicked on it).
+struct EmptyTones;
+
+impl Vibration<f64> for EmptyTones {
+    fn displacement(&self, _t: f64) -> f64 {
+        0.0
+    }
+    fn tones(&self) -> Option<&[Sinusoid<f64>]> {
+        Some(&[])
+    }
+}
+
+/// A tone-less user vibration that is a unit tone until `from`, then `value` (NaN or ±∞).
+struct Broken {
+    from: f64,
+    value: f64,
+}
+
+impl Vibration<f64> for Broken {
+    fn displacement(&self, t: f64) -> f64 {
+        if t >= self.from { self.value } else { (std::f64::consts::TAU * t).sin() }
+    }
+}
+
 proptest! {
     #![proptest_config(robust_support::config())]
 
@@ -411,6 +436,151 @@ proptest! {
             check(predict_window(&tone, &gyro, sensor, mode, start, start + span), "window")?;
         }
     }
+}
+
+proptest! {
+    #![proptest_config(robust_support::config())]
+
+    /// `predict` and `predict_window` of a vibration with an empty tone list, for any schedules,
+    /// sensor, window and mode: the typed `NoTones` error (a window is validated first), never a
+    /// panic.
+    #[test]
+    fn predict_empty_tone_list(
+        gi in positive_f64(),
+        si in positive_f64(),
+        start in any_f64(),
+        span in any_f64(),
+        with_sensor in any::<bool>(),
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let gyro = Schedule::new(0.0, gi).expect("positive interval");
+        let sensor = Schedule::new(0.0, si).expect("positive interval");
+        let sensor = with_sensor.then_some(&sensor);
+        let no_tones = AnalyticError::Model(Error::NoTones);
+        prop_assert_eq!(predict(&EmptyTones, &gyro, sensor, mode, Window::Unbounded), Err(no_tones.clone()));
+        match predict(&EmptyTones, &gyro, sensor, mode, Window::Span(span)) {
+            Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(class(span) == Class::Positive),
+            Err(e) => names_one_of(&e, &["span"])?,
+            Ok(p) => prop_assert!(false, "{p:?}"),
+        }
+        match predict_window(&EmptyTones, &gyro, sensor, mode, start, start + span) {
+            Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(start.is_finite() && start + span > start),
+            Err(AnalyticError::Model(Error::InvertedSpan { .. })) => prop_assert!(!(start + span > start)),
+            Err(e) => names_one_of(&e, &["start", "end"])?,
+            Ok(p) => prop_assert!(false, "{p:?}"),
+        }
+    }
+
+    /// `predict` of a tone-less user vibration that turns NaN or ±∞ within the simulated span:
+    /// `NonFiniteVibration` naming the first measurement whose pseudonoise is not finite (it is
+    /// simulated, so at most two gyro intervals before the switch: the gyro samples the
+    /// propagation uses lie within `[t − 2Δt, t + Δt]`), with that non-finite value; a finite
+    /// prediction when the switch lies beyond the span's reach.
+    #[test]
+    fn predict_non_finite_user_vibration(
+        from in prop_oneof![Just(f64::NEG_INFINITY), Just(10.2), Just(9.94), -1.0..12.0_f64],
+        value in proptest::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let gyro = Schedule::new(0.0, 0.3).expect("valid");
+        let sensor = Schedule::new(0.0, 0.07).expect("valid");
+        let v = Broken { from, value };
+        // The last value the span's 143 measurements (0 … 9.94 s) need: the gyro sample at
+        // 10.2 s bracketing 9.94 s (interpolation), or the measurement at 9.94 s itself
+        // (extrapolation from 9.6 and 9.9 s). Tolerance: the rounding of the grid times.
+        let last_needed = if interpolate { 10.2 } else { 9.94 };
+        match predict(&v, &gyro, Some(&sensor), mode, Window::Span(10.0)) {
+            Err(AnalyticError::NonFiniteVibration { time, value: p }) => {
+                prop_assert!(!p.is_finite() && from <= last_needed + 1e-9);
+                prop_assert!((0.0..10.0).contains(&time) && time >= from - 2.0 * 0.3 - 1e-12, "t = {time}, from {from}");
+            }
+            Ok(p) => {
+                prop_assert!(from > last_needed - 1e-9, "{p:?} from {from}");
+                prop_assert!(p.std.is_finite() && p.mean.is_finite());
+            }
+            Err(e) => prop_assert!(false, "{e:?}"),
+        }
+        // Without a span (or a sensor) it cannot be simulated at all.
+        prop_assert_eq!(predict(&v, &gyro, None, mode, Window::Span(10.0)), Err(AnalyticError::NeedsSimulation));
+    }
+}
+
+/// Issue 13: the vibration fails from t = 5 s; `predict` names the first measurement whose
+/// interpolated pseudonoise is not finite.
+#[test]
+fn predict_names_the_first_non_finite_measurement() {
+    let gyro = Schedule::new(0.0, 0.3).expect("valid");
+    let sensor = Schedule::new(0.0, 0.07).expect("valid");
+    let v = Broken { from: 5.0, value: f64::NAN };
+    let Err(AnalyticError::NonFiniteVibration { time, value }) =
+        predict(&v, &gyro, Some(&sensor), Propagation::Interpolate, Window::Span(10.0))
+    else {
+        panic!("expected NonFiniteVibration")
+    };
+    // Gyro samples at 4.8 and 5.1 s bracket every measurement in [4.8, 5.1): the first of them
+    // is j = 69 (69 · 0.07 = 4.83 s; j = 68 is at 4.76 s, bracketed by 4.5 and 4.8).
+    assert_eq!(time, sensor.time(69).value());
+    assert!(value.is_nan());
+}
+
+/// Issue 13: `PhaseLaw::at(NaN)` gave a NaN mean with std 0; it is the typed error now.
+#[test]
+fn phase_law_refuses_a_non_finite_phase() {
+    let law = PhaseLaw::<f64>::rate(1, 2, Propagation::Interpolate).expect("Figure 8's law");
+    let Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value })) = law.at(f64::NAN) else {
+        panic!("expected NonFinite")
+    };
+    assert!(value.is_nan());
+    assert_eq!(
+        law.at(f64::INFINITY),
+        Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value: f64::INFINITY }))
+    );
+    let Err(AnalyticError::Model(Error::NonFinite { parameter: "to", .. })) = law.averaged(0.0, f64::NAN) else {
+        panic!("expected NonFinite naming `to`")
+    };
+    // An infinite end is an unbounded drift: the phase-averaged moments (mean 0, and for q = 2
+    // the incommensurate std at c = 1/2, √(2/3 − 4/π²): docs/theory.md).
+    let m = law.averaged(0.0, f64::INFINITY).expect("unbounded drift");
+    let pi2 = std::f64::consts::PI.powi(2);
+    assert!(m.mean == 0.0 && (m.std - (2.0 / 3.0 - 4.0 / pi2).sqrt()).abs() < 1e-15, "{m:?}");
+}
+
+/// Issue 13: `Sinusoid::cadence(-0.256)` returned −0.512 while `cadence` refused it.
+#[test]
+fn tone_cadence_refuses_what_cadence_refuses() {
+    let tone = Sinusoid::new(1.0_f64, 2.0, 0.0).expect("valid");
+    let refused = Err(Error::NonPositive { parameter: "interval", value: -0.256 });
+    assert_eq!(tone.cadence(-0.256), refused);
+    assert_eq!(pseudonoise::cadence(-0.256, tone.period()), refused);
+    assert_eq!(tone.cadence(0.0), Err(Error::NonPositive { parameter: "interval", value: 0.0 }));
+    assert_eq!(tone.cadence(0.256), Ok(0.512));
+}
+
+/// Issue 13: analytic functions that returned the model `Error` return `AnalyticError`, with
+/// the model error wrapped unchanged.
+#[test]
+fn analytic_functions_return_analytic_errors() {
+    let mode = Propagation::Interpolate;
+    let cadence = |value| AnalyticError::Model(Error::NonPositive { parameter: "cadence", value });
+    assert_eq!(incommensurate_std(-1.0_f64, mode), Err(cadence(-1.0)));
+    assert_eq!(incommensurate_variance(0.0_f64, mode), Err(cadence(0.0)));
+    assert_eq!(high_cadence_asymptote(-2.0_f64, mode), Err(cadence(-2.0)));
+    assert_eq!(low_cadence_limit(-3.0_f64, mode), Err(cadence(-3.0)));
+    assert_eq!(analytic::pseudonoise(0.0_f64, 0.5, -4.0), Err(cadence(-4.0)));
+    assert_eq!(
+        interpolated_rms(f64::INFINITY, 0.0),
+        Err(AnalyticError::Model(Error::NonFinite { parameter: "phi0", value: f64::INFINITY }))
+    );
+    assert_eq!(
+        transfer(1.0_f64, -0.5, mode),
+        Err(AnalyticError::Model(Error::NonPositive { parameter: "interval", value: -0.5 }))
+    );
+    assert_eq!(
+        PhaseLaw::sensor(-0.5_f64, false, mode),
+        Err(AnalyticError::Model(Error::NonPositive { parameter: "rate_cadence", value: -0.5 }))
+    );
 }
 
 /// Regression: `psd_std` looped forever when the band started beyond 2^53 half-cadence
