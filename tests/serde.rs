@@ -266,6 +266,8 @@ fn invalid_configurations_are_refused_with_the_constructor_message() {
     refused::<Time<f64>>(r#"{"hi":1.0,"lo":0.5}"#, "not a normalised compensated sum");
     // ulp(1) = 2.2e-16: a low part of 2.3e-16 would change the high part when added.
     refused::<Time<f64>>(r#"{"hi":1.0,"lo":2.3e-16}"#, "not a normalised compensated sum");
+    // Issue 13: the parts print compactly (shortest round trip, exponent when small or large).
+    refused::<Time<f64>>(r#"{"hi":1e300,"lo":1e290}"#, "time parts hi = 1e300 s, lo = 1e290 s are not");
     // A tiny low part is a normalised pair, and accepted.
     let tiny: Time<f64> = serde_json::from_str(r#"{"hi":1.0,"lo":1e-300}"#).unwrap();
     assert_eq!((tiny.hi(), tiny.lo()), (1.0, 1e-300));
