@@ -144,7 +144,11 @@ impl core::fmt::Display for Compact {
         let x = self.0;
         let a = x.abs();
         // Both forms are Rust's shortest round-trip representations.
-        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) { write!(f, "{x}") } else { write!(f, "{x:e}") }
+        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
     }
 }
 

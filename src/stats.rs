@@ -125,7 +125,9 @@ impl<T: Real> Block<T> {
             self.max = x;
         }
         self.n += 1;
-        // Branch-free: a compare and an add, independent of the sums' dependency chains.
+        // Branch-free: a compare and an integer add, off the sums' floating-point dependency
+        // chains (a float flag such as `Σ(x − x)` would lengthen one; a call would spill the
+        // block to memory).
         self.bad += u32::from(!x.finite());
     }
 }

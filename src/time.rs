@@ -38,7 +38,7 @@ use crate::real::Real;
 /// assert!(Time::new(f64::NEG_INFINITY) < a && a < Time::new(f64::INFINITY));
 /// let nan = Time::new(f64::NAN);
 /// assert_eq!(nan.partial_cmp(&a), None);
-/// assert!(!(nan < a) && !(nan >= a));
+/// assert_eq!([nan < a, nan > a, nan <= a, nan >= a], [false; 4]);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

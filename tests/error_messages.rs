@@ -23,8 +23,14 @@ fn check<E: std::fmt::Display>(cases: &[(E, &str)]) {
 fn model_errors() {
     check(&[
         (Error::NonFinite { parameter: "phase", value: f64::NAN }, "`phase` must be finite, got NaN"),
-        (Error::NonPositive { parameter: "interval", value: -1e-300 }, "`interval` must be positive, got -1e-300"),
-        (Error::Negative { parameter: "amplitude", value: -0.25 }, "`amplitude` must not be negative, got -0.25"),
+        (
+            Error::NonPositive { parameter: "interval", value: -1e-300 },
+            "`interval` must be positive, got -1e-300",
+        ),
+        (
+            Error::Negative { parameter: "amplitude", value: -0.25 },
+            "`amplitude` must not be negative, got -0.25",
+        ),
         (
             Error::ResolutionTooCoarse { resolution: 2.0, interval: 1e-5 },
             "time-tag resolution 2 s exceeds the sample interval 1e-5 s",
@@ -35,7 +41,12 @@ fn model_errors() {
             "Extrapolate needs gyro samples around t = 1e-300 s that the gyro schedule does not have",
         ),
         (
-            Error::OutOfRange { parameter: "frequency_hz", value: 5e-324, min: 5.562684646268003e-309, max: f64::MAX },
+            Error::OutOfRange {
+                parameter: "frequency_hz",
+                value: 5e-324,
+                min: 5.562684646268003e-309,
+                max: f64::MAX,
+            },
             "`frequency_hz` = 5e-324 is outside the representable range [5.562684646268003e-309, 1.7976931348623157e308]",
         ),
         (
@@ -76,14 +87,20 @@ fn analytic_errors() {
              1.8446744073709552e19",
         ),
         // Model errors are wrapped unchanged, message included.
-        (AnalyticError::Model(Error::NonPositive { parameter: "span", value: 0.0 }), "`span` must be positive, got 0"),
+        (
+            AnalyticError::Model(Error::NonPositive { parameter: "span", value: 0.0 }),
+            "`span` must be positive, got 0",
+        ),
     ]);
 }
 
 #[test]
 fn three_axis_errors() {
     check(&[
-        (ThreeAxisError::ZeroVector { parameter: "axis", norm: 0.0 }, "`axis` must be a non-zero finite vector, got norm 0"),
+        (
+            ThreeAxisError::ZeroVector { parameter: "axis", norm: 0.0 },
+            "`axis` must be a non-zero finite vector, got norm 0",
+        ),
         (
             ThreeAxisError::NonUnitVector { parameter: "boresight", norm: 1.0000001 },
             "`boresight` must be a unit vector, got norm 1.0000001",
@@ -96,7 +113,10 @@ fn three_axis_errors() {
             ThreeAxisError::NonOrthonormal { parameter: "alignment", deviation: 2.5e-7, determinant: -1.0 },
             "`alignment` must be a rotation matrix: |MᵀM − I| = 2.5e-7, det = -1",
         ),
-        (ThreeAxisError::FieldOfView { half_angle: 1e16 }, "field-of-view half-angle must lie in (0, π/2) rad, got 1e16"),
+        (
+            ThreeAxisError::FieldOfView { half_angle: 1e16 },
+            "field-of-view half-angle must lie in (0, π/2) rad, got 1e16",
+        ),
         (
             ThreeAxisError::StarOutsideFieldOfView { star: 3, angle: 0.1, half_angle: 0.07 },
             "star 3 lies 0.1 rad from the boresight, outside the half-angle 0.07 rad",
@@ -115,7 +135,10 @@ fn estimation_errors() {
             EstimationError::NonUnitQuaternion { parameter: "initial_attitude", norm: 0.0 },
             "`initial_attitude` must be a unit quaternion, got norm 0",
         ),
-        (EstimationError::BehindTracker { index: 2, z: -1e-310 }, "observation 2 is not in front of its tracker (z = -1e-310)"),
+        (
+            EstimationError::BehindTracker { index: 2, z: -1e-310 },
+            "observation 2 is not in front of its tracker (z = -1e-310)",
+        ),
         (
             EstimationError::IllConditioned { condition: f64::INFINITY, limit: 1e16 },
             "normal matrix condition number inf exceeds the limit 1e16",
@@ -136,7 +159,10 @@ fn estimation_errors() {
 fn io_errors() {
     let at = Position::Line(4);
     check(&[
-        (FormatError::NonFinite { at, field: "time", value: f64::INFINITY }, "line 4, field `time`: must be finite, got inf"),
+        (
+            FormatError::NonFinite { at, field: "time", value: f64::INFINITY },
+            "line 4, field `time`: must be finite, got inf",
+        ),
         (
             FormatError::NonUnitVector { at, field: "x", norm: 0.999 },
             "line 4, field `x`: must be a unit vector, norm 0.999",
@@ -179,7 +205,8 @@ fn epoch_new_names_the_field() {
     assert_eq!(Epoch::new(2026, 1, 1, 24, 0, 0.0), range("hour", 24.0, 0.0, 24.0));
     assert_eq!(Epoch::new(2026, 1, 1, 0, 60, 0.0), range("minute", 60.0, 0.0, 60.0));
     assert_eq!(Epoch::new(2026, 1, 1, 0, 0, -1e-300), range("second", -1e-300, 0.0, 60.0));
-    let Err(FormatError::EpochOutOfRange { field: "second", value, .. }) = Epoch::new(2026, 1, 1, 0, 0, f64::NAN)
+    let Err(FormatError::EpochOutOfRange { field: "second", value, .. }) =
+        Epoch::new(2026, 1, 1, 0, 0, f64::NAN)
     else {
         panic!("a NaN second is refused")
     };
@@ -193,10 +220,14 @@ fn outside_schedule_counts_the_schedule() {
     use pseudonoise::{DisplacementSensor, Gyro, Schedule, Sinusoid, Span, residuals};
     let v = Sinusoid::unit(0.0_f64).expect("valid");
     let g = Gyro::ideal(Schedule::new(0.0, 0.3).expect("valid"));
-    let bounded = DisplacementSensor::exact(Schedule::new(0.0, 0.07).expect("valid").with_count(10).expect("valid"));
+    let bounded =
+        DisplacementSensor::exact(Schedule::new(0.0, 0.07).expect("valid").with_count(10).expect("valid"));
     let mode = Propagation::Interpolate;
     let span = Span::Indices { first: 5, count: 20 };
-    assert_eq!(residuals(&v, &g, &bounded, mode, span).err(), Some(Error::OutsideSchedule { index: 24, count: 10 }));
+    assert_eq!(
+        residuals(&v, &g, &bounded, mode, span).err(),
+        Some(Error::OutsideSchedule { index: 24, count: 10 })
+    );
     // A last index of 1 + 2⁶⁴ − 2 does not exist in any schedule: the span's count is at fault,
     // at most i64::MAX − first + 1 = 2⁶³ − 1 (as f64: 2⁶³).
     let span = Span::Indices { first: 1, count: u64::MAX };
@@ -204,7 +235,12 @@ fn outside_schedule_counts_the_schedule() {
     for s in [&bounded, &unbounded] {
         assert_eq!(
             residuals(&v, &g, s, mode, span).err(),
-            Some(Error::OutOfRange { parameter: "count", value: u64::MAX as f64, min: 1.0, max: 2f64.powi(63) })
+            Some(Error::OutOfRange {
+                parameter: "count",
+                value: u64::MAX as f64,
+                min: 1.0,
+                max: 2f64.powi(63)
+            })
         );
     }
 }

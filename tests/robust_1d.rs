@@ -64,7 +64,8 @@ fn check_tone<T: Real>(v: &Sinusoid<T>, t: T) -> Result<(), TestCaseError> {
 
 fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseError> {
     // The smallest frequency with a finite period and the largest with a finite 2πf.
-    let (tiny, huge) = (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
+    let (tiny, huge) =
+        (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
     let expected = sinusoid_expected(a.as_f64(), f.as_f64(), phase.as_f64(), tiny, huge);
     match (Sinusoid::new(a, f, phase), expected) {
         (Ok(v), None) => {
@@ -78,7 +79,10 @@ fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseErro
                 }
                 Err(e) => {
                     // NaN ≠ NaN: compare the variants and the values' bits through Debug.
-                    prop_assert_eq!(format!("{:?}", Err::<T, _>(e.clone())), format!("{:?}", cadence(t, v.period())));
+                    prop_assert_eq!(
+                        format!("{:?}", Err::<T, _>(e.clone())),
+                        format!("{:?}", cadence(t, v.period()))
+                    );
                     let expected = if t.finite() {
                         Error::NonPositive { parameter: "interval", value: t.as_f64() }
                     } else {
@@ -437,7 +441,7 @@ proptest! {
             let nan = a.value().is_nan() || b.value().is_nan() || a.hi().is_nan() || b.hi().is_nan();
             if nan {
                 prop_assert_eq!(a.partial_cmp(&b), None);
-                prop_assert!(!(a < b) && !(a > b) && !(a <= b) && !(a >= b));
+                prop_assert_eq!([a < b, a > b, a <= b, a >= b], [false; 4]);
                 continue;
             }
             let relations = [a < b, a == b, a > b];

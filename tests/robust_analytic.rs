@@ -466,7 +466,7 @@ proptest! {
         }
         match predict_window(&EmptyTones, &gyro, sensor, mode, start, start + span) {
             Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(start.is_finite() && start + span > start),
-            Err(AnalyticError::Model(Error::InvertedSpan { .. })) => prop_assert!(!(start + span > start)),
+            Err(AnalyticError::Model(Error::InvertedSpan { .. })) => prop_assert!(start + span <= start),
             Err(e) => names_one_of(&e, &["start", "end"])?,
             Ok(p) => prop_assert!(false, "{p:?}"),
         }
@@ -537,7 +537,8 @@ fn phase_law_refuses_a_non_finite_phase() {
         law.at(f64::INFINITY),
         Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value: f64::INFINITY }))
     );
-    let Err(AnalyticError::Model(Error::NonFinite { parameter: "to", .. })) = law.averaged(0.0, f64::NAN) else {
+    let Err(AnalyticError::Model(Error::NonFinite { parameter: "to", .. })) = law.averaged(0.0, f64::NAN)
+    else {
         panic!("expected NonFinite naming `to`")
     };
     // An infinite end is an unbounded drift: the phase-averaged moments (mean 0, and for q = 2
@@ -601,7 +602,9 @@ fn psd_band_beyond_breakpoint_resolution_terminates() {
 #[test]
 fn asymptote_refuses_overflowing_cadence() {
     let e = high_cadence_asymptote(2.188182967451992e235_f64, Propagation::Interpolate).unwrap_err();
-    assert!(matches!(e, AnalyticError::Model(Error::OutOfRange { parameter: "cadence", max, .. }) if max > 1e153 && max < 1e154));
+    assert!(
+        matches!(e, AnalyticError::Model(Error::OutOfRange { parameter: "cadence", max, .. }) if max > 1e153 && max < 1e154)
+    );
     assert!(high_cadence_asymptote(1e150_f64, Propagation::Extrapolate).expect("representable").is_finite());
 }
 

@@ -490,7 +490,8 @@ fn simulate<T: Real, V: Vibration<T>>(
     if summary.non_finite() > 0 {
         // Name the first culprit (a second pass, only on this error path).
         let bad = residuals(vibration, &g, &s, mode, span)?.find(|r| !r.pseudonoise.finite());
-        let (time, value) = bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
+        let (time, value) =
+            bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
         return Err(AnalyticError::NonFiniteVibration { time, value });
     }
     Ok(Prediction {

@@ -804,7 +804,10 @@ pub(crate) fn initial_attitude<T: Real>(q: UnitQuaternion<T>) -> Result<UnitQuat
     let norm = q.quaternion().norm();
     let tol = T::epsilon().sqrt();
     if (norm - T::one()).abs() > tol {
-        return Err(EstimationError::NonUnitQuaternion { parameter: "initial_attitude", norm: norm.as_f64() });
+        return Err(EstimationError::NonUnitQuaternion {
+            parameter: "initial_attitude",
+            norm: norm.as_f64(),
+        });
     }
     Ok(UnitQuaternion::new_normalize(q.into_inner()))
 }

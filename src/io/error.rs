@@ -1,8 +1,8 @@
 //! Errors of the readers and writers: every one says where (file line or in-memory record) and,
 //! for a bad value, which field.
 
-use core::fmt;
 use crate::real::compact;
+use core::fmt;
 
 /// Where a problem was found: a line of a file (1-based, the header is line 1 of a CSV) or a
 /// record of an in-memory slice or iterator (0-based).

@@ -2,8 +2,8 @@
 //! model's parameter errors.
 
 use crate::error::Error;
-use crate::real::compact;
 use crate::real::Real;
+use crate::real::compact;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
 
 /// What can go wrong when building a 3-axis model or asking it for residuals.
