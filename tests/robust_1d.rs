@@ -1,15 +1,19 @@
 //! Bad input at every public entry point of the 1-D core (issue 7, "Bad input"), `f64` and
 //! `f32` where the API is generic.
 //!
-//! Covered (34 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
+//! Covered (36 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
 //! with_amplitude, period, angular_frequency, phase_at, phase_cycles_at, cadence}`,
 //! `Vibration::displacement{,_at}`, `MultiTone::new`, `cadence`; `sensor` — `Schedule::{new,
 //! on_clock, with_count, with_tag_resolution, time, tag, last_tag_at_or_before, contains}`,
 //! `Gyro::{ideal, with_bias, with_angle_noise, with_angle_quantum, sample}`,
 //! `DisplacementSensor::{exact, with_noise, measure}`; `time` — `Time::{on_grid, since, offset,
-//! cycles_fraction, quantized}`; `propagation` — `Propagation::sample_indices`, `propagate`;
-//! `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
-//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`, `summary_by_chunks`.
+//! cycles_fraction, quantized, partial_cmp}`; `propagation` — `Propagation::sample_indices`,
+//! `propagate`; `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
+//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`,
+//! `summary_by_chunks`.
+//!
+//! Issue 13 adds user vibrations that return NaN or ±∞ (`residuals` → `Summary::non_finite`)
+//! and checks `Sinusoid::cadence` against the free `cadence`.
 //!
 //! The property of every entry point: either `Ok` with finite output satisfying the invariant
 //! stated at the property, or the typed error naming the offending parameter; never a panic.

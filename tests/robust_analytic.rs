@@ -6,6 +6,11 @@
 //! `classify`, `classify_schedule`, `Resonance::{drift_per_sample, drift_over, beat_period}`,
 //! `PhaseLaw::{rate, sensor, at, averaged}`, `predict`, `predict_window`.
 //!
+//! Issue 13 adds input classes to those entry points: `PhaseLaw::{at, averaged}` at NaN and
+//! infinite phases (the typed error naming the argument), `classify{,_schedule}` at cadences of
+//! 2⁶⁴ and more, and `predict{,_window}` of user vibrations whose tone list is empty or whose
+//! displacement turns NaN or infinite.
+//!
 //! Invariants (units of the amplitude where dimensionless): the incommensurate std lies in
 //! `[0, 1.8192]` (its global maximum, extrapolation at c ≈ 0.573; interpolation ≤ 1), the
 //! variance in `[0, 3.31]`, the low-cadence limit in `[√(2/3), 1]` (interpolation) or
