@@ -67,15 +67,18 @@ impl<T: Real> Span<T> {
                 if count == 0 {
                     return Err(Error::EmptySpan);
                 }
-                // A last index beyond i64 is not a schedule's size problem: the span is too long.
-                let last = i64::try_from(i128::from(first) + i128::from(count) - 1).map_err(|_| {
-                    Error::OutOfRange {
-                        parameter: "count",
-                        value: count as f64,
-                        min: 1.0,
-                        max: (i128::from(i64::MAX) - i128::from(first) + 1) as f64,
-                    }
-                })?;
+                // A last index beyond i64 (or more than 2⁶³ indices) is not a schedule's size
+                // problem: the span is too long.
+                let last =
+                    i64::try_from(count - 1).ok().and_then(|c| first.checked_add(c)).ok_or_else(|| {
+                        let max = (i128::from(i64::MAX) - i128::from(first) + 1).min(1 << 63);
+                        Error::OutOfRange {
+                            parameter: "count",
+                            value: count as f64,
+                            min: 1.0,
+                            max: max as f64,
+                        }
+                    })?;
                 (first, last)
             }
             Span::Window { start, end } => {
@@ -515,7 +518,8 @@ impl<T: Real> Fast<T> {
 /// at or before the first measurement; for interpolation: one at or before the first and one at or
 /// after the last); [`Error::OutOfReach`] when an unbounded gyro schedule cannot place samples
 /// around a measurement (their index would exceed `i64` or their time the float range);
-/// [`Error::OutOfRange`] naming `count` for a [`Span::Indices`] whose last index exceeds `i64`.
+/// [`Error::OutOfRange`] naming `count` for a [`Span::Indices`] whose last index exceeds `i64`
+/// (or that holds more than `2⁶³` indices).
 ///
 /// # Example
 /// ```

@@ -691,6 +691,17 @@ fn writers_refuse_what_cannot_be_written() {
     let h = aem_header();
     let far = write_aem(Vec::new(), &h, [(Time::new(1e12), m)]).unwrap_err();
     assert!(matches!(far, FormatError::BadEpoch { at: Position::Record(0), field: "EPOCH", .. }));
+    // Issue 13: the offset prints compactly, not as a 300-digit decimal.
+    let huge = write_aem(Vec::new(), &h, [(Time::new(1e300), m)]).unwrap_err();
+    assert_eq!(
+        huge,
+        FormatError::BadEpoch {
+            at: Position::Record(0),
+            field: "EPOCH",
+            text: "epoch + 1e300 s".to_string()
+        }
+    );
+    assert_eq!(huge.to_string(), "record 0, field `EPOCH`: `epoch + 1e300 s` is not a valid epoch");
     let back = write_aem(Vec::new(), &h, [(Time::new(1.0), m), (Time::new(0.5), m)]).unwrap_err();
     assert!(matches!(back, FormatError::OutOfOrder { at: Position::Record(1), .. }));
     assert_eq!(write_aem(Vec::new(), &h, []).unwrap_err(), FormatError::Empty);

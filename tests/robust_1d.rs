@@ -576,9 +576,10 @@ proptest! {
                 // An index span whose last index is beyond i64.
                 Err(Error::OutOfRange { parameter: "count", value, min, max }) => {
                     let Span::Indices { first, count } = span else { return Err(TestCaseError::fail("window")) };
-                    prop_assert!(i128::from(first) + i128::from(count) - 1 > i128::from(i64::MAX));
-                    prop_assert_eq!((value, min), (count as f64, 1.0));
-                    prop_assert_eq!(max, (i128::from(i64::MAX) - i128::from(first) + 1) as f64);
+                    // Accepted counts: 1 ..= min(2⁶³, i64::MAX − first + 1).
+                    let limit = (i128::from(i64::MAX) - i128::from(first) + 1).min(1 << 63);
+                    prop_assert!(i128::from(count) > limit);
+                    prop_assert_eq!((value, min, max), (count as f64, 1.0, limit as f64));
                 }
                 Err(Error::Unresolvable { time, interval, .. }) => prop_assert!(unresolvable(time, interval)),
                 Err(e) => prop_assert!(false, "unexpected {e:?}"),

@@ -557,7 +557,7 @@ where
             return Err(FormatError::BadEpoch {
                 at,
                 field: "EPOCH",
-                text: format!("epoch + {} s", t.value()),
+                text: format!("epoch + {} s", crate::real::Compact(t.value())),
             });
         }
         rows.push((epoch, ccsds_components(&q)));
