@@ -81,7 +81,8 @@ pub enum Error {
         /// The number of samples in the schedule.
         count: u64,
     },
-    /// The gyro schedule does not cover a measurement with the samples its propagation needs.
+    /// A bounded gyro schedule does not cover a measurement with the samples its propagation
+    /// needs (an unbounded one that cannot reach it is [`Error::OutOfReach`]).
     #[error("{mode:?} needs gyro samples around t = {} s that the gyro schedule does not have", compact(.time))]
     InsufficientGyroData {
         /// The propagation mode that needed them.

@@ -15,7 +15,7 @@ use crate::time::Time;
 /// let extrapolated = incommensurate_std(0.57_f64, Propagation::Extrapolate)?;
 /// assert!(interpolated < 1.0);
 /// assert!((extrapolated - 1.82).abs() < 0.01);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -643,7 +643,7 @@ where
     /// let predicted = incommensurate_std(0.57, Propagation::Extrapolate)?;
     /// // 7310 vibration periods: the finite record is within 0.1% of the long-run value.
     /// assert!((s.std().unwrap_or(0.0) / predicted - 1.0).abs() < 1e-3);
-    /// # Ok::<(), pseudonoise::Error>(())
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn summary(self) -> Summary<T> {
         Summary::of(self.map(|r| r.pseudonoise))

@@ -56,7 +56,7 @@ where
 /// // c = 1 (i = 99) and c = 2 (i = 199): std = the amplitude.
 /// assert!((stds[99].clone()? - 1.0).abs() < 1e-12);
 /// assert!((stds[199].clone()? - 1.0).abs() < 1e-12);
-/// # Ok::<(), pseudonoise::Error>(())
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 pub fn map_indexed<O, F>(n: usize, f: F) -> Vec<O>
 where
