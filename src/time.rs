@@ -302,7 +302,9 @@ impl<T: Real> Time<T> {
         q
     }
 
-    /// `true` when `self ≤ other`.
+    /// `true` when `self ≤ other`, from the compensated difference: the same as `<=` (the
+    /// `PartialOrd` order) for finite times; `false` when either is NaN, or both are the same
+    /// infinity (whose difference is NaN).
     ///
     /// # Example
     /// ```

@@ -6,7 +6,10 @@ use crate::time::{Time, wrap_unit};
 
 /// Angular displacement about one axis as a function of time: the truth every sensor samples.
 ///
-/// Implement [`displacement`](Vibration::displacement) for your own motion. Implementations whose
+/// Implement [`displacement`](Vibration::displacement) for your own motion. A NaN or infinite
+/// displacement is not hidden: the residual summaries count what it spoils
+/// ([`Summary::non_finite`](crate::Summary::non_finite), their statistics NaN), and
+/// `analytic::predict` refuses it (`AnalyticError::NonFiniteVibration`). Implementations whose
 /// phase can be reduced exactly at large times (the tones) also override
 /// [`displacement_at`](Vibration::displacement_at); implementations that are sums of sinusoids
 /// expose them through [`tones`](Vibration::tones), which is what lets the analytic layer predict
