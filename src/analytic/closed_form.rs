@@ -3,6 +3,10 @@
 //! Everything here is in units of the vibration amplitude and takes the *rate cadence*
 //! `c = gyro interval / vibration period` (see `docs/conventions.md`); `Δ = 2πc` is the vibration
 //! phase advance between two gyro samples.
+//!
+//! Every function returns [`AnalyticError`], as the rest of `analytic` does; the parameter errors
+//! their docs name ([`Error::NonFinite`], [`Error::OutOfRange`], ...) come wrapped, unchanged, in
+//! [`AnalyticError::Model`].
 
 use super::error::AnalyticError;
 use crate::error::{self, Error};
