@@ -1,15 +1,19 @@
 //! Bad input at every public entry point of the 1-D core (issue 7, "Bad input"), `f64` and
 //! `f32` where the API is generic.
 //!
-//! Covered (34 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
+//! Covered (36 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
 //! with_amplitude, period, angular_frequency, phase_at, phase_cycles_at, cadence}`,
 //! `Vibration::displacement{,_at}`, `MultiTone::new`, `cadence`; `sensor` — `Schedule::{new,
 //! on_clock, with_count, with_tag_resolution, time, tag, last_tag_at_or_before, contains}`,
 //! `Gyro::{ideal, with_bias, with_angle_noise, with_angle_quantum, sample}`,
 //! `DisplacementSensor::{exact, with_noise, measure}`; `time` — `Time::{on_grid, since, offset,
-//! cycles_fraction, quantized}`; `propagation` — `Propagation::sample_indices`, `propagate`;
-//! `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
-//! `Summary::{push, merge, statistics}`; `sweep` — `map`, `map_indexed`, `summary_by_chunks`.
+//! cycles_fraction, quantized, partial_cmp}`; `propagation` — `Propagation::sample_indices`,
+//! `propagate`; `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
+//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`,
+//! `summary_by_chunks`.
+//!
+//! Issue 13 adds user vibrations that return NaN or ±∞ (`residuals` → `Summary::non_finite`)
+//! and checks `Sinusoid::cadence` against the free `cadence`.
 //!
 //! The property of every entry point: either `Ok` with finite output satisfying the invariant
 //! stated at the property, or the typed error naming the offending parameter; never a panic.
@@ -64,12 +68,34 @@ fn check_tone<T: Real>(v: &Sinusoid<T>, t: T) -> Result<(), TestCaseError> {
 
 fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseError> {
     // The smallest frequency with a finite period and the largest with a finite 2πf.
-    let (tiny, huge) = (1.0 / T::max_value().expect("floats have a maximum").as_f64(), {
-        T::max_value().expect("floats have a maximum").as_f64() / (2.0 * std::f64::consts::PI)
-    });
+    let (tiny, huge) =
+        (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
     let expected = sinusoid_expected(a.as_f64(), f.as_f64(), phase.as_f64(), tiny, huge);
     match (Sinusoid::new(a, f, phase), expected) {
-        (Ok(v), None) => check_tone(&v, t)?,
+        (Ok(v), None) => {
+            check_tone(&v, t)?;
+            // `cadence(t)` accepts exactly what the free `cadence(t, period)` accepts, and is
+            // finite and positive (saturating beyond the float range).
+            match v.cadence(t) {
+                Ok(c) => {
+                    prop_assert!(cadence(t, v.period()).is_ok());
+                    prop_assert!(c.finite() && c > T::zero(), "cadence({t:?}) = {c:?}");
+                }
+                Err(e) => {
+                    // NaN ≠ NaN: compare the variants and the values' bits through Debug.
+                    prop_assert_eq!(
+                        format!("{:?}", Err::<T, _>(e.clone())),
+                        format!("{:?}", cadence(t, v.period()))
+                    );
+                    let expected = if t.finite() {
+                        Error::NonPositive { parameter: "interval", value: t.as_f64() }
+                    } else {
+                        Error::NonFinite { parameter: "interval", value: t.as_f64() }
+                    };
+                    prop_assert_eq!(format!("{e:?}"), format!("{expected:?}"));
+                }
+            }
+        }
         (Err(e), Some(p)) => names_one_of(&e, &[p])?,
         (r, x) => {
             prop_assert!(false, "Sinusoid::new({a:?}, {f:?}, {phase:?}) = {r:?}, expected error on {x:?}")
@@ -108,7 +134,7 @@ fn schedule_case<T: Real>(start: T, interval: T, q: T, k: i64) -> Result<(), Tes
             // Grid times are finite whenever start + k·interval is representable.
             let exact = start.as_f64() + (k as f64) * interval.as_f64();
             let t = s.time(k);
-            if exact.abs() < T::max_value().expect("max").as_f64() / 2.0 {
+            if exact.abs() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(t.value().finite(), "time({k}) = {t:?}");
                 // The tag at or before a sample's own time is that sample (or a later one with
                 // the same rounded time, for intervals below the time's ulp).
@@ -174,7 +200,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
             prop_assert!(x.finite());
             let angle = g.sample(&v, k).angle.as_f64();
             // θ + b·t with |t| ≤ 1e5 s: finite unless b·t itself overflows.
-            if (x.as_f64() * 1e5).abs() < T::max_value().expect("max").as_f64() / 2.0 {
+            if (x.as_f64() * 1e5).abs() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(angle.is_finite(), "angle {angle}");
             }
         }
@@ -185,7 +211,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
             prop_assert!(x.finite() && x >= T::zero());
             let angle = g.sample(&v, k).angle.as_f64();
             // A standard normal draw is below 40 in magnitude; σ·40 must fit.
-            if x.as_f64() * 40.0 < T::max_value().expect("max").as_f64() / 2.0 {
+            if x.as_f64() * 40.0 < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(angle.is_finite(), "angle {angle}");
             }
         }
@@ -206,7 +232,7 @@ fn sensors_case<T: Real>(x: T, seed: u64, k: i64) -> Result<(), TestCaseError> {
         Ok(d) => {
             prop_assert!(x.finite() && x >= T::zero());
             let m = d.measure(&v, k).value.as_f64();
-            if x.as_f64() * 40.0 < T::max_value().expect("max").as_f64() / 2.0 {
+            if x.as_f64() * 40.0 < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(m.is_finite(), "measurement {m}");
             }
         }
@@ -226,9 +252,12 @@ fn residuals_case(a: f64, f: f64, gi: f64, si: f64, g0: f64, s0: f64, n: u64) ->
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let stream = match residuals(&v, &g, &s, mode, Span::first(n)) {
             Ok(stream) => stream,
-            Err(Error::InsufficientGyroData { .. }) => {
+            Err(Error::OutOfReach { time, interval }) => {
                 // Only when the measurements lie beyond the gyro's i64 index range, or the gyro
-                // samples they need (up to two intervals away) beyond the float range.
+                // samples they need (up to two intervals away) beyond the float range; the
+                // error names the first or the last measurement and the gyro interval.
+                prop_assert_eq!(interval, gi);
+                prop_assert!(time == s0 || time == ss.time(n as i64 - 1).value(), "t = {time}");
                 let distance = (s0 - g0).abs() + n as f64 * si;
                 let reach = distance / gi;
                 prop_assert!(
@@ -265,6 +294,51 @@ fn residuals_case(a: f64, f: f64, gi: f64, si: f64, g0: f64, s0: f64, n: u64) ->
         } else {
             // Beyond, a summary may overflow but must not report a finite wrong std.
             prop_assert!(!st.std.is_finite() || st.std >= 0.0);
+        }
+    }
+    Ok(())
+}
+
+/// A user vibration that is a unit tone until `from`, and `value` (NaN or ±∞) from then on:
+/// what a buggy `Vibration` implementation returns.
+struct Broken {
+    from: f64,
+    value: f64,
+}
+
+impl Vibration<f64> for Broken {
+    fn displacement(&self, t: f64) -> f64 {
+        if t >= self.from { self.value } else { (std::f64::consts::TAU * t).sin() }
+    }
+}
+
+/// The `Summary` invariants for non-finite samples: every path (push, block, merge) counts
+/// them exactly, and every statistic is NaN once there is one (finite otherwise, for samples
+/// of magnitude ≤ 1e150).
+fn summary_non_finite_case(xs: &[f64], split: usize) -> Result<(), TestCaseError> {
+    let bad = xs.iter().filter(|x| !x.is_finite()).count() as u64;
+    let blocked: Summary<f64> = xs.iter().copied().collect();
+    let mut pushed = Summary::new();
+    xs.iter().for_each(|&x| pushed.push(x));
+    let mut merged: Summary<f64> = xs[..split].iter().copied().collect();
+    merged.merge(&xs[split..].iter().copied().collect());
+    for s in [blocked, pushed, merged] {
+        prop_assert_eq!((s.count(), s.non_finite()), (xs.len() as u64, bad));
+        let stats = [s.mean(), s.variance(), s.std(), s.rms(), s.min(), s.max()];
+        for (i, x) in stats.into_iter().enumerate() {
+            // mean, rms, min, max exist from one sample on; variance and std from two.
+            prop_assert_eq!(x.is_some(), xs.len() > usize::from(i == 1 || i == 2));
+            if let Some(x) = x {
+                if bad > 0 {
+                    prop_assert!(x.is_nan(), "statistic {i} = {x} with {bad} non-finite samples");
+                } else if xs.iter().all(|x| x.abs() <= 1e150) {
+                    prop_assert!(x.is_finite(), "statistic {i} = {x} of finite samples");
+                }
+            }
+        }
+        if let Some(st) = s.statistics() {
+            prop_assert_eq!(st.count, xs.len() as u64);
+            prop_assert!(bad == 0 || [st.mean, st.std, st.rms, st.min, st.max].iter().all(|x| x.is_nan()));
         }
     }
     Ok(())
@@ -361,6 +435,67 @@ proptest! {
         }
     }
 
+    /// `Time`'s order (`PartialOrd`): for times off a grid and offsets, `a < b` exactly when
+    /// `b − a > 0` by `since` (compensated), `==` when the pairs are equal; total (exactly one of
+    /// `<`, `==`, `>`) for every time that is not NaN, ±∞ included; NaN is unordered.
+    #[test]
+    fn time_order(start in any_f64(), interval in positive_f64(), k in any::<i64>(), dt in any_f64(), other in any_f64()) {
+        let a = Time::on_grid(start, interval, k);
+        for b in [a.offset(dt), Time::new(other), a] {
+            let nan = a.value().is_nan() || b.value().is_nan() || a.hi().is_nan() || b.hi().is_nan();
+            if nan {
+                prop_assert_eq!(a.partial_cmp(&b), None);
+                prop_assert_eq!([a < b, a > b, a <= b, a >= b], [false; 4]);
+                continue;
+            }
+            let relations = [a < b, a == b, a > b];
+            prop_assert_eq!(relations.iter().filter(|&&r| r).count(), 1, "{:?} vs {:?}", a, b);
+            prop_assert_eq!(a.partial_cmp(&b).map(|o| o.reverse()), b.partial_cmp(&a));
+            // Against the compensated difference where it is finite (no ±∞ involved).
+            let d = b.since(a);
+            if d.is_finite() && a.value().is_finite() && b.value().is_finite() {
+                prop_assert_eq!(a < b, d > 0.0, "{:?} vs {:?}: since {:e}", a, b, d);
+                prop_assert_eq!(a > b, d < 0.0, "{:?} vs {:?}: since {:e}", a, b, d);
+                prop_assert_eq!(a <= b, a.le(b));
+            }
+        }
+    }
+
+    /// `Summary::non_finite` and the NaN statistics, for samples of every class (NaN, ±∞,
+    /// subnormal, huge), on the push, block and merge paths.
+    #[test]
+    fn summary_non_finite(xs in proptest::collection::vec(any_f64(), 0..600), split in 0usize..600) {
+        summary_non_finite_case(&xs, split.min(xs.len()))?;
+    }
+
+    /// A user vibration that turns NaN or ±∞ (issue 13): the residual stream reports it through
+    /// its summary, which counts exactly the non-finite residuals (at least every measurement at
+    /// or after the switch, whose measured value is non-finite) and has NaN statistics.
+    #[test]
+    fn non_finite_user_vibration(
+        from in prop_oneof![Just(f64::NEG_INFINITY), Just(0.0), -1.0..30.0_f64],
+        value in proptest::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
+        n in 1u64..1000,
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let v = Broken { from, value };
+        let g = Gyro::ideal(Schedule::new(-1.0, 0.3).expect("valid"));
+        let ss = Schedule::new(0.0, 0.07).expect("valid");
+        let s = DisplacementSensor::exact(ss);
+        let stream = residuals(&v, &g, &s, mode, Span::first(n)).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        let bad = stream.filter(|r| !r.pseudonoise.is_finite()).count() as u64;
+        let at_or_after = (0..n as i64).filter(|&j| ss.time(j).value() >= from).count() as u64;
+        prop_assert!(bad >= at_or_after, "{bad} non-finite residuals, {at_or_after} measurements after the switch");
+        let summary = residuals(&v, &g, &s, mode, Span::first(n)).expect("as above").summary();
+        prop_assert_eq!((summary.count(), summary.non_finite()), (n, bad));
+        if bad > 0 {
+            prop_assert!(summary.mean().is_some_and(f64::is_nan) && summary.rms().is_some_and(f64::is_nan));
+        } else {
+            prop_assert!(summary.mean().is_some_and(f64::is_finite));
+        }
+    }
+
     /// `propagate` between two samples with distinct tags: finite, exact at both tags, and on
     /// the straight line (`|θ| ≤ max(|θ₀|,|θ₁|)·(1 + 2|u|)`) for any angles up to 1e300 and any
     /// tag separation (subnormal ones included).
@@ -433,7 +568,19 @@ proptest! {
                     prop_assert!(parameter == "start" && !start.is_finite() || parameter == "end" && !end.is_finite());
                 }
                 Err(Error::InvertedSpan { start: s0, end: e0 }) => prop_assert!(e0 <= s0),
-                Err(Error::EmptySpan) | Err(Error::OutsideSchedule { .. }) => {}
+                Err(Error::EmptySpan) => {}
+                // The schedule's size, not the span's.
+                Err(Error::OutsideSchedule { index, count: n }) => {
+                    prop_assert!(bounded && n == 1000 && !(0..1000).contains(&index));
+                }
+                // An index span whose last index is beyond i64.
+                Err(Error::OutOfRange { parameter: "count", value, min, max }) => {
+                    let Span::Indices { first, count } = span else { return Err(TestCaseError::fail("window")) };
+                    // Accepted counts: 1 ..= min(2⁶³, i64::MAX − first + 1).
+                    let limit = (i128::from(i64::MAX) - i128::from(first) + 1).min(1 << 63);
+                    prop_assert!(i128::from(count) > limit);
+                    prop_assert_eq!((value, min, max), (count as f64, 1.0, limit as f64));
+                }
                 Err(Error::Unresolvable { time, interval, .. }) => prop_assert!(unresolvable(time, interval)),
                 Err(e) => prop_assert!(false, "unexpected {e:?}"),
             }
@@ -616,19 +763,21 @@ fn measurements_beyond_the_gyro_index_range_are_refused() {
     let v = Sinusoid::unit(0.0_f64).expect("valid");
     let s = DisplacementSensor::exact(Schedule::new(1e15, 0.1).expect("valid"));
     let g = Gyro::ideal(Schedule::new(0.0, 5e-324).expect("valid"));
+    // The schedule is unbounded, so nothing is missing from it: the error says the first
+    // measurement (t = 10¹⁵ s) is out of the reach of 5e-324 s intervals.
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-        assert!(matches!(
-            residuals(&v, &g, &s, mode, Span::first(2)),
-            Err(Error::InsufficientGyroData { mode: m, .. }) if m == mode
-        ));
+        assert_eq!(
+            residuals(&v, &g, &s, mode, Span::first(2)).err(),
+            Some(Error::OutOfReach { time: 1e15, interval: 5e-324 })
+        );
     }
     // Gyro samples needed at −2·MAX s do not exist either.
     let g = Gyro::ideal(Schedule::new(1e15, f64::MAX).expect("valid"));
     let s = DisplacementSensor::exact(Schedule::new(0.0, 1.0).expect("valid"));
-    assert!(matches!(
-        residuals(&v, &g, &s, Propagation::Extrapolate, Span::first(1)),
-        Err(Error::InsufficientGyroData { .. })
-    ));
+    assert_eq!(
+        residuals(&v, &g, &s, Propagation::Extrapolate, Span::first(1)).err(),
+        Some(Error::OutOfReach { time: 0.0, interval: f64::MAX })
+    );
 }
 
 /// Regression: the error-free sum and product lost their error term to NaN/∞ near the overflow
