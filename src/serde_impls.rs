@@ -187,21 +187,10 @@ impl<T: Real> TryFrom<DisplacementSensorRepr<T>> for DisplacementSensor<T> {
     }
 }
 
-/// `√ε`, the unit-norm tolerance of the 3-axis constructors.
-fn unit_tolerance<T: Real>() -> T {
-    T::epsilon().sqrt()
-}
-
-/// Checks a deserialised unit vector the way the 3-axis constructors do (finite, norm within
-/// `√ε` of 1), keeping its bits so that a round trip is exact.
+/// Checks a deserialised unit vector by the 3-axis constructors' rule, keeping its bits so
+/// that a round trip is exact.
 fn unit_vector<T: Real>(parameter: &'static str, v: Vector3<T>) -> Result<Unit<Vector3<T>>, ThreeAxisError> {
-    let norm = v.norm();
-    if !(norm.finite() && norm > T::zero()) {
-        return Err(ThreeAxisError::ZeroVector { parameter, norm: norm.as_f64() });
-    }
-    if (norm - T::one()).abs() > unit_tolerance::<T>() {
-        return Err(ThreeAxisError::NonUnitVector { parameter, norm: norm.as_f64() });
-    }
+    crate::three_axis::check_unit_vector(parameter, &v)?;
     Ok(Unit::new_unchecked(v))
 }
 
@@ -210,10 +199,7 @@ fn unit_quaternion<T: Real>(
     parameter: &'static str,
     q: Quaternion<T>,
 ) -> Result<UnitQuaternion<T>, ThreeAxisError> {
-    let norm = q.norm();
-    if !(norm.finite() && (norm - T::one()).abs() <= unit_tolerance::<T>()) {
-        return Err(ThreeAxisError::NonUnitQuaternion { parameter, norm: norm.as_f64() });
-    }
+    crate::three_axis::check_unit_quaternion(parameter, &q)?;
     Ok(UnitQuaternion::new_unchecked(q))
 }
 

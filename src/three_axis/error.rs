@@ -4,7 +4,7 @@
 use crate::error::Error;
 use crate::real::Real;
 use crate::real::compact;
-use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, Unit, UnitQuaternion, Vector3};
 
 /// What can go wrong when building a 3-axis model or asking it for residuals.
 ///
@@ -111,11 +111,12 @@ pub(crate) fn unit_tolerance<T: Real>() -> T {
     T::epsilon().sqrt()
 }
 
-/// Checks that `v` is a finite unit vector (within `√ε`) and returns it renormalised.
-pub(crate) fn unit_vector<T: Real>(
+/// Checks that `v` is a finite unit vector (within `√ε`): the crate's one unit-norm rule for
+/// directions (constructors renormalise after it, deserialisation keeps the bits).
+pub(crate) fn check_unit_vector<T: Real>(
     parameter: &'static str,
-    v: Vector3<T>,
-) -> Result<Unit<Vector3<T>>, ThreeAxisError> {
+    v: &Vector3<T>,
+) -> Result<(), ThreeAxisError> {
     let norm = v.norm();
     if !(norm.finite() && norm > T::zero()) {
         return Err(ThreeAxisError::ZeroVector { parameter, norm: norm.as_f64() });
@@ -123,7 +124,29 @@ pub(crate) fn unit_vector<T: Real>(
     if (norm - T::one()).abs() > unit_tolerance::<T>() {
         return Err(ThreeAxisError::NonUnitVector { parameter, norm: norm.as_f64() });
     }
+    Ok(())
+}
+
+/// Checks that `v` is a finite unit vector (within `√ε`) and returns it renormalised.
+pub(crate) fn unit_vector<T: Real>(
+    parameter: &'static str,
+    v: Vector3<T>,
+) -> Result<Unit<Vector3<T>>, ThreeAxisError> {
+    check_unit_vector(parameter, &v)?;
     Ok(Unit::new_normalize(v))
+}
+
+/// Checks that `q` is a finite unit quaternion (within `√ε`): the crate's one unit-norm rule
+/// for rotations.
+pub(crate) fn check_unit_quaternion<T: Real>(
+    parameter: &'static str,
+    q: &Quaternion<T>,
+) -> Result<(), ThreeAxisError> {
+    let norm = q.norm();
+    if !(norm.finite() && (norm - T::one()).abs() <= unit_tolerance::<T>()) {
+        return Err(ThreeAxisError::NonUnitQuaternion { parameter, norm: norm.as_f64() });
+    }
+    Ok(())
 }
 
 /// Checks that `q` is a finite unit quaternion (within `√ε`) and returns it renormalised.
@@ -131,10 +154,7 @@ pub(crate) fn unit_quaternion<T: Real>(
     parameter: &'static str,
     q: UnitQuaternion<T>,
 ) -> Result<UnitQuaternion<T>, ThreeAxisError> {
-    let norm = q.quaternion().norm();
-    if !(norm.finite() && (norm - T::one()).abs() <= unit_tolerance::<T>()) {
-        return Err(ThreeAxisError::NonUnitQuaternion { parameter, norm: norm.as_f64() });
-    }
+    check_unit_quaternion(parameter, q.quaternion())?;
     Ok(UnitQuaternion::new_normalize(q.into_inner()))
 }
 

@@ -52,6 +52,8 @@ mod tracker;
 
 pub use data::{GyroSample3, StarObservation};
 pub use error::ThreeAxisError;
+#[cfg(feature = "serde")]
+pub(crate) use error::{check_unit_quaternion, check_unit_vector};
 pub use gyro::Gyro3;
 pub use motion::{AttitudeMotion, SingleAxisOscillation};
 pub use predict::{
