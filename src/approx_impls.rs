@@ -269,8 +269,8 @@ approx_from_close!(
     /// ```
     /// use approx::assert_relative_eq;
     /// use pseudonoise::analytic::{classify, Window};
-    /// let a = classify(0.5_f64 + 1e-9, 0.5, Window::Span(100.0))?;
-    /// let b = classify(0.5_f64 + 1e-9 * (1.0 + 1e-14), 0.5, Window::Span(100.0))?;
+    /// let a = classify(0.5_f64 + 1e-9, 0.5, Window::Duration(100.0))?;
+    /// let b = classify(0.5_f64 + 1e-9 * (1.0 + 1e-14), 0.5, Window::Duration(100.0))?;
     /// assert_relative_eq!(a, b, max_relative = 1e-12);
     /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
     /// ```

@@ -19,7 +19,7 @@ use core::marker::PhantomData;
 /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
 /// // Measurements 5 … 9, or those tagged in [0.5 s, 1.0 s): the same five.
 /// let by_index = Span::Indices { first: 5, count: 5 };
-/// let by_time = Span::Window { start: 0.5, end: 1.0 };
+/// let by_time = Span::Times { start: 0.5, end: 1.0 };
 /// let indices = |span| -> Result<Vec<i64>, Error> {
 ///     Ok(residuals(&v, &gyro, &sensor, Propagation::Interpolate, span)?.map(|r| r.index).collect())
 /// };
@@ -40,7 +40,7 @@ pub enum Span<T> {
         count: u64,
     },
     /// Measurements whose time tags lie in `[start, end)` (seconds).
-    Window {
+    Times {
         /// Inclusive start in seconds.
         start: T,
         /// Exclusive end in seconds.
@@ -73,7 +73,7 @@ impl<T: Real> Span<T> {
                     .ok_or(Error::OutsideSchedule { index: i64::MAX, count })?;
                 (first, last)
             }
-            Span::Window { start, end } => {
+            Span::Times { start, end } => {
                 let start = crate::error::finite("start", start)?;
                 let end = crate::error::finite("end", end)?;
                 if end <= start {
@@ -813,11 +813,11 @@ mod tests {
             Some(Error::EmptySpan)
         );
         assert!(matches!(
-            residuals(&v, &g, &s, Propagation::Interpolate, Span::Window { start: 1.0, end: 1.0 }),
+            residuals(&v, &g, &s, Propagation::Interpolate, Span::Times { start: 1.0, end: 1.0 }),
             Err(Error::InvertedSpan { .. })
         ));
         assert!(matches!(
-            residuals(&v, &g, &s, Propagation::Interpolate, Span::Window { start: 1.01, end: 1.02 }),
+            residuals(&v, &g, &s, Propagation::Interpolate, Span::Times { start: 1.01, end: 1.02 }),
             Err(Error::EmptySpan)
         ));
         // A bounded gyro starting at t = 0 cannot extrapolate to t = 0.
@@ -846,7 +846,7 @@ mod tests {
         let g = Gyro::ideal(Schedule::new(0.0, 0.25).unwrap());
         let s = DisplacementSensor::exact(Schedule::new(0.0, 0.5).unwrap());
         let idx: Vec<i64> =
-            residuals(&v, &g, &s, Propagation::Interpolate, Span::Window { start: 1.0, end: 3.0 })
+            residuals(&v, &g, &s, Propagation::Interpolate, Span::Times { start: 1.0, end: 3.0 })
                 .unwrap()
                 .map(|r| r.index)
                 .collect();

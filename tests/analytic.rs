@@ -223,7 +223,7 @@ fn near_resonance_windows_follow_the_drifting_phase() {
     let s = sensor_cadence() / 10.0;
     let sensor = Schedule::new(0.0, s).unwrap();
     let mode = Propagation::Interpolate;
-    let r = classify(c, c, Window::Span(25.0 * c)).unwrap();
+    let r = classify(c, c, Window::Duration(25.0 * c)).unwrap();
     assert_eq!(r.nearest(), Ratio { p: 1, q: 2 });
     assert_eq!(r.verdict(), Verdict::Near);
     let beat = r.beat_period().unwrap();
@@ -235,7 +235,7 @@ fn near_resonance_windows_follow_the_drifting_phase() {
         let (start, end) = (w as f64 * 12.55, (w + 1) as f64 * 12.55);
         let p = predict_window(&v, &gyro, Some(&sensor), mode, start, end).unwrap();
         let sim =
-            residuals(&v, &g, &m, mode, Span::Window { start, end }).unwrap().summary().statistics().unwrap();
+            residuals(&v, &g, &m, mode, Span::Times { start, end }).unwrap().summary().statistics().unwrap();
         assert!((p.std - sim.std).abs() < 0.03, "window {w}: {} vs {}", p.std, sim.std);
         lo = lo.min(p.std);
         hi = hi.max(p.std);
@@ -265,7 +265,7 @@ fn classifier_cases_and_the_papers_observation() {
     assert_eq!(classify(1.0 + 5e-3, 1.0, Window::Unbounded).unwrap().verdict(), Verdict::Near);
     assert_eq!(classify(1.0 + 2e-2, 1.0, Window::Unbounded).unwrap().verdict(), Verdict::None);
     // A near resonance over a short span is exact: drift 10 × 2π·1e-4 rad ≪ 1% of a cycle.
-    assert_eq!(classify(1.0 + 1e-4, 1.0, Window::Span(10.0)).unwrap().verdict(), Verdict::Exact);
+    assert_eq!(classify(1.0 + 1e-4, 1.0, Window::Duration(10.0)).unwrap().verdict(), Verdict::Exact);
     assert!(matches!(
         classify(0.0, 1.0, Window::Unbounded),
         Err(AnalyticError::Model(Error::NonPositive { .. }))
@@ -279,7 +279,7 @@ fn classifier_cases_and_the_papers_observation() {
     // Tag rounding alone leaves the sampling instants, hence the cadence, unchanged.
     let tagged = exact.with_tag_resolution(1e-3).unwrap();
     assert_eq!(classify_schedule(&v, &tagged, Window::Unbounded).unwrap().verdict(), Verdict::Exact);
-    let r = classify_schedule(&v, &clock, Window::Span(3.0 * 3600.0)).unwrap();
+    let r = classify_schedule(&v, &clock, Window::Duration(3.0 * 3600.0)).unwrap();
     assert_eq!(r.verdict(), Verdict::Near);
     // 0.477 s vs 0.4774648 s: δ = −4.87e-4, beat = 0.477/(2·4.87e-4) ≈ 490 s.
     let beat = r.beat_period().unwrap();
@@ -288,7 +288,7 @@ fn classifier_cases_and_the_papers_observation() {
     let mode = Propagation::Interpolate;
     let average = incommensurate_std(v.cadence(clock.interval()), mode).unwrap();
     // Batch estimator: 3 hours = 22 beats, within 3% of the incommensurate value.
-    let bls = predict(&v, &clock, Some(&sensor), mode, Window::Span(3.0 * 3600.0)).unwrap();
+    let bls = predict(&v, &clock, Some(&sensor), mode, Window::Duration(3.0 * 3600.0)).unwrap();
     assert!((bls.std - average).abs() < 0.03 * average, "{} vs {average}", bls.std);
     // Filter memory of 60 s: windows of it sweep the resonant range.
     let stds: Vec<f64> = (0..8)
@@ -409,13 +409,13 @@ fn toneless_vibration_is_simulated() {
     let gyro = Schedule::new(0.0, 0.3).unwrap();
     let sensor = Schedule::new(0.0, 0.07).unwrap();
     let mode = Propagation::Interpolate;
-    let p = predict(&Chirp, &gyro, Some(&sensor), mode, Window::Span(50.0)).unwrap();
+    let p = predict(&Chirp, &gyro, Some(&sensor), mode, Window::Duration(50.0)).unwrap();
     let sim = residuals(
         &Chirp,
         &Gyro::ideal(gyro),
         &DisplacementSensor::exact(sensor),
         mode,
-        Span::Window { start: 0.0, end: 50.0 },
+        Span::Times { start: 0.0, end: 50.0 },
     )
     .unwrap()
     .summary()
@@ -423,7 +423,7 @@ fn toneless_vibration_is_simulated() {
     .unwrap();
     assert_eq!(p.method, Method::Simulation { count: sim.count });
     assert_eq!((p.mean, p.std), (sim.mean, sim.std));
-    assert_eq!(predict(&Chirp, &gyro, None, mode, Window::Span(50.0)), Err(AnalyticError::NeedsSimulation));
+    assert_eq!(predict(&Chirp, &gyro, None, mode, Window::Duration(50.0)), Err(AnalyticError::NeedsSimulation));
 }
 
 /// The crate is generic: f32 gives the same curve to f32 precision.
@@ -484,7 +484,7 @@ fn phase_law_arguments_and_exact_spans() {
     let gyro = Schedule::new(0.1, 1.5).unwrap();
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let a = predict(&v, &gyro, None, mode, Window::Unbounded).unwrap();
-        let b = predict(&v, &gyro, None, mode, Window::Span(1e4)).unwrap();
+        let b = predict(&v, &gyro, None, mode, Window::Duration(1e4)).unwrap();
         assert_eq!(a.method, Method::RateResonance);
         assert!((a.std - b.std).abs() < 1e-15 && (a.mean - b.mean).abs() < 1e-15);
         // φ_g = 2π·0.1: the law at that phase.

@@ -160,11 +160,11 @@ fn analytic_results() {
             ("std", Moments { std: bump(0.8), ..m }, Test::All),
         ],
     );
-    let r = analytic::classify(0.5 + 1e-7, 0.5, Window::Span(100.0)).unwrap();
-    let detuned = analytic::classify(0.5 + bump(1e-7), 0.5, Window::Span(100.0)).unwrap();
-    let other_interval = analytic::classify(0.5 + 1e-7, bump(0.5), Window::Span(100.0)).unwrap();
-    let other_ratio = analytic::classify(1.0 / 3.0 + 1e-7, 0.5, Window::Span(100.0)).unwrap();
-    let other_verdict = analytic::classify(0.5 + 1e-7, 0.5, Window::Span(1e9)).unwrap();
+    let r = analytic::classify(0.5 + 1e-7, 0.5, Window::Duration(100.0)).unwrap();
+    let detuned = analytic::classify(0.5 + bump(1e-7), 0.5, Window::Duration(100.0)).unwrap();
+    let other_interval = analytic::classify(0.5 + 1e-7, bump(0.5), Window::Duration(100.0)).unwrap();
+    let other_ratio = analytic::classify(1.0 / 3.0 + 1e-7, 0.5, Window::Duration(100.0)).unwrap();
+    let other_verdict = analytic::classify(0.5 + 1e-7, 0.5, Window::Duration(1e9)).unwrap();
     assert_ne!(r.verdict(), other_verdict.verdict(), "test setup: the verdicts must differ");
     assert_eq!(r.detuning(), other_verdict.detuning());
     check(
@@ -181,7 +181,7 @@ fn analytic_results() {
     let gyro = Schedule::new(0.0, 0.5).unwrap();
     let sensor = Schedule::new(0.01, 0.7).unwrap();
     let p =
-        analytic::predict(&vib, &gyro, Some(&sensor), Propagation::Interpolate, Window::Span(100.0)).unwrap();
+        analytic::predict(&vib, &gyro, Some(&sensor), Propagation::Interpolate, Window::Duration(100.0)).unwrap();
     assert!(p.rate_resonance.is_some() && p.sensor_resonance.is_some());
     check(
         &p,

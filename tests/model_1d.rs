@@ -497,11 +497,11 @@ fn every_error_variant() {
     let interp = Propagation::Interpolate;
     assert_eq!(residuals(&v, &gyro, &sensor, interp, Span::first(0)).err(), Some(Error::EmptySpan));
     assert_eq!(
-        residuals(&v, &gyro, &sensor, interp, Span::Window { start: 2.0, end: 1.0 }).err(),
+        residuals(&v, &gyro, &sensor, interp, Span::Times { start: 2.0, end: 1.0 }).err(),
         Some(Error::InvertedSpan { start: 2.0, end: 1.0 })
     );
     assert!(matches!(
-        residuals(&v, &gyro, &sensor, interp, Span::Window { start: nan, end: 1.0 }),
+        residuals(&v, &gyro, &sensor, interp, Span::Times { start: nan, end: 1.0 }),
         Err(Error::NonFinite { parameter: "start", .. })
     ));
     let bounded = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.1).unwrap().with_count(10).unwrap());

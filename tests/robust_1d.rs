@@ -415,20 +415,20 @@ proptest! {
         let ss = if bounded { ss.with_count(1000).expect("positive") } else { ss };
         let g = Gyro::ideal(gs);
         let s = DisplacementSensor::exact(ss);
-        for span in [Span::Window { start, end }, Span::Indices { first, count }] {
+        for span in [Span::Times { start, end }, Span::Indices { first, count }] {
             match residuals(&v, &g, &s, Propagation::Interpolate, span) {
                 Ok(stream) => {
                     // Take a few: values finite and bounded.
                     for r in stream.take(8) {
                         prop_assert!(r.pseudonoise.is_finite() && r.pseudonoise.abs() <= 2.0 + 1e-12);
                         // A window's measurements lie in [start, end).
-                        if let Span::Window { start, end } = span {
+                        if let Span::Times { start, end } = span {
                             prop_assert!(r.time.value() >= start && r.time.value() < end, "{r:?}");
                         }
                     }
                 }
                 Err(Error::NonFinite { parameter, .. }) => {
-                    let is_window = matches!(span, Span::Window { .. });
+                    let is_window = matches!(span, Span::Times { .. });
                     prop_assert!(is_window);
                     prop_assert!(parameter == "start" && !start.is_finite() || parameter == "end" && !end.is_finite());
                 }
@@ -603,9 +603,9 @@ fn window_at_the_end_of_the_index_range() {
     let v = Sinusoid::unit(0.0_f64).expect("valid");
     let g = Gyro::ideal(Schedule::new(0.0, 0.3).expect("valid"));
     let s = DisplacementSensor::exact(Schedule::new(0.0, 0.07).expect("valid"));
-    let span = Span::Window { start: 9.66300249787952e17, end: f64::MAX };
+    let span = Span::Times { start: 9.66300249787952e17, end: f64::MAX };
     assert!(matches!(residuals(&v, &g, &s, Propagation::Interpolate, span), Err(Error::EmptySpan)));
-    let span = Span::Window { start: 9.66300249787952e17, end: 9.66300249787953e17 };
+    let span = Span::Times { start: 9.66300249787952e17, end: 9.66300249787953e17 };
     assert!(matches!(residuals(&v, &g, &s, Propagation::Interpolate, span), Err(Error::EmptySpan)));
 }
 

@@ -158,7 +158,7 @@ fn evaluation_case<T: Real>(a: T, b: T) -> Result<(), TestCaseError> {
 }
 
 fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<(), TestCaseError> {
-    for window in [Window::Unbounded, Window::Span(span)] {
+    for window in [Window::Unbounded, Window::Duration(span)] {
         match classify(c, interval, window) {
             Ok(r) => {
                 prop_assert!(
@@ -373,10 +373,10 @@ proptest! {
             if two_tones {
                 let Ok(other) = Sinusoid::new(a / 2.0, f * 0.37, 1.0) else { return Ok(()) };
                 let v = MultiTone::new(vec![tone, other]).expect("two tones");
-                check(predict(&v, &gyro, sensor, mode, Window::Span(span)), "multi span")?;
+                check(predict(&v, &gyro, sensor, mode, Window::Duration(span)), "multi span")?;
             }
             check(predict(&tone, &gyro, sensor, mode, Window::Unbounded), "unbounded")?;
-            check(predict(&tone, &gyro, sensor, mode, Window::Span(span)), "span")?;
+            check(predict(&tone, &gyro, sensor, mode, Window::Duration(span)), "span")?;
             check(predict_window(&tone, &gyro, sensor, mode, start, start + span), "window")?;
         }
     }
@@ -474,7 +474,7 @@ fn multitone_prediction_of_huge_amplitudes() {
     ])
     .expect("two tones");
     let gyro = Schedule::new(0.0, 1.0).expect("valid");
-    let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Span(5.1)).expect("valid");
+    let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Duration(5.1)).expect("valid");
     assert!(p.std.is_finite() && p.std <= 4.0 * 1.5e300, "{p:?}");
 }
 

@@ -286,7 +286,7 @@ proptest! {
         // Large amplitudes move stars out of the field: an unbounded window could then run
         // through astronomically many empty exposures before 50 residuals, so it is tried
         // only with stars that stay visible.
-        let spans = if amp <= 0.01 { vec![Span::first(n), Span::Window { start, end }] } else { vec![Span::first(n)] };
+        let spans = if amp <= 0.01 { vec![Span::first(n), Span::Times { start, end }] } else { vec![Span::first(n)] };
         for span in spans {
             let est = match GyroPropagated::new(&m, gyro, mode, initial) {
                 Ok(est) => est,

@@ -82,7 +82,7 @@ fn one_dimensional_configurations_round_trip() {
         round_trip(&p);
     }
     round_trip(&Span::<f64>::Indices { first: -3, count: 9 });
-    round_trip(&Span::Window { start: 0.1, end: 0.3 });
+    round_trip(&Span::Times { start: 0.1, end: 0.3 });
 }
 
 #[test]
@@ -108,7 +108,7 @@ fn analytic_results_round_trip() {
     let gyro = Schedule::new(0.0, 0.5).unwrap();
     let sensor = Schedule::new(0.01, 0.7).unwrap();
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-        for window in [Window::Unbounded, Window::Span(100.0)] {
+        for window in [Window::Unbounded, Window::Duration(100.0)] {
             let p = analytic::predict(&vib, &gyro, Some(&sensor), mode, window).unwrap();
             let json = round_trip(&p);
             assert!(p.rate_resonance.is_some(), "{json}");
@@ -124,9 +124,9 @@ fn analytic_results_round_trip() {
     for m in [Method::Incommensurate, Method::Enumeration { count: 12 }, Method::MultiTone { tones: 3 }] {
         round_trip(&m);
     }
-    round_trip(&Window::Span(AWKWARD[3]));
+    round_trip(&Window::Duration(AWKWARD[3]));
     round_trip(&PsdOptions::<f64>::default());
-    let resonance = analytic::classify(0.5 + 1e-9, 0.5, Window::Span(1e3)).unwrap();
+    let resonance = analytic::classify(0.5 + 1e-9, 0.5, Window::Duration(1e3)).unwrap();
     round_trip(&resonance);
 }
 

@@ -87,10 +87,10 @@ fn half_cadence_resonance_is_exact_only_without_a_clock() {
     let exact = Schedule::new(0.0, interval(0.5)).unwrap();
     let clock = Schedule::on_clock(0.0, interval(0.5), 1e-3).unwrap();
     assert_eq!(
-        classify_schedule(&vibration(), &exact, Window::Span(SPAN)).unwrap().verdict(),
+        classify_schedule(&vibration(), &exact, Window::Duration(SPAN)).unwrap().verdict(),
         Verdict::Exact
     );
-    let near = classify_schedule(&vibration(), &clock, Window::Span(SPAN)).unwrap();
+    let near = classify_schedule(&vibration(), &clock, Window::Duration(SPAN)).unwrap();
     assert_eq!(near.verdict(), Verdict::Near);
     let beat = near.beat_period().unwrap();
     assert!(beat > 480.0 && beat < 500.0, "{beat}");

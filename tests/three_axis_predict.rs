@@ -100,7 +100,7 @@ fn simulate<V: Vibration<f64>>(
 
 /// The window of `n` exposures as `io::tracker_summary` and the example compute it.
 fn span(n: u64) -> Window<f64> {
-    Window::Span(n as f64 * STAR_INTERVAL)
+    Window::Duration(n as f64 * STAR_INTERVAL)
 }
 
 /// Allowed |realised − predicted| std (arcsec): five standard errors over `n` exposures plus the
@@ -333,7 +333,7 @@ fn single_precision() {
         &motion,
         gyro.schedule(),
         Propagation::Interpolate,
-        Window::Span(2.0 * n as f32),
+        Window::Duration(2.0 * n as f32),
         &tracker,
     )
     .unwrap();
@@ -418,7 +418,7 @@ fn bad_input_is_refused() {
     // The analytic layer's refusals pass through.
     let m = SingleAxisOscillation::new(q, Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0).unwrap()).unwrap();
     assert!(matches!(
-        predict_star_tracker(&m, &gyro, Propagation::Interpolate, Window::Span(0.0), &tracker),
+        predict_star_tracker(&m, &gyro, Propagation::Interpolate, Window::Duration(0.0), &tracker),
         Err(TrackerPredictionError::Analytic(AnalyticError::Model(Error::NonPositive {
             parameter: "span",
             ..

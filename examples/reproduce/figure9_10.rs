@@ -132,7 +132,7 @@ fn verdict_name(v: Verdict) -> &'static str {
 
 fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
     let r =
-        analytic::classify_schedule(vibration, schedule, Window::Span(SPAN)).map_err(|e| e.to_string())?;
+        analytic::classify_schedule(vibration, schedule, Window::Duration(SPAN)).map_err(|e| e.to_string())?;
     Ok(Beat {
         p: r.nearest().p,
         q: r.nearest().q,

@@ -124,7 +124,7 @@ fn run<T: Real>(input: &mut Input<'_>) {
     match which >> 1 {
         0 => {
             // analytic::predict on the tone and on a two-tone sum.
-            let window = if input.byte() & 1 == 0 { Window::Unbounded } else { Window::Span(p(input)) };
+            let window = if input.byte() & 1 == 0 { Window::Unbounded } else { Window::Duration(p(input)) };
             if let Ok(pr) = predict(&v, &gs, sensor.as_ref(), mode, window) {
                 if pr.std.as_f64().is_nan() || pr.mean.as_f64().is_nan() {
                     eprintln!("predict({v:?}, {gs:?}, {sensor:?}, {mode:?}, {window:?}) = {pr:?}");

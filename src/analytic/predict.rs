@@ -178,7 +178,7 @@ pub fn predict<T: Real, V: Vibration<T>>(
 ) -> Result<Prediction<T>, AnalyticError> {
     let range = match window {
         Window::Unbounded => None,
-        Window::Span(l) => {
+        Window::Duration(l) => {
             let l = error::positive("span", l)?;
             let start = sensor.map_or(gyro.start(), |s| s.start());
             Some((start, start + l))
@@ -340,10 +340,10 @@ fn predict_tone<T: Real>(
             let sensor = DisplacementSensor::exact(unbounded(ss)?);
             let (span, pop) = match range {
                 None => (Span::Indices { first: 0, count: n }, true),
-                Some((start, end)) => (Span::Window { start, end }, false),
+                Some((start, end)) => (Span::Times { start, end }, false),
             };
             let fits = match span {
-                Span::Window { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
+                Span::Times { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
                 Span::Indices { .. } => true,
             };
             // Unit amplitude, scaled after: the squares of a huge amplitude would overflow.
@@ -478,7 +478,7 @@ fn simulate<T: Real, V: Vibration<T>>(
     };
     let g = Gyro::ideal(unbounded(gyro)?);
     let s = DisplacementSensor::exact(unbounded(ss)?);
-    let summary = residuals(vibration, &g, &s, mode, Span::Window { start, end })?.summary();
+    let summary = residuals(vibration, &g, &s, mode, Span::Times { start, end })?.summary();
     Ok(Prediction {
         mean: summary.mean().unwrap_or_else(T::zero),
         std: summary.std().unwrap_or_else(T::zero),

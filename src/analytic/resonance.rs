@@ -62,8 +62,8 @@ pub enum Verdict {
 /// // Gyro at 10 Hz, cadence 1 + 10⁻⁶: beat period 0.1 s / 10⁻⁶ = 10⁵ s (28 hours).
 /// let c = 1.0 + 1e-6_f64;
 /// assert_eq!(classify(c, 0.1, Window::Unbounded)?.verdict(), Verdict::Near);
-/// assert_eq!(classify(c, 0.1, Window::Span(100.0))?.verdict(), Verdict::Exact); // drift 0.1% of a cycle
-/// assert_eq!(classify(c, 0.1, Window::Span(10_000.0))?.verdict(), Verdict::Near); // 10%
+/// assert_eq!(classify(c, 0.1, Window::Duration(100.0))?.verdict(), Verdict::Exact); // drift 0.1% of a cycle
+/// assert_eq!(classify(c, 0.1, Window::Duration(10_000.0))?.verdict(), Verdict::Near); // 10%
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,8 +72,8 @@ pub enum Verdict {
 pub enum Window<T> {
     /// The long-run statistics of an unbounded record.
     Unbounded,
-    /// A span of this many seconds.
-    Span(T),
+    /// A record lasting this many seconds.
+    Duration(T),
 }
 
 /// Drift of the effective phase over the window, as a fraction of its cycle, below which a
@@ -87,8 +87,8 @@ pub enum Window<T> {
 /// // A span drifting through less than EXACT_DRIFT of a beat period sees a fixed phase.
 /// let (c, dt) = (1.0 + 1e-6_f64, 0.1);
 /// let beat = classify(c, dt, Window::Unbounded)?.beat_period().ok_or("exactly at resonance")?;
-/// let short = Window::Span(0.9 * EXACT_DRIFT * beat);
-/// let long = Window::Span(1.1 * EXACT_DRIFT * beat);
+/// let short = Window::Duration(0.9 * EXACT_DRIFT * beat);
+/// let long = Window::Duration(1.1 * EXACT_DRIFT * beat);
 /// assert_eq!(classify(c, dt, short)?.verdict(), Verdict::Exact);
 /// assert_eq!(classify(c, dt, long)?.verdict(), Verdict::Near);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -121,10 +121,10 @@ pub const NEAR_DRIFT_PER_SAMPLE: f64 = 0.01;
 /// use pseudonoise::analytic::{classify, Verdict, Window};
 /// // Gyro every 0.47747 s against a π/3 Hz vibration (period 3/π s): c = 0.50002.
 /// let period = 3.0 / std::f64::consts::PI;
-/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Span(10_800.0))?;
+/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Duration(10_800.0))?;
 /// assert_eq!((r.nearest().p, r.nearest().q), (1, 2));
 /// assert_eq!(r.verdict(), Verdict::Near); // a 3-hour span sees the phase drift
-/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Span(10.0))?;
+/// let r = classify(0.5 + 2e-5, 0.5 * period, Window::Duration(10.0))?;
 /// assert_eq!(r.verdict(), Verdict::Exact); // ten seconds do not
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
@@ -249,7 +249,7 @@ impl<T: Real> Resonance<T> {
 /// let exact = Schedule::new(0.0, 0.5 / v.frequency())?;
 /// let on_clock = Schedule::on_clock(0.0, 0.5 / v.frequency(), 1e-3)?;
 /// assert_eq!(classify_schedule(&v, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
-/// let r = classify_schedule(&v, &on_clock, Window::Span(3.0 * 3600.0))?;
+/// let r = classify_schedule(&v, &on_clock, Window::Duration(3.0 * 3600.0))?;
 /// assert_eq!(r.verdict(), Verdict::Near);
 /// // 0.477 s instead of 0.47746 s: the phase drifts through π in about 490 s.
 /// let beat = r.beat_period().unwrap();
@@ -296,11 +296,11 @@ pub(crate) fn within_rounding<T: Real>(detuning: T, c: T) -> bool {
 /// use pseudonoise::analytic::{Ratio, Verdict, Window, classify};
 /// // A 10 Hz gyro and a 4.9995 Hz vibration: c = 0.49995, δ = −5·10⁻⁵ from 1/2,
 /// // beat period 0.1 s / (2 · 5·10⁻⁵) = 1000 s.
-/// let r = classify(4.9995 * 0.1_f64, 0.1, Window::Span(3600.0))?;
+/// let r = classify(4.9995 * 0.1_f64, 0.1, Window::Duration(3600.0))?;
 /// assert_eq!((r.nearest(), r.verdict()), (Ratio { p: 1, q: 2 }, Verdict::Near));
 /// assert!((r.beat_period().unwrap_or(0.0) / 1000.0 - 1.0).abs() < 1e-9);
 /// // Five seconds see 0.5% of a beat: the phase is effectively fixed.
-/// assert_eq!(classify(4.9995 * 0.1_f64, 0.1, Window::Span(5.0))?.verdict(), Verdict::Exact);
+/// assert_eq!(classify(4.9995 * 0.1_f64, 0.1, Window::Duration(5.0))?.verdict(), Verdict::Exact);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
 pub fn classify<T: Real>(cadence: T, interval: T, window: Window<T>) -> Result<Resonance<T>, AnalyticError> {
@@ -308,7 +308,7 @@ pub fn classify<T: Real>(cadence: T, interval: T, window: Window<T>) -> Result<R
     let interval = error::positive("interval", interval)?;
     let span = match window {
         Window::Unbounded => None,
-        Window::Span(l) => Some(error::positive("span", l)?),
+        Window::Duration(l) => Some(error::positive("span", l)?),
     };
     Ok(classify_unchecked(c, interval, span))
 }

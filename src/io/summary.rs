@@ -146,7 +146,7 @@ where
     V: Vibration<f64>,
     C: AsRef<[Unit<Vector3<f64>>]>,
 {
-    let p = predict_star_tracker(motion, gyro, mode, Window::Span(span_s), tracker)?;
+    let p = predict_star_tracker(motion, gyro, mode, Window::Duration(span_s), tracker)?;
     let g = p.boresight_gain;
     Ok(TrackerSummary {
         tracker: tracker.id(),

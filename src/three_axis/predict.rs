@@ -58,7 +58,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector2, Vector3};
 /// let gyro = Schedule::new(0.0, 0.37)?;
 /// let run = |axis, window| predict_tracker(&v, &axis, &gyro, None, Propagation::Interpolate, window, &geometry);
 /// // A non-positive span is the analytic layer's refusal ...
-/// let e = run(Vector3::x_axis(), Window::Span(-1.0)).unwrap_err();
+/// let e = run(Vector3::x_axis(), Window::Duration(-1.0)).unwrap_err();
 /// assert!(matches!(e, TrackerPredictionError::Analytic(AnalyticError::Model(Error::NonPositive { .. }))));
 /// // ... a non-unit axis the 3-axis model's.
 /// let e = run(Unit::new_unchecked(Vector3::new(2.0, 0.0, 0.0)), Window::Unbounded).unwrap_err();
@@ -456,7 +456,7 @@ pub fn predict_tracker<T: Real, V: Vibration<T>>(
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), v)?;
 /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
 /// let t1 = t1.with_noise_arcsec(2.0, 7)?;
-/// let p = predict_star_tracker(&m, &Schedule::new(0.0, 2.22)?, Propagation::Interpolate, Window::Span(3600.0), &t1)?;
+/// let p = predict_star_tracker(&m, &Schedule::new(0.0, 2.22)?, Propagation::Interpolate, Window::Duration(3600.0), &t1)?;
 /// // Tracker 1 moves on its x angle (gain −1); its y angle shows the noise and the small cross
 /// // terms of the off-boresight stars (≤ ρ²/2 of the pseudonoise).
 /// let sigma = p.pseudonoise.std / arcsec;
