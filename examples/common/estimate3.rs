@@ -2,17 +2,17 @@
 //! (`--estimator bls|ekf`) and the `reproduce` example (Figures 9 and 10).
 //!
 //! The simulator's sensors are sampled into plain data (gyro samples, star observations, tracker
-//! alignments), exactly as a user with telemetry would hold it, and handed to
-//! `pseudonoise::estimation` through a `Problem`. Both estimators start from the true attitude at
+//! alignments), exactly as a user with telemetry would hold it, by
+//! `pseudonoise::estimation::SimulatedData`, and handed to the estimators through its `Problem`. Both estimators start from the true attitude at
 //! the first observation rotated by [`START_ERROR_ARCSEC`] about a fixed skew axis, and from a
 //! zero gyro bias estimate (the simulated gyro has no bias).
 
 #![allow(dead_code)] // each example uses part of it
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StarResidual};
-use pseudonoise::three_axis::{AttitudeMotion, Gyro3, GyroSample3, StarObservation, StarSensor, StarTracker};
-use pseudonoise::{Propagation, Time};
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, StarResidual};
+use pseudonoise::three_axis::{AttitudeMotion, Gyro3, StarSensor, StarTracker};
+use pseudonoise::{Propagation, Span, Time};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
@@ -40,18 +40,12 @@ impl Kind {
     }
 }
 
-/// The estimator inputs gathered from the simulator.
+/// The estimator inputs gathered from the simulator, and the truth the estimators start near.
 pub struct Data {
-    /// Gyro samples covering every observation for the propagation mode.
-    pub gyro: Vec<GyroSample3<f64>>,
-    /// Star observations of all trackers, exposure by exposure.
-    pub observations: Vec<StarObservation<f64>>,
-    /// Body → tracker alignment of each tracker (index = tracker id).
-    pub alignments: Vec<UnitQuaternion<f64>>,
+    /// Gyro telemetry, star observations and alignments (`pseudonoise::estimation::SimulatedData`).
+    pub simulated: SimulatedData<f64>,
     /// The true attitude (GCI → body) at the first observation time.
     pub truth_at_start: UnitQuaternion<f64>,
-    /// The gyro's reference epoch (where its accumulated rotation starts).
-    pub gyro_epoch: Time<f64>,
 }
 
 /// Samples `gyro` and `trackers` over the tracker exposures `0 … exposures − 1`.
@@ -73,39 +67,17 @@ where
     if exposures == 0 {
         return Err("no exposure".into());
     }
-    let last_index = i64::try_from(exposures - 1).map_err(|_| "too many exposures".to_string())?;
-    let t_first = trackers.iter().map(|t| t.schedule().tag(0)).fold(first.schedule().tag(0), earlier);
-    let t_last =
-        trackers.iter().map(|t| t.schedule().tag(last_index)).fold(first.schedule().tag(last_index), later);
-    let gs = gyro.schedule();
-    let k0 = gs.last_tag_at_or_before(t_first).saturating_sub(2);
-    let k1 = gs.last_tag_at_or_before(t_last).saturating_add(2);
-    let gyro_samples: Vec<_> = (k0..=k1).map(|k| gyro.relative_sample(motion, k)).collect();
-    let mut observations = Vec::new();
-    for j in 0..=last_index {
-        for (id, tracker) in trackers.iter().enumerate() {
-            if tracker.id() != id {
-                return Err(format!("tracker {id} has id {}", tracker.id()));
-            }
-            let exposure = tracker.expose(motion, j);
-            observations.extend(tracker.observations(&exposure));
-        }
+    if let Some((id, t)) = trackers.iter().enumerate().find(|(id, t)| t.id() != *id) {
+        return Err(format!("tracker {id} has id {}", t.id()));
     }
-    Ok(Data {
-        gyro: gyro_samples,
-        observations,
-        alignments: trackers.iter().map(|t| *t.alignment()).collect(),
-        truth_at_start: motion.attitude(t_first),
-        gyro_epoch: gyro.reference(),
-    })
+    let simulated = SimulatedData::from_gyro3(motion, gyro, trackers, Span::first(exposures))
+        .map_err(|e| format!("estimation data: {e}"))?;
+    let t_first = trackers.iter().map(|t| t.schedule().tag(0)).fold(first.schedule().tag(0), earlier);
+    Ok(Data { simulated, truth_at_start: motion.attitude(t_first) })
 }
 
 fn earlier(a: Time<f64>, b: Time<f64>) -> Time<f64> {
     if a.le(b) { a } else { b }
-}
-
-fn later(a: Time<f64>, b: Time<f64>) -> Time<f64> {
-    if a.le(b) { b } else { a }
 }
 
 /// The estimators' starting attitude: `truth` turned by [`START_ERROR_ARCSEC`] about the body
@@ -144,9 +116,7 @@ pub fn residuals(
     mode: Propagation,
     noise: MeasurementNoise<f64>,
 ) -> Result<Vec<StarResidual<f64>>, String> {
-    let problem = Problem::new(&data.gyro, &data.observations, &data.alignments, mode)
-        .and_then(|p| p.with_gyro_epoch(data.gyro_epoch))
-        .map_err(|e| format!("estimation problem: {e}"))?;
+    let problem = data.simulated.problem(mode).map_err(|e| format!("estimation problem: {e}"))?;
     let start = perturbed_start(&data.truth_at_start);
     match kind {
         Kind::Bls => {

@@ -190,9 +190,9 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
     let span = first.schedule().tag(last).since(first.schedule().tag(0)) + first.schedule().interval();
 
     let mut gyro_csv = Vec::new();
-    write_gyro_csv(&mut gyro_csv, &data.gyro).map_err(io("gyro.csv"))?;
+    write_gyro_csv(&mut gyro_csv, data.simulated.gyro()).map_err(io("gyro.csv"))?;
     let mut stars_csv = Vec::new();
-    write_stars_csv(&mut stars_csv, &data.observations, run.trackers.len()).map_err(io("stars.csv"))?;
+    write_stars_csv(&mut stars_csv, data.simulated.observations(), run.trackers.len()).map_err(io("stars.csv"))?;
 
     let config = RunConfig {
         amplitude_rad: vib.amplitude(),
@@ -280,7 +280,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
             amplitude_arcsec: vib.amplitude() * 648_000.0 / std::f64::consts::PI,
             epoch: run.epoch.to_string(),
             frequency_hz: vib.frequency(),
-            gyro_samples: data.gyro.len(),
+            gyro_samples: data.simulated.gyro().len(),
             mode: mode_name(run.mode),
             rate_cadence: config.rate_cadence(),
             rate_phase_rad: config.rate_phase_rad(),
@@ -288,7 +288,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
             sensor_cadence: config.sensor_cadence(),
             sensor_phase_rad: config.sensor_phase_rad(),
             span_s: span,
-            star_observations: data.observations.len(),
+            star_observations: data.simulated.observations().len(),
         },
         format: "pseudonoise summary 1",
         run: run.printed,

@@ -228,14 +228,7 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let cadence = interval / period;
     let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
     let noise = estimate3::measurement_noise(0.0)?;
-    let problem = pseudonoise::estimation::Problem::new(
-        &data.gyro,
-        &data.observations,
-        &data.alignments,
-        Propagation::Interpolate,
-    )
-    .and_then(|p| p.with_gyro_epoch(data.gyro_epoch))
-    .map_err(|e| format!("estimation problem: {e}"))?;
+    let problem = data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
     let start = estimate3::perturbed_start(&data.truth_at_start);
     let bls = estimate3::bls(noise)
         .solve(&problem, start, Vector3::zeros())

@@ -227,6 +227,9 @@ pub struct MekfState<T: Real> {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MekfOutput<T: Real> {
+    /// The state before the first update: the initial attitude and bias at the first
+    /// observation time, with the initial covariance.
+    pub initial: MekfState<T>,
     /// The post-update state at every observation time, in time order.
     pub states: Vec<MekfState<T>>,
     /// Pre-update residuals (propagated estimate), one per observation, in time order.
@@ -536,6 +539,7 @@ impl<T: Real> Mekf<T> {
         }
         let n = problem.observation_count();
         let mut out = MekfOutput {
+            initial: MekfState { time: problem.first_time(), attitude, bias, covariance: p },
             states: Vec::with_capacity(problem.epoch_count()),
             pre_update: Vec::with_capacity(n),
             post_update: Vec::with_capacity(n),

@@ -18,12 +18,16 @@
 
 mod bls;
 mod error;
+mod estimate;
 mod mekf;
 mod problem;
 mod run;
+mod simulated;
 
 pub use bls::{Bls, BlsSolution};
 pub use error::EstimationError;
+pub use estimate::{BlsEstimate, MekfEstimate, Update};
 pub use mekf::{Mekf, MekfOutput, MekfState, ProcessNoise};
 pub use problem::{ARCSEC_PER_RAD, AxisSummaries, MeasurementNoise, Problem, StarResidual, summarize};
 pub use run::{Estimator, residual_statistics};
+pub use simulated::SimulatedData;

@@ -663,6 +663,28 @@ impl<'a, T: Real> Problem<'a, T> {
         Ok(Epoch { time, k0, k1, u, start: 0, end: 0 })
     }
 
+    /// The epoch record for `time` as [`Self::epoch_at`] brackets it; outside the coverage of
+    /// the mode, the nearest two gyro samples (extrapolating from them). Never fails.
+    pub(crate) fn epoch_or_nearest(&self, time: Time<T>) -> Epoch<T> {
+        if let Ok((k0, k1, u)) = bracket(self.gyro, self.mode, time) {
+            return Epoch { time, k0, k1, u, start: 0, end: 0 };
+        }
+        let n = self.gyro.len();
+        let at_or_before = self.gyro.partition_point(|g| g.time.le(time));
+        let (k0, k1) = match self.mode {
+            Propagation::Interpolate => {
+                let k = at_or_before.clamp(1, n - 1);
+                (k - 1, k)
+            }
+            Propagation::Extrapolate => {
+                let k = at_or_before.clamp(2, n);
+                (k - 2, k - 1)
+            }
+        };
+        let u = time.since(self.gyro[k0].time) / self.gyro[k1].time.since(self.gyro[k0].time);
+        Epoch { time, k0, k1, u, start: 0, end: 0 }
+    }
+
     /// Checks an initial bias (rad/s): the rotation it accumulates over the data, `|b|·T`, must
     /// stay below `1/ε` rad (beyond, its rounding alone exceeds a turn and the rotation vector's
     /// squared norm nears overflow).
