@@ -399,7 +399,7 @@ where
     let summaries = summarize(&residuals, trackers.len(), None);
     let mut out = Vec::new();
     for (tracker, s) in trackers.iter().zip(&summaries) {
-        let (Some(x), Some(y)) = (s.x.statistics(), s.y.statistics()) else {
+        let (Some(x), Some(y)) = (s.focal_plane[0].statistics(), s.focal_plane[1].statistics()) else {
             return Err(match kind {
                 estimate3::Kind::Ekf => format!(
                     "--estimator ekf: tracker {} has no residual after the 200 s convergence window \

@@ -14,7 +14,7 @@ use crate::real::Real;
 use crate::residual::Residual;
 use crate::sensor::{GyroSample, Measurement};
 use crate::stats::{Statistics, Summary};
-use crate::three_axis::{GyroSample3, StarObservation};
+use crate::three_axis::{GyroSample3, ResidualSummary, StarObservation, StarResidual};
 use crate::time::Time;
 use crate::vibration::Sinusoid;
 use approx::{AbsDiffEq, RelativeEq, UlpsEq};
@@ -49,6 +49,7 @@ macro_rules! close_via_approx {
 }
 
 close_via_approx!(
+    nalgebra::Vector2<T>,
     nalgebra::Vector3<T>,
     nalgebra::Unit<nalgebra::Vector3<T>>,
     nalgebra::UnitQuaternion<T>,
@@ -412,57 +413,63 @@ approx_from_close!(
     impl[T: Real] StarObservation<T>
 );
 
+impl<T: Real> Close<T> for StarResidual<T> {
+    fn close(&self, other: &Self, tol: Tol<T>) -> bool {
+        self.exposure == other.exposure
+            && self.observation.close(&other.observation, tol)
+            && self.predicted.close(&other.predicted, tol)
+            && self.residual_arcsec.close(&other.residual_arcsec, tol)
+            && self.attitude_error_arcsec.close(&other.attitude_error_arcsec, tol)
+    }
+}
+
+approx_from_close!(
+    /// Equal exposure indices; observation, predicted direction, focal-plane residuals and
+    /// attitude error (both absent, or both present and close) close (residual tolerances are
+    /// in arcseconds).
+    ///
+    /// ```
+    /// use approx::{assert_abs_diff_eq, assert_abs_diff_ne};
+    /// use nalgebra::{Vector2, Vector3};
+    /// use pseudonoise::Time;
+    /// use pseudonoise::three_axis::{StarObservation, StarResidual};
+    /// let d = Vector3::z_axis();
+    /// let observation = StarObservation { time: Time::new(2.0_f64), tracker: 1, star: 4, measured: d, reference: d };
+    /// let r = StarResidual { observation, exposure: None, predicted: d, residual_arcsec: Vector2::new(0.5, -0.2), attitude_error_arcsec: None };
+    /// assert_abs_diff_eq!(r, StarResidual { residual_arcsec: Vector2::new(0.5001, -0.2), ..r }, epsilon = 1e-3);
+    /// assert_abs_diff_ne!(r, StarResidual { exposure: Some(1), ..r }, epsilon = 1e-3);
+    /// ```
+    impl[T: Real] StarResidual<T>
+);
+
+impl<T: Real> Close<T> for ResidualSummary<T> {
+    fn close(&self, other: &Self, tol: Tol<T>) -> bool {
+        self.focal_plane.iter().zip(&other.focal_plane).all(|(a, b)| a.close(b, tol))
+            && self.attitude_error.iter().zip(&other.attitude_error).all(|(a, b)| a.close(b, tol))
+    }
+}
+
+approx_from_close!(
+    /// Every axis's summary close.
+    ///
+    /// ```
+    /// use approx::assert_abs_diff_ne;
+    /// use pseudonoise::Summary;
+    /// use pseudonoise::three_axis::ResidualSummary;
+    /// let x: Summary<f64> = [1.0, 2.0].into_iter().collect();
+    /// let y: Summary<f64> = [1.0, 3.0].into_iter().collect();
+    /// let a = ResidualSummary { focal_plane: [x, x], attitude_error: [Summary::new(); 3] };
+    /// assert_abs_diff_ne!(a, ResidualSummary { focal_plane: [x, y], ..a });
+    /// ```
+    impl[T: Real] ResidualSummary<T>
+);
+
 #[cfg(feature = "alloc")]
 mod estimation {
     use super::{Close, Tol, s};
-    use crate::estimation::{AxisSummaries, BlsSolution, MekfState, StarResidual};
+    use crate::estimation::{BlsSolution, MekfState};
     use crate::real::Real;
     use approx::{AbsDiffEq, RelativeEq, UlpsEq};
-
-    impl<T: Real> Close<T> for StarResidual<T> {
-        fn close(&self, other: &Self, tol: Tol<T>) -> bool {
-            self.observation == other.observation
-                && self.tracker == other.tracker
-                && self.star == other.star
-                && self.time.close(&other.time, tol)
-                && s(self.x_arcsec, other.x_arcsec, tol)
-                && s(self.y_arcsec, other.y_arcsec, tol)
-        }
-    }
-
-    approx_from_close!(
-        /// Equal observation, tracker and star numbers; time tag and both focal-plane residuals
-        /// close (the tolerance is then in arcseconds).
-        ///
-        /// ```
-        /// use approx::assert_abs_diff_eq;
-        /// use pseudonoise::Time;
-        /// use pseudonoise::estimation::StarResidual;
-        /// let r = StarResidual { observation: 0, time: Time::new(2.0_f64), tracker: 1, star: 4, x_arcsec: 0.5, y_arcsec: -0.2 };
-        /// assert_abs_diff_eq!(r, StarResidual { x_arcsec: 0.5001, ..r }, epsilon = 1e-3);
-        /// ```
-        impl[T: Real] StarResidual<T>
-    );
-
-    impl<T: Real> Close<T> for AxisSummaries<T> {
-        fn close(&self, other: &Self, tol: Tol<T>) -> bool {
-            self.x.close(&other.x, tol) && self.y.close(&other.y, tol)
-        }
-    }
-
-    approx_from_close!(
-        /// Both axes' summaries close.
-        ///
-        /// ```
-        /// use approx::assert_abs_diff_ne;
-        /// use pseudonoise::Summary;
-        /// use pseudonoise::estimation::AxisSummaries;
-        /// let x: Summary<f64> = [1.0, 2.0].into_iter().collect();
-        /// let y: Summary<f64> = [1.0, 3.0].into_iter().collect();
-        /// assert_abs_diff_ne!(AxisSummaries { x, y: x }, AxisSummaries { x, y });
-        /// ```
-        impl[T: Real] AxisSummaries<T>
-    );
 
     impl<T: Real> Close<T> for BlsSolution<T> {
         fn close(&self, other: &Self, tol: Tol<T>) -> bool {

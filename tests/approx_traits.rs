@@ -11,10 +11,10 @@
 mod star_data;
 
 use approx::{AbsDiffEq, RelativeEq, UlpsEq};
-use nalgebra::{Matrix6, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix6, Unit, UnitQuaternion, Vector2, Vector3};
 use pseudonoise::analytic::{self, Method, Moments, Window};
-use pseudonoise::estimation::{AxisSummaries, Bls, MeasurementNoise, MekfState, Problem, StarResidual};
-use pseudonoise::three_axis::{GyroSample3, StarObservation};
+use pseudonoise::estimation::{Bls, MeasurementNoise, MekfState, Problem};
+use pseudonoise::three_axis::{GyroSample3, ResidualSummary, StarObservation, StarResidual};
 use pseudonoise::{
     GyroSample, Measurement, Propagation, Residual, Schedule, Sinusoid, Statistics, Summary, Time,
 };
@@ -138,13 +138,14 @@ fn statistics_and_summary() {
     let shifted: Summary<f64> = data.iter().map(|x| x + 1e-6).collect();
     let scaled: Summary<f64> = data.iter().map(|x| m + (x - m) * (1.0 + 1e-6)).collect();
     assert!(!close_all(&s, &shifted) && !close_all(&s, &scaled));
-    let axes = AxisSummaries { x: s, y: s };
+    let axes = ResidualSummary { focal_plane: [s, s], attitude_error: [s; 3] };
     check(
         &axes,
         None,
         &[
-            ("x", AxisSummaries { x: shifted, ..axes }, Test::All),
-            ("y", AxisSummaries { y: scaled, ..axes }, Test::All),
+            ("x", ResidualSummary { focal_plane: [shifted, s], ..axes }, Test::All),
+            ("y", ResidualSummary { focal_plane: [s, scaled], ..axes }, Test::All),
+            ("attitude z", ResidualSummary { attitude_error: [s, s, shifted], ..axes }, Test::All),
         ],
     );
 }
@@ -266,24 +267,28 @@ fn three_axis_data() {
 
 #[test]
 fn estimation_results() {
+    let d = Unit::new_normalize(Vector3::new(0.01, -0.02, 1.0));
+    let tilted_d = Unit::new_normalize(Vector3::new(0.01, -0.02 + 1e-6, 1.0));
+    let o = StarObservation { time: Time::new(2.0), tracker: 1, star: 3, measured: d, reference: d };
     let r = StarResidual {
-        observation: 4,
-        time: Time::new(2.0),
-        tracker: 1,
-        star: 3,
-        x_arcsec: 0.5,
-        y_arcsec: -0.2,
+        observation: o,
+        exposure: Some(4),
+        predicted: d,
+        residual_arcsec: Vector2::new(0.5, -0.2),
+        attitude_error_arcsec: Some(Vector3::new(0.1, 0.2, -0.3)),
     };
     check(
         &r,
         None,
         &[
-            ("observation", StarResidual { observation: 5, ..r }, Test::All),
-            ("time", StarResidual { time: Time::new(bump(2.0)), ..r }, Test::All),
-            ("tracker", StarResidual { tracker: 0, ..r }, Test::All),
-            ("star", StarResidual { star: 0, ..r }, Test::All),
-            ("x_arcsec", StarResidual { x_arcsec: bump(0.5), ..r }, Test::All),
-            ("y_arcsec", StarResidual { y_arcsec: bump(-0.2), ..r }, Test::All),
+            ("observation", StarResidual { observation: StarObservation { star: 0, ..o }, ..r }, Test::All),
+            ("exposure", StarResidual { exposure: Some(5), ..r }, Test::All),
+            ("no exposure", StarResidual { exposure: None, ..r }, Test::All),
+            ("predicted", StarResidual { predicted: tilted_d, ..r }, Test::All),
+            ("x", StarResidual { residual_arcsec: Vector2::new(bump(0.5), -0.2), ..r }, Test::All),
+            ("y", StarResidual { residual_arcsec: Vector2::new(0.5, bump(-0.2)), ..r }, Test::All),
+            ("error", StarResidual { attitude_error_arcsec: Some(Vector3::new(0.1, 0.2, bump(-0.3))), ..r }, Test::All),
+            ("no error", StarResidual { attitude_error_arcsec: None, ..r }, Test::All),
         ],
     );
 
@@ -314,11 +319,11 @@ fn estimation_results() {
     let noise = MeasurementNoise::new(1.0).unwrap();
     let sol = Bls::new(noise).with_bias(true).solve(&problem, data.attitude, Vector3::zeros()).unwrap();
     let mut residuals = sol.residuals.clone();
-    residuals[3].x_arcsec += 1e-6; // values near zero: an absolute change
+    residuals[3].residual_arcsec.x += 1e-6; // values near zero: an absolute change
     let mut shorter = sol.residuals.clone();
     shorter.pop();
     let mut statistics = sol.statistics.clone();
-    statistics[0].x.push(0.0);
+    statistics[0].focal_plane[0].push(0.0);
     let mut covariance = sol.covariance;
     covariance[(0, 0)] += 1e-9; // entries ~1e-11 rad²: an absolute change above ε
     let changed = [

@@ -109,7 +109,7 @@ fn three_axis_residuals_from_the_same_types() {
         assert!((r.residual_arcsec.y - expected).abs() < 3e-3, "t = {t}: {} vs {expected}", r.residual_arcsec.y);
         // The attitude error is the truth's, not the biased measurement's: no bias in it.
         let e_x = (theta(t) - theta(t - 0.05)) / ARCSEC;
-        assert!((r.attitude_error_arcsec.x - e_x).abs() < 3e-3);
+        assert!((r.attitude_error_arcsec.expect("a simulated residual").x - e_x).abs() < 3e-3);
         checked += 1;
     }
     assert_eq!(checked, 200);

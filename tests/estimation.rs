@@ -192,7 +192,7 @@ fn bls_noise_free_recovers_attitude_and_bias() {
         assert!(e.fixed_rows::<3>(0).norm() < 1e-13, "{mode:?}: attitude error {e}");
         assert!(e.fixed_rows::<3>(3).norm() < 1e-16, "{mode:?}: bias error {e}");
         assert!(sol.iterations <= 8, "quadratic convergence expected, took {}", sol.iterations);
-        let worst = sol.residuals.iter().map(|r| r.x_arcsec.abs().max(r.y_arcsec.abs())).fold(0.0, f64::max);
+        let worst = sol.residuals.iter().map(|r| r.residual_arcsec.amax()).fold(0.0, f64::max);
         assert!(worst < 1e-9, "post-fit residual {worst} arcsec");
     }
 }
@@ -239,7 +239,7 @@ fn bls_post_fit_residuals_match_sigma_sqrt_one_minus_p_over_n() {
                 .unwrap();
             let n = sol.measurements() as f64;
             assert_eq!(n, 40.0);
-            sum += sol.residuals.iter().map(|r| r.x_arcsec.powi(2) + r.y_arcsec.powi(2)).sum::<f64>()
+            sum += sol.residuals.iter().map(|r| r.residual_arcsec.norm_squared()).sum::<f64>()
                 / (sigma * sigma);
             dof += n - sol.parameters as f64;
             // Covariance consistency: the estimate error against the reported covariance.
@@ -267,12 +267,12 @@ fn bls_statistics_per_tracker_axis() {
     let sol = Bls::new(noise(1.0)).with_bias(true).solve(&p, truth(&s, 0.0), Vector3::zeros()).unwrap();
     assert_eq!(sol.statistics.len(), 2);
     for (j, st) in sol.statistics.iter().enumerate() {
-        let xs: Vec<f64> = sol.residuals.iter().filter(|r| r.tracker == j).map(|r| r.x_arcsec).collect();
-        assert_eq!(st.x.count() as usize, xs.len());
+        let xs: Vec<f64> = sol.residuals.iter().filter(|r| r.observation.tracker == j).map(|r| r.residual_arcsec.x).collect();
+        assert_eq!(st.focal_plane[0].count() as usize, xs.len());
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
-        assert!((st.x.mean().unwrap() - mean).abs() < 1e-12);
+        assert!((st.focal_plane[0].mean().unwrap() - mean).abs() < 1e-12);
         // σ = 1 arcsec; 255 samples give the std to ≈ 5 %.
-        assert!((st.y.std().unwrap() - 1.0).abs() < 0.25, "{}", st.y.std().unwrap());
+        assert!((st.focal_plane[1].std().unwrap() - 1.0).abs() < 0.25, "{}", st.focal_plane[1].std().unwrap());
     }
 }
 
@@ -506,12 +506,12 @@ fn mekf_covariance_stays_symmetric_positive_definite() {
     }
     // Window: observations at t < 200 s are omitted, 100 times × 5 stars per tracker.
     let total = s.observations.iter().filter(|o| o.tracker == 0).count() as u64;
-    assert_eq!(out.pre_update_statistics[0].x.count(), total - 500);
-    assert_eq!(out.post_update_statistics[1].y.count(), total - 500);
+    assert_eq!(out.pre_update_statistics[0].focal_plane[0].count(), total - 500);
+    assert_eq!(out.post_update_statistics[1].focal_plane[1].count(), total - 500);
     // With 1 arcsec white noise, pre-update residuals are a little larger than σ, post-update a
     // little smaller (the update fits part of the noise); 26 000 samples give each std to 0.5 %.
-    let pre = out.pre_update_statistics[0].x.std().unwrap();
-    let post = out.post_update_statistics[0].x.std().unwrap();
+    let pre = out.pre_update_statistics[0].focal_plane[0].std().unwrap();
+    let post = out.post_update_statistics[0].focal_plane[0].std().unwrap();
     assert!(post < 1.0 && pre > 1.0 && pre < 1.1, "pre {pre}, post {post}");
 }
 
@@ -540,7 +540,7 @@ fn residual_statistics_matches_the_estimators() {
     assert_eq!(residual_statistics(&Estimator::Bls(bls), &p, start, Vector3::zeros()).unwrap(), direct);
     // The first 200 s are omitted for the filter: 101 of 201 times remain (t = 200 … 400 s).
     assert_eq!(
-        residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].x.count(),
+        residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].focal_plane[0].count(),
         505
     );
 }
@@ -574,8 +574,8 @@ fn bls_residuals_with_vibration_follow_the_analytic_curve() {
         let analytic =
             (0.5 * (5.0 / 3.0 + delta.cos() / 3.0 - 4.0 * (1.0 - delta.cos()) / (delta * delta))).sqrt();
         for (j, st) in sol.statistics.iter().enumerate() {
-            let std = st.y.std().unwrap() / 10.0;
-            let other = st.x.std().unwrap() / 10.0;
+            let std = st.focal_plane[1].std().unwrap() / 10.0;
+            let other = st.focal_plane[0].std().unwrap() / 10.0;
             println!(
                 "c = {c}: tracker {j}: perturbed-axis std {std:.4} A (analytic {analytic:.4}), other axis {other:.2e} A"
             );

@@ -15,7 +15,7 @@ use pseudonoise::estimation::{
 };
 use pseudonoise::three_axis::{
     AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation,
-    StarObservation, StarSensor, StarTracker, paper_trackers, star_residuals,
+    StarObservation, StarResidual, StarSensor, StarTracker, paper_trackers, star_residuals,
 };
 use pseudonoise::{Error, Propagation, Schedule, Sinusoid, Span, Time};
 use std::collections::HashMap;
@@ -68,18 +68,18 @@ fn compare<E: AttitudeEstimate<f64> + Clone>(
     trackers: &[Tracker],
     estimate: &E,
     span: Span<f64>,
-    reported: &[pseudonoise::estimation::StarResidual<f64>],
+    reported: &[StarResidual<f64>],
 ) -> f64 {
     let mut own: HashMap<_, _> =
-        reported.iter().map(|r| (key(r.time, r.tracker, r.star), (r.x_arcsec, r.y_arcsec))).collect();
+        reported.iter().map(|r| (key(r.observation.time, r.observation.tracker, r.observation.star), r.residual_arcsec)).collect();
     assert_eq!(own.len(), reported.len(), "one residual per (time, tracker, star)");
     let mut worst = 0.0_f64;
     let mut matched = 0;
     for tracker in trackers {
         for r in star_residuals(m, tracker, estimate.clone(), span).unwrap() {
             let o = &r.observation;
-            let (x, y) = own.remove(&key(o.time, o.tracker, o.star)).expect("the estimator reported this star");
-            worst = worst.max((r.residual_arcsec.x - x).abs()).max((r.residual_arcsec.y - y).abs());
+            let theirs = own.remove(&key(o.time, o.tracker, o.star)).expect("the estimator reported this star");
+            worst = worst.max((r.residual_arcsec - theirs).amax());
             matched += 1;
         }
     }
@@ -105,8 +105,8 @@ fn bls_residuals_through_the_common_generator_equal_its_own() {
         // The statistics agree too (same residuals, same accumulation per tracker and axis).
         for (t, own) in trackers.iter().zip(&sol.statistics) {
             let s = star_residuals(&m, t, estimate.clone(), span).unwrap().summary();
-            assert_eq!(s.count(), own.x.count());
-            let d = (s.focal_plane[0].std().unwrap() - own.x.std().unwrap()).abs();
+            assert_eq!(s.count(), own.focal_plane[0].count());
+            let d = (s.focal_plane[0].std().unwrap() - own.focal_plane[0].std().unwrap()).abs();
             assert!(d < TOL_ARCSEC, "{d}");
         }
     }
@@ -145,7 +145,7 @@ fn mekf_residuals_through_the_common_generator_equal_its_own() {
         }
         // The two conventions differ: the update moves the attitude by arcseconds at the start.
         let (pre, post) = (&out.pre_update[0], &out.post_update[0]);
-        assert!((pre.x_arcsec - post.x_arcsec).abs() + (pre.y_arcsec - post.y_arcsec).abs() > 1.0);
+        assert!((pre.residual_arcsec - post.residual_arcsec).amax() > 0.5);
     }
 }
 

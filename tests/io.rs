@@ -640,7 +640,7 @@ fn export_import_estimate_reproduces_the_in_memory_results() {
         let mem = mekf.run(&p_mem, a0, Vector3::zeros()).unwrap();
         let file = mekf.run(&p_file, a0, Vector3::zeros()).unwrap();
         assert_eq!(mem, file);
-        assert!(mem.pre_update_statistics[0].x.count() > 100);
+        assert!(mem.pre_update_statistics[0].focal_plane[0].count() > 100);
     }
 }
 
@@ -788,7 +788,7 @@ fn sensor_evaluation_on_imported_telemetry_recovers_the_tracker_noise() {
     let predicted = incommensurate_std(0.37, Propagation::Interpolate).unwrap() * 15.0;
     for (id, stats) in fit.statistics.iter().enumerate() {
         // Tracker 0 sees the x-axis motion on its y focal-plane axis, tracker 1 on its x axis.
-        let perturbed = if id == 0 { &stats.y } else { &stats.x };
+        let perturbed = if id == 0 { &stats.focal_plane[1] } else { &stats.focal_plane[0] };
         let observed = perturbed.std().unwrap();
         let sigma = sensor_noise(observed, predicted).unwrap();
         assert!((sigma - 3.0).abs() < 0.3, "tracker {id}: observed {observed}″ → sensor {sigma}″");

@@ -72,7 +72,7 @@ fn residuals_of_stars_next_to_the_boresight() {
         let mut n = 0;
         for r in star_residuals(&m, &tracker, est, Span::first(200)).expect("covered") {
             n += 1;
-            let p = r.attitude_error_arcsec.x;
+            let p = r.attitude_error_arcsec.expect("a simulated residual").x;
             assert!(r.residual_arcsec.iter().all(|x| x.is_finite()) && p.is_finite());
             let rho = 10f64.powi(-8 + r.observation.star as i32);
             // Perturbed axis: the y angle moves by ∓p (sign fixed by the layout).

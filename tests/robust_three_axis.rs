@@ -310,7 +310,7 @@ proptest! {
                         let mut summary = ResidualSummary::new();
                         for r in &rs {
                             prop_assert!(r.residual_arcsec.iter().all(|x| x.is_finite()), "{r:?}");
-                            prop_assert!(r.attitude_error_arcsec.iter().all(|x| x.is_finite()), "{r:?}");
+                            prop_assert!(r.attitude_error_arcsec.is_some_and(|e| e.iter().all(|x| x.is_finite())), "{r:?}");
                             summary.push(r);
                         }
                         let mut merged = ResidualSummary::new();

@@ -78,14 +78,14 @@ fn first_order_error(
     let mut worst: f64 = 0.0;
     let mut count = 0;
     for r in star_residuals(&motion, &tracker, est, Span::first(n)).unwrap() {
-        let pj = p[r.exposure as usize];
+        let pj = p[r.exposure.expect("a simulated residual") as usize];
         // Tracker-frame direction at the base attitude; a body rotation δ about a moves it by
         // −δ a_t × v (docs/conventions.md, "Perturbed axis").
         let v0 = tracker.tracker_direction(&base, &r.observation.reference);
         let predicted = angle_jacobian(&v0, &(-pj * a_t.cross(&v0))) / ARCSEC;
         worst = worst.max((r.residual_arcsec - predicted).amax());
         // The attitude error is the 1-D pseudonoise along the axis, to first order.
-        let e = r.attitude_error_arcsec - axis.normalize() * (pj / ARCSEC);
+        let e = r.attitude_error_arcsec.expect("a simulated residual") - axis.normalize() * (pj / ARCSEC);
         worst = worst.max(e.amax());
         count += 1;
     }
@@ -181,7 +181,7 @@ fn paper_layout_perturbed_axis_is_the_1d_series() {
             let est = GyroPropagated::exact(&motion, Gyro3::ideal(gyro_schedule, 0.0).unwrap(), mode);
             let (mut on, mut off) = (Summary::new(), Summary::new());
             for r in star_residuals(&motion, tracker, est, Span::first(3000)).unwrap() {
-                let pj = p[r.exposure as usize] / ARCSEC;
+                let pj = p[r.exposure.expect("a simulated residual") as usize] / ARCSEC;
                 // Rounding: quaternion products and atan2 at ~1e-16 rad ≈ 2e-11″, times a few.
                 assert!(
                     (r.residual_arcsec[k] - gain[k] * pj).abs() < 1e-8,
@@ -340,7 +340,7 @@ fn boresight_parallel_to_the_axis() {
         if r.observation.star == 0 {
             on_axis.push(r.residual_arcsec.amax());
         } else {
-            let p = r.attitude_error_arcsec.x;
+            let p = r.attitude_error_arcsec.expect("a simulated residual").x;
             // Rolling by p moves the star by ρ·|p| in the focal plane (up to 1/cos² ≈ 1.002).
             let moved = r.residual_arcsec.norm();
             if p.abs() > 1.0 {

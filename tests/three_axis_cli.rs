@@ -7,9 +7,9 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{
-    AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
+    Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
-use pseudonoise::three_axis::StarSensor;
+use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 use serde_json::Value;
@@ -69,7 +69,7 @@ const EXPOSURES: i64 = 900;
 /// `paper_trackers` with an 8° field and 3° spread, exposures every 2 s) and run through
 /// `residual_statistics`, starting 100″ about (1, −2, 2)/3 from the truth at t = 0 with zero bias
 /// (the start the example documents).
-fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<AxisSummaries<f64>> {
+fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<ResidualSummary<f64>> {
     let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let base = UnitQuaternion::identity();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vibration).unwrap();
@@ -101,16 +101,16 @@ fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<AxisSummaries<f64>> 
 /// Compares the example's JSON with the library's statistics. On tracker 0 (boresight body y)
 /// the motion is on focal-plane axis y, on tracker 1 (boresight body z) on axis x
 /// (`StarTracker::focal_plane_motion`).
-fn assert_matches(out: &Value, lib: &[AxisSummaries<f64>], tolerance: f64) {
+fn assert_matches(out: &Value, lib: &[ResidualSummary<f64>], tolerance: f64) {
     let trackers = out["trackers"].as_array().unwrap();
     let mut ratio = 0.0;
     let mut offaxis: f64 = 0.0;
     for (j, (t, s)) in trackers.iter().zip(lib).enumerate() {
         let std = pair(&t["std_arcsec"]);
         let mean = pair(&t["mean_arcsec"]);
-        let want_std = [s.x.std().unwrap(), s.y.std().unwrap()];
-        let want_mean = [s.x.mean().unwrap(), s.y.mean().unwrap()];
-        assert_eq!(t["count"].as_u64().unwrap(), s.x.count(), "tracker {j} count");
+        let want_std = [s.focal_plane[0].std().unwrap(), s.focal_plane[1].std().unwrap()];
+        let want_mean = [s.focal_plane[0].mean().unwrap(), s.focal_plane[1].mean().unwrap()];
+        assert_eq!(t["count"].as_u64().unwrap(), s.focal_plane[0].count(), "tracker {j} count");
         for i in 0..2 {
             assert!(
                 (std[i] - want_std[i]).abs() <= tolerance * want_std[i],

@@ -7,9 +7,9 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Verdict, Window, classify_schedule};
 use pseudonoise::estimation::{
-    AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
+    Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
-use pseudonoise::three_axis::StarSensor;
+use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 
@@ -25,7 +25,7 @@ fn vibration() -> Sinusoid<f64> {
 
 /// Residual statistics per tracker (BLS, EKF) and each tracker's catalog directions in its own
 /// frame at the base attitude.
-type Runs = (Vec<AxisSummaries<f64>>, Vec<AxisSummaries<f64>>, Vec<Vec<Vector3<f64>>>);
+type Runs = (Vec<ResidualSummary<f64>>, Vec<ResidualSummary<f64>>, Vec<Vec<Vector3<f64>>>);
 
 /// The BLS and EKF statistics for a gyro on `schedule`, and the catalogs.
 fn run(schedule: Schedule<f64>) -> Runs {
@@ -64,9 +64,9 @@ fn run(schedule: Schedule<f64>) -> Runs {
 
 /// Perturbed-axis std / amplitude, mean over trackers (tracker 0: axis y, tracker 1: axis x,
 /// `StarTracker::focal_plane_motion`), and the largest off-axis / perturbed-axis std ratio.
-fn ratios(s: &[AxisSummaries<f64>]) -> (f64, f64) {
-    let on = [s[0].y.std().unwrap(), s[1].x.std().unwrap()];
-    let off = [s[0].x.std().unwrap(), s[1].y.std().unwrap()];
+fn ratios(s: &[ResidualSummary<f64>]) -> (f64, f64) {
+    let on = [s[0].focal_plane[1].std().unwrap(), s[1].focal_plane[0].std().unwrap()];
+    let off = [s[0].focal_plane[0].std().unwrap(), s[1].focal_plane[1].std().unwrap()];
     let r = (on[0] + on[1]) / 2.0 / AMPLITUDE_ARCSEC;
     (r, (off[0] / on[0]).max(off[1] / on[1]))
 }

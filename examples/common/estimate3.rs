@@ -10,8 +10,8 @@
 #![allow(dead_code)] // each example uses part of it
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, StarResidual};
-use pseudonoise::three_axis::{AttitudeMotion, Gyro3, StarSensor, StarTracker};
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData};
+use pseudonoise::three_axis::{AttitudeMotion, Gyro3, StarResidual, StarSensor, StarTracker};
 use pseudonoise::{Propagation, Span, Time};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
@@ -127,7 +127,7 @@ pub fn residuals(
             let f = ekf(noise);
             let out = f.run(&problem, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
             let from = problem.first_time().offset(f.convergence_window());
-            Ok(out.pre_update.into_iter().filter(|r| from.le(r.time)).collect())
+            Ok(out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect())
         }
     }
 }

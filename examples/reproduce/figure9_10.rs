@@ -29,7 +29,7 @@ mod estimate3;
 use crate::{Options, plot};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Verdict, Window};
-use pseudonoise::estimation::StarResidual;
+use pseudonoise::three_axis::StarResidual;
 use pseudonoise::three_axis::{
     Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker, paper_trackers, star_residuals,
 };
@@ -192,9 +192,9 @@ fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Res
 fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
     let mut out = [[Summary::new(); 2]; 2];
     for r in residuals {
-        if let Some(s) = out.get_mut(r.tracker) {
-            s[0].push(r.x_arcsec);
-            s[1].push(r.y_arcsec);
+        if let Some(s) = out.get_mut(r.observation.tracker) {
+            s[0].push(r.residual_arcsec.x);
+            s[1].push(r.residual_arcsec.y);
         }
     }
     out
@@ -238,7 +238,7 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let out = f.run(&problem, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
     let tau = ekf_time_constant(&f, out.last().covariance[(0, 0)]);
     let from = problem.first_time().offset(f.convergence_window());
-    let ekf: Vec<_> = out.pre_update.into_iter().filter(|r| from.le(r.time)).collect();
+    let ekf: Vec<_> = out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect();
     let mut none = [[Summary::new(); 2]; 2];
     for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
         let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);
@@ -327,9 +327,9 @@ pub const DETUNINGS: [f64; 6] = [1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2];
 fn windows(residuals: &[StarResidual<f64>], perturbed: &[usize; 2]) -> Vec<(f64, f64, f64)> {
     let mut bins: std::collections::BTreeMap<i64, [Summary<f64>; 2]> = Default::default();
     for r in residuals {
-        let k = (r.time.value() / WINDOW).floor() as i64;
-        let v = if perturbed[r.tracker] == 0 { r.x_arcsec } else { r.y_arcsec };
-        bins.entry(k).or_insert([Summary::new(); 2])[r.tracker].push(v);
+        let k = (r.observation.time.value() / WINDOW).floor() as i64;
+        let v = if perturbed[r.observation.tracker] == 0 { r.residual_arcsec.x } else { r.residual_arcsec.y };
+        bins.entry(k).or_insert([Summary::new(); 2])[r.observation.tracker].push(v);
     }
     let full = 0.9 * 5.0 * WINDOW / STAR_INTERVAL;
     bins.into_iter()

@@ -2,11 +2,10 @@
 //! star observations over a span, by Gauss–Newton on the rotation group.
 
 use super::error::EstimationError;
-use super::problem::{
-    AxisSummaries, Corrections, Epoch, MeasurementNoise, Problem, StarResidual, focal_plane, summarize,
-};
+use super::problem::{Corrections, Epoch, MeasurementNoise, Problem, focal_plane, summarize};
 use crate::error::{self, Error};
 use crate::real::Real;
+use crate::three_axis::{ResidualSummary, StarResidual};
 use crate::time::Time;
 use alloc::vec::Vec;
 use nalgebra::{Cholesky, Matrix3, Matrix6, SMatrix, SymmetricEigen, UnitQuaternion, Vector3, Vector6};
@@ -100,7 +99,7 @@ pub struct BlsSolution<T: Real> {
     /// Post-fit residuals, one per observation, in time order.
     pub residuals: Vec<StarResidual<T>>,
     /// Post-fit residual statistics per tracker and axis (arcsec).
-    pub statistics: Vec<AxisSummaries<T>>,
+    pub statistics: Vec<ResidualSummary<T>>,
 }
 
 impl<T: Real> BlsSolution<T> {
@@ -430,7 +429,7 @@ impl<T: Real> Bls<T> {
     /// let start = UnitQuaternion::from_scaled_axis(Vector3::new(2e-3, -1e-3, 3e-3)) * m0; // a few mrad off
     /// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, start, Vector3::zeros())?;
     /// assert!(sol.attitude.angle_to(&m0) < 1e-10); // noise-free: M₀ to rounding
-    /// assert!(sol.statistics[0].x.rms().unwrap_or(1.0) < 1e-6); // arcsec
+    /// assert!(sol.statistics[0].focal_plane[0].rms().unwrap_or(1.0) < 1e-6); // arcsec
     /// # Ok::<(), pseudonoise::estimation::EstimationError>(())
     /// ```
     pub fn solve(
@@ -520,9 +519,10 @@ impl<T: Real> Bls<T> {
             }
             for &i in &problem.order[e.start..e.end] {
                 let o = &problem.observations[i];
-                let (r, h) = focal_plane(&o.measured, &(sc[o.tracker] * o.reference.into_inner()));
+                let v = sc[o.tracker] * o.reference.into_inner();
+                let (r, h) = focal_plane(&o.measured, &v);
                 if let Some(out) = sink.as_deref_mut() {
-                    out.push(problem.record(i, r));
+                    out.push(problem.record(i, r, &v));
                 }
                 let a = &mut acc[o.tracker];
                 for (h, r) in h.iter().zip(r) {

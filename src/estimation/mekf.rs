@@ -2,9 +2,10 @@
 //! filter (attitude error angle, gyro bias error) around a quaternion attitude estimate.
 
 use super::error::EstimationError;
-use super::problem::{AxisSummaries, MeasurementNoise, Problem, StarResidual, summarize};
+use super::problem::{MeasurementNoise, Problem, summarize};
 use crate::error::{self, Error};
 use crate::real::Real;
+use crate::three_axis::{ResidualSummary, StarResidual};
 use crate::time::Time;
 use alloc::vec::Vec;
 use nalgebra::{Matrix6, UnitQuaternion, Vector3, Vector6};
@@ -218,10 +219,10 @@ pub struct MekfState<T: Real> {
 /// let out: MekfOutput<f64> = ekf.run(&problem, UnitQuaternion::from_euler_angles(0.0, 2e-4, 0.0), Vector3::zeros())?;
 /// assert_eq!((out.pre_update.len(), out.post_update.len()), (15, 15));
 /// // Statistics skip the first 4 s: observations at 4, 6 and 8 s remain.
-/// assert_eq!(out.pre_update_statistics[0].x.count(), 9);
+/// assert_eq!(out.pre_update_statistics[0].focal_plane[0].count(), 9);
 /// // The first pre-update residual is the initial 2e-4 rad (≈ 41″) error about body y: the
 /// // estimate predicts the boresight star at atan2(x, z) = +2e-4 rad, it is measured at 0.
-/// assert!((out.pre_update[0].x_arcsec + 2e-4 * ARCSEC_PER_RAD).abs() < 1e-6);
+/// assert!((out.pre_update[0].residual_arcsec.x + 2e-4 * ARCSEC_PER_RAD).abs() < 1e-6);
 /// # Ok::<(), EstimationError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
@@ -238,10 +239,10 @@ pub struct MekfOutput<T: Real> {
     pub post_update: Vec<StarResidual<T>>,
     /// Statistics of the pre-update residuals per tracker and axis, omitting the convergence
     /// window.
-    pub pre_update_statistics: Vec<AxisSummaries<T>>,
+    pub pre_update_statistics: Vec<ResidualSummary<T>>,
     /// Statistics of the post-update residuals per tracker and axis, omitting the convergence
     /// window.
-    pub post_update_statistics: Vec<AxisSummaries<T>>,
+    pub post_update_statistics: Vec<ResidualSummary<T>>,
 }
 
 impl<T: Real> MekfOutput<T> {
@@ -378,7 +379,7 @@ impl<T: Real> Mekf<T> {
     /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default());
     /// let count = |window: f64| -> Result<u64, Box<dyn std::error::Error>> {
     ///     let out = ekf.with_convergence_window(window)?.run(&problem, UnitQuaternion::identity(), Vector3::zeros())?;
-    ///     Ok(out.pre_update_statistics[0].x.count())
+    ///     Ok(out.pre_update_statistics[0].focal_plane[0].count())
     /// };
     /// // Observations at 0, 2, 4, 6, 8 s, three stars each; those at or after first + window count.
     /// assert_eq!(count(0.0)?, 15);
@@ -572,9 +573,9 @@ impl<T: Real> Mekf<T> {
                 p = prior;
                 x = Vector6::zeros();
                 for &i in &problem.order[e.start..e.end] {
-                    let (res, h) = problem.measure(i, &c);
+                    let (res, h, v) = problem.measure(i, &c);
                     if pass == 0 {
-                        out.pre_update.push(problem.record(i, res));
+                        out.pre_update.push(problem.record(i, res, &v));
                     }
                     for a in 0..2 {
                         scalar_update(&mut p, &mut x, &h[a], res[a] + h[a].dot(&d), r);
@@ -585,8 +586,8 @@ impl<T: Real> Mekf<T> {
             bias += Vector3::new(x[3], x[4], x[5]);
             let c = attitude.to_rotation_matrix().into_inner();
             for &i in &problem.order[e.start..e.end] {
-                let (res, _) = problem.measure(i, &c);
-                out.post_update.push(problem.record(i, res));
+                let (res, _, v) = problem.measure(i, &c);
+                out.post_update.push(problem.record(i, res, &v));
             }
             out.states.push(MekfState { time: e.time, attitude, bias, covariance: p });
         }

@@ -5,12 +5,11 @@ use super::error::EstimationError;
 use crate::error::{self, Error};
 use crate::propagation::Propagation;
 use crate::real::Real;
-use crate::stats::Summary;
-use crate::three_axis::{GyroSample3, StarObservation, propagate_rotation};
+use crate::three_axis::{GyroSample3, ResidualSummary, StarObservation, StarResidual, propagate_rotation};
 use crate::time::Time;
 use alloc::vec::Vec;
 use core::cmp::Ordering;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 
 /// Arcseconds per radian, `648000/π`.
 ///
@@ -166,16 +165,20 @@ impl<T: Real> Default for MeasurementNoise<T> {
     }
 }
 
-/// One star observation's residual: measured minus predicted focal-plane angles, arcseconds.
+/// Summarises an estimator's residuals per tracker, keeping only those at or after `from` (all
+/// when `None`): one [`ResidualSummary`] per tracker (index = tracker, `trackers` entries in
+/// all), its [`focal_plane`](ResidualSummary::focal_plane) axes `[x, y]` filled (arcseconds) and,
+/// as the data carry no truth, its attitude-error axes left empty unless the residuals have one.
 ///
-/// The focal-plane angles of a tracker-frame direction `(x, y, z)` are `atan2(x, z)` and
-/// `atan2(y, z)` (the 3-axis residual definition); each difference is reduced to `(−π, π]`.
+/// The residuals are [`StarResidual`]s, measured minus predicted focal-plane angles
+/// `atan2(x, z)`, `atan2(y, z)` of the tracker-frame directions (the 3-axis residual
+/// definition), each difference reduced to `(−π, π]`.
 ///
 /// # Example
 /// ```
 /// use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// use pseudonoise::estimation::*;
-/// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+/// use pseudonoise::three_axis::{GyroSample3, StarObservation, StarResidual};
 /// use pseudonoise::{Propagation, Time};
 /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
 /// // aligned with the body (boresight body z) sees three stars, 0, 0.05 and 0.04 rad off its
@@ -199,82 +202,30 @@ impl<T: Real> Default for MeasurementNoise<T> {
 /// let ekf = Mekf::new(MeasurementNoise::new(1.0)?, ProcessNoise::default());
 /// let out = ekf.run(&problem, off, Vector3::zeros())?;
 /// let first: &[StarResidual<f64>] = &out.pre_update[..3]; // time 0, before any update
+/// let s = summarize(first, 1, None);
+/// assert_eq!((s[0].count(), s[0].attitude_error[0].count()), (3, 0)); // no truth in the data
 /// for (n, r) in first.iter().enumerate() {
-///     assert_eq!((r.observation, r.tracker, r.star, r.time), (n, 0, n, Time::new(0.0)));
-///     assert!((r.y_arcsec + 1e-5 * ARCSEC_PER_RAD).abs() < 1e-8 && r.x_arcsec.abs() < 1e-5);
+///     let o = &r.observation;
+///     assert_eq!((o.tracker, o.star, o.time, r.exposure), (0, n, Time::new(0.0), None));
+///     let [x, y] = [r.residual_arcsec.x, r.residual_arcsec.y];
+///     assert!((y + 1e-5 * ARCSEC_PER_RAD).abs() < 1e-8 && x.abs() < 1e-5);
 /// }
 /// # Ok::<(), EstimationError>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
-pub struct StarResidual<T> {
-    /// Position of the observation in the slice given to [`Problem::new`].
-    pub observation: usize,
-    /// Its time tag.
-    pub time: Time<T>,
-    /// Its tracker.
-    pub tracker: usize,
-    /// Its star.
-    pub star: usize,
-    /// Residual of `atan2(x, z)`, arcseconds.
-    pub x_arcsec: T,
-    /// Residual of `atan2(y, z)`, arcseconds.
-    pub y_arcsec: T,
-}
-
-/// Residual statistics of one tracker: one [`Summary`] per focal-plane axis (arcseconds).
-///
-/// # Example
-/// ```
-/// use pseudonoise::estimation::{AxisSummaries, StarResidual, summarize};
-/// use pseudonoise::Time;
-/// let r = |tracker: usize, x: f64| StarResidual {
-///     observation: 0, time: Time::new(0.0), tracker, star: 0, x_arcsec: x, y_arcsec: 2.0 * x,
-/// };
-/// let s: Vec<AxisSummaries<f64>> = summarize(&[r(0, 1.0), r(0, 3.0), r(1, 5.0)], 2, None);
-/// assert_eq!((s[0].x.mean(), s[0].y.mean()), (Some(2.0), Some(4.0)));
-/// assert_eq!(s[1].x.count(), 1);
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
-pub struct AxisSummaries<T> {
-    /// Statistics of the `atan2(x, z)` residuals.
-    pub x: Summary<T>,
-    /// Statistics of the `atan2(y, z)` residuals.
-    pub y: Summary<T>,
-}
-
-/// Summarises residuals per tracker and axis, keeping only those at or after `from` (all when
-/// `None`). The result has one entry per tracker, `trackers` entries in all.
-///
-/// # Example
-/// ```
-/// use pseudonoise::estimation::{summarize, StarResidual};
-/// use pseudonoise::Time;
-/// let r = |t: f64, x: f64| StarResidual {
-///     observation: 0, time: Time::new(t), tracker: 0, star: 0, x_arcsec: x, y_arcsec: -x,
-/// };
-/// let s = summarize(&[r(0.0, 9.0), r(10.0, 1.0), r(20.0, 3.0)], 1, Some(Time::new(5.0)));
-/// assert_eq!(s[0].x.count(), 2);
-/// assert_eq!(s[0].y.mean(), Some(-2.0));
 /// ```
 pub fn summarize<T: Real>(
     residuals: &[StarResidual<T>],
     trackers: usize,
     from: Option<Time<T>>,
-) -> Vec<AxisSummaries<T>> {
-    let mut out = alloc::vec![AxisSummaries { x: Summary::new(), y: Summary::new() }; trackers];
+) -> Vec<ResidualSummary<T>> {
+    let mut out = alloc::vec![ResidualSummary::new(); trackers];
     for r in residuals {
         if let Some(start) = from
-            && !start.le(r.time)
+            && !start.le(r.observation.time)
         {
             continue;
         }
-        if let Some(s) = out.get_mut(r.tracker) {
-            s.x.push(r.x_arcsec);
-            s.y.push(r.y_arcsec);
+        if let Some(s) = out.get_mut(r.observation.tracker) {
+            s.push(r);
         }
     }
     out
@@ -743,26 +694,27 @@ impl<'a, T: Real> Problem<'a, T> {
     }
 
     /// Residuals (rad) and body-frame Jacobian rows of one observation, given the attitude matrix
-    /// `C` (GCI → body) at its time: `r ≈ r₀ − h·δ` for `A → exp(δ) A`.
+    /// `C` (GCI → body) at its time: `r ≈ r₀ − h·δ` for `A → exp(δ) A`; and the predicted
+    /// tracker-frame direction.
     #[inline]
-    pub(crate) fn measure(&self, i: usize, c: &Matrix3<T>) -> ([T; 2], [Vector3<T>; 2]) {
+    pub(crate) fn measure(&self, i: usize, c: &Matrix3<T>) -> ([T; 2], [Vector3<T>; 2], Vector3<T>) {
         let o = &self.observations[i];
         let s = &self.alignments[o.tracker];
-        let (r, h) = focal_plane(&o.measured, &(s * (c * o.reference.into_inner())));
-        (r, [s.tr_mul(&h[0]), s.tr_mul(&h[1])])
+        let v = s * (c * o.reference.into_inner());
+        let (r, h) = focal_plane(&o.measured, &v);
+        (r, [s.tr_mul(&h[0]), s.tr_mul(&h[1])], v)
     }
 
-    /// The residual record of observation `i` from residuals in radians.
-    pub(crate) fn record(&self, i: usize, r: [T; 2]) -> StarResidual<T> {
-        let o = &self.observations[i];
+    /// The residual record of observation `i` from residuals in radians and the predicted
+    /// tracker-frame direction `v` (not necessarily of unit norm).
+    pub(crate) fn record(&self, i: usize, r: [T; 2], v: &Vector3<T>) -> StarResidual<T> {
         let k = T::of(ARCSEC_PER_RAD);
         StarResidual {
-            observation: i,
-            time: o.time,
-            tracker: o.tracker,
-            star: o.star,
-            x_arcsec: r[0] * k,
-            y_arcsec: r[1] * k,
+            observation: self.observations[i],
+            exposure: None,
+            predicted: Unit::new_normalize(*v),
+            residual_arcsec: Vector2::new(r[0] * k, r[1] * k),
+            attitude_error_arcsec: None,
         }
     }
 }

@@ -3,7 +3,8 @@
 use super::bls::Bls;
 use super::error::EstimationError;
 use super::mekf::Mekf;
-use super::problem::{AxisSummaries, Problem};
+use super::problem::Problem;
+use crate::three_axis::ResidualSummary;
 use crate::real::Real;
 use alloc::vec::Vec;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -37,7 +38,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 ///     let stats = residual_statistics(&estimator, &problem, start, Vector3::zeros())?;
 ///     // BLS: all 15 post-fit residuals; MEKF: the 9 pre-update ones at 4 s and later.
 ///     let expected = if estimator.name() == "bls" { 15 } else { 9 };
-///     assert_eq!(stats[0].x.count(), expected);
+///     assert_eq!(stats[0].focal_plane[0].count(), expected);
 /// }
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -102,8 +103,8 @@ impl<T: Real> Estimator<T> {
 /// let bls = Estimator::Bls(Bls::new(MeasurementNoise::new(1.0)?).with_bias(true));
 /// let start = UnitQuaternion::from_euler_angles(1e-3, -2e-3, 5e-4);
 /// let stats = residual_statistics(&bls, &problem, start, Vector3::zeros())?;
-/// assert_eq!(stats[0].x.count(), 15);
-/// assert!(stats[0].x.rms().unwrap() < 1e-9); // arcsec: noise-free data fit exactly
+/// assert_eq!(stats[0].focal_plane[0].count(), 15);
+/// assert!(stats[0].focal_plane[0].rms().unwrap() < 1e-9); // arcsec: noise-free data fit exactly
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn residual_statistics<T: Real>(
@@ -111,7 +112,7 @@ pub fn residual_statistics<T: Real>(
     problem: &Problem<'_, T>,
     initial_attitude: UnitQuaternion<T>,
     initial_bias: Vector3<T>,
-) -> Result<Vec<AxisSummaries<T>>, EstimationError> {
+) -> Result<Vec<ResidualSummary<T>>, EstimationError> {
     match estimator {
         Estimator::Bls(bls) => Ok(bls.solve(problem, initial_attitude, initial_bias)?.statistics),
         Estimator::Mekf(mekf) => Ok(mekf.run(problem, initial_attitude, initial_bias)?.pre_update_statistics),

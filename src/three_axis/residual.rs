@@ -318,8 +318,15 @@ where
     }
 }
 
-/// One star residual: an observation, its prediction from the estimated attitude, and their
-/// difference as two focal-plane angles.
+/// One star residual: an observation, its prediction from an estimated attitude, and their
+/// difference as two focal-plane angles. The one residual type of the crate: [`star_residuals`]
+/// streams it against any [`AttitudeEstimate`], and the estimators of
+/// [`estimation`](crate::estimation) report it for the data they fit.
+///
+/// The simulation knows more than the data: [`exposure`](Self::exposure) and
+/// [`attitude_error_arcsec`](Self::attitude_error_arcsec) are `Some` for the residuals of
+/// [`star_residuals`] and `None` for an estimator's (its data carry no exposure index and no
+/// truth).
 ///
 /// # Example
 /// ```
@@ -337,9 +344,9 @@ where
 /// // θ = 0 and θ = A: the 1-D pseudonoise is p = A(√2/2 − 1/2) (eqs. 2–4).
 /// let r = star_residuals(&m, &tracker, est, Span::first(1))?.next().ok_or("no residual")?;
 /// let p = a * (0.5_f64.sqrt() - 0.5);
-/// assert_eq!((r.exposure, r.observation.star), (0, 0));
+/// assert_eq!((r.exposure, r.observation.star), (Some(0), 0));
 /// // Rounding of unit vectors (~1e-16 rad ≈ 2e-11″) sets the tolerance.
-/// assert!((r.attitude_error_arcsec.x - p).abs() < 1e-9); // e_x is the 1-D pseudonoise
+/// assert!((r.attitude_error_arcsec.ok_or("no truth")?.x - p).abs() < 1e-9); // e_x: the 1-D pseudonoise
 /// assert!((r.residual_arcsec.y - p).abs() < 1e-9); // tracker 0 is perturbed on its y angle
 /// assert!(r.residual_arcsec.x.abs() < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -349,9 +356,9 @@ where
 pub struct StarResidual<T: Real> {
     /// The observation (tracker-frame measured direction, GCI reference, time tag, ids).
     pub observation: StarObservation<T>,
-    /// Exposure index `j` in the tracker schedule.
-    pub exposure: i64,
-    /// The predicted tracker-frame direction `A · M̂(t) · r`.
+    /// Exposure index `j` in the tracker schedule (`None` for an estimator's residual).
+    pub exposure: Option<i64>,
+    /// The predicted tracker-frame direction `A · M̂(t) · r` (unit norm).
     pub predicted: Unit<Vector3<T>>,
     /// Observed minus predicted [`focal_plane_angles`](super::focal_plane_angles), arcseconds:
     /// `(atan2(x, z)_obs − atan2(x, z)_pred, atan2(y, z)_obs − atan2(y, z)_pred)` (wrapped to
@@ -360,7 +367,8 @@ pub struct StarResidual<T: Real> {
     /// The attitude error of the exposure in body axes, arcseconds: the body rotation vector `e`
     /// that turns the estimated attitude into the true one, `M(t) = exp(−e) · M̂(t)`, i.e.
     /// `e = −log(M(t) · M̂(t)ᵀ)`. For an oscillation about body x, `e_x` is the 1-D pseudonoise.
-    pub attitude_error_arcsec: Vector3<T>,
+    /// `None` for an estimator's residual (the truth is not in the data).
+    pub attitude_error_arcsec: Option<Vector3<T>>,
 }
 
 /// `focal_plane_angles(m) − focal_plane_angles(p)`, each component computed as one `atan2` of
@@ -543,7 +551,7 @@ impl<T: Real> SingleTone<T> {
 /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
 /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
-/// let exposures: Vec<i64> = star_residuals(&m, &tracker, est, Span::first(10))?.map(|r| r.exposure).collect();
+/// let exposures: Vec<i64> = star_residuals(&m, &tracker, est, Span::first(10))?.filter_map(|r| r.exposure).collect();
 /// // Five stars per exposure, exposure by exposure.
 /// assert_eq!(exposures.len(), 50);
 /// assert!(exposures.iter().enumerate().all(|(i, &j)| j == (i / 5) as i64));
@@ -759,10 +767,10 @@ impl<T: Real, O> Current<T, O> {
         let residual = focal_plane_difference(&observation.measured, &predicted);
         StarResidual {
             observation,
-            exposure: self.exposure,
+            exposure: Some(self.exposure),
             predicted,
             residual_arcsec: residual * arcsec_per_rad::<T>(),
-            attitude_error_arcsec: self.attitude_error_arcsec,
+            attitude_error_arcsec: Some(self.attitude_error_arcsec),
         }
     }
 }
@@ -777,11 +785,14 @@ where
 }
 
 /// Streaming statistics of star residuals: per focal-plane axis and per body axis (count, mean,
-/// std with `n − 1`, RMS about zero, through [`Summary`]), arcseconds.
+/// std with `n − 1`, RMS about zero, through [`Summary`]), arcseconds. The one per-tracker
+/// summary of the crate: the estimators' statistics (`estimation::summarize`,
+/// `BlsSolution::statistics`, …) are a `Vec` of it, index = tracker.
 ///
 /// Each star residual counts once on each axis, so the attitude error is weighted by the number
-/// of stars observed in its exposure. Push the residuals of one tracker to get that tracker's
-/// statistics; [`merge`](Self::merge) combines trackers.
+/// of stars observed in its exposure; residuals without an attitude error (an estimator's) leave
+/// [`attitude_error`](Self::attitude_error) empty. Push the residuals of one tracker to get that
+/// tracker's statistics; [`merge`](Self::merge) combines trackers.
 ///
 /// # Example
 /// ```
@@ -858,8 +869,10 @@ impl<T: Real> ResidualSummary<T> {
         for (s, x) in self.focal_plane.iter_mut().zip(r.residual_arcsec.iter()) {
             s.push(*x);
         }
-        for (s, x) in self.attitude_error.iter_mut().zip(r.attitude_error_arcsec.iter()) {
-            s.push(*x);
+        if let Some(e) = &r.attitude_error_arcsec {
+            for (s, x) in self.attitude_error.iter_mut().zip(e.iter()) {
+                s.push(*x);
+            }
         }
     }
 
@@ -1112,7 +1125,7 @@ mod tests {
                 );
                 let d = (a.residual_arcsec - b.residual_arcsec)
                     .amax()
-                    .max((a.attitude_error_arcsec - b.attitude_error_arcsec).amax());
+                    .max((a.attitude_error_arcsec.unwrap() - b.attitude_error_arcsec.unwrap()).amax());
                 worst = worst.max(d / arcsec_per_rad::<f64>());
                 count += 1;
             }
