@@ -12,6 +12,11 @@ use nalgebra::{Unit, Vector3};
 /// Realised statistics of one focal-plane axis (arcsec; std about the mean with `n − 1`, RMS
 /// about zero). All `None` without data.
 ///
+/// The JSON form of one axis's [`Summary`] (the crate's per-axis statistics, as in
+/// [`ResidualSummary::focal_plane`](crate::three_axis::ResidualSummary::focal_plane)): the
+/// accumulator state of a `Summary` is not the fixed JSON contract, these four fields are.
+/// [`TrackerSummary::realised`] keeps the same `[x, y]` order.
+///
 /// # Example
 /// ```
 /// use pseudonoise::Summary;
