@@ -33,9 +33,10 @@ use nalgebra::UnitQuaternion;
 /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
 /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
 /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(20))?;
-/// // Two trackers, five stars each, 20 exposures; gyro from 0 s to 2 samples after 19 s.
+/// // Two trackers, five stars each, 20 exposures (0 … 19 s); gyro samples every 0.25 s from two
+/// // before the first exposure (−0.5 s) to two after the last (19.5 s).
 /// assert_eq!((data.observations().len(), data.alignments().len()), (200, 2));
-/// assert_eq!(data.gyro().len(), 79);
+/// assert_eq!(data.gyro().len(), 81);
 /// let problem = data.problem(Propagation::Interpolate)?;
 /// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, m.attitude(problem.first_time()), Vector3::zeros())?;
 /// assert_eq!(sol.residuals.len(), 200);
@@ -76,7 +77,7 @@ impl<T: Real> SimulatedData<T> {
     /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
     /// let data = SimulatedData::new(&m, &gyro, &trackers, Span::first(4))?;
     /// assert_eq!(data.gyro_epoch().value(), 0.5);
-    /// assert_eq!(data.gyro()[0].rotation, UnitQuaternion::identity());
+    /// assert!(data.gyro()[0].rotation.angle() < 1e-15); // identity, to rounding
     /// // Sample k rotates the attitude at the epoch into the attitude at its time.
     /// let (first, k) = (&data.gyro()[0], &data.gyro()[5]);
     /// let reached = k.rotation * m.attitude(first.time);
@@ -125,7 +126,8 @@ impl<T: Real> SimulatedData<T> {
     /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, -3.0)?; // reference epoch −3 s
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(4))?;
     /// assert_eq!(data.gyro_epoch().value(), -3.0);
-    /// assert_eq!(data.gyro()[3].rotation, gyro.relative_sample(&m, 3).rotation);
+    /// // First exposure at 0 s: the samples start two before it, at k = −2.
+    /// assert_eq!((data.gyro()[0].index, data.gyro()[0].time.value()), (-2, -0.5));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn from_gyro3<M, S>(motion: &M, gyro: &Gyro3<T>, trackers: &[S], span: Span<T>) -> Result<Self, EstimationError>
