@@ -423,7 +423,10 @@ fn toneless_vibration_is_simulated() {
     .unwrap();
     assert_eq!(p.method, Method::Simulation { count: sim.count });
     assert_eq!((p.mean, p.std), (sim.mean, sim.std));
-    assert_eq!(predict(&Chirp, &gyro, None, mode, Window::Duration(50.0)), Err(AnalyticError::NeedsSimulation));
+    assert_eq!(
+        predict(&Chirp, &gyro, None, mode, Window::Duration(50.0)),
+        Err(AnalyticError::NeedsSimulation)
+    );
 }
 
 /// The crate is generic: f32 gives the same curve to f32 precision.

@@ -181,8 +181,8 @@ fn analytic_results() {
     let vib = Sinusoid::new(1.0, 1.0, 0.0).unwrap();
     let gyro = Schedule::new(0.0, 0.5).unwrap();
     let sensor = Schedule::new(0.01, 0.7).unwrap();
-    let p =
-        analytic::predict(&vib, &gyro, Some(&sensor), Propagation::Interpolate, Window::Duration(100.0)).unwrap();
+    let p = analytic::predict(&vib, &gyro, Some(&sensor), Propagation::Interpolate, Window::Duration(100.0))
+        .unwrap();
     assert!(p.rate_resonance.is_some() && p.sensor_resonance.is_some());
     check(
         &p,
@@ -287,7 +287,11 @@ fn estimation_results() {
             ("predicted", StarResidual { predicted: tilted_d, ..r }, Test::All),
             ("x", StarResidual { residual_arcsec: Vector2::new(bump(0.5), -0.2), ..r }, Test::All),
             ("y", StarResidual { residual_arcsec: Vector2::new(0.5, bump(-0.2)), ..r }, Test::All),
-            ("error", StarResidual { attitude_error_arcsec: Some(Vector3::new(0.1, 0.2, bump(-0.3))), ..r }, Test::All),
+            (
+                "error",
+                StarResidual { attitude_error_arcsec: Some(Vector3::new(0.1, 0.2, bump(-0.3))), ..r },
+                Test::All,
+            ),
             ("no error", StarResidual { attitude_error_arcsec: None, ..r }, Test::All),
         ],
     );

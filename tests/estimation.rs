@@ -239,8 +239,8 @@ fn bls_post_fit_residuals_match_sigma_sqrt_one_minus_p_over_n() {
                 .unwrap();
             let n = sol.measurements() as f64;
             assert_eq!(n, 40.0);
-            sum += sol.residuals.iter().map(|r| r.residual_arcsec.norm_squared()).sum::<f64>()
-                / (sigma * sigma);
+            sum +=
+                sol.residuals.iter().map(|r| r.residual_arcsec.norm_squared()).sum::<f64>() / (sigma * sigma);
             dof += n - sol.parameters as f64;
             // Covariance consistency: the estimate error against the reported covariance.
             let e = error_state(&truth(&s, 0.0), &sol.attitude, &s.bias, &sol.bias);
@@ -267,12 +267,21 @@ fn bls_statistics_per_tracker_axis() {
     let sol = Bls::new(noise(1.0)).with_bias(true).solve(&p, truth(&s, 0.0), Vector3::zeros()).unwrap();
     assert_eq!(sol.statistics.len(), 2);
     for (j, st) in sol.statistics.iter().enumerate() {
-        let xs: Vec<f64> = sol.residuals.iter().filter(|r| r.observation.tracker == j).map(|r| r.residual_arcsec.x).collect();
+        let xs: Vec<f64> = sol
+            .residuals
+            .iter()
+            .filter(|r| r.observation.tracker == j)
+            .map(|r| r.residual_arcsec.x)
+            .collect();
         assert_eq!(st.focal_plane[0].count() as usize, xs.len());
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         assert!((st.focal_plane[0].mean().unwrap() - mean).abs() < 1e-12);
         // σ = 1 arcsec; 255 samples give the std to ≈ 5 %.
-        assert!((st.focal_plane[1].std().unwrap() - 1.0).abs() < 0.25, "{}", st.focal_plane[1].std().unwrap());
+        assert!(
+            (st.focal_plane[1].std().unwrap() - 1.0).abs() < 0.25,
+            "{}",
+            st.focal_plane[1].std().unwrap()
+        );
     }
 }
 
@@ -540,7 +549,8 @@ fn residual_statistics_matches_the_estimators() {
     assert_eq!(residual_statistics(&Estimator::Bls(bls), &p, start, Vector3::zeros()).unwrap(), direct);
     // The first 200 s are omitted for the filter: 101 of 201 times remain (t = 200 … 400 s).
     assert_eq!(
-        residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].focal_plane[0].count(),
+        residual_statistics(&Estimator::Mekf(ekf), &p, start, Vector3::zeros()).unwrap()[0].focal_plane[0]
+            .count(),
         505
     );
 }

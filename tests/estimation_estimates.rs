@@ -54,7 +54,8 @@ fn scenario() -> (SingleAxisOscillation<f64, Sinusoid<f64>>, Gyro3<f64>, Vec<Tra
 
 /// The start both estimators get: the truth at the first exposure turned by 30″.
 fn start(m: &impl AttitudeMotion<f64>, t: Time<f64>) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_scaled_axis(Vector3::new(2.0, -1.0, 2.0) / 3.0 * (30.0 / ARCSEC_PER_RAD)) * m.attitude(t)
+    UnitQuaternion::from_scaled_axis(Vector3::new(2.0, -1.0, 2.0) / 3.0 * (30.0 / ARCSEC_PER_RAD))
+        * m.attitude(t)
 }
 
 fn key(time: Time<f64>, tracker: usize, star: usize) -> (u64, usize, usize) {
@@ -70,15 +71,18 @@ fn compare<E: AttitudeEstimate<f64> + Clone>(
     span: Span<f64>,
     reported: &[StarResidual<f64>],
 ) -> f64 {
-    let mut own: HashMap<_, _> =
-        reported.iter().map(|r| (key(r.observation.time, r.observation.tracker, r.observation.star), r.residual_arcsec)).collect();
+    let mut own: HashMap<_, _> = reported
+        .iter()
+        .map(|r| (key(r.observation.time, r.observation.tracker, r.observation.star), r.residual_arcsec))
+        .collect();
     assert_eq!(own.len(), reported.len(), "one residual per (time, tracker, star)");
     let mut worst = 0.0_f64;
     let mut matched = 0;
     for tracker in trackers {
         for r in star_residuals(m, tracker, estimate.clone(), span).unwrap() {
             let o = &r.observation;
-            let theirs = own.remove(&key(o.time, o.tracker, o.star)).expect("the estimator reported this star");
+            let theirs =
+                own.remove(&key(o.time, o.tracker, o.star)).expect("the estimator reported this star");
             worst = worst.max((r.residual_arcsec - theirs).amax());
             matched += 1;
         }
@@ -96,7 +100,10 @@ fn bls_residuals_through_the_common_generator_equal_its_own() {
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let problem = data.problem(mode).unwrap();
         let noise = MeasurementNoise::new(2.0).unwrap();
-        let sol = Bls::new(noise).with_bias(true).solve(&problem, start(&m, problem.first_time()), Vector3::zeros()).unwrap();
+        let sol = Bls::new(noise)
+            .with_bias(true)
+            .solve(&problem, start(&m, problem.first_time()), Vector3::zeros())
+            .unwrap();
         // The fit found the bias (the data model is exp(b̂τ)·R, so b̂ ≈ the gyro's bias).
         assert!((sol.bias - Vector3::new(1e-6, -2e-6, 5e-7)).norm() < 1e-7, "{mode:?}: {}", sol.bias);
         let estimate = sol.estimate(&problem).unwrap();
@@ -121,7 +128,8 @@ fn a_bls_estimate_without_its_bias_gives_other_residuals() {
     let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, span).unwrap();
     let problem = data.problem(Propagation::Interpolate).unwrap();
     let bls = Bls::new(MeasurementNoise::new(2.0).unwrap());
-    let with = bls.with_bias(true).solve(&problem, start(&m, problem.first_time()), Vector3::zeros()).unwrap();
+    let with =
+        bls.with_bias(true).solve(&problem, start(&m, problem.first_time()), Vector3::zeros()).unwrap();
     let mut without = with.clone();
     without.bias = Vector3::zeros();
     let worst = compare(&m, &trackers, &without.estimate(&problem).unwrap(), span, &with.residuals);
@@ -185,7 +193,10 @@ fn estimates_refuse_spans_the_gyro_data_do_not_cover() {
     let est = sol.estimate(&problem).unwrap();
     assert!(est.check_coverage(first, last_gyro).is_ok());
     let late = est.check_coverage(first, last_gyro.offset(0.01));
-    assert!(matches!(late, Err(pseudonoise::three_axis::ThreeAxisError::Model(Error::InsufficientGyroData { .. }))));
+    assert!(matches!(
+        late,
+        Err(pseudonoise::three_axis::ThreeAxisError::Model(Error::InsufficientGyroData { .. }))
+    ));
     // Through the generator: 30 exposures need gyro data past the 20 the data set covers.
     assert!(star_residuals(&m, &trackers[0], est.clone(), Span::first(30)).is_err());
     // Out of coverage, the attitude is still a finite, unit quaternion (extrapolated).
@@ -206,7 +217,8 @@ fn hand_wired(
     exposures: i64,
 ) -> (Vec<GyroSample3<f64>>, Vec<StarObservation<f64>>) {
     let t_first = trackers.iter().map(|t| t.schedule().tag(0).value()).fold(f64::INFINITY, f64::min);
-    let t_last = trackers.iter().map(|t| t.schedule().tag(exposures - 1).value()).fold(f64::NEG_INFINITY, f64::max);
+    let t_last =
+        trackers.iter().map(|t| t.schedule().tag(exposures - 1).value()).fold(f64::NEG_INFINITY, f64::max);
     let gs = gyro.schedule();
     let k0 = gs.last_tag_at_or_before(Time::new(t_first)) - 2;
     let k1 = gs.last_tag_at_or_before(Time::new(t_last)) + 2;
@@ -231,7 +243,8 @@ fn simulated_data_from_gyro3_is_the_hand_wired_data() {
     assert_eq!(data.alignments(), &alignments[..]);
     assert_eq!(data.gyro_epoch(), gyro.reference());
     // A span by time selects the same exposures: tags 0.3 + 2j for j = 0 … 59.
-    let by_time = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::Times { start: 0.0, end: 119.0 }).unwrap();
+    let by_time =
+        SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::Times { start: 0.0, end: 119.0 }).unwrap();
     assert_eq!(by_time, data);
 }
 

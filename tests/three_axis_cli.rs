@@ -9,8 +9,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{
     Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
-use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
+use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 use serde_json::Value;
 use std::path::PathBuf;

@@ -9,8 +9,8 @@ use pseudonoise::analytic::{self, Verdict, Window, classify_schedule};
 use pseudonoise::estimation::{
     Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
-use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
+use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;

@@ -192,7 +192,8 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
     let mut gyro_csv = Vec::new();
     write_gyro_csv(&mut gyro_csv, data.simulated.gyro()).map_err(io("gyro.csv"))?;
     let mut stars_csv = Vec::new();
-    write_stars_csv(&mut stars_csv, data.simulated.observations(), run.trackers.len()).map_err(io("stars.csv"))?;
+    write_stars_csv(&mut stars_csv, data.simulated.observations(), run.trackers.len())
+        .map_err(io("stars.csv"))?;
 
     let config = RunConfig {
         amplitude_rad: vib.amplitude(),

@@ -131,8 +131,8 @@ fn verdict_name(v: Verdict) -> &'static str {
 }
 
 fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, String> {
-    let r =
-        analytic::classify_schedule(vibration, schedule, Window::Duration(SPAN)).map_err(|e| e.to_string())?;
+    let r = analytic::classify_schedule(vibration, schedule, Window::Duration(SPAN))
+        .map_err(|e| e.to_string())?;
     Ok(Beat {
         p: r.nearest().p,
         q: r.nearest().q,
@@ -228,7 +228,8 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let cadence = interval / period;
     let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
     let noise = estimate3::measurement_noise(0.0)?;
-    let problem = data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
+    let problem =
+        data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
     let start = estimate3::perturbed_start(&data.truth_at_start);
     let bls = estimate3::bls(noise)
         .solve(&problem, start, Vector3::zeros())

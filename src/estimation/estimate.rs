@@ -41,6 +41,29 @@ fn covers<T: Real>(problem: &Problem<'_, T>, first: Time<T>, last: Time<T>) -> R
 ///
 /// Outside the gyro coverage of the mode (where [`check_coverage`](AttitudeEstimate::check_coverage)
 /// refuses a span) the attitude is extrapolated from the nearest two gyro samples.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::{Bls, MeasurementNoise, SimulatedData};
+/// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers, star_residuals};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid, Span};
+/// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+/// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(30))?;
+/// let problem = data.problem(Propagation::Interpolate)?;
+/// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, m.attitude(problem.first_time()), Vector3::zeros())?;
+/// // The generator's residuals of tracker 0 against the BLS estimate are the BLS's own (the
+/// // first exposure's five stars come first in both), to rounding (~1e-10″).
+/// let via: Vec<_> = star_residuals(&m, &trackers[0], sol.estimate(&problem)?, Span::first(1))?.collect();
+/// for (a, b) in via.iter().zip(&sol.residuals) {
+///     assert_eq!((a.observation.tracker, a.observation.star), (b.observation.tracker, b.observation.star));
+///     assert!((a.residual_arcsec - b.residual_arcsec).amax() < 1e-8);
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct BlsEstimate<'p, 'a, T: Real> {
     problem: &'p Problem<'a, T>,
@@ -87,7 +110,10 @@ impl<T: Real> BlsSolution<T> {
     /// assert!(estimate.check_coverage(Time::new(0.0), Time::new(10.5)).is_err());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn estimate<'p, 'a>(&self, problem: &'p Problem<'a, T>) -> Result<BlsEstimate<'p, 'a, T>, EstimationError> {
+    pub fn estimate<'p, 'a>(
+        &self,
+        problem: &'p Problem<'a, T>,
+    ) -> Result<BlsEstimate<'p, 'a, T>, EstimationError> {
         let epoch = problem.epoch_at(self.epoch)?;
         Ok(BlsEstimate {
             problem,
@@ -111,6 +137,35 @@ impl<T: Real> AttitudeEstimate<T> for BlsEstimate<'_, '_, T> {
 }
 
 /// Which of the MEKF's two attitudes at an observation time an [`MekfEstimate`] returns there.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Unit, UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::{Mekf, Problem, Update};
+/// use pseudonoise::three_axis::{AttitudeEstimate, GyroSample3, StarObservation};
+/// use pseudonoise::{Propagation, Time};
+/// let gyro: Vec<_> = (0..=4)
+///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
+///     .collect();
+/// let obs: Vec<_> = [Vector3::z(), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)]
+///     .iter()
+///     .enumerate()
+///     .map(|(n, d)| {
+///         let d = Unit::new_normalize(*d);
+///         StarObservation { time: Time::new(1.0), tracker: 0, star: n, measured: d, reference: d }
+///     })
+///     .collect();
+/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
+/// let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, 0.0, 0.0));
+/// let out = Mekf::default().run(&problem, start, Vector3::zeros())?;
+/// let t = Time::new(1.0);
+/// let before = out.estimate(&problem, Update::Before)?.attitude(t);
+/// let after = out.estimate(&problem, Update::After)?.attitude(t);
+/// // The update pulls the 1e-4 rad start error towards the stars (true attitude: identity).
+/// assert_eq!(before, start);
+/// assert!(after.angle() < 1e-6);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Update {
     /// The attitude before the update at each observation time: the previous posterior carried
@@ -138,6 +193,33 @@ pub enum Update {
 ///
 /// Outside the gyro coverage of the mode (where [`check_coverage`](AttitudeEstimate::check_coverage)
 /// refuses a span) the attitude is extrapolated from the nearest two gyro samples.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::estimation::{Mekf, SimulatedData, Update};
+/// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers, star_residuals};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid, Span};
+/// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+/// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+/// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(30))?;
+/// let problem = data.problem(Propagation::Interpolate)?;
+/// let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, 0.0, 0.0)) * m.attitude(problem.first_time());
+/// let out = Mekf::default().run(&problem, start, Vector3::zeros())?;
+/// // Against the prior at each exposure, the generator reproduces the filter's innovations
+/// // (tracker 0 of the first exposure: the first five pre-update residuals).
+/// let estimate = out.estimate(&problem, Update::Before)?;
+/// let via: Vec<_> = star_residuals(&m, &trackers[0], estimate, Span::first(1))?.collect();
+/// for (a, b) in via.iter().zip(&out.pre_update) {
+///     assert!((a.residual_arcsec - b.residual_arcsec).amax() < 1e-8);
+/// }
+/// // The 1e-4 rad ≈ 20.6″ start error about body x (across tracker 0's boresight, body y)
+/// // shows in the first innovations.
+/// assert!(via[0].residual_arcsec.amax() > 15.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// [`Mekf::with_update_iterations`]: super::Mekf::with_update_iterations
 #[derive(Clone, Debug)]

@@ -4,8 +4,8 @@ use super::bls::Bls;
 use super::error::EstimationError;
 use super::mekf::Mekf;
 use super::problem::Problem;
-use crate::three_axis::ResidualSummary;
 use crate::real::Real;
+use crate::three_axis::ResidualSummary;
 use alloc::vec::Vec;
 use nalgebra::{UnitQuaternion, Vector3};
 

@@ -130,7 +130,12 @@ impl<T: Real> SimulatedData<T> {
     /// assert_eq!((data.gyro()[0].index, data.gyro()[0].time.value()), (-2, -0.5));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn from_gyro3<M, S>(motion: &M, gyro: &Gyro3<T>, trackers: &[S], span: Span<T>) -> Result<Self, EstimationError>
+    pub fn from_gyro3<M, S>(
+        motion: &M,
+        gyro: &Gyro3<T>,
+        trackers: &[S],
+        span: Span<T>,
+    ) -> Result<Self, EstimationError>
     where
         M: AttitudeMotion<T>,
         S: StarSensor<T>,
@@ -166,21 +171,86 @@ impl<T: Real> SimulatedData<T> {
     }
 
     /// The gyro samples, in time order.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::SimulatedData;
+    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid, Span};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+    /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
+    /// // Exposures at 0, 1, 2 s; gyro every 0.25 s from −0.5 s to 2.5 s.
+    /// let times: Vec<f64> = data.gyro().iter().map(|g| g.time.value()).collect();
+    /// assert_eq!((times.len(), times[0], times[12]), (13, -0.5, 2.5));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn gyro(&self) -> &[GyroSample3<T>] {
         &self.gyro
     }
 
     /// The star observations, exposure by exposure.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::SimulatedData;
+    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid, Span};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+    /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
+    /// // Exposure 0 of tracker 0 (five stars), of tracker 1, then exposure 1, …
+    /// let o = data.observations();
+    /// assert_eq!((o.len(), o[0].tracker, o[5].tracker, o[10].time.value()), (30, 0, 1, 1.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn observations(&self) -> &[StarObservation<T>] {
         &self.observations
     }
 
     /// Body → tracker alignment of each tracker (index = position in the trackers given).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::SimulatedData;
+    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid, Span};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+    /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
+    /// // Tracker 1 looks along body z: its alignment maps body z to its boresight.
+    /// assert!((data.alignments()[1] * Vector3::z() - Vector3::z()).norm() < 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn alignments(&self) -> &[UnitQuaternion<T>] {
         &self.alignments
     }
 
     /// The gyro's reference epoch, where its accumulated rotations start.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::SimulatedData;
+    /// use pseudonoise::three_axis::{Gyro3, SingleAxisOscillation, paper_trackers};
+    /// use pseudonoise::{Schedule, Sinusoid, Span};
+    /// let base = UnitQuaternion::identity();
+    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
+    /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
+    /// assert_eq!(data.gyro_epoch(), gyro.reference()); // the telemetry form's epoch
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn gyro_epoch(&self) -> Time<T> {
         self.gyro_epoch
     }
@@ -205,7 +275,8 @@ where
     let j_min = ranges.iter().map(|r| r.0).min().unwrap_or(0);
     let j_max = ranges.iter().map(|r| r.1).max().unwrap_or(0);
     let tags = trackers.iter().zip(&ranges).flat_map(|(t, r)| [t.schedule().tag(r.0), t.schedule().tag(r.1)]);
-    let (mut earliest, mut latest) = (trackers[0].schedule().tag(ranges[0].0), trackers[0].schedule().tag(ranges[0].0));
+    let (mut earliest, mut latest) =
+        (trackers[0].schedule().tag(ranges[0].0), trackers[0].schedule().tag(ranges[0].0));
     for t in tags {
         if t.le(earliest) {
             earliest = t;
@@ -219,7 +290,8 @@ where
         for (position, (tracker, r)) in trackers.iter().zip(&ranges).enumerate() {
             if (r.0..=r.1).contains(&j) {
                 let exposure = tracker.expose(motion, j);
-                observations.extend(tracker.stars(&exposure).map(|o| StarObservation { tracker: position, ..o }));
+                observations
+                    .extend(tracker.stars(&exposure).map(|o| StarObservation { tracker: position, ..o }));
             }
         }
     }
