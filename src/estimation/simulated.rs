@@ -102,7 +102,7 @@ impl<T: Real> SimulatedData<T> {
             None => (range.0, UnitQuaternion::identity()),
         };
         for g in &mut gyro_samples {
-            g.rotation = g.rotation * first_inverse;
+            g.rotation *= first_inverse;
         }
         Ok(Self { gyro: gyro_samples, observations, alignments, gyro_epoch: epoch })
     }
