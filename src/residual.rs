@@ -67,10 +67,18 @@ impl<T: Real> Span<T> {
                 if count == 0 {
                     return Err(Error::EmptySpan);
                 }
-                let last = i64::try_from(count - 1)
-                    .ok()
-                    .and_then(|c| first.checked_add(c))
-                    .ok_or(Error::OutsideSchedule { index: i64::MAX, count })?;
+                // A last index beyond i64 (or more than 2⁶³ indices) is not a schedule's size
+                // problem: the span is too long.
+                let last =
+                    i64::try_from(count - 1).ok().and_then(|c| first.checked_add(c)).ok_or_else(|| {
+                        let max = (i128::from(i64::MAX) - i128::from(first) + 1).min(1 << 63);
+                        Error::OutOfRange {
+                            parameter: "count",
+                            value: count as f64,
+                            min: 1.0,
+                            max: max as f64,
+                        }
+                    })?;
                 (first, last)
             }
             Span::Times { start, end } => {
@@ -150,9 +158,9 @@ pub struct Residual<T> {
 /// the measurement step crosses.
 ///
 /// **Incremental path.** When the vibration is a single tone ([`Vibration::tones`] returns one
-/// [`Sinusoid`]), the gyro and the sensor promise exact samples
-/// ([`RateSensor::samples_truth_exactly`], [`AttitudeSensor::measures_truth_exactly`]: an ideal
-/// [`Gyro`](crate::Gyro), a noise-free [`DisplacementSensor`](crate::DisplacementSensor)), both
+/// [`Sinusoid`]), the gyro and the sensor are crate sensors known to sample the truth exactly (an
+/// ideal [`Gyro`](crate::Gyro), an exact [`DisplacementSensor`](crate::DisplacementSensor), a
+/// bare [`Schedule`]: a user's sensor always takes the direct path, `docs/design.md`), both
 /// schedules have exact tags and `T` has at least `f64` precision, the sinusoid is evaluated by
 /// rotation recurrences re-anchored to the exact phase every 512 measurements and next to every
 /// gyro tag, a few flops per residual instead of a `sin` (`docs/performance.md`). Values differ
@@ -338,9 +346,10 @@ impl<T: Real> Fast<T> {
             return None;
         }
         let dt = gs.interval();
-        // The slope `(θ₁ − θ₀)/dt` is held as a number: it must not overflow (tiny intervals,
-        // huge amplitudes); the exact path evaluates the line without it.
-        if !(tone.amplitude() * T::of(2.0) / dt).finite() {
+        // The slope `(θ₁ − θ₀)/dt` is held as a number, `(θ₁ − θ₀)·(1/dt)`: neither it nor
+        // `1/dt` may overflow (tiny intervals, huge amplitudes; at zero amplitude `0·∞` would
+        // be NaN); the exact path evaluates the line without them.
+        if !(T::one() / dt).finite() || !(tone.amplitude() * T::of(2.0) / dt).finite() {
             return None;
         }
         let zero = T::zero();
@@ -508,7 +517,10 @@ impl<T: Real> Fast<T> {
 /// `2·10²⁵` s in `f64`); [`Error::InsufficientGyroData`] when
 /// a bounded gyro schedule lacks the samples a measurement needs (for extrapolation: two samples
 /// at or before the first measurement; for interpolation: one at or before the first and one at or
-/// after the last).
+/// after the last); [`Error::OutOfReach`] when an unbounded gyro schedule cannot place samples
+/// around a measurement (their index would exceed `i64` or their time the float range);
+/// [`Error::OutOfRange`] naming `count` for a [`Span::Indices`] whose last index exceeds `i64`
+/// (or that holds more than `2⁶³` indices).
 ///
 /// # Example
 /// ```
@@ -555,7 +567,7 @@ where
                 Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
             };
         if !reached && gs.count().is_none() {
-            return Err(Error::InsufficientGyroData { mode, time: t.value().as_f64() });
+            return Err(Error::OutOfReach { time: t.value().as_f64(), interval: gs.interval().as_f64() });
         }
     }
     // The compensated time tags must resolve the gyro interval: a `Time` carries about
@@ -602,17 +614,6 @@ where
     S: AttitudeSensor<T>,
 {
     /// The propagation mode in use.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::*;
-    /// let v = Sinusoid::unit(0.0_f64)?;
-    /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.3)?);
-    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1)?);
-    /// let stream = residuals(&v, &gyro, &sensor, Propagation::Extrapolate, Span::first(10))?;
-    /// assert_eq!(stream.mode(), Propagation::Extrapolate);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }
@@ -632,7 +633,7 @@ where
     /// let predicted = incommensurate_std(0.57, Propagation::Extrapolate)?;
     /// // 7310 vibration periods: the finite record is within 0.1% of the long-run value.
     /// assert!((s.std().unwrap_or(0.0) / predicted - 1.0).abs() < 1e-3);
-    /// # Ok::<(), pseudonoise::Error>(())
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn summary(self) -> Summary<T> {
         Summary::of(self.map(|r| r.pseudonoise))

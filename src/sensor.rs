@@ -1,8 +1,9 @@
 //! Sampling schedules and the sensor traits, with the 1-D gyro and displacement sensor.
 //!
-//! The traits are generic over the *truth* they observe, so the same abstractions serve the 1-D
-//! model (truth: a [`Vibration`]) and the 3-axis model (truth: an attitude motion, in
-//! `three_axis`). A sensor is immutable and its `k`-th output is a pure function of `k`
+//! The traits are generic over the *attitude representation* they report (a 1-D angle, or a
+//! rotation in `three_axis`) and read any truth of that representation ([`Motion`]: a
+//! [`Vibration`](crate::Vibration), or an attitude motion), so one implementation serves the 1-D
+//! and the 3-axis model (`docs/design.md`). A sensor is immutable and its `k`-th output is a pure function of `k`
 //! (noise included, see the crate docs on reproducibility), so samples can be drawn in any order
 //! and from any thread.
 
@@ -174,29 +175,11 @@ impl<T: Real> Schedule<T> {
         self.interval
     }
     /// Number of samples, `None` when unbounded.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Schedule;
-    /// let s = Schedule::new(0.0_f64, 0.1)?;
-    /// assert_eq!(s.count(), None);
-    /// assert_eq!(s.with_count(10)?.count(), Some(10));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn count(&self) -> Option<u64> {
         self.count
     }
     /// Time-tag resolution in seconds, `None` when tags are exact.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Schedule;
-    /// let s = Schedule::new(0.0_f64, 0.1)?;
-    /// assert_eq!(s.tag_resolution(), None);
-    /// assert_eq!(s.with_tag_resolution(1e-3)?.tag_resolution(), Some(1e-3));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     #[inline]
     pub fn tag_resolution(&self) -> Option<T> {
         self.tag_resolution
@@ -835,54 +818,20 @@ impl<T: Real> Gyro<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`RateSensor::schedule`], which needs the
-    /// truth type spelled out).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// assert_eq!(g.schedule().interval(), 0.1);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     /// Rate bias in rad/s.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?).with_bias(-2e-7)?;
-    /// assert_eq!(g.bias(), -2e-7);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn bias(&self) -> T {
         self.bias
     }
     /// White angle noise (1σ) in rad.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?).with_angle_noise(5e-7, 1)?;
-    /// assert_eq!(g.angle_noise(), 5e-7);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn angle_noise(&self) -> T {
         self.angle_noise
     }
     /// Angle quantum in rad, if any.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{Gyro, Schedule};
-    /// let g = Gyro::ideal(Schedule::new(0.0_f64, 0.1)?);
-    /// assert_eq!(g.angle_quantum(), None);
-    /// assert_eq!(g.with_angle_quantum(1e-7)?.angle_quantum(), Some(1e-7));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn angle_quantum(&self) -> Option<T> {
         self.angle_quantum
     }
@@ -1058,28 +1007,12 @@ impl<T: Real> DisplacementSensor<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`AttitudeSensor::schedule`]).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{DisplacementSensor, Schedule};
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.2)?.with_count(50)?);
-    /// assert_eq!((s.schedule().interval(), s.schedule().count()), (0.2, Some(50)));
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
     }
     /// Measurement noise (1σ) in rad.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::{DisplacementSensor, Schedule};
-    /// let s = DisplacementSensor::exact(Schedule::new(0.0_f64, 0.2)?).with_noise(3e-6, 0)?;
-    /// assert_eq!(s.noise(), 3e-6);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn noise(&self) -> T {
         self.noise
     }

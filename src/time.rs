@@ -22,7 +22,25 @@ use crate::real::Real;
 /// assert_eq!(t.value(), 0.25 + 0.1 * 1e9);
 /// assert!(t.lo() != 0.0);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+///
+/// # Order
+/// Times compare by value (`PartialOrd`): lexicographically by `(hi, lo)`, which for the
+/// normalized pairs every constructor produces (`hi` is the float nearest `hi + lo`) is exactly
+/// the order of the sums, down to the trailing part. The order is total on every time that is
+/// not NaN (±∞ included: schedule tags beyond the float range saturate there); only a time built
+/// from NaN by [`Time::new`] is unordered (`partial_cmp` gives `None`, every comparison `false`).
+///
+/// ```
+/// use pseudonoise::Time;
+/// let a = Time::new(1.0_f64);
+/// let b = a.offset(1e-20); // later by less than any f64 step near 1
+/// assert!(a < b && b > a && a.value() == b.value());
+/// assert!(Time::new(f64::NEG_INFINITY) < a && a < Time::new(f64::INFINITY));
+/// let nan = Time::new(f64::NAN);
+/// assert_eq!(nan.partial_cmp(&a), None);
+/// assert_eq!([nan < a, nan > a, nan <= a, nan >= a], [false; 4]);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TimeRepr<T>"))]
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
@@ -42,13 +60,23 @@ pub(crate) fn two_sum<T: Real>(a: T, b: T) -> (T, T) {
     (s, if e.finite() { e } else { T::zero() })
 }
 
+/// Dekker's splitting constant `2^⌈p/2⌉ + 1` for a `p`-bit significand (`2^27 + 1` for `f64`,
+/// `2^12 + 1` for `f32`), read off the type's epsilon `2^(1−p)` exactly (no libm needed).
+#[inline]
+fn split_factor<T: Real>() -> T {
+    let exponent = ((T::epsilon().as_f64().to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let bits = 1 - exponent;
+    let half = (bits + 1) / 2;
+    T::of(f64::from_bits(((half + 1023) as u64) << 52) + 1.0)
+}
+
 /// Error-free product: `a · b = p + e` exactly (Dekker's TwoProduct, no FMA required).
 ///
 /// Falls back to `(a·b, 0)` when the splitting or the partial products would overflow.
 #[inline]
 pub(crate) fn two_prod<T: Real>(a: T, b: T) -> (T, T) {
     let p = a * b;
-    let split = T::split_factor();
+    let split = split_factor::<T>();
     let ca = split * a;
     let cb = split * b;
     if !(ca.finite() && cb.finite() && p.finite()) {
@@ -114,10 +142,32 @@ impl<T: Real> Time<T> {
         let (p, ep) = two_prod(interval, k);
         let (s, es) = two_sum(start, p);
         if !s.finite() {
+            if !p.finite() && start.finite() && interval.finite() {
+                // `k·interval` overflowed although `start` may bring the sum back into range.
+                return Self::on_grid_halved(start, interval, k);
+            }
             // Beyond the float range the time is ±∞ (the error terms would be ∞ − ∞ = NaN).
             return Self::new(s);
         }
         Self::normalized(s, es + ep)
+    }
+
+    /// `start + k·interval` evaluated at half scale and doubled, for a product `k·interval` that
+    /// overflows while the sum may not (a start near `−MAX` and a product just beyond `MAX`).
+    /// Halving is exact here: the overflowing interval is far from the subnormals, and a start
+    /// that halving could round is negligible next to the product.
+    #[cold]
+    #[inline(never)]
+    fn on_grid_halved(start: T, interval: T, k: T) -> Self {
+        let half = T::of(0.5);
+        let (p, ep) = two_prod(interval * half, k);
+        let (s, es) = two_sum(start * half, p);
+        let two = T::of(2.0);
+        let hi = s * two;
+        if !hi.finite() {
+            return Self::new(hi);
+        }
+        Self::normalized(hi, (es + ep) * two)
     }
 
     /// Adds to `t` what the conversion of `index` to `k` dropped (at most three rounds for
@@ -206,7 +256,8 @@ impl<T: Real> Time<T> {
         d + (e + (self.lo - earlier.lo))
     }
 
-    /// `self + dt` for a small offset `dt`.
+    /// `self + dt` for a small offset `dt`. A sum beyond the float range is ±∞ (`hi = ±∞`,
+    /// `lo = 0`), not NaN.
     ///
     /// # Example
     /// ```
@@ -215,10 +266,15 @@ impl<T: Real> Time<T> {
     /// let t = Time::new(86_400.0_f64).offset(1e-12);
     /// assert_eq!((t.hi(), t.lo()), (86_400.0, 1e-12));
     /// assert_eq!(t.since(Time::new(86_400.0)), 1e-12);
+    /// assert_eq!(Time::new(1.0_f64).offset(f64::INFINITY).value(), f64::INFINITY);
     /// ```
     #[inline]
     pub fn offset(self, dt: T) -> Self {
         let (s, e) = two_sum(self.hi, dt);
+        if !s.finite() {
+            // Beyond the float range the time is ±∞ (its error term would be ∞ − ∞ = NaN).
+            return Self::new(s);
+        }
         Self::normalized(s, e + self.lo)
     }
 
@@ -278,7 +334,9 @@ impl<T: Real> Time<T> {
         q
     }
 
-    /// `true` when `self ≤ other`.
+    /// `true` when `self ≤ other`, from the compensated difference: the same as `<=` (the
+    /// `PartialOrd` order) for finite times; `false` when either is NaN, or both are the same
+    /// infinity (whose difference is NaN).
     ///
     /// # Example
     /// ```
@@ -353,7 +411,7 @@ mod tests {
 
     #[test]
     fn split_factors() {
-        assert_eq!(f64::split_factor(), 134_217_729.0);
-        assert_eq!(f32::split_factor(), 4097.0);
+        assert_eq!(split_factor::<f64>(), 134_217_729.0);
+        assert_eq!(split_factor::<f32>(), 4097.0);
     }
 }

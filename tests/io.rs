@@ -694,6 +694,17 @@ fn writers_refuse_what_cannot_be_written() {
     let h = aem_header();
     let far = write_aem(Vec::new(), &h, [(Time::new(1e12), m)]).unwrap_err();
     assert!(matches!(far, FormatError::BadEpoch { at: Position::Record(0), field: "EPOCH", .. }));
+    // Issue 13: the offset prints compactly, not as a 300-digit decimal.
+    let huge = write_aem(Vec::new(), &h, [(Time::new(1e300), m)]).unwrap_err();
+    assert_eq!(
+        huge,
+        FormatError::BadEpoch {
+            at: Position::Record(0),
+            field: "EPOCH",
+            text: "epoch + 1e300 s".to_string()
+        }
+    );
+    assert_eq!(huge.to_string(), "record 0, field `EPOCH`: `epoch + 1e300 s` is not a valid epoch");
     let back = write_aem(Vec::new(), &h, [(Time::new(1.0), m), (Time::new(0.5), m)]).unwrap_err();
     assert!(matches!(back, FormatError::OutOfOrder { at: Position::Record(1), .. }));
     assert_eq!(write_aem(Vec::new(), &h, []).unwrap_err(), FormatError::Empty);
@@ -704,10 +715,19 @@ fn writers_refuse_what_cannot_be_written() {
         write_aem(Vec::new(), &bad, [(Time::new(0.0), m)]),
         Err(FormatError::BadText { field: "OBJECT_NAME", .. })
     ));
-    // Saturating epoch arithmetic: no panic for absurd offsets.
+    // Saturating epoch arithmetic: absurd offsets saturate at ±2⁶³ s (±2.9·10¹¹ years) instead
+    // of panicking or wrapping, so the far future stays after and the far past before `e`, and
+    // the saturated instants still format (with a whole second: the fraction is kept in [0, 1)).
     let e = Epoch::new(2000, 1, 1, 0, 0, 0.0).unwrap();
-    let _ = e.offset(Time::new(1e300)).to_string();
-    let _ = e.offset(Time::new(-1e300)).seconds_since(&e);
+    let (future, past) = (e.offset(Time::new(1e300)), e.offset(Time::new(-1e300)));
+    let limit = 2f64.powi(63);
+    assert!(future.seconds_since(&e) > 0.99 * limit && future.seconds_since(&e) <= limit, "{future}");
+    assert!(past.seconds_since(&e) < -0.99 * limit, "{past}");
+    assert!(future.seconds_since(&past) > 0.0);
+    for far in [future, past] {
+        let text = far.to_string();
+        assert!(text.contains('T') && text.ends_with(".000000000"), "{text}");
+    }
 }
 
 #[test]

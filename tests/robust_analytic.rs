@@ -6,6 +6,11 @@
 //! `classify`, `classify_schedule`, `Resonance::{drift_per_sample, drift_over, beat_period}`,
 //! `PhaseLaw::{rate, sensor, at, averaged}`, `predict`, `predict_window`.
 //!
+//! Issue 13 adds input classes to those entry points: `PhaseLaw::{at, averaged}` at NaN and
+//! infinite phases (the typed error naming the argument), `classify{,_schedule}` at cadences of
+//! 2⁶⁴ and more, and `predict{,_window}` of user vibrations whose tone list is empty or whose
+//! displacement turns NaN or infinite.
+//!
 //! Invariants (units of the amplitude where dimensionless): the incommensurate std lies in
 //! `[0, 1.8192]` (its global maximum, extrapolation at c ≈ 0.573; interpolation ≤ 1), the
 //! variance in `[0, 3.31]`, the low-cadence limit in `[√(2/3), 1]` (interpolation) or
@@ -22,7 +27,7 @@ use pseudonoise::analytic::{
     interpolated_rms, longest_interval, low_cadence_limit, predict, predict_window, psd_std, sensor_noise,
     transfer,
 };
-use pseudonoise::{Error, MultiTone, Propagation, Real, Schedule, Sinusoid};
+use pseudonoise::{Error, MultiTone, Propagation, Real, Schedule, Sinusoid, Vibration};
 use robust_support::{Class, any_f32, any_f64, class, names_one_of, positive_f64};
 
 const MODES: [Propagation; 2] = [Propagation::Interpolate, Propagation::Extrapolate];
@@ -145,7 +150,7 @@ fn evaluation_case<T: Real>(a: T, b: T) -> Result<(), TestCaseError> {
             prop_assert!(ok(a) && ok(b));
             // √(s² + p²) ∈ [max, √2·max]: finite unless √2·max itself overflows.
             let m = a.max(b);
-            if m.as_f64() < T::max_value().expect("max").as_f64() / 2.0 {
+            if m.as_f64() < T::max_finite().as_f64() / 2.0 {
                 prop_assert!(s.finite() && s >= m);
             }
         }
@@ -179,9 +184,17 @@ fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<()
                     prop_assert!(b > T::zero());
                 }
             }
+            // A whole-number cadence of 2⁶⁴ or more: its p/1 has no u64 numerator. Checked first
+            // (before the interval and span).
+            Err(AnalyticError::ResonanceBeyondRange { cadence, limit }) => {
+                prop_assert_eq!((cadence, limit), (c.as_f64(), 2f64.powi(64)));
+                prop_assert!(class(cadence) == Class::Positive && cadence >= limit);
+            }
             Err(e) => {
                 let e = model(&e).ok_or_else(|| TestCaseError::fail(format!("{e:?}")))?;
                 names_one_of(e, &["cadence", "interval", "span"])?;
+                // A cadence of 2⁶⁴ or more is refused as such even with a bad interval or span.
+                prop_assert!(!(c.finite() && c.as_f64() >= 2f64.powi(64)));
             }
         }
     }
@@ -189,8 +202,32 @@ fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<()
 }
 
 fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError> {
-    let check = |m: analytic::Moments<T>| -> Result<(), TestCaseError> {
-        prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+    // Every law at any phase and over any drift: finite moments with std ≥ 0, or (for a NaN or
+    // infinite phase, a NaN end of the drift) the typed error naming that argument with its
+    // value. Infinite drift ends are valid: the phase is averaged away.
+    let same = |a: f64, b: T| a == b.as_f64() || (a.is_nan() && b.as_f64().is_nan());
+    let check_laws = |law: PhaseLaw<T>| -> Result<(), TestCaseError> {
+        match law.at(phase) {
+            Ok(m) => {
+                prop_assert!(phase.finite());
+                prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+            }
+            Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value })) => {
+                prop_assert!(!phase.finite() && same(value, phase));
+            }
+            Err(e) => prop_assert!(false, "at({phase:?}): {e:?}"),
+        }
+        match law.averaged(phase, to) {
+            Ok(m) => {
+                prop_assert!(!phase.as_f64().is_nan() && !to.as_f64().is_nan());
+                prop_assert!(m.mean.finite() && m.std.finite() && m.std >= T::zero(), "{m:?}");
+            }
+            Err(AnalyticError::Model(Error::NonFinite { parameter, value })) => {
+                let expected = if phase.as_f64().is_nan() { ("from", phase) } else { ("to", to) };
+                prop_assert!(parameter == expected.0 && same(value, expected.1) && value.is_nan());
+            }
+            Err(e) => prop_assert!(false, "averaged({phase:?}, {to:?}): {e:?}"),
+        }
         Ok(())
     };
     for mode in MODES {
@@ -198,12 +235,7 @@ fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError>
             match PhaseLaw::<T>::rate(p, q, mode) {
                 Ok(law) => {
                     prop_assert!(p >= 1 && (q == 1 || q == 2 && p % 2 == 1));
-                    if phase.finite() {
-                        check(law.at(phase))?;
-                        if to.finite() {
-                            check(law.averaged(phase, to))?;
-                        }
-                    }
+                    check_laws(law)?;
                 }
                 Err(AnalyticError::NotAResonance { p: pp, q: qq }) => prop_assert_eq!((pp, qq), (p, q)),
                 Err(e) => prop_assert!(false, "{e:?}"),
@@ -213,18 +245,38 @@ fn law_case<T: Real>(c: T, phase: T, to: T, p: u64) -> Result<(), TestCaseError>
             match PhaseLaw::sensor(c, half, mode) {
                 Ok(law) => {
                     prop_assert!(class(c.as_f64()) == Class::Positive);
-                    if phase.finite() {
-                        check(law.at(phase))?;
-                        if to.finite() {
-                            check(law.averaged(phase, to))?;
-                        }
-                    }
+                    check_laws(law)?;
                 }
                 Err(e) => names_one_of(&e, &["rate_cadence"])?,
             }
         }
     }
     Ok(())
+}
+
+/// A vibration whose tone list is empty: the trait allows `Some(&[])` (issue 13: `predict`
+/// panicked on it).
+struct EmptyTones;
+
+impl Vibration<f64> for EmptyTones {
+    fn displacement(&self, _t: f64) -> f64 {
+        0.0
+    }
+    fn tones(&self) -> Option<&[Sinusoid<f64>]> {
+        Some(&[])
+    }
+}
+
+/// A tone-less user vibration that is a unit tone until `from`, then `value` (NaN or ±∞).
+struct Broken {
+    from: f64,
+    value: f64,
+}
+
+impl Vibration<f64> for Broken {
+    fn displacement(&self, t: f64) -> f64 {
+        if t >= self.from { self.value } else { (std::f64::consts::TAU * t).sin() }
+    }
 }
 
 proptest! {
@@ -262,10 +314,16 @@ proptest! {
             match longest_interval(&tone, budget, mode) {
                 Ok(MaxInterval::Limited(dt)) => {
                     prop_assert!(dt.is_finite() && dt >= 0.0, "dt {dt}");
-                    let c = tone.cadence(dt);
-                    if c > 0.0 {
+                    // dt = 0 (cadence 0) always meets the budget; the cadence refuses it.
+                    if let Ok(c) = tone.cadence(dt) {
                         let s = a * incommensurate_std(c, mode).expect("positive cadence");
-                        prop_assert!(s <= budget * (1.0 + 1e-9), "σ {s} > budget {budget}");
+                        // The budget is met relative to the amplitude: budget/A, which may be
+                        // subnormal (budget 1e-198 with A 1e124, or a subnormal budget), where
+                        // the float grid is absolute with spacing 2⁻¹⁰⁷⁴ and a rounding moves
+                        // the ratio by up to that, i.e. σ by A·2⁻¹⁰⁷⁴ per rounding. Allowed:
+                        // 1e-9 relative plus four such steps.
+                        let floor = 4.0 * a * f64::from_bits(1);
+                        prop_assert!(s <= budget * (1.0 + 1e-9) + floor, "σ {s} > budget {budget}");
                     }
                 }
                 Ok(MaxInterval::Unlimited) => {
@@ -351,7 +409,16 @@ proptest! {
         let Ok(gyro) = Schedule::new(0.0, gi) else { return Ok(()) };
         let Ok(sensor) = Schedule::new(0.0, si) else { return Ok(()) };
         let sensor = with_sensor.then_some(&sensor);
-        let _ = classify_schedule(&tone, &gyro, Window::Unbounded).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        // The tone's cadence on the schedule is valid (saturating at MAX), so only a cadence of
+        // 2⁶⁴ or more is refused, as such.
+        match classify_schedule(&tone, &gyro, Window::Unbounded) {
+            Ok(r) => prop_assert!(tone.cadence(gi).expect("valid interval") < 2f64.powi(64), "{r:?}"),
+            Err(AnalyticError::ResonanceBeyondRange { cadence, .. }) => {
+                prop_assert_eq!(cadence, tone.cadence(gi).expect("valid interval"));
+                prop_assert!(cadence >= 2f64.powi(64));
+            }
+            Err(e) => prop_assert!(false, "{e:?}"),
+        }
         let check = |r: Result<analytic::Prediction<f64>, AnalyticError>, what: &str| -> Result<(), TestCaseError> {
             match r {
                 Ok(p) => {
@@ -382,6 +449,152 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(robust_support::config())]
+
+    /// `predict` and `predict_window` of a vibration with an empty tone list, for any schedules,
+    /// sensor, window and mode: the typed `NoTones` error (a window is validated first), never a
+    /// panic.
+    #[test]
+    fn predict_empty_tone_list(
+        gi in positive_f64(),
+        si in positive_f64(),
+        start in any_f64(),
+        span in any_f64(),
+        with_sensor in any::<bool>(),
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let gyro = Schedule::new(0.0, gi).expect("positive interval");
+        let sensor = Schedule::new(0.0, si).expect("positive interval");
+        let sensor = with_sensor.then_some(&sensor);
+        let no_tones = AnalyticError::Model(Error::NoTones);
+        prop_assert_eq!(predict(&EmptyTones, &gyro, sensor, mode, Window::Unbounded), Err(no_tones.clone()));
+        match predict(&EmptyTones, &gyro, sensor, mode, Window::Duration(span)) {
+            Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(class(span) == Class::Positive),
+            Err(e) => names_one_of(&e, &["span"])?,
+            Ok(p) => prop_assert!(false, "{p:?}"),
+        }
+        match predict_window(&EmptyTones, &gyro, sensor, mode, start, start + span) {
+            Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(start.is_finite() && start + span > start),
+            Err(AnalyticError::Model(Error::InvertedSpan { .. })) => prop_assert!(start + span <= start),
+            Err(e) => names_one_of(&e, &["start", "end"])?,
+            Ok(p) => prop_assert!(false, "{p:?}"),
+        }
+    }
+
+    /// `predict` of a tone-less user vibration that turns NaN or ±∞ within the simulated span:
+    /// `NonFiniteVibration` naming the first measurement whose pseudonoise is not finite (it is
+    /// simulated, so at most two gyro intervals before the switch: the gyro samples the
+    /// propagation uses lie within `[t − 2Δt, t + Δt]`), with that non-finite value; a finite
+    /// prediction when the switch lies beyond the span's reach.
+    #[test]
+    fn predict_non_finite_user_vibration(
+        from in prop_oneof![Just(f64::NEG_INFINITY), Just(10.2), Just(9.94), -1.0..12.0_f64],
+        value in proptest::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
+        interpolate in any::<bool>(),
+    ) {
+        let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+        let gyro = Schedule::new(0.0, 0.3).expect("valid");
+        let sensor = Schedule::new(0.0, 0.07).expect("valid");
+        let v = Broken { from, value };
+        // The last value the span's 143 measurements (0 … 9.94 s) need: the gyro sample at
+        // 10.2 s bracketing 9.94 s (interpolation), or the measurement at 9.94 s itself
+        // (extrapolation from 9.6 and 9.9 s). Tolerance: the rounding of the grid times.
+        let last_needed = if interpolate { 10.2 } else { 9.94 };
+        match predict(&v, &gyro, Some(&sensor), mode, Window::Duration(10.0)) {
+            Err(AnalyticError::NonFiniteVibration { time, value: p }) => {
+                prop_assert!(!p.is_finite() && from <= last_needed + 1e-9);
+                prop_assert!((0.0..10.0).contains(&time) && time >= from - 2.0 * 0.3 - 1e-12, "t = {time}, from {from}");
+            }
+            Ok(p) => {
+                prop_assert!(from > last_needed - 1e-9, "{p:?} from {from}");
+                prop_assert!(p.std.is_finite() && p.mean.is_finite());
+            }
+            Err(e) => prop_assert!(false, "{e:?}"),
+        }
+        // Without a span (or a sensor) it cannot be simulated at all.
+        prop_assert_eq!(predict(&v, &gyro, None, mode, Window::Duration(10.0)), Err(AnalyticError::NeedsSimulation));
+    }
+}
+
+/// Issue 13: the vibration fails from t = 5 s; `predict` names the first measurement whose
+/// interpolated pseudonoise is not finite.
+#[test]
+fn predict_names_the_first_non_finite_measurement() {
+    let gyro = Schedule::new(0.0, 0.3).expect("valid");
+    let sensor = Schedule::new(0.0, 0.07).expect("valid");
+    let v = Broken { from: 5.0, value: f64::NAN };
+    let Err(AnalyticError::NonFiniteVibration { time, value }) =
+        predict(&v, &gyro, Some(&sensor), Propagation::Interpolate, Window::Duration(10.0))
+    else {
+        panic!("expected NonFiniteVibration")
+    };
+    // Gyro samples at 4.8 and 5.1 s bracket every measurement in [4.8, 5.1): the first of them
+    // is j = 69 (69 · 0.07 = 4.83 s; j = 68 is at 4.76 s, bracketed by 4.5 and 4.8).
+    assert_eq!(time, sensor.time(69).value());
+    assert!(value.is_nan());
+}
+
+/// Issue 13: `PhaseLaw::at(NaN)` gave a NaN mean with std 0; it is the typed error now.
+#[test]
+fn phase_law_refuses_a_non_finite_phase() {
+    let law = PhaseLaw::<f64>::rate(1, 2, Propagation::Interpolate).expect("Figure 8's law");
+    let Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value })) = law.at(f64::NAN) else {
+        panic!("expected NonFinite")
+    };
+    assert!(value.is_nan());
+    assert_eq!(
+        law.at(f64::INFINITY),
+        Err(AnalyticError::Model(Error::NonFinite { parameter: "phase", value: f64::INFINITY }))
+    );
+    let Err(AnalyticError::Model(Error::NonFinite { parameter: "to", .. })) = law.averaged(0.0, f64::NAN)
+    else {
+        panic!("expected NonFinite naming `to`")
+    };
+    // An infinite end is an unbounded drift: the phase-averaged moments (mean 0, and for q = 2
+    // the incommensurate std at c = 1/2, √(2/3 − 4/π²): docs/theory.md).
+    let m = law.averaged(0.0, f64::INFINITY).expect("unbounded drift");
+    let pi2 = std::f64::consts::PI.powi(2);
+    assert!(m.mean == 0.0 && (m.std - (2.0 / 3.0 - 4.0 / pi2).sqrt()).abs() < 1e-15, "{m:?}");
+}
+
+/// Issue 13: `Sinusoid::cadence(-0.256)` returned −0.512 while `cadence` refused it.
+#[test]
+fn tone_cadence_refuses_what_cadence_refuses() {
+    let tone = Sinusoid::new(1.0_f64, 2.0, 0.0).expect("valid");
+    let refused = Err(Error::NonPositive { parameter: "interval", value: -0.256 });
+    assert_eq!(tone.cadence(-0.256), refused);
+    assert_eq!(pseudonoise::cadence(-0.256, tone.period()), refused);
+    assert_eq!(tone.cadence(0.0), Err(Error::NonPositive { parameter: "interval", value: 0.0 }));
+    assert_eq!(tone.cadence(0.256), Ok(0.512));
+}
+
+/// Issue 13: analytic functions that returned the model `Error` return `AnalyticError`, with
+/// the model error wrapped unchanged.
+#[test]
+fn analytic_functions_return_analytic_errors() {
+    let mode = Propagation::Interpolate;
+    let cadence = |value| AnalyticError::Model(Error::NonPositive { parameter: "cadence", value });
+    assert_eq!(incommensurate_std(-1.0_f64, mode), Err(cadence(-1.0)));
+    assert_eq!(incommensurate_variance(0.0_f64, mode), Err(cadence(0.0)));
+    assert_eq!(high_cadence_asymptote(-2.0_f64, mode), Err(cadence(-2.0)));
+    assert_eq!(low_cadence_limit(-3.0_f64, mode), Err(cadence(-3.0)));
+    assert_eq!(analytic::pseudonoise(0.0_f64, 0.5, -4.0), Err(cadence(-4.0)));
+    assert_eq!(
+        interpolated_rms(f64::INFINITY, 0.0),
+        Err(AnalyticError::Model(Error::NonFinite { parameter: "phi0", value: f64::INFINITY }))
+    );
+    assert_eq!(
+        transfer(1.0_f64, -0.5, mode),
+        Err(AnalyticError::Model(Error::NonPositive { parameter: "interval", value: -0.5 }))
+    );
+    assert_eq!(
+        PhaseLaw::sensor(-0.5_f64, false, mode),
+        Err(AnalyticError::Model(Error::NonPositive { parameter: "rate_cadence", value: -0.5 }))
+    );
+}
+
 /// Regression: `psd_std` looped forever when the band started beyond 2^53 half-cadence
 /// breakpoints (`k + 1 == k` in floats, so the panel never advanced). Now the rest of the band is
 /// one panel; the integral of a white PSD over [1e20, 2e20] Hz at Δt = 1 s (cadences ≫ 1, all
@@ -400,7 +613,9 @@ fn psd_band_beyond_breakpoint_resolution_terminates() {
 #[test]
 fn asymptote_refuses_overflowing_cadence() {
     let e = high_cadence_asymptote(2.188182967451992e235_f64, Propagation::Interpolate).unwrap_err();
-    assert!(matches!(e, Error::OutOfRange { parameter: "cadence", max, .. } if max > 1e153 && max < 1e154));
+    assert!(
+        matches!(e, AnalyticError::Model(Error::OutOfRange { parameter: "cadence", max, .. }) if max > 1e153 && max < 1e154)
+    );
     assert!(high_cadence_asymptote(1e150_f64, Propagation::Extrapolate).expect("representable").is_finite());
 }
 
@@ -422,16 +637,16 @@ fn sensor_noise_of_huge_values() {
 fn phase_laws_at_extreme_arguments() {
     for c in [f64::MAX, 1e300] {
         let law = PhaseLaw::sensor(c, false, Propagation::Extrapolate).expect("valid");
-        let m = law.at(0.0);
+        let m = law.at(0.0).expect("finite phase");
         assert!(m.mean.is_finite() && m.std.is_finite(), "{m:?}");
     }
     let law = PhaseLaw::<f64>::rate(1, 1, Propagation::Interpolate).expect("integer resonance");
     // q = 1: std 1/√2 at every phase (docs), mean −sin φ.
-    let m = law.at(f64::MAX);
+    let m = law.at(f64::MAX).expect("finite phase");
     assert!(
         (m.std - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15 && (m.mean + f64::MAX.sin()).abs() < 1e-15
     );
-    let m = law.averaged(-f64::MAX, f64::MAX);
+    let m = law.averaged(-f64::MAX, f64::MAX).expect("finite ends");
     // An infinite drift averages the phase away: mean 0, E[p²] = 1 (docs: 1 − ½cos 2φ averaged).
     assert!(m.mean == 0.0 && (m.std - 1.0).abs() < 1e-15, "{m:?}");
 }
@@ -439,12 +654,26 @@ fn phase_laws_at_extreme_arguments() {
 /// Regression: `classify` at cadences above MAX/2 computed `c + c = ∞` and a detuning of −∞.
 #[test]
 fn classify_huge_cadence() {
-    for c in [f64::MAX, 1e308] {
-        let r = classify(c, 1.0, Window::Unbounded).expect("valid");
-        assert_eq!(r.detuning(), 0.0);
-        assert_eq!(r.nearest().q, 1);
-        assert_eq!(r.verdict(), analytic::Verdict::Exact);
+    // `classify` refuses cadences from 2⁶⁴ on (issue 13: it reported p/q = u64::MAX/1).
+    for c in [f64::MAX, 1e308, 2e300, 2f64.powi(64)] {
+        assert_eq!(
+            classify(c, 1.0, Window::Unbounded),
+            Err(AnalyticError::ResonanceBeyondRange { cadence: c, limit: 2f64.powi(64) })
+        );
     }
+    // The largest f64 below 2⁶⁴ is a whole number, its own nearest resonance.
+    let below = 2f64.powi(64) - 2048.0;
+    let r = classify(below, 1.0, Window::Unbounded).expect("valid");
+    assert_eq!(r.nearest(), analytic::Ratio { p: 18_446_744_073_709_549_568, q: 1 });
+    assert_eq!((r.detuning(), r.verdict()), (0.0, analytic::Verdict::Exact));
+    // `predict` still classifies cadences near MAX (where `c + c` overflows) without a detuning
+    // of −∞, reporting the saturated numerator its docs state.
+    let tone = Sinusoid::new(1.0, 1.0, 0.0).expect("valid");
+    let gyro = Schedule::new(0.0, f64::MAX).expect("valid");
+    let p = predict(&tone, &gyro, None, Propagation::Interpolate, Window::Unbounded).expect("valid");
+    let rate = p.rate_resonance.expect("a tone");
+    assert_eq!((rate.detuning(), rate.verdict()), (0.0, analytic::Verdict::Exact));
+    assert_eq!(rate.nearest(), analytic::Ratio { p: u64::MAX, q: 1 });
 }
 
 /// Regression: a tone's cadence `f·Δt` overflowed to ∞ (then `classify_schedule` and `predict`
@@ -454,9 +683,9 @@ fn classify_huge_cadence() {
 #[test]
 fn cadence_products_beyond_the_float_range() {
     let tone = Sinusoid::new(1.0_f64, 1e94, 0.0).expect("valid");
-    assert_eq!(tone.cadence(8.759744140310738e214), f64::MAX);
+    assert_eq!(tone.cadence(8.759744140310738e214), Ok(f64::MAX));
     let tiny = Sinusoid::new(1.0_f64, 1e-24, 0.0).expect("valid");
-    assert!(tiny.cadence(5e-324) > 0.0);
+    assert!(tiny.cadence(5e-324).expect("positive interval") > 0.0);
     let gyro = Schedule::new(0.0, 8.759744140310738e214).expect("valid");
     let p = predict(&tone, &gyro, None, Propagation::Interpolate, Window::Unbounded).expect("valid");
     assert!(p.std.is_finite());
@@ -484,11 +713,11 @@ fn multitone_prediction_of_huge_amplitudes() {
 fn pseudonoise_refuses_u_outside_0_2() {
     assert!(matches!(
         analytic::pseudonoise(0.0_f64, 3.5, 0.3),
-        Err(Error::OutOfRange { parameter: "u", .. })
+        Err(AnalyticError::Model(Error::OutOfRange { parameter: "u", .. }))
     ));
     assert!(matches!(
         analytic::pseudonoise(0.0_f64, 1.03, f64::MAX),
-        Err(Error::OutOfRange { parameter: "cadence", .. })
+        Err(AnalyticError::Model(Error::OutOfRange { parameter: "cadence", .. }))
     ));
     assert!(analytic::pseudonoise(0.0_f64, 2.0, 1e300).expect("valid").is_finite());
 }
@@ -504,7 +733,8 @@ fn longest_interval_meets_the_budget_when_subnormal() {
         let Ok(MaxInterval::Limited(dt)) = longest_interval(&tone, budget, mode) else {
             panic!("a limited interval expected")
         };
-        let s = a * incommensurate_std(tone.cadence(dt), mode).expect("positive cadence");
+        let c = tone.cadence(dt).expect("positive interval");
+        let s = a * incommensurate_std(c, mode).expect("positive cadence");
         assert!(dt > 0.0 && s <= budget, "dt {dt:e}: σ {s:e} > budget {budget:e}");
     }
 }

@@ -67,11 +67,23 @@ fn one_dimensional_configurations_round_trip() {
             .with_angle_noise(x * 1e-3, 0xdead_beef_cafe)
             .unwrap()
             .with_angle_quantum(x * 1e-5)
+            .unwrap()
+            .with_delay(x * 1e-2)
             .unwrap();
         round_trip(&gyro);
         round_trip(&DisplacementSensor::exact(schedule).with_noise(x, u64::MAX).unwrap());
+        let declared = DisplacementSensor::exact(schedule)
+            .with_bias(-x * 1e-3)
+            .and_then(|s| s.with_delay(x * 1e-2))
+            .and_then(|s| s.with_quantum(x * 1e-4))
+            .unwrap();
+        round_trip(&declared);
         round_trip(&Time::on_grid(x, 0.1, 1_000_000_007));
     }
+    // Files from before 0.2.0 (no delay, bias or quantum fields) still read, as error-free.
+    let old = r#"{"schedule":{"start":0.0,"interval":0.5,"count":null,"tag_resolution":null},"noise":0.0,"seed":0}"#;
+    let s: DisplacementSensor<f64> = serde_json::from_str(old).unwrap();
+    assert!(s.is_exact());
     // f32 models round-trip too (serde_json writes f32 with its own shortest form).
     round_trip(&Sinusoid::new(0.1_f32, 0.3, 1.0 / 3.0).unwrap());
     round_trip(&Time::on_grid(0.25_f32, 0.1, 1_000_007));
@@ -270,6 +282,8 @@ fn invalid_configurations_are_refused_with_the_constructor_message() {
     refused::<Time<f64>>(r#"{"hi":1.0,"lo":0.5}"#, "not a normalised compensated sum");
     // ulp(1) = 2.2e-16: a low part of 2.3e-16 would change the high part when added.
     refused::<Time<f64>>(r#"{"hi":1.0,"lo":2.3e-16}"#, "not a normalised compensated sum");
+    // Issue 13: the parts print compactly (shortest round trip, exponent when small or large).
+    refused::<Time<f64>>(r#"{"hi":1e300,"lo":1e290}"#, "time parts hi = 1e300 s, lo = 1e290 s are not");
     // A tiny low part is a normalised pair, and accepted.
     let tiny: Time<f64> = serde_json::from_str(r#"{"hi":1.0,"lo":1e-300}"#).unwrap();
     assert_eq!((tiny.hi(), tiny.lo()), (1.0, 1e-300));

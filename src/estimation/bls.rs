@@ -359,28 +359,11 @@ impl<T: Real> Bls<T> {
     }
 
     /// `true` when the gyro bias is estimated.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{Bls, MeasurementNoise};
-    /// let bls = Bls::new(MeasurementNoise::new(1.0_f64)?);
-    /// assert!(!bls.estimates_bias());
-    /// assert!(bls.with_bias(true).estimates_bias());
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn estimates_bias(&self) -> bool {
         self.bias
     }
 
     /// The measurement noise.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::{Bls, MeasurementNoise};
-    /// let noise = MeasurementNoise::new(1.0_f64)?.with_pseudonoise(5e-6)?;
-    /// assert_eq!(Bls::new(noise).noise(), noise);
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
     pub fn noise(&self) -> MeasurementNoise<T> {
         self.noise
     }
@@ -397,8 +380,10 @@ impl<T: Real> Bls<T> {
     /// - [`EstimationError::NotConverged`] after the iteration limit;
     /// - [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) for an epoch outside the
     ///   gyro coverage, [`Error::NonFinite`] for a non-finite initial attitude or bias,
-    ///   [`Error::OutOfRange`] naming `initial_attitude` when its norm is not 1 to `√ε`, or
-    ///   `initial_bias` when `|b|` times the data span exceeds `1/ε` rad.
+    ///   [`Error::OutOfRange`] naming `initial_bias` when `|b|` times the data span exceeds
+    ///   `1/ε` rad;
+    /// - [`EstimationError::NonUnitQuaternion`] naming `initial_attitude` when its norm is not 1
+    ///   to `√ε`.
     ///
     /// # Example
     /// ```

@@ -112,8 +112,8 @@ pub struct TrackerSummary {
 /// ([`predict_star_tracker`]: [`predict`](crate::analytic::predict) for the vibration, the gyro
 /// schedule and this tracker's schedule over a span of `span_s` seconds, projected on the
 /// tracker's stars, with its noise) beside the realised statistics `realised` (arcsec,
-/// `[x angle, y angle]`, e.g. `ResidualSummary::focal_plane` or an estimator's
-/// `AxisSummaries`).
+/// `[x angle, y angle]`, the `ResidualSummary::focal_plane` of the generator's or an
+/// estimator's residuals).
 ///
 /// # Errors
 /// Those of [`predict_star_tracker`]: the analytic layer's (e.g. a non-positive span) and the

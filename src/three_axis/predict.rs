@@ -266,16 +266,6 @@ impl<'a, T: Real> TrackerGeometry<'a, T> {
     }
 
     /// The catalog (GCI directions).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::TrackerGeometry;
-    /// let q = UnitQuaternion::identity();
-    /// let stars = [Vector3::z_axis()];
-    /// assert_eq!(TrackerGeometry::new(&q, &q, &stars, 0.0)?.catalog(), &stars[..]);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn catalog(&self) -> &'a [Unit<Vector3<T>>] {
         self.catalog

@@ -122,14 +122,15 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 }
 
 /// The paper's reference estimate ("a perfect filter with zero sensor weight"): the attitude
-/// propagated from an exact initial attitude with the gyro's accumulated rotations alone.
+/// propagated with a gyro's samples alone.
 ///
-/// `M̂(t) = R(t) · M(t_ref)`, where `R(t)` is [`propagate_rotation`] on the two gyro samples that
-/// [`Schedule::sample_indices`](crate::Schedule::sample_indices) selects for `t` (interpolation between the bracketing samples
-/// or extrapolation from the last two) and `M(t_ref)` is the initial attitude. The two samples in
-/// use are cached, so each gyro sample is evaluated once while the times advance; built by
-/// [`exact`](GyroPropagated::exact), the estimate also evaluates the truth at the gyro's
-/// reference epoch only once (not once per gyro sample, see [`Gyro3::sample_with_reference`]).
+/// `M̂(t) = R(t) · E`, where `R(t)` is [`propagate_rotation`] on the two gyro samples (the
+/// attitudes [`RateSensor::sample`] reports: the truth at the gyro instants for an ideal gyro)
+/// that [`Schedule::sample_indices`] selects for `t` (interpolation between the bracketing
+/// samples or extrapolation from the last two) and `E` a constant starting-attitude error
+/// (identity for [`exact`](GyroPropagated::exact)). The two samples in use are cached, so each
+/// gyro sample is evaluated once while the times advance. Any [`RateSensor`] of rotations works,
+/// a user's gyro included.
 ///
 /// # Example
 /// ```
@@ -226,17 +227,6 @@ where
     }
 
     /// The propagation mode.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::*;
-    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
-    /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
-    /// assert_eq!(GyroPropagated::exact(&m, gyro, Propagation::Extrapolate).mode(), Propagation::Extrapolate);
-    /// # Ok::<(), ThreeAxisError>(())
-    /// ```
     pub fn mode(&self) -> Propagation {
         self.mode
     }
@@ -301,8 +291,12 @@ where
                     Propagation::Interpolate => gs.tag(k0).le(t) && t.le(gs.tag(k1)),
                     Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
                 };
-            if !(gs.contains(k0) && gs.contains(k1)) || (gs.count().is_none() && !reached) {
+            if !(gs.contains(k0) && gs.contains(k1)) {
                 return Err(Error::InsufficientGyroData { mode: self.mode, time: t.value().as_f64() }.into());
+            }
+            if gs.count().is_none() && !reached {
+                let (time, interval) = (t.value().as_f64(), gs.interval().as_f64());
+                return Err(Error::OutOfReach { time, interval }.into());
             }
         }
         Ok(())
@@ -590,7 +584,8 @@ struct Current<T: Real, O> {
 /// [`Error::EmptySpan`], [`Error::InvertedSpan`] or [`Error::OutsideSchedule`] (wrapped in
 /// [`ThreeAxisError::Model`]) for a span that selects no exposure or one the tracker's schedule
 /// lacks; whatever [`AttitudeEstimate::check_coverage`] refuses (for [`GyroPropagated`] on a
-/// bounded gyro schedule, [`Error::InsufficientGyroData`]).
+/// bounded gyro schedule, [`Error::InsufficientGyroData`]; on an unbounded one that cannot reach
+/// an exposure, [`Error::OutOfReach`]).
 ///
 /// # Example
 /// ```

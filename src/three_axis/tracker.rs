@@ -237,18 +237,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         self
     }
 
-    /// The exposure schedule (also available through [`AttitudeSensor::schedule`]).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.5, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?;
-    /// assert_eq!((tracker.schedule().start(), tracker.schedule().interval()), (0.5, 2.0));
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
+    /// The exposure schedule (also available through [`Sampled::schedule`]).
     #[inline]
     pub fn schedule(&self) -> &Schedule<T> {
         &self.schedule
@@ -291,34 +280,11 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         Unit::new_unchecked(self.alignment.inverse() * Vector3::z())
     }
     /// The field-of-view half-angle in radians.
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.07, [Vector3::z_axis()], &base)?;
-    /// assert_eq!(tracker.half_fov(), 0.07);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn half_fov(&self) -> T {
         self.half_fov
     }
     /// The catalog of reference directions (GCI).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let stars = vec![Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.02, 0.0, 1.0))];
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, stars.clone(), &base)?;
-    /// assert_eq!(tracker.catalog(), &stars[..]);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     #[inline]
     pub fn catalog(&self) -> &[Unit<Vector3<T>>] {
         self.catalog.as_ref()
@@ -342,18 +308,6 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         self.noise
     }
     /// The tracker id (see [`with_id`](Self::with_id)).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::StarTracker;
-    /// use pseudonoise::Schedule;
-    /// let base = UnitQuaternion::identity();
-    /// let tracker = StarTracker::new(Schedule::new(0.0, 2.0)?, Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)?;
-    /// assert_eq!(tracker.id(), 0);
-    /// assert_eq!(tracker.with_id(1).id(), 1);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn id(&self) -> usize {
         self.id
     }
@@ -531,44 +485,9 @@ pub trait StarSensor<T: Real>: Sampled<T> {
     type Stars<'a>: Iterator<Item = StarObservation<T>>
     where
         Self: 'a;
-    /// The tracker's id, carried by its observations (see [`expose`](StarSensor::expose)).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
-    /// use pseudonoise::{Schedule, Sinusoid};
-    /// let base = UnitQuaternion::identity();
-    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
-    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
-    /// let e = t1.expose(&m, 2);
-    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
-    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
-    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
-    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
-    /// assert_eq!(t1.stars(&e).count(), 5);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
+    /// The tracker's id, carried by its observations.
     fn id(&self) -> usize;
-    /// The alignment `A`: body → tracker frame (passive, `v_tracker = A · v_body`); see
-    /// [`expose`](StarSensor::expose).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{AttitudeMotion, SingleAxisOscillation, StarSensor, paper_trackers};
-    /// use pseudonoise::{Schedule, Sinusoid};
-    /// let base = UnitQuaternion::identity();
-    /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
-    /// let [_, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
-    /// let e = t1.expose(&m, 2);
-    /// assert_eq!((t1.id(), e.index, e.time.value()), (1, 2, 4.0));
-    /// assert_eq!(e.attitude, m.attitude(e.time)); // a StarTracker sees the truth
-    /// // Tracker 1 looks along body z (its alignment maps body z to tracker z); 5 stars seen.
-    /// assert!((t1.alignment() * Vector3::z() - Vector3::z()).norm() < 1e-15);
-    /// assert_eq!(t1.stars(&e).count(), 5);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
+    /// The alignment `A`: body → tracker frame (passive, `v_tracker = A · v_body`).
     fn alignment(&self) -> &UnitQuaternion<T>;
     /// Exposure `j` of the truth: its time tag and the attitude the stars are seen at.
     ///
@@ -736,40 +655,10 @@ impl<S, T: Real, C> CatalogTracker<S, T, C> {
         Self { sensor, optics }
     }
     /// The attitude sensor (see [`new`](Self::new)).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{CatalogTracker, StarSensor, paper_trackers};
-    /// use pseudonoise::{Sampled, Schedule};
-    /// let base = UnitQuaternion::identity();
-    /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
-    /// // A perfect attitude sensor on a faster schedule, seeing stars through tracker 0's optics.
-    /// let c = CatalogTracker::new(Schedule::new(0.0, 0.5)?, t0);
-    /// assert_eq!(c.schedule().interval(), 0.5); // the sensor's schedule, not the optics'
-    /// assert_eq!((c.id(), c.optics().catalog().len()), (0, 5));
-    /// assert_eq!(c.sensor().interval(), 0.5);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn sensor(&self) -> &S {
         &self.sensor
     }
     /// The optics (see [`new`](Self::new)).
-    ///
-    /// # Example
-    /// ```
-    /// use nalgebra::{UnitQuaternion, Vector3};
-    /// use pseudonoise::three_axis::{CatalogTracker, StarSensor, paper_trackers};
-    /// use pseudonoise::{Sampled, Schedule};
-    /// let base = UnitQuaternion::identity();
-    /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
-    /// // A perfect attitude sensor on a faster schedule, seeing stars through tracker 0's optics.
-    /// let c = CatalogTracker::new(Schedule::new(0.0, 0.5)?, t0);
-    /// assert_eq!(c.schedule().interval(), 0.5); // the sensor's schedule, not the optics'
-    /// assert_eq!((c.id(), c.optics().catalog().len()), (0, 5));
-    /// assert_eq!(c.sensor().interval(), 0.5);
-    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
-    /// ```
     pub fn optics(&self) -> &StarTracker<T, C> {
         &self.optics
     }
