@@ -163,7 +163,7 @@ fn evaluation_case<T: Real>(a: T, b: T) -> Result<(), TestCaseError> {
 }
 
 fn resonance_case<T: Real>(c: T, interval: T, span: T, duration: T) -> Result<(), TestCaseError> {
-    for window in [Window::Unbounded, Window::Span(span)] {
+    for window in [Window::Unbounded, Window::Duration(span)] {
         match classify(c, interval, window) {
             Ok(r) => {
                 prop_assert!(
@@ -440,10 +440,10 @@ proptest! {
             if two_tones {
                 let Ok(other) = Sinusoid::new(a / 2.0, f * 0.37, 1.0) else { return Ok(()) };
                 let v = MultiTone::new(vec![tone, other]).expect("two tones");
-                check(predict(&v, &gyro, sensor, mode, Window::Span(span)), "multi span")?;
+                check(predict(&v, &gyro, sensor, mode, Window::Duration(span)), "multi span")?;
             }
             check(predict(&tone, &gyro, sensor, mode, Window::Unbounded), "unbounded")?;
-            check(predict(&tone, &gyro, sensor, mode, Window::Span(span)), "span")?;
+            check(predict(&tone, &gyro, sensor, mode, Window::Duration(span)), "span")?;
             check(predict_window(&tone, &gyro, sensor, mode, start, start + span), "window")?;
         }
     }
@@ -470,7 +470,7 @@ proptest! {
         let sensor = with_sensor.then_some(&sensor);
         let no_tones = AnalyticError::Model(Error::NoTones);
         prop_assert_eq!(predict(&EmptyTones, &gyro, sensor, mode, Window::Unbounded), Err(no_tones.clone()));
-        match predict(&EmptyTones, &gyro, sensor, mode, Window::Span(span)) {
+        match predict(&EmptyTones, &gyro, sensor, mode, Window::Duration(span)) {
             Err(AnalyticError::Model(Error::NoTones)) => prop_assert!(class(span) == Class::Positive),
             Err(e) => names_one_of(&e, &["span"])?,
             Ok(p) => prop_assert!(false, "{p:?}"),
@@ -502,7 +502,7 @@ proptest! {
         // 10.2 s bracketing 9.94 s (interpolation), or the measurement at 9.94 s itself
         // (extrapolation from 9.6 and 9.9 s). Tolerance: the rounding of the grid times.
         let last_needed = if interpolate { 10.2 } else { 9.94 };
-        match predict(&v, &gyro, Some(&sensor), mode, Window::Span(10.0)) {
+        match predict(&v, &gyro, Some(&sensor), mode, Window::Duration(10.0)) {
             Err(AnalyticError::NonFiniteVibration { time, value: p }) => {
                 prop_assert!(!p.is_finite() && from <= last_needed + 1e-9);
                 prop_assert!((0.0..10.0).contains(&time) && time >= from - 2.0 * 0.3 - 1e-12, "t = {time}, from {from}");
@@ -514,7 +514,7 @@ proptest! {
             Err(e) => prop_assert!(false, "{e:?}"),
         }
         // Without a span (or a sensor) it cannot be simulated at all.
-        prop_assert_eq!(predict(&v, &gyro, None, mode, Window::Span(10.0)), Err(AnalyticError::NeedsSimulation));
+        prop_assert_eq!(predict(&v, &gyro, None, mode, Window::Duration(10.0)), Err(AnalyticError::NeedsSimulation));
     }
 }
 
@@ -526,7 +526,7 @@ fn predict_names_the_first_non_finite_measurement() {
     let sensor = Schedule::new(0.0, 0.07).expect("valid");
     let v = Broken { from: 5.0, value: f64::NAN };
     let Err(AnalyticError::NonFiniteVibration { time, value }) =
-        predict(&v, &gyro, Some(&sensor), Propagation::Interpolate, Window::Span(10.0))
+        predict(&v, &gyro, Some(&sensor), Propagation::Interpolate, Window::Duration(10.0))
     else {
         panic!("expected NonFiniteVibration")
     };
@@ -703,7 +703,7 @@ fn multitone_prediction_of_huge_amplitudes() {
     ])
     .expect("two tones");
     let gyro = Schedule::new(0.0, 1.0).expect("valid");
-    let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Span(5.1)).expect("valid");
+    let p = predict(&v, &gyro, None, Propagation::Interpolate, Window::Duration(5.1)).expect("valid");
     assert!(p.std.is_finite() && p.std <= 4.0 * 1.5e300, "{p:?}");
 }
 

@@ -166,8 +166,8 @@ proptest! {
                 // One summary per tracker, each residual counted once on each axis.
                 let sums = summarize(&s.residuals, problem.trackers(), None);
                 prop_assert_eq!(sums.len(), problem.trackers());
-                prop_assert!(sums.iter().all(|a| a.x.count() == a.y.count()));
-                prop_assert_eq!(sums.iter().map(|a| a.x.count()).sum::<u64>(), s.residuals.len() as u64);
+                prop_assert!(sums.iter().all(|a| a.focal_plane[0].count() == a.focal_plane[1].count()));
+                prop_assert_eq!(sums.iter().map(|a| a.focal_plane[0].count()).sum::<u64>(), s.residuals.len() as u64);
             }
             Err(EstimationError::NotConverged { .. } | EstimationError::IllConditioned { .. }) => {}
             Err(e) => initial_refused(&e, &raw)?,

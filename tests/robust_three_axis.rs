@@ -316,7 +316,7 @@ proptest! {
         // Large amplitudes move stars out of the field: an unbounded window could then run
         // through astronomically many empty exposures before 50 residuals, so it is tried
         // only with stars that stay visible.
-        let spans = if amp <= 0.01 { vec![Span::first(n), Span::Window { start, end }] } else { vec![Span::first(n)] };
+        let spans = if amp <= 0.01 { vec![Span::first(n), Span::Times { start, end }] } else { vec![Span::first(n)] };
         for span in spans {
             let est = match GyroPropagated::new(&m, gyro, mode, initial) {
                 Ok(est) => est,
@@ -340,7 +340,7 @@ proptest! {
                         let mut summary = ResidualSummary::new();
                         for r in &rs {
                             prop_assert!(r.residual_arcsec.iter().all(|x| x.is_finite()), "{r:?}");
-                            prop_assert!(r.attitude_error_arcsec.iter().all(|x| x.is_finite()), "{r:?}");
+                            prop_assert!(r.attitude_error_arcsec.is_some_and(|e| e.iter().all(|x| x.is_finite())), "{r:?}");
                             summary.push(r);
                         }
                         let mut merged = ResidualSummary::new();

@@ -7,10 +7,10 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Verdict, Window, classify_schedule};
 use pseudonoise::estimation::{
-    AxisSummaries, Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
+    Bls, Estimator, MeasurementNoise, Mekf, Problem, ProcessNoise, residual_statistics,
 };
-use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
+use pseudonoise::three_axis::{ResidualSummary, StarSensor};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -25,7 +25,7 @@ fn vibration() -> Sinusoid<f64> {
 
 /// Residual statistics per tracker (BLS, EKF) and each tracker's catalog directions in its own
 /// frame at the base attitude.
-type Runs = (Vec<AxisSummaries<f64>>, Vec<AxisSummaries<f64>>, Vec<Vec<Vector3<f64>>>);
+type Runs = (Vec<ResidualSummary<f64>>, Vec<ResidualSummary<f64>>, Vec<Vec<Vector3<f64>>>);
 
 /// The BLS and EKF statistics for a gyro on `schedule`, and the catalogs.
 fn run(schedule: Schedule<f64>) -> Runs {
@@ -64,9 +64,9 @@ fn run(schedule: Schedule<f64>) -> Runs {
 
 /// Perturbed-axis std / amplitude, mean over trackers (tracker 0: axis y, tracker 1: axis x,
 /// `StarTracker::focal_plane_motion`), and the largest off-axis / perturbed-axis std ratio.
-fn ratios(s: &[AxisSummaries<f64>]) -> (f64, f64) {
-    let on = [s[0].y.std().unwrap(), s[1].x.std().unwrap()];
-    let off = [s[0].x.std().unwrap(), s[1].y.std().unwrap()];
+fn ratios(s: &[ResidualSummary<f64>]) -> (f64, f64) {
+    let on = [s[0].focal_plane[1].std().unwrap(), s[1].focal_plane[0].std().unwrap()];
+    let off = [s[0].focal_plane[0].std().unwrap(), s[1].focal_plane[1].std().unwrap()];
     let r = (on[0] + on[1]) / 2.0 / AMPLITUDE_ARCSEC;
     (r, (off[0] / on[0]).max(off[1] / on[1]))
 }
@@ -87,10 +87,10 @@ fn half_cadence_resonance_is_exact_only_without_a_clock() {
     let exact = Schedule::new(0.0, interval(0.5)).unwrap();
     let clock = Schedule::on_clock(0.0, interval(0.5), 1e-3).unwrap();
     assert_eq!(
-        classify_schedule(&vibration(), &exact, Window::Span(SPAN)).unwrap().verdict(),
+        classify_schedule(&vibration(), &exact, Window::Duration(SPAN)).unwrap().verdict(),
         Verdict::Exact
     );
-    let near = classify_schedule(&vibration(), &clock, Window::Span(SPAN)).unwrap();
+    let near = classify_schedule(&vibration(), &clock, Window::Duration(SPAN)).unwrap();
     assert_eq!(near.verdict(), Verdict::Near);
     let beat = near.beat_period().unwrap();
     assert!(beat > 480.0 && beat < 500.0, "{beat}");

@@ -180,7 +180,7 @@ pub fn predict<T: Real, V: Vibration<T>>(
 ) -> Result<Prediction<T>, AnalyticError> {
     let range = match window {
         Window::Unbounded => None,
-        Window::Span(l) => {
+        Window::Duration(l) => {
             let l = error::positive("span", l)?;
             let start = sensor.map_or(gyro.start(), |s| s.start());
             Some((start, start + l))
@@ -345,10 +345,10 @@ fn predict_tone<T: Real>(
             let sensor = DisplacementSensor::exact(unbounded(ss)?);
             let (span, pop) = match range {
                 None => (Span::Indices { first: 0, count: n }, true),
-                Some((start, end)) => (Span::Window { start, end }, false),
+                Some((start, end)) => (Span::Times { start, end }, false),
             };
             let fits = match span {
-                Span::Window { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
+                Span::Times { start, end } => (end - start) / ss.interval() <= T::of(ENUMERATION_MAX as f64),
                 Span::Indices { .. } => true,
             };
             // Unit amplitude, scaled after: the squares of a huge amplitude would overflow.
@@ -485,7 +485,7 @@ fn simulate<T: Real, V: Vibration<T>>(
     };
     let g = Gyro::ideal(unbounded(gyro)?);
     let s = DisplacementSensor::exact(unbounded(ss)?);
-    let span = Span::Window { start, end };
+    let span = Span::Times { start, end };
     let summary = residuals(vibration, &g, &s, mode, span)?.summary();
     if summary.non_finite() > 0 {
         // Name the first culprit (a second pass, only on this error path).

@@ -12,6 +12,11 @@ use nalgebra::{Unit, Vector3};
 /// Realised statistics of one focal-plane axis (arcsec; std about the mean with `n − 1`, RMS
 /// about zero). All `None` without data.
 ///
+/// The JSON form of one axis's [`Summary`] (the crate's per-axis statistics, as in
+/// [`ResidualSummary::focal_plane`](crate::three_axis::ResidualSummary::focal_plane)): the
+/// accumulator state of a `Summary` is not the fixed JSON contract, these four fields are.
+/// [`TrackerSummary::realised`] keeps the same `[x, y]` order.
+///
 /// # Example
 /// ```
 /// use pseudonoise::Summary;
@@ -107,8 +112,8 @@ pub struct TrackerSummary {
 /// ([`predict_star_tracker`]: [`predict`](crate::analytic::predict) for the vibration, the gyro
 /// schedule and this tracker's schedule over a span of `span_s` seconds, projected on the
 /// tracker's stars, with its noise) beside the realised statistics `realised` (arcsec,
-/// `[x angle, y angle]`, e.g. `ResidualSummary::focal_plane` or an estimator's
-/// `AxisSummaries`).
+/// `[x angle, y angle]`, the `ResidualSummary::focal_plane` of the generator's or an
+/// estimator's residuals).
 ///
 /// # Errors
 /// Those of [`predict_star_tracker`]: the analytic layer's (e.g. a non-positive span) and the
@@ -146,7 +151,7 @@ where
     V: Vibration<f64>,
     C: AsRef<[Unit<Vector3<f64>>]>,
 {
-    let p = predict_star_tracker(motion, gyro, mode, Window::Span(span_s), tracker)?;
+    let p = predict_star_tracker(motion, gyro, mode, Window::Duration(span_s), tracker)?;
     let g = p.boresight_gain;
     Ok(TrackerSummary {
         tracker: tracker.id(),
