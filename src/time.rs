@@ -22,7 +22,25 @@ use crate::real::Real;
 /// assert_eq!(t.value(), 0.25 + 0.1 * 1e9);
 /// assert!(t.lo() != 0.0);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+///
+/// # Order
+/// Times compare by value (`PartialOrd`): lexicographically by `(hi, lo)`, which for the
+/// normalized pairs every constructor produces (`hi` is the float nearest `hi + lo`) is exactly
+/// the order of the sums, down to the trailing part. The order is total on every time that is
+/// not NaN (±∞ included: schedule tags beyond the float range saturate there); only a time built
+/// from NaN by [`Time::new`] is unordered (`partial_cmp` gives `None`, every comparison `false`).
+///
+/// ```
+/// use pseudonoise::Time;
+/// let a = Time::new(1.0_f64);
+/// let b = a.offset(1e-20); // later by less than any f64 step near 1
+/// assert!(a < b && b > a && a.value() == b.value());
+/// assert!(Time::new(f64::NEG_INFINITY) < a && a < Time::new(f64::INFINITY));
+/// let nan = Time::new(f64::NAN);
+/// assert_eq!(nan.partial_cmp(&a), None);
+/// assert!(!(nan < a) && !(nan >= a));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TimeRepr<T>"))]
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
@@ -206,7 +224,8 @@ impl<T: Real> Time<T> {
         d + (e + (self.lo - earlier.lo))
     }
 
-    /// `self + dt` for a small offset `dt`.
+    /// `self + dt` for a small offset `dt`. A sum beyond the float range is ±∞ (`hi = ±∞`,
+    /// `lo = 0`), not NaN.
     ///
     /// # Example
     /// ```
@@ -215,10 +234,15 @@ impl<T: Real> Time<T> {
     /// let t = Time::new(86_400.0_f64).offset(1e-12);
     /// assert_eq!((t.hi(), t.lo()), (86_400.0, 1e-12));
     /// assert_eq!(t.since(Time::new(86_400.0)), 1e-12);
+    /// assert_eq!(Time::new(1.0_f64).offset(f64::INFINITY).value(), f64::INFINITY);
     /// ```
     #[inline]
     pub fn offset(self, dt: T) -> Self {
         let (s, e) = two_sum(self.hi, dt);
+        if !s.finite() {
+            // Beyond the float range the time is ±∞ (its error term would be ∞ − ∞ = NaN).
+            return Self::new(s);
+        }
         Self::normalized(s, e + self.lo)
     }
 
