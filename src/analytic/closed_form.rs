@@ -430,6 +430,75 @@ pub fn interpolated_rms<T: Real>(phi0: T, delta_phi: T) -> Result<T, AnalyticErr
     Ok(((a * a + a * b + b * b) / T::of(3.0)).max(T::zero()).sqrt())
 }
 
+/// `(1 − Re m, Im m)` with `m = ∫ h(u) du` over the positions of `mode` (`u ∈ [0, 1]` for
+/// interpolation, `[1, 2]` for extrapolation): the mean of the rotated response `h` that the
+/// phase shift of a delay couples to (`docs/theory.md`, "Declared sensor errors").
+///
+/// Interpolation: `1 − Re m = 2(1 − cos Δ)/Δ²`, `Im m = 0`; extrapolation:
+/// `1 − Re m = 2(1 − cos Δ)(sin Δ/Δ + cos Δ/Δ²)`, `Im m = 2(1 − cos Δ)(sin Δ/Δ − cos Δ)/Δ`,
+/// `Δ = 2πc` (trigonometric functions of the reduced angle, powers of the full one).
+pub(crate) fn h_mean_complement<T: Real>(c: T, mode: Propagation) -> (T, T) {
+    let (theta, delta) = reduced_angle(c);
+    let (sin, cos, omc) = trig(theta);
+    let inv = T::one() / delta;
+    let two = T::of(2.0);
+    match mode {
+        Propagation::Interpolate => (two * omc * inv * inv, T::zero()),
+        Propagation::Extrapolate => {
+            (two * omc * (sin * inv + cos * inv * inv), two * omc * (sin * inv - cos) * inv)
+        }
+    }
+}
+
+/// The incommensurate variance when the measured term lags the interpolated one by the phase
+/// `alpha` (radians, `ω·(D_g − D_s)`): `var₀ + (1 − cos α)(1 − Re m) + sin α · Im m`
+/// ([`h_mean_complement`]); exactly [`std_unchecked`]`²` for `alpha = 0`.
+pub(crate) fn shifted_variance<T: Real>(c: T, mode: Propagation, alpha: T) -> T {
+    let v0 = {
+        let s = std_unchecked(c, mode);
+        s * s
+    };
+    if alpha == T::zero() {
+        return v0;
+    }
+    let (one_minus_re, im) = h_mean_complement(c, mode);
+    let (sin, _, omc) = trig(alpha);
+    (v0 + omc * one_minus_re + sin * im).max(T::zero())
+}
+
+/// Long-run pseudonoise std (units of the amplitude) at an incommensurate rate cadence when the
+/// measurements lag the gyro samples by `lag` vibration periods: the sensor reports the
+/// vibration `lag` periods later than the instant the gyro samples are interpolated to
+/// (`lag = (D_g − D_s)·f` for a gyro time-tag delay `D_g` and a sensor delay `D_s`).
+///
+/// `var = ½∫|e^{iω(uh+Δ)} − (1−u) − u e^{iωh}|² du`, in closed form
+/// `var₀ + (1 − cos α)(1 − Re m) + sin α · Im m` with `α = 2π·lag` (`docs/theory.md`,
+/// "Declared sensor errors"). For interpolation it depends on `cos α` only; `lag = 0` gives
+/// [`incommensurate_std`].
+///
+/// # Errors
+/// [`Error::NonPositive`] / [`Error::NonFinite`] naming `cadence`, [`Error::NonFinite`] naming
+/// `lag`.
+///
+/// # Example
+/// ```
+/// use pseudonoise::Propagation;
+/// use pseudonoise::analytic::{delayed_incommensurate_std, incommensurate_std};
+/// let mode = Propagation::Interpolate;
+/// assert_eq!(delayed_incommensurate_std(0.37_f64, 0.0, mode)?, incommensurate_std(0.37, mode)?);
+/// // At a vanishing cadence the interpolation is perfect and only the delay is seen:
+/// // p = sin(φ + α) − sin φ, variance 1 − cos α: a quarter period late gives std 1.
+/// let s = delayed_incommensurate_std(1e-6_f64, 0.25, mode)?;
+/// assert!((s - 1.0).abs() < 1e-5);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn delayed_incommensurate_std<T: Real>(cadence: T, lag: T, mode: Propagation) -> Result<T, AnalyticError> {
+    let c = error::positive("cadence", cadence)?;
+    let lag = error::finite("lag", lag)?;
+    Ok(shifted_variance(c, mode, reduced_angle(lag).0).sqrt())
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,6 +3,7 @@
 use crate::error::Error;
 use crate::real::compact;
 
+
 /// What can go wrong in an analytic prediction or an evaluation helper.
 ///
 /// Model errors (a bad cadence, interval, phase or schedule) are wrapped unchanged in
@@ -62,6 +63,23 @@ pub enum AnalyticError {
     /// schedule and a finite data span to simulate.
     #[error("the vibration has no closed form: give a sensor schedule and a finite span to simulate it")]
     NeedsSimulation,
+    /// The prediction has to simulate the sensors (`reason`: a quantum, a sensor declaring
+    /// nothing), which needs a sensor with a schedule and a finite window.
+    #[error("{reason}: the prediction simulates the sensors, which needs a sensor schedule and a finite window")]
+    NeedsSensorSimulation {
+        /// Why no closed form applies.
+        reason: &'static str,
+    },
+    /// A net rate bias makes the pseudonoise drift without bound: only a finite window has
+    /// statistics.
+    #[error(
+        "a net rate bias of {} rad/s makes the pseudonoise drift without bound: predict over a finite window",
+        compact(.rate)
+    )]
+    UnboundedDrift {
+        /// Sensor minus gyro rate bias, rad/s.
+        rate: f64,
+    },
     /// A frequency band whose upper edge is not above its lower edge.
     #[error("frequency band [{}, {}] Hz is empty", compact(.low), compact(.high))]
     EmptyBand {

@@ -278,6 +278,74 @@ impl<T: Real> PhaseLaw<T> {
         Ok(Self { kind, scale, mean_sin, mean_cos, m2 })
     }
 
+    /// [`PhaseLaw::rate`] when the measured term lags the interpolated one by the phase `alpha`
+    /// (radians; a gyro delay `D_g` and a sensor delay `D_s` give `α = ω(D_g − D_s)`), `φ` being
+    /// the phase of the vibration the older gyro sample carries (`docs/theory.md`, "Declared
+    /// sensor errors"). The integer law does not depend on `α`; the half-integer one has
+    /// `E[p²] = ½(1 + ∫G²) − Re(e^{iα}J) − ½ Re(e^{2iφ}(∫G² − 2e^{iα}J))` with `G = 1 − 2u`
+    /// and `J = ∫G e^{iuδ} du`.
+    pub(crate) fn rate_shifted(p: u64, q: u64, mode: Propagation, alpha: T) -> Result<Self, AnalyticError> {
+        let law = Self::rate(p, q, mode)?;
+        if alpha == T::zero() || q == 1 {
+            return Ok(law);
+        }
+        let half = T::of(0.5);
+        let two = T::of(2.0);
+        let inv = T::one() / (T::of(p as f64) * T::pi());
+        // ∫G² and J over the positions u of the mode (e^{iδ} = −1 at a half-integer cadence).
+        let (g2, jr, ji) = match mode {
+            Propagation::Interpolate => (T::of(1.0 / 3.0), T::of(4.0) * inv * inv, T::zero()),
+            Propagation::Extrapolate => (T::of(13.0 / 3.0), -T::of(4.0) * inv * inv, T::of(4.0) * inv),
+        };
+        let (sa, ca) = (alpha.sin(), alpha.cos());
+        let (er, ei) = (ca * jr - sa * ji, ca * ji + sa * jr);
+        let (zr, zi) = (g2 - two * er, -two * ei);
+        Ok(Self { m2: [half * (T::one() + g2) - er, -half * zr, half * zi], ..law })
+    }
+
+    /// [`PhaseLaw::sensor`] when the measured term lags the interpolated one by the phase
+    /// `alpha` (radians), `φ` being the phase of the vibration the measurement carries: the
+    /// rotated response becomes `h_α = (1 − e^{−iα}) + e^{−iα} h` (`docs/theory.md`, "Declared
+    /// sensor errors"), whose moments follow from those of `h`.
+    pub(crate) fn sensor_shifted(
+        rate_cadence: T,
+        half_integer: bool,
+        mode: Propagation,
+        alpha: T,
+    ) -> Result<Self, AnalyticError> {
+        if alpha == T::zero() {
+            return Self::sensor(rate_cadence, half_integer, mode);
+        }
+        // The integer law keeps the mean of h, which the shifted second moments need.
+        let law = Self::sensor(rate_cadence, false, mode)?;
+        let (s, half, two) = (law.scale, T::of(0.5), T::of(2.0));
+        let s2 = s * s;
+        let m1 = (law.mean_sin * s, law.mean_cos * s); // ∫h
+        let m2 = (-two * law.m2[1] * s2, two * law.m2[2] * s2); // ∫h²
+        let n = two * law.m2[0] * s2; // ∫|h|²
+        let mul = |x: (T, T), y: (T, T)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
+        let h = (alpha * half).sin();
+        let omc = two * h * h;
+        let (sa, ca) = (alpha.sin(), T::one() - omc);
+        let a = (omc, sa); // 1 − e^{−iα}
+        let b = (ca, -sa); // e^{−iα}
+        let bm1 = mul(b, m1);
+        let m1a = (a.0 + bm1.0, a.1 + bm1.1);
+        let aa = mul(a, a);
+        let abm1 = mul(a, bm1);
+        let bbm2 = mul(mul(b, b), m2);
+        let m2a = (aa.0 + two * abm1.0 + bbm2.0, aa.1 + two * abm1.1 + bbm2.1);
+        // Re(conj(a)·b·m1)
+        let cross = a.0 * bm1.0 + a.1 * bm1.1;
+        let na = a.0 * a.0 + a.1 * a.1 + two * cross + n;
+        let (kind, mean_sin, mean_cos) = if half_integer {
+            (LawKind::SensorHalfInteger, T::zero(), T::zero())
+        } else {
+            (LawKind::SensorInteger, m1a.0, m1a.1)
+        };
+        Ok(Self { kind, scale: T::one(), mean_sin, mean_cos, m2: [half * na, -half * m2a.0, half * m2a.1] })
+    }
+
     /// Which resonance this law describes.
     ///
     /// # Example

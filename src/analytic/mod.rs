@@ -2,11 +2,14 @@
 //!
 //! This layer predicts what the time-domain engine ([`crate::residuals`]) would measure, without
 //! simulating, for the paper's 1-D model: a vibration made of tones ([`crate::Vibration::tones`]),
-//! an ideal gyro and an exact sensor on uniform [`Schedule`](crate::Schedule)s. Every formula is
+//! a gyro and a sensor on uniform [`Schedule`](crate::Schedule)s, ideal or with the errors they
+//! declare ([`crate::Sampled::declared`]). Every formula is
 //! derived in `docs/theory.md` and checked against the engine in `tests/analytic*.rs`.
 //!
 //! - [`predict`]: mean and std of the pseudonoise plus the resonance classification of both
-//!   cadences, for a vibration, a gyro schedule, an optional sensor schedule and a data window.
+//!   cadences, for a vibration, a gyro, an optional sensor schedule and a data window;
+//!   [`predict_sensors`] and [`predict_unsampled`] for sensors with declared errors (delay,
+//!   bias, drift, white noise in closed form; quantization and undeclared sensors simulated).
 //! - [`incommensurate_std`] and its asymptotes: the smooth curve of the paper's Figure 5.
 //! - [`PhaseLaw`]: the phase-dependent statistics at the resonances that matter (`c = p/q`,
 //!   `q ∈ {1, 2}`, rate or sensor; the paper's Figure 8 is [`PhaseLaw::rate`]`(1, 2, mode)`).
@@ -42,13 +45,15 @@ mod resonance;
 mod spectrum;
 
 pub use closed_form::{
-    SERIES_SWITCH, high_cadence_asymptote, incommensurate_std, incommensurate_variance, interpolated_rms,
+    SERIES_SWITCH, delayed_incommensurate_std, high_cadence_asymptote, incommensurate_std, incommensurate_variance, interpolated_rms,
     low_cadence_limit, pseudonoise,
 };
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};
 pub use law::{LawKind, Moments, PhaseLaw};
-pub use predict::{ENUMERATION_MAX, Method, Prediction, predict, predict_window};
+pub use predict::{
+    ENUMERATION_MAX, Method, Prediction, predict, predict_sensors, predict_unsampled, predict_window,
+};
 pub use resonance::{
     EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE, Ratio, Resonance, Verdict, Window, classify, classify_schedule,
 };

@@ -1,15 +1,15 @@
 //! The user-facing prediction: "what noise will this vibration cause with this gyro rate, and is
 //! my setup near a resonance?"
 
-use super::closed_form::{h_full, std_unchecked};
+use super::closed_form::{h_full, reduced_angle, shifted_variance, trig};
 use super::error::AnalyticError;
 use super::law::{Moments, PhaseLaw};
-use super::resonance::{Resonance, Verdict, Window, classify_unchecked, joint_measurements, rational};
+use super::resonance::{Resonance, Verdict, Window, classify_unchecked, joint_measurements, rational, worst_tone};
 use crate::error;
 use crate::propagation::Propagation;
 use crate::real::Real;
 use crate::residual::{Span, residuals};
-use crate::sensor::{DisplacementSensor, Gyro, Schedule};
+use crate::sensor::{AttitudeSensor, Declared, DisplacementSensor, Gyro, RateSensor, Schedule};
 use crate::stats::Summary;
 use crate::time::{Time, wrap_unit};
 use crate::vibration::{Sinusoid, Vibration};
@@ -77,7 +77,9 @@ pub enum Method {
         /// Number of measurements evaluated.
         count: u64,
     },
-    /// Time-domain simulation over the span (the vibration has no tones).
+    /// Time-domain simulation with the sensors themselves over the span: the vibration has no
+    /// tones, a sensor declares a quantum (no closed form), or a sensor declares nothing about
+    /// its errors ([`Sampled::declared`](crate::Sampled::declared) is `None`).
     Simulation {
         /// Number of measurements evaluated.
         count: u64,
@@ -126,13 +128,18 @@ pub struct Prediction<T> {
     pub method: Method,
 }
 
-/// Predicts the pseudonoise of a vibration sampled by an ideal gyro on `gyro` and an exact sensor
-/// on `sensor`, propagated by `mode`, over `window`.
+/// Predicts the pseudonoise of a vibration sampled by the gyro `gyro` and an exact sensor on the
+/// schedule `sensor`, propagated by `mode`, over `window`.
+///
+/// `gyro` is any [`RateSensor`]: a bare [`Schedule`] is the paper's ideal gyro, a [`Gyro`] with
+/// a delay, angle noise or a rate bias has them accounted for ([`predict_sensors`] explains how).
+/// `sensor = None` means measurements at uniformly distributed phases (a sensor incommensurate
+/// with the vibration, of unknown schedule); `Some(schedule)` an exact sensor on that schedule.
+/// For a sensor with errors of its own call [`predict_sensors`] (a sensor with a schedule) or
+/// [`predict_unsampled`] (declared errors, uniformly distributed phases).
 ///
 /// - Tones are recognised through [`Vibration::tones`]; each is predicted in closed form and
 ///   their means and variances added (exact for tones incommensurate with one another).
-/// - `sensor = None` means a sensor incommensurate with the vibration (measurement phases
-///   uniformly distributed).
 /// - With a sensor whose cadence and the rate cadence are both rationals with denominators up to
 ///   2²⁰ (recognised to within 8 ulps) and a joint period of at most [`ENUMERATION_MAX`]
 ///   measurements, the statistics are enumerated exactly with the time-domain engine (for
@@ -150,14 +157,15 @@ pub struct Prediction<T> {
 ///   ([`Method::GyroSensorLock`]); other rational relations are not detected.
 /// - A vibration without tones is simulated over the span (needs a sensor and a finite span).
 ///
-/// The schedules' bounds (`with_count`) are ignored: the prediction is for unbounded data. Their
-/// start times set the phases.
+/// The schedules' bounds (`with_count`) are ignored by the closed forms and the enumeration: the
+/// prediction is for unbounded data. Their start times set the phases.
 ///
 /// # Errors
 /// [`AnalyticError::NeedsSimulation`] for a vibration without tones and no sensor or an
 /// unbounded window; [`AnalyticError::NonFiniteVibration`] when such a vibration's simulated
 /// pseudonoise is NaN or infinite; [`AnalyticError::Model`] for a non-positive span, an empty
-/// tone list ([`Error::NoTones`](crate::Error::NoTones)) or engine errors.
+/// tone list ([`Error::NoTones`](crate::Error::NoTones)) or engine errors; the errors of
+/// [`predict_sensors`] for a gyro with errors.
 ///
 /// # Example
 /// ```
@@ -171,28 +179,165 @@ pub struct Prediction<T> {
 /// assert_eq!(p.rate_resonance.unwrap().verdict(), Verdict::None);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn predict<T: Real, V: Vibration<T>>(
+pub fn predict<T, V, G>(
     vibration: &V,
-    gyro: &Schedule<T>,
+    gyro: &G,
     sensor: Option<&Schedule<T>>,
     mode: Propagation,
     window: Window<T>,
-) -> Result<Prediction<T>, AnalyticError> {
-    let range = match window {
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+{
+    let start = sensor.map_or(gyro.schedule().start(), |s| s.start());
+    let range = window_range(window, start)?;
+    match sensor {
+        Some(s) => predict_range(vibration, gyro, Side::Sensor(s), mode, range),
+        None => predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range),
+    }
+}
+
+/// Predicts the pseudonoise of a vibration measured by `sensor` and propagated from `gyro`'s
+/// samples by `mode`, over `window` (starting at the sensor's start time), accounting for what
+/// both sensors declare about their errors ([`Sampled::declared`](crate::Sampled::declared);
+/// derivations in `docs/theory.md`, "Declared sensor errors").
+///
+/// - A time-tag delay `D_g` of the gyro and `D_s` of the sensor: the measurement carries the
+///   vibration `Δ = D_g − D_s` later than the instant the gyro samples are interpolated to, a
+///   phase shift `ωΔ` of the measured term, included in every closed form, in the resonance laws
+///   (phases taken at the delayed instants) and in the enumeration (run with delayed sensors).
+/// - Constant biases: the mean gains `b_s − b_g`.
+/// - A rate bias (drift) `r = r_s − r_g`: the pseudonoise gains `r·t`, whose mean and population
+///   variance over the window's measurement times are added (an unbounded window is refused with
+///   [`AnalyticError::UnboundedDrift`]).
+/// - White noise: the variance gains `σ_s² + σ_g²·E[(1−u)² + u²]` over the positions `u` of the
+///   measurements between the gyro samples used (2/3 for uniformly distributed positions when
+///   interpolating, 8/3 when extrapolating; the exact positions of a window of at most
+///   [`ENUMERATION_MAX`] measurements or of a gyro–sensor lock).
+/// - A quantum, or a sensor that declares nothing (`declared()` is `None`): no closed form; the
+///   statistics are those of the time-domain engine run with `gyro` and `sensor` themselves over
+///   the window ([`Method::Simulation`]; std with `n − 1`), which needs a finite window
+///   ([`AnalyticError::NeedsSensorSimulation`] otherwise) and schedules that cover it.
+///
+/// A bare [`Schedule`] is an exact sensor, so `predict_sensors(&v, &gyro, &schedule, ..)` equals
+/// `predict(&v, &gyro, Some(&schedule), ..)`.
+///
+/// # Errors
+/// As [`predict`]; [`AnalyticError::UnboundedDrift`] for a rate bias over an unbounded window;
+/// [`AnalyticError::NeedsSensorSimulation`] when a simulation is needed over an unbounded window;
+/// engine errors of the simulation (e.g. a bounded schedule that does not cover the window).
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{Method, Window, delayed_incommensurate_std, predict_sensors};
+/// use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
+/// let v = Sinusoid::unit(0.0_f64)?; // time in vibration periods
+/// let mode = Propagation::Interpolate;
+/// // Gyro at c = 0.3 whose samples are 0.02 periods late; a sensor with a bias and white noise.
+/// let gyro = Gyro::ideal(Schedule::new(0.0, 0.3)?).with_delay(0.02)?;
+/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0731)?).with_bias(0.1)?.with_noise(0.05, 1)?;
+/// let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded)?;
+/// assert_eq!(p.method, Method::Incommensurate);
+/// assert!((p.mean - 0.1).abs() < 1e-15); // the sensor bias
+/// let ideal = delayed_incommensurate_std(0.3, 0.02, mode)?;
+/// assert!((p.std - (ideal * ideal + 0.05_f64.powi(2)).sqrt()).abs() < 1e-12);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn predict_sensors<T, V, G, S>(
+    vibration: &V,
+    gyro: &G,
+    sensor: &S,
+    mode: Propagation,
+    window: Window<T>,
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+    S: AttitudeSensor<T> + ?Sized,
+{
+    let range = window_range(window, sensor.schedule().start())?;
+    predict_range(vibration, gyro, Side::Sensor(sensor), mode, range)
+}
+
+/// Predicts the pseudonoise of a vibration measured at uniformly distributed phases (a sensor
+/// incommensurate with the vibration, of unknown schedule) by a sensor with the declared errors
+/// `sensor`, propagated from `gyro`'s samples by `mode`, over `window` (starting at the gyro's
+/// start time). The effects are accounted for as in [`predict_sensors`], with uniformly
+/// distributed positions `u` and, for a drift, measurement times uniform over the window.
+///
+/// # Errors
+/// As [`predict_sensors`]; [`AnalyticError::NeedsSensorSimulation`] whenever a simulation would
+/// be needed (a vibration without tones, a quantum, a gyro that declares nothing): there is no
+/// sensor schedule to simulate with.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{Window, incommensurate_std, predict_unsampled};
+/// use pseudonoise::{Declared, Propagation, Schedule, Sinusoid};
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let gyro = Schedule::new(0.0, 0.3)?;
+/// let sensor = Declared::new(0.0, -0.2, 0.0, 0.1, None)?; // bias −0.2, white noise 0.1
+/// let p = predict_unsampled(&v, &gyro, sensor, Propagation::Interpolate, Window::Unbounded)?;
+/// let s = incommensurate_std(0.3, Propagation::Interpolate)?;
+/// assert!((p.mean + 0.2).abs() < 1e-15);
+/// assert!((p.std - (s * s + 0.01).sqrt()).abs() < 1e-12);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn predict_unsampled<T, V, G>(
+    vibration: &V,
+    gyro: &G,
+    sensor: Declared<T>,
+    mode: Propagation,
+    window: Window<T>,
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+{
+    let range = window_range(window, gyro.schedule().start())?;
+    predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(sensor), mode, range)
+}
+
+/// The time range of `window` starting at `start`.
+fn window_range<T: Real>(window: Window<T>, start: T) -> Result<Option<(T, T)>, AnalyticError> {
+    Ok(match window {
         Window::Unbounded => None,
         Window::Span(l) => {
             let l = error::positive("span", l)?;
-            let start = sensor.map_or(gyro.start(), |s| s.start());
             Some((start, start + l))
         }
-    };
-    predict_range(vibration, gyro, sensor, mode, range)
+    })
+}
+
+/// The measurement side of a prediction: a sensor, or declared errors at uniform phases.
+enum Side<'a, T, S: ?Sized> {
+    Sensor(&'a S),
+    Unsampled(Declared<T>),
+}
+
+impl<T: Real, S: AttitudeSensor<T> + ?Sized> Side<'_, T, S> {
+    fn schedule(&self) -> Option<&Schedule<T>> {
+        match self {
+            Side::Sensor(s) => Some(s.schedule()),
+            Side::Unsampled(_) => None,
+        }
+    }
+    fn declared(&self) -> Option<Declared<T>> {
+        match self {
+            Side::Sensor(s) => s.declared(),
+            Side::Unsampled(d) => Some(*d),
+        }
+    }
 }
 
 /// The expected statistics of the measurements with time tags in `[start, end)` seconds: the
 /// evolution of a near resonance in time windows (call it for successive windows).
 ///
-/// As [`predict`] with a finite span, but the window may start anywhere: the resonant phase is
+/// As [`predict`] with a finite span (`gyro` any [`RateSensor`]), but the window may start anywhere: the resonant phase is
 /// that of the gyro sample at or before `start` (or the sensor's first measurement at or after
 /// it), and its drift across the window is averaged.
 ///
@@ -220,40 +365,116 @@ pub fn predict<T: Real, V: Vibration<T>>(
 /// assert_eq!(later.method, Method::RateResonance);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn predict_window<T: Real, V: Vibration<T>>(
+pub fn predict_window<T, V, G>(
     vibration: &V,
-    gyro: &Schedule<T>,
+    gyro: &G,
     sensor: Option<&Schedule<T>>,
     mode: Propagation,
     start: T,
     end: T,
-) -> Result<Prediction<T>, AnalyticError> {
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+{
     let start = error::finite("start", start)?;
     let end = error::finite("end", end)?;
     if end <= start {
         return Err(crate::Error::InvertedSpan { start: start.as_f64(), end: end.as_f64() }.into());
     }
-    predict_range(vibration, gyro, sensor, mode, Some((start, end)))
+    let range = Some((start, end));
+    match sensor {
+        Some(s) => predict_range(vibration, gyro, Side::Sensor(s), mode, range),
+        None => predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range),
+    }
 }
 
-fn predict_range<T: Real, V: Vibration<T>>(
+fn predict_range<T, V, G, S>(
     vibration: &V,
+    gyro: &G,
+    side: Side<'_, T, S>,
+    mode: Propagation,
+    range: Option<(T, T)>,
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+    S: AttitudeSensor<T> + ?Sized,
+{
+    let (gd, sd) = (gyro.declared(), side.declared());
+    let reason = match (vibration.tones(), gd, sd) {
+        (None, _, _) => Some("the vibration has no tones"),
+        (_, None, _) => Some("the gyro declares nothing about its errors"),
+        (_, _, None) => Some("the sensor declares nothing about its errors"),
+        (_, Some(g), Some(s)) if g.quantum.is_some() || s.quantum.is_some() => {
+            Some("quantization has no closed form")
+        }
+        _ => None,
+    };
+    let (Some(tones), Some(gd), Some(sd), None) = (vibration.tones(), gd, sd, reason) else {
+        return simulate(vibration, gyro, &side, mode, range, reason.unwrap_or("no closed form"));
+    };
+    let gs = gyro.schedule();
+    let ss = side.schedule();
+    let drift = sd.rate_bias - gd.rate_bias;
+    if drift != T::zero() && range.is_none() {
+        return Err(AnalyticError::UnboundedDrift { rate: drift.as_f64() });
+    }
+    let delays = Delays { gyro: gd.delay, sensor: sd.delay };
+    let mut p = predict_tones(tones, gs, ss, delays, mode, range)?;
+
+    // Effects that do not depend on the vibration (docs/theory.md, "Declared sensor errors").
+    p.mean += sd.bias - gd.bias;
+    let mut extra = sd.noise * sd.noise;
+    if gd.noise != T::zero() {
+        extra += gd.noise * gd.noise * noise_weight(gs, ss, mode, range);
+    }
+    if drift != T::zero()
+        && let Some((start, end)) = range
+    {
+        let (mean_t, var_t) = time_moments(ss, start, end);
+        p.mean += drift * mean_t;
+        extra += drift * drift * var_t;
+    }
+    if extra > T::zero() {
+        p.std = hypot(p.std, extra.sqrt());
+    }
+    Ok(p)
+}
+
+/// Time-tag delays of the gyro and the sensor, seconds.
+#[derive(Clone, Copy)]
+struct Delays<T> {
+    gyro: T,
+    sensor: T,
+}
+
+impl<T: Real> Delays<T> {
+    /// The phase lag `ω(D_g − D_s)` of the measured term for `tone`, reduced to `(−π, π]`.
+    fn alpha(&self, tone: &Sinusoid<T>) -> T {
+        let lag = self.gyro - self.sensor;
+        if lag == T::zero() { T::zero() } else { reduced_angle(lag * tone.frequency()).0 }
+    }
+}
+
+fn predict_tones<T: Real>(
+    tones: &[Sinusoid<T>],
     gyro: &Schedule<T>,
     sensor: Option<&Schedule<T>>,
+    delays: Delays<T>,
     mode: Propagation,
     range: Option<(T, T)>,
 ) -> Result<Prediction<T>, AnalyticError> {
-    let Some(tones) = vibration.tones() else {
-        return simulate(vibration, gyro, sensor, mode, range);
-    };
     if let [tone] = tones {
-        return predict_tone(tone, gyro, sensor, mode, range);
+        return predict_tone(tone, gyro, sensor, delays, mode, range);
     }
     let mut mean = T::zero();
     let mut std = T::zero();
     let mut worst: Option<(Verdict, T, Prediction<T>)> = None;
     for tone in tones {
-        let p = predict_tone(tone, gyro, sensor, mode, range)?;
+        let p = predict_tone(tone, gyro, sensor, delays, mode, range)?;
         mean += p.mean;
         // √(Σ stdᵢ²) accumulated as a scaled hypotenuse, so that it overflows only when the
         // result does.
@@ -310,14 +531,92 @@ fn population<T: Real>(s: &Summary<T>) -> (T, T) {
     (mean, var.sqrt())
 }
 
-fn predict_tone<T: Real>(
-    tone: &Sinusoid<T>,
+/// The first index of `s` whose tag is at or after `t`.
+fn first_tag_at_or_after<T: Real>(s: &Schedule<T>, t: Time<T>) -> i64 {
+    let j = s.last_tag_at_or_before(t);
+    if s.tag(j) == t { j } else { j.saturating_add(1) }
+}
+
+/// Position `u` of a measurement tagged `t` between the two gyro samples `mode` uses, counted
+/// from the older one (in `[0, 1]` interpolating, `[1, 2]` extrapolating).
+fn position<T: Real>(gyro: &Schedule<T>, mode: Propagation, t: Time<T>) -> T {
+    let (k0, k1) = gyro.sample_indices(mode, t);
+    let (t0, t1) = (gyro.tag(k0), gyro.tag(k1));
+    let h = t1.since(t0);
+    let u = t.since(t0) / h;
+    if u.finite() { u } else { T::zero() }
+}
+
+/// `E[(1−u)² + u²]` over the positions of the measurements: the factor of the gyro angle noise
+/// variance in the pseudonoise variance. Exact over the window's measurements when there are at
+/// most [`ENUMERATION_MAX`] of them, over the `Q` positions of a gyro–sensor lock, otherwise for
+/// uniformly distributed positions (2/3 interpolating, 8/3 extrapolating).
+fn noise_weight<T: Real>(
     gyro: &Schedule<T>,
     sensor: Option<&Schedule<T>>,
     mode: Propagation,
     range: Option<(T, T)>,
+) -> T {
+    let w = |u: T| (T::one() - u) * (T::one() - u) + u * u;
+    let uniform = T::of(match mode {
+        Propagation::Interpolate => 2.0 / 3.0,
+        Propagation::Extrapolate => 8.0 / 3.0,
+    });
+    let Some(ss) = sensor else { return uniform };
+    if let Some((start, end)) = range {
+        let (j0, j1) = (first_tag_at_or_after(ss, Time::new(start)), first_tag_at_or_after(ss, Time::new(end)));
+        let n = j1.saturating_sub(j0);
+        if n > 0 && (n as u64) <= ENUMERATION_MAX {
+            let mut sum = T::zero();
+            for j in j0..j1 {
+                sum += w(position(gyro, mode, ss.tag(j)));
+            }
+            return sum / T::of(n as f64);
+        }
+    }
+    match lock_positions(gyro, ss) {
+        Some((u0, q)) => {
+            let offset = match mode {
+                Propagation::Interpolate => T::zero(),
+                Propagation::Extrapolate => T::one(),
+            };
+            let mut sum = T::zero();
+            for k in 0..q {
+                sum += w(offset + wrap_unit(u0 + T::of(k as f64) / T::of(q as f64)));
+            }
+            sum / T::of(q as f64)
+        }
+        None => uniform,
+    }
+}
+
+/// Mean and population variance of the measurement times in `[start, end)`: of the sensor's tags
+/// there (an arithmetic progression), or of a uniform distribution over the window without a
+/// sensor schedule.
+fn time_moments<T: Real>(sensor: Option<&Schedule<T>>, start: T, end: T) -> (T, T) {
+    let twelve = T::of(12.0);
+    let continuous = ((start + end) * T::of(0.5), (end - start) * (end - start) / twelve);
+    let Some(ss) = sensor else { return continuous };
+    let (j0, j1) = (first_tag_at_or_after(ss, Time::new(start)), first_tag_at_or_after(ss, Time::new(end)));
+    if j1 <= j0 {
+        return continuous;
+    }
+    let n = T::of(j1.saturating_sub(j0) as f64);
+    let mean = (ss.time(j0).value() + ss.time(j1 - 1).value()) * T::of(0.5);
+    let h = ss.interval();
+    (mean, h * h * (n * n - T::one()) / twelve)
+}
+
+fn predict_tone<T: Real>(
+    tone: &Sinusoid<T>,
+    gyro: &Schedule<T>,
+    sensor: Option<&Schedule<T>>,
+    delays: Delays<T>,
+    mode: Propagation,
+    range: Option<(T, T)>,
 ) -> Result<Prediction<T>, AnalyticError> {
     let a = tone.amplitude();
+    let alpha = delays.alpha(tone);
     let span = range.map(|(s, e)| e - s);
     let c = tone.cadence_unchecked(gyro.interval());
     let rate = classify_unchecked(c, gyro.interval(), span);
@@ -341,8 +640,14 @@ fn predict_tone<T: Real>(
         if let (Some(rc), Some(rs)) = (rc, rs)
             && let Some(n) = joint_measurements(rc, rs).filter(|&n| n <= ENUMERATION_MAX)
         {
-            let g = Gyro::ideal(unbounded(gyro)?);
-            let sensor = DisplacementSensor::exact(unbounded(ss)?);
+            let mut g = Gyro::ideal(unbounded(gyro)?);
+            let mut sensor = DisplacementSensor::exact(unbounded(ss)?);
+            if delays.gyro != T::zero() {
+                g = g.with_delay(delays.gyro)?;
+            }
+            if delays.sensor != T::zero() {
+                sensor = sensor.with_delay(delays.sensor)?;
+            }
             let (span, pop) = match range {
                 None => (Span::Indices { first: 0, count: n }, true),
                 Some((start, end)) => (Span::Window { start, end }, false),
@@ -381,23 +686,20 @@ fn predict_tone<T: Real>(
         }
     }
 
+    // The vibration phase a gyro sample / a measurement carries: at its delayed instant.
     let rate_phase = || {
         let k = match range {
             None => 0,
             Some((s, _)) => gyro.last_tag_at_or_before(Time::new(s)),
         };
-        tone.phase_at(gyro.time(k))
+        tone.phase_at(gyro.time(k).offset(-delays.gyro))
     };
     let sensor_phase = |ss: &Schedule<T>| {
         let j = match range {
             None => 0,
-            Some((s, _)) => {
-                let t = Time::new(s);
-                let j = ss.last_tag_at_or_before(t);
-                if ss.tag(j) == t { j } else { j.saturating_add(1) }
-            }
+            Some((s, _)) => first_tag_at_or_after(ss, Time::new(s)),
         };
-        tone.phase_at(ss.time(j))
+        tone.phase_at(ss.time(j).offset(-delays.sensor))
     };
     let drift = |r: &Resonance<T>| match range {
         None => T::zero(),
@@ -410,94 +712,117 @@ fn predict_tone<T: Real>(
         if range.is_some() { &[Verdict::Exact, Verdict::Near] } else { &[Verdict::Exact] };
     for &verdict in verdicts {
         if rate.verdict() == verdict {
-            let law = PhaseLaw::rate(rate.nearest().p, rate.nearest().q, mode)?;
+            let law = PhaseLaw::rate_shifted(rate.nearest().p, rate.nearest().q, mode, alpha)?;
             let phi = rate_phase();
             return scaled(law.averaged(phi, phi + drift(&rate))?, Method::RateResonance);
         }
         if let Some((ss, _, sr)) = sensor_info
             && sr.verdict() == verdict
         {
-            let law = PhaseLaw::sensor(c, sr.nearest().q == 2, mode)?;
+            let law = PhaseLaw::sensor_shifted(c, sr.nearest().q == 2, mode, alpha)?;
             let phi = sensor_phase(ss);
             return scaled(law.averaged(phi, phi + drift(&sr))?, Method::SensorResonance);
         }
     }
 
-    if let Some((ss, sc, _)) = sensor_info
-        && let Some(lock) = gyro_sensor_lock(gyro, ss, c, sc, mode)
+    if let Some((ss, _, _)) = sensor_info
+        && let Some(lock) = gyro_sensor_lock(gyro, ss, c, mode, alpha)
     {
         return Ok(result(T::zero(), a * lock.0, Method::GyroSensorLock { positions: lock.1 }));
     }
-    Ok(result(T::zero(), a * std_unchecked(c, mode), Method::Incommensurate))
+    Ok(result(T::zero(), a * shifted_variance(c, mode, alpha).sqrt(), Method::Incommensurate))
 }
 
 /// Largest denominator of the sensor/rate cadence ratio treated as a gyro–sensor lock.
 const LOCK_MAX_POSITIONS: u64 = 4096;
 
-/// The std when the sensor/rate cadence ratio is a rational `P/Q` with `Q ≤ 4096`: the gyro
-/// phase `φ₀` is still uniform (the rate cadence is incommensurate with the vibration), so the
-/// mean is 0 and `var = (1/Q) Σ_k ½|g(u_k)|²` over the `Q` positions
-/// `u_k = frac(u₀ + k/Q)` (plus 1 for extrapolation), `u₀` from the schedules' start times
-/// (`docs/theory.md`, "Both cadences rational").
-fn gyro_sensor_lock<T: Real>(
-    gyro: &Schedule<T>,
-    sensor: &Schedule<T>,
-    c: T,
-    sc: T,
-    mode: Propagation,
-) -> Option<(T, u64)> {
-    let ratio = sc / c;
+/// `(u₀, Q)` when the sensor/gyro interval ratio is a rational `P/Q` with `Q ≤ 4096` and the
+/// start times place the sensor between the gyro samples: the measurements then sit at the `Q`
+/// positions `frac(u₀ + k/Q)`.
+fn lock_positions<T: Real>(gyro: &Schedule<T>, sensor: &Schedule<T>) -> Option<(T, u64)> {
+    let ratio = sensor.interval() / gyro.interval();
     let r = rational(ratio.as_f64(), 8.0 * T::epsilon().as_f64() * ratio.as_f64(), LOCK_MAX_POSITIONS)?;
-    let q = r.q;
     let u0 = sensor.time(0).since(gyro.time(0)) / gyro.interval();
     // Start times that many gyro intervals apart (or an overflowing ratio) leave no fraction of
     // an interval to place the sensor with: its position is unknown, and the incommensurate
     // form (the average over all positions) applies.
     // Written so that a NaN offset is caught too.
     let placeable = u0.abs() < T::one() / T::epsilon();
-    if !placeable {
-        return None;
-    }
+    placeable.then_some((u0, r.q))
+}
+
+/// The std when the sensor/rate cadence ratio is a rational `P/Q` with `Q ≤ 4096`: the gyro
+/// phase `φ₀` is still uniform (the rate cadence is incommensurate with the vibration), so the
+/// mean is 0 and `var = (1/Q) Σ_k ½|h(u_k) + e^{iα} − 1|²` over the `Q` positions
+/// `u_k = frac(u₀ + k/Q)` (plus 1 for extrapolation), `u₀` from the schedules' start times and
+/// `α` the phase lag of the delays (`docs/theory.md`, "Both cadences rational" and "Declared
+/// sensor errors").
+fn gyro_sensor_lock<T: Real>(
+    gyro: &Schedule<T>,
+    sensor: &Schedule<T>,
+    c: T,
+    mode: Propagation,
+    alpha: T,
+) -> Option<(T, u64)> {
+    let (u0, q) = lock_positions(gyro, sensor)?;
     let offset = match mode {
         Propagation::Interpolate => T::zero(),
         Propagation::Extrapolate => T::one(),
     };
+    // e^{iα} − 1
+    let (sa, _, omc) = trig(alpha);
+    let (ar, ai) = (-omc, sa);
     let mut sum = T::zero();
     for k in 0..q {
         let x = u0 + T::of(k as f64) / T::of(q as f64);
         let u = offset + wrap_unit(x);
         let (re, im) = h_full(u, c);
+        let (re, im) = if alpha == T::zero() { (re, im) } else { (re + ar, im + ai) };
         sum += re * re + im * im;
     }
     Some(((sum * T::of(0.5) / T::of(q as f64)).sqrt(), q))
 }
 
-/// Time-domain fallback for a vibration without tones.
-fn simulate<T: Real, V: Vibration<T>>(
+/// Time-domain fallback with the sensors themselves: a vibration without tones, a quantum, or a
+/// sensor that declares nothing.
+fn simulate<T, V, G, S>(
     vibration: &V,
-    gyro: &Schedule<T>,
-    sensor: Option<&Schedule<T>>,
+    gyro: &G,
+    side: &Side<'_, T, S>,
     mode: Propagation,
     range: Option<(T, T)>,
-) -> Result<Prediction<T>, AnalyticError> {
-    let (Some(ss), Some((start, end))) = (sensor, range) else {
-        return Err(AnalyticError::NeedsSimulation);
+    reason: &'static str,
+) -> Result<Prediction<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T>,
+    G: RateSensor<T> + ?Sized,
+    S: AttitudeSensor<T> + ?Sized,
+{
+    let tones = vibration.tones();
+    let (Side::Sensor(sensor), Some((start, end))) = (side, range) else {
+        return Err(if tones.is_none() {
+            AnalyticError::NeedsSimulation
+        } else {
+            AnalyticError::NeedsSensorSimulation { reason }
+        });
     };
-    let g = Gyro::ideal(unbounded(gyro)?);
-    let s = DisplacementSensor::exact(unbounded(ss)?);
     let span = Span::Window { start, end };
-    let summary = residuals(vibration, &g, &s, mode, span)?.summary();
+    let summary = residuals(vibration, gyro, *sensor, mode, span)?.summary();
     if summary.non_finite() > 0 {
         // Name the first culprit (a second pass, only on this error path).
-        let bad = residuals(vibration, &g, &s, mode, span)?.find(|r| !r.pseudonoise.finite());
+        let bad = residuals(vibration, gyro, *sensor, mode, span)?.find(|r| !r.pseudonoise.finite());
         let (time, value) = bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
         return Err(AnalyticError::NonFiniteVibration { time, value });
     }
+    // The classification still describes the cadences (the tone most affected).
+    let sp = Some(end - start);
+    let classify = |s: &Schedule<T>| tones.and_then(|t| worst_tone(t, s.interval(), sp));
     Ok(Prediction {
         mean: summary.mean().unwrap_or_else(T::zero),
         std: summary.std().unwrap_or_else(T::zero),
-        rate_resonance: None,
-        sensor_resonance: None,
+        rate_resonance: classify(gyro.schedule()),
+        sensor_resonance: classify(sensor.schedule()),
         method: Method::Simulation { count: summary.count() },
     })
 }

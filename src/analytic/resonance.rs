@@ -2,10 +2,10 @@
 //! (`docs/theory.md`, "Near resonance and the classifier").
 
 use super::error::AnalyticError;
-use crate::error;
+use crate::error::{self, Error};
 use crate::real::Real;
-use crate::sensor::Schedule;
-use crate::vibration::Sinusoid;
+use crate::sensor::Sampled;
+use crate::vibration::{Sinusoid, Vibration};
 
 /// A cadence ratio `p/q` in lowest terms.
 ///
@@ -242,35 +242,73 @@ impl<T: Real> Resonance<T> {
     }
 }
 
-/// [`classify`] for a tone sampled on `schedule`: cadence `f · interval` with the interval the
-/// schedule actually runs at (whole clock ticks for [`Schedule::on_clock`]).
+/// [`classify`] for a vibration sampled by `sensor` (any [`Sampled`](crate::Sampled) sensor: a gyro, an
+/// attitude sensor or a bare [`Schedule`](crate::Schedule)): the cadence `f · interval` of each tone with the
+/// interval the schedule actually runs at (whole clock ticks for [`Schedule::on_clock`](crate::Schedule::on_clock)). For
+/// several tones the tone most affected is reported: the strongest verdict, then the largest
+/// amplitude (as [`predict`](super::predict) does).
 ///
 /// # Errors
-/// As [`classify`].
+/// As [`classify`]; [`AnalyticError::NeedsSimulation`] for a vibration without tones,
+/// [`Error::NoTones`](crate::Error::NoTones) for an empty tone list.
 ///
 /// # Example
 /// ```
 /// use pseudonoise::analytic::{classify_schedule, Verdict, Window};
-/// use pseudonoise::{Schedule, Sinusoid};
+/// use pseudonoise::{Gyro, MultiTone, Schedule, Sinusoid};
 /// // A π/3 Hz vibration; the gyro is meant to sample every half period (0.9549... s), but runs
 /// // on a 1 ms clock: the interval becomes 0.955 s and the exact resonance a near one.
 /// let v = Sinusoid::new(1.0_f64, std::f64::consts::PI / 3.0, 0.0)?;
 /// let exact = Schedule::new(0.0, 0.5 / v.frequency())?;
 /// let on_clock = Schedule::on_clock(0.0, 0.5 / v.frequency(), 1e-3)?;
 /// assert_eq!(classify_schedule(&v, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
-/// let r = classify_schedule(&v, &on_clock, Window::Span(3.0 * 3600.0))?;
+/// let r = classify_schedule(&v, &Gyro::ideal(on_clock), Window::Span(3.0 * 3600.0))?;
 /// assert_eq!(r.verdict(), Verdict::Near);
 /// // 0.477 s instead of 0.47746 s: the phase drifts through π in about 490 s.
 /// let beat = r.beat_period().unwrap();
 /// assert!(beat > 480.0 && beat < 500.0);
+/// // With a second, weaker tone far from any resonance the verdict is the first tone's.
+/// let two = MultiTone::new(vec![v, Sinusoid::new(0.1, 0.37, 0.0)?])?;
+/// assert_eq!(classify_schedule(&two, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn classify_schedule<T: Real>(
-    tone: &Sinusoid<T>,
-    schedule: &Schedule<T>,
-    window: Window<T>,
-) -> Result<Resonance<T>, AnalyticError> {
-    classify(tone.cadence_unchecked(schedule.interval()), schedule.interval(), window)
+pub fn classify_schedule<T, V, S>(vibration: &V, sensor: &S, window: Window<T>) -> Result<Resonance<T>, AnalyticError>
+where
+    T: Real,
+    V: Vibration<T> + ?Sized,
+    S: Sampled<T> + ?Sized,
+{
+    let tones = vibration.tones().ok_or(AnalyticError::NeedsSimulation)?;
+    let interval = sensor.schedule().interval();
+    let mut worst: Option<(Resonance<T>, T)> = None;
+    for tone in tones {
+        let r = classify(tone.cadence_unchecked(interval), interval, window)?;
+        let better = match &worst {
+            None => true,
+            Some((w, a)) => r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a),
+        };
+        if better {
+            worst = Some((r, tone.amplitude()));
+        }
+    }
+    worst.map(|(r, _)| r).ok_or_else(|| Error::NoTones.into())
+}
+
+/// The classification of the tone most affected (strongest verdict, then largest amplitude) for
+/// a sampler of interval `interval` over a span (`None`: unbounded); `None` for no tones.
+pub(crate) fn worst_tone<T: Real>(tones: &[Sinusoid<T>], interval: T, span: Option<T>) -> Option<Resonance<T>> {
+    let mut worst: Option<(Resonance<T>, T)> = None;
+    for tone in tones {
+        let r = classify_unchecked(tone.cadence_unchecked(interval), interval, span);
+        let better = match &worst {
+            None => true,
+            Some((w, a)) => r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a),
+        };
+        if better {
+            worst = Some((r, tone.amplitude()));
+        }
+    }
+    worst.map(|(r, _)| r)
 }
 
 /// `2⁶⁴`: cadences from here on have a nearest resonance `p/1` whose `p` exceeds `u64`.
