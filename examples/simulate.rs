@@ -11,6 +11,13 @@
 //! by default measurement 0 coincides with gyro sample 0: it then counts as available, and both
 //! interpolation and extrapolation reproduce that measurement exactly (p = 0).
 //!
+//! Optional sensor errors (all absent by default, leaving the model above unchanged):
+//! `--gyro-delay D` tags every gyro sample taken at time t with t + D, i.e. the sample tagged t
+//! carries the angle at t − D (a time-tag latency, D ≥ 0 in vibration periods);
+//! `--sensor-bias B` adds the constant B to every measurement and `--sensor-noise S` white
+//! Gaussian noise of standard deviation S (both in units of the amplitude), drawn reproducibly
+//! from `--seed N` (default 0).
+//!
 //! Output, on one line of stdout:
 //! `{"count":N,"mean":…,"std":…,"rms":…,"min":…,"max":…}` — the pseudonoise p = θ_m − θ_expected
 //! (eqs. 2–4); `std` is about the mean with N−1 (reported as 0 when N = 1), `rms = √(Σp²/N)`.
@@ -19,7 +26,8 @@
 //! time, so a measurement that falls exactly on a gyro sample must not be pushed to one side by
 //! the rounding of `0.3` or `0.1` to binary. When every number on the command line is a decimal
 //! with few enough digits, the example therefore measures time in exact integer units of
-//! `1/(360·10^m)` vibration period (`m` = the largest number of decimals given), in which all
+//! `1/(360·10^m)` vibration period (`m` = the largest number of decimals of the cadences, phases
+//! and gyro delay), in which all
 //! sample times are exact integers; otherwise (or when the span would exceed 2⁵³ units) it
 //! measures time in vibration periods. The two agree except at such coincidences.
 //!
@@ -34,7 +42,8 @@ mod args;
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
 Usage: simulate --rate-cadence C --sensor-cadence S [--rate-phase DEG] [--sensor-phase DEG]
-                --mode interpolate|extrapolate --count N
+                --mode interpolate|extrapolate --count N [--gyro-delay D] [--sensor-bias B]
+                [--sensor-noise S] [--seed N]
 
 Pseudonoise statistics of the deterministic 1-D model: the unit vibration theta = sin(phi),
 gyro samples at the phases rate_phase + 2*pi*C*k (every integer k), measurements at the phases
@@ -50,6 +59,12 @@ Options:
   --mode interpolate|extrapolate
                         how the attitude between gyro samples is formed (required)
   --count N             number of measurements, an integer >= 1 (required)
+  --gyro-delay D        gyro time-tag latency, vibration periods (>= 0; default 0): the gyro
+                        sample tagged t carries the angle at t - D
+  --sensor-bias B       constant added to every measurement, amplitudes (default 0)
+  --sensor-noise S      standard deviation of white Gaussian noise added to every measurement,
+                        amplitudes (>= 0; default 0)
+  --seed N              seed of the sensor noise, an integer (default 0)
   -h, --help            print this help on stdout and exit
 
 Bad arguments: one line on stderr, exit status 2, nothing on stdout.
@@ -125,16 +140,17 @@ struct Setup {
     rate_interval: f64,
     sensor_start: f64,
     sensor_interval: f64,
+    gyro_delay: f64,
 }
 
 /// Largest integer below which every integer is an exact `f64`.
 const EXACT_INTEGERS: i128 = 1 << 53;
 
 /// Time in exact integer units of `1/(360·10^m)` period, when the numbers allow it.
-fn exact_setup(texts: [&str; 4], count: u64) -> Option<Setup> {
-    let [rc, sc, rp, sp] = texts.map(parse_decimal);
-    let (rc, sc, rp, sp) = (rc?, sc?, rp?, sp?);
-    let m = [rc, sc, rp, sp].iter().map(|d| -d.exponent).max().unwrap_or(0).max(0);
+fn exact_setup(texts: [&str; 5], count: u64) -> Option<Setup> {
+    let [rc, sc, rp, sp, gd] = texts.map(parse_decimal);
+    let (rc, sc, rp, sp, gd) = (rc?, sc?, rp?, sp?, gd?);
+    let m = [rc, sc, rp, sp, gd].iter().map(|d| -d.exponent).max().unwrap_or(0).max(0);
     // One period = 360·10^m units: a cadence C is C·360·10^m units, a phase of D degrees is
     // D/360 period = D·10^m units.
     let per_period = scaled(Decimal { mantissa: 360, exponent: 0 }, m, 1)?;
@@ -142,14 +158,16 @@ fn exact_setup(texts: [&str; 4], count: u64) -> Option<Setup> {
     let sensor_interval = scaled(sc, m, 360)?;
     let rate_start = scaled(rp, m, 1)?;
     let sensor_start = scaled(sp, m, 1)?;
+    let gyro_delay = scaled(gd, m, 360)?;
     // Every time the run touches: measurements up to start + (N−1)·S, gyro samples one interval
-    // beyond (interpolation) and two before (extrapolation).
+    // beyond (interpolation) and two before (extrapolation), read a delay earlier.
     let span = i128::from(count - 1).checked_mul(sensor_interval)?;
     let bound = sensor_start
         .checked_abs()?
         .checked_add(span)?
         .checked_add(rate_start.checked_abs()?)?
-        .checked_add(rate_interval.checked_mul(2)?)?;
+        .checked_add(rate_interval.checked_mul(2)?)?
+        .checked_add(gyro_delay.checked_abs()?)?;
     if bound >= EXACT_INTEGERS || per_period >= EXACT_INTEGERS {
         return None;
     }
@@ -159,6 +177,7 @@ fn exact_setup(texts: [&str; 4], count: u64) -> Option<Setup> {
         rate_interval: rate_interval as f64,
         sensor_start: sensor_start as f64,
         sensor_interval: sensor_interval as f64,
+        gyro_delay: gyro_delay as f64,
     })
 }
 
@@ -177,6 +196,18 @@ fn run() -> Result<String, String> {
     if count == 0 {
         return Err("argument `--count` must be at least 1, got 0".into());
     }
+    let gyro_delay = args.f64("gyro-delay")?.unwrap_or(0.0);
+    if gyro_delay < 0.0 {
+        let text = args.raw("gyro-delay").unwrap_or_default();
+        return Err(format!("argument `--gyro-delay` must be >= 0, got `{}`", args::shown(text)));
+    }
+    let sensor_bias = args.f64("sensor-bias")?.unwrap_or(0.0);
+    let sensor_noise = args.f64("sensor-noise")?.unwrap_or(0.0);
+    if sensor_noise < 0.0 {
+        let text = args.raw("sensor-noise").unwrap_or_default();
+        return Err(format!("argument `--sensor-noise` must be >= 0, got `{}`", args::shown(text)));
+    }
+    let seed = args.u64("seed")?.unwrap_or(0);
 
     // The library indexes samples with i64 and converts indices to floats: keep the span where
     // both are exact, and say which argument put it out of reach.
@@ -187,7 +218,11 @@ fn run() -> Result<String, String> {
             return Err(format!("argument `--{name}` is too large: `{text}` degrees exceeds 2^52 periods"));
         }
     }
-    let span = (sensor_phase - rate_phase).abs() / 360.0 + count as f64 * sensor_cadence;
+    if gyro_delay > LIMIT {
+        let text = args.raw("gyro-delay").unwrap_or_default();
+        return Err(format!("argument `--gyro-delay` is too large: `{}` exceeds 2^52 periods", args::shown(text)));
+    }
+    let span = (sensor_phase - rate_phase).abs() / 360.0 + gyro_delay + count as f64 * sensor_cadence;
     if span / rate_cadence > LIMIT {
         return Err(format!(
             "arguments `--rate-cadence` and `--count`: a rate cadence of `{}` over {count} measurements \
@@ -201,6 +236,7 @@ fn run() -> Result<String, String> {
         args.raw("sensor-cadence").unwrap_or("1"),
         args.raw("rate-phase").unwrap_or("0"),
         args.raw("sensor-phase").unwrap_or("0"),
+        args.raw("gyro-delay").unwrap_or("0"),
     ];
     let setup = exact_setup(texts, count).unwrap_or(Setup {
         frequency: 1.0,
@@ -208,15 +244,26 @@ fn run() -> Result<String, String> {
         rate_interval: rate_cadence,
         sensor_start: sensor_phase / 360.0,
         sensor_interval: sensor_cadence,
+        gyro_delay,
     });
 
     let vibration = Sinusoid::new(1.0, setup.frequency, 0.0).map_err(|e| format!("vibration: {e}"))?;
-    let gyro = Schedule::new(setup.rate_start, setup.rate_interval)
+    let mut gyro = Schedule::new(setup.rate_start, setup.rate_interval)
         .map(Gyro::ideal)
         .map_err(|e| format!("argument `--rate-cadence`/`--rate-phase`: {e}"))?;
-    let sensor = Schedule::new(setup.sensor_start, setup.sensor_interval)
+    if setup.gyro_delay != 0.0 {
+        gyro = gyro.with_delay(setup.gyro_delay).map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
+    }
+    let mut sensor = Schedule::new(setup.sensor_start, setup.sensor_interval)
         .map(DisplacementSensor::exact)
         .map_err(|e| format!("argument `--sensor-cadence`/`--sensor-phase`: {e}"))?;
+    if sensor_bias != 0.0 {
+        sensor = sensor.with_bias(sensor_bias).map_err(|e| format!("argument `--sensor-bias`: {e}"))?;
+    }
+    if sensor_noise != 0.0 {
+        sensor =
+            sensor.with_noise(sensor_noise, seed).map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
+    }
     let stats = residuals(&vibration, &gyro, &sensor, mode, Span::first(count))
         .map_err(|e| format!("argument `--count`: {e}"))?
         .summary()

@@ -19,10 +19,38 @@ use std::sync::OnceLock;
 #[path = "common/example_bin.rs"]
 mod example_bin;
 
-/// The examples and their flags (the contract, as the examples accepted them before issue 13).
+/// The examples and their flags (the contract, as the examples accepted them before issue 13,
+/// plus the sensor-error flags of issue 12: `--gyro-delay`, `--sensor-bias`, `--sensor-noise`,
+/// and `simulate`'s `--seed`).
 const EXAMPLES: &[(&str, &[&str])] = &[
-    ("simulate", &["rate-cadence", "sensor-cadence", "rate-phase", "sensor-phase", "mode", "count"]),
-    ("predict", &["rate-cadence", "sensor-cadence", "rate-phase", "sensor-phase", "mode"]),
+    (
+        "simulate",
+        &[
+            "rate-cadence",
+            "sensor-cadence",
+            "rate-phase",
+            "sensor-phase",
+            "mode",
+            "count",
+            "gyro-delay",
+            "sensor-bias",
+            "sensor-noise",
+            "seed",
+        ],
+    ),
+    (
+        "predict",
+        &[
+            "rate-cadence",
+            "sensor-cadence",
+            "rate-phase",
+            "sensor-phase",
+            "mode",
+            "gyro-delay",
+            "sensor-bias",
+            "sensor-noise",
+        ],
+    ),
     (
         "three_axis",
         &[
