@@ -205,8 +205,8 @@ where
 /// derivations in `docs/theory.md`, "Declared sensor errors").
 ///
 /// - A time-tag delay `D_g` of the gyro and `D_s` of the sensor: the measurement carries the
-///   vibration `Δ = D_g − D_s` later than the instant the gyro samples are interpolated to, a
-///   phase shift `ωΔ` of the measured term, included in every closed form, in the resonance laws
+///   vibration `τ = D_g − D_s` later than the instant the gyro samples are interpolated to, a
+///   phase shift `ωτ` of the measured term, included in every closed form, in the resonance laws
 ///   (phases taken at the delayed instants) and in the enumeration (run with delayed sensors).
 /// - Constant biases: the mean gains `b_s − b_g`.
 /// - A rate bias (drift) `r = r_s − r_g`: the pseudonoise gains `r·t`, whose mean and population
