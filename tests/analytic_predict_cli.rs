@@ -46,7 +46,8 @@ fn check_resonance(v: &Value, kind: &str, pq: Option<(u64, u64)>) {
 fn json_shape_and_values() {
     // The extrapolation peak (reference: tests/analytic_accuracy.rs, mpmath).
     let v = json(&["--rate-cadence", "0.57", "--mode", "extrapolate"]);
-    assert_eq!(v.as_object().unwrap().len(), 4);
+    assert_eq!(v.as_object().unwrap().len(), 5);
+    assert_eq!(v["method"], "closed_form");
     assert!((v["std"].as_f64().unwrap() - 1.819_069_890_109_411_2).abs() < 1e-12);
     assert_eq!(v["mean"].as_f64().unwrap(), 0.0);
     check_resonance(&v["rate_resonance"], "none", None);
