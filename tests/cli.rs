@@ -229,7 +229,8 @@ fn bad_arguments_are_refused() {
     }
     refuse(ok[..7].iter().map(|s| s.to_string()).collect(), "--count"); // value missing
     // Unknown, repeated, positional.
-    refuse(ok.iter().copied().chain(["--seed", "3"]).map(String::from).collect(), "--seed");
+    // (`--seed` is a flag since the sensor-noise flags of issue 12; an unknown one stands in.)
+    refuse(ok.iter().copied().chain(["--bogus", "3"]).map(String::from).collect(), "--bogus");
     refuse(ok.iter().copied().chain(["--count", "11"]).map(String::from).collect(), "--count");
     refuse(
         ok.iter().copied().chain(["--rate-phase=1", "--rate-phase", "2"]).map(String::from).collect(),
