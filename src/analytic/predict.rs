@@ -235,13 +235,16 @@ where
 /// use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
 /// let v = Sinusoid::unit(0.0_f64)?; // time in vibration periods
 /// let mode = Propagation::Interpolate;
-/// // Gyro at c = 0.3 whose samples are 0.02 periods late; a sensor with a bias and white noise.
-/// let gyro = Gyro::ideal(Schedule::new(0.0, 0.3)?).with_delay(0.02)?;
-/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0731)?).with_bias(0.1)?.with_noise(0.05, 1)?;
+/// // Gyro at c = 0.3√2 whose samples are 0.02 periods late; a sensor at c = 0.1√3 with a bias
+/// // and white noise (both cadences incommensurate with the vibration and with each other).
+/// let c = 0.3 * 2f64.sqrt();
+/// let gyro = Gyro::ideal(Schedule::new(0.0, c)?).with_delay(0.02)?;
+/// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1 * 3f64.sqrt())?);
+/// let sensor = sensor.with_bias(0.1)?.with_noise(0.05, 1)?;
 /// let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded)?;
 /// assert_eq!(p.method, Method::Incommensurate);
 /// assert!((p.mean - 0.1).abs() < 1e-15); // the sensor bias
-/// let ideal = delayed_incommensurate_std(0.3, 0.02, mode)?;
+/// let ideal = delayed_incommensurate_std(c, 0.02, mode)?;
 /// assert!((p.std - (ideal * ideal + 0.05_f64.powi(2)).sqrt()).abs() < 1e-12);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
@@ -281,7 +284,7 @@ where
 /// let gyro = Schedule::new(0.0, 0.3)?;
 /// let sensor = Declared::new(0.0, -0.2, 0.0, 0.1, None)?; // bias −0.2, white noise 0.1
 /// let p = predict_unsampled(&v, &gyro, sensor, Propagation::Interpolate, Window::Unbounded)?;
-/// let s = incommensurate_std(0.3, Propagation::Interpolate)?;
+/// let s: f64 = incommensurate_std(0.3, Propagation::Interpolate)?;
 /// assert!((p.mean + 0.2).abs() < 1e-15);
 /// assert!((p.std - (s * s + 0.01).sqrt()).abs() < 1e-12);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
