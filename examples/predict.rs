@@ -69,7 +69,9 @@ Phases the case does not need are ignored. Bad arguments: one line on stderr, ex
 nothing on stdout.
 ";
 
-use pseudonoise::analytic::{Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled};
+use pseudonoise::analytic::{
+    Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled,
+};
 use pseudonoise::{Declared, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
 use serde::Serialize;
 
@@ -130,7 +132,8 @@ fn run() -> Result<Prediction<f64>, String> {
     let v = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
     let schedule =
         Schedule::new(rate_phase / 360.0, c).map_err(|e| format!("argument `--rate-cadence`: {e}"))?;
-    let gyro = Gyro::ideal(schedule).with_delay(gyro_delay).map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
+    let gyro =
+        Gyro::ideal(schedule).with_delay(gyro_delay).map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
     let w = Window::Unbounded;
     match s {
         Some(s) => {
@@ -144,8 +147,8 @@ fn run() -> Result<Prediction<f64>, String> {
             predict_sensors(&v, &gyro, &sensor, mode, w)
         }
         None => {
-            let declared =
-                Declared::new(0.0, bias, 0.0, noise, None).map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
+            let declared = Declared::new(0.0, bias, 0.0, noise, None)
+                .map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
             predict_unsampled(&v, &gyro, declared, mode, w)
         }
     }

@@ -220,7 +220,10 @@ fn run() -> Result<String, String> {
     }
     if gyro_delay > LIMIT {
         let text = args.raw("gyro-delay").unwrap_or_default();
-        return Err(format!("argument `--gyro-delay` is too large: `{}` exceeds 2^52 periods", args::shown(text)));
+        return Err(format!(
+            "argument `--gyro-delay` is too large: `{}` exceeds 2^52 periods",
+            args::shown(text)
+        ));
     }
     let span = (sensor_phase - rate_phase).abs() / 360.0 + gyro_delay + count as f64 * sensor_cadence;
     if span / rate_cadence > LIMIT {

@@ -25,8 +25,8 @@ use pseudonoise::analytic::{
 };
 use pseudonoise::attitude::{Attitude, Motion};
 use pseudonoise::{
-    Declared, DisplacementSensor, GyroSample, Gyro, Measurement, Propagation, RateSensor, Sampled, Schedule, Sinusoid,
-    Span, AttitudeSensor, residuals,
+    AttitudeSensor, Declared, DisplacementSensor, Gyro, GyroSample, Measurement, Propagation, RateSensor,
+    Sampled, Schedule, Sinusoid, Span, residuals,
 };
 use serde_json::Value;
 use std::f64::consts::TAU;
@@ -76,7 +76,10 @@ fn delayed_closed_form_matches_quadrature() {
     }
     // Interpolation depends on cos α only: a lead and a lag of the same size agree.
     let i = Propagation::Interpolate;
-    let (lead, lag) = (delayed_incommensurate_std(0.3_f64, -0.1, i).unwrap(), delayed_incommensurate_std(0.3_f64, 0.1, i).unwrap());
+    let (lead, lag) = (
+        delayed_incommensurate_std(0.3_f64, -0.1, i).unwrap(),
+        delayed_incommensurate_std(0.3_f64, 0.1, i).unwrap(),
+    );
     assert!((lead - lag).abs() < 1e-14);
     // Extrapolation does not: the quadrature tells the two apart, and so must the closed form.
     let e = Propagation::Extrapolate;
@@ -114,7 +117,11 @@ fn incommensurate_delay_bias_and_noise_match_the_engine() {
     let (dg, ds, b, sg, ss) = (0.031, 0.007, 0.5, 0.2, 0.3);
     let n = 400_000;
     for mode in MODES {
-        let gyro = Gyro::ideal(Schedule::new(0.013, hg).unwrap()).with_delay(dg).unwrap().with_angle_noise(sg, 5).unwrap();
+        let gyro = Gyro::ideal(Schedule::new(0.013, hg).unwrap())
+            .with_delay(dg)
+            .unwrap()
+            .with_angle_noise(sg, 5)
+            .unwrap();
         let sensor = DisplacementSensor::exact(Schedule::new(0.0071, hs).unwrap())
             .with_delay(ds)
             .unwrap()
@@ -162,20 +169,23 @@ fn resonances_and_locks_include_the_delays() {
         // Rate resonance c = 1/2 (gyro phase 40°) and c = 1 (phase 30°).
         for (c, start) in [(0.5, 40.0 / 360.0), (1.0, 30.0 / 360.0)] {
             let gyro = Gyro::ideal(Schedule::new(start, c).unwrap()).with_delay(0.08).unwrap();
-            let sensor = DisplacementSensor::exact(Schedule::new(0.01, irrational).unwrap()).with_delay(0.02).unwrap();
+            let sensor =
+                DisplacementSensor::exact(Schedule::new(0.01, irrational).unwrap()).with_delay(0.02).unwrap();
             check_deterministic(&v, &gyro, &sensor, mode, Method::RateResonance);
         }
         // Sensor resonances (integer and half-integer) with an incommensurate gyro.
         for sc in [1.0, 0.5, 2.0] {
             let gyro = Gyro::ideal(Schedule::new(0.0, 0.3 * 2f64.sqrt()).unwrap()).with_delay(0.08).unwrap();
-            let sensor = DisplacementSensor::exact(Schedule::new(0.11, sc).unwrap()).with_delay(0.02).unwrap();
+            let sensor =
+                DisplacementSensor::exact(Schedule::new(0.11, sc).unwrap()).with_delay(0.02).unwrap();
             check_deterministic(&v, &gyro, &sensor, mode, Method::SensorResonance);
         }
         // Gyro–sensor lock: sensor interval 2/3 of the gyro's, both incommensurate with the
         // vibration: three positions u.
         let hg = 0.3 * 2f64.sqrt();
         let gyro = Gyro::ideal(Schedule::new(0.0, hg).unwrap()).with_delay(0.08).unwrap();
-        let sensor = DisplacementSensor::exact(Schedule::new(0.05, hg * 2.0 / 3.0).unwrap()).with_delay(0.02).unwrap();
+        let sensor =
+            DisplacementSensor::exact(Schedule::new(0.05, hg * 2.0 / 3.0).unwrap()).with_delay(0.02).unwrap();
         check_deterministic(&v, &gyro, &sensor, mode, Method::GyroSensorLock { positions: 3 });
     }
 }
@@ -216,9 +226,13 @@ fn enumeration_includes_the_delays() {
         // 2·10⁵ measurements are 6 joint periods and a fraction: the averages agree to the
         // fraction's weight, below 1e-3.
         let (mean, std) = engine(&v, &gyro, &sensor, mode, 200_000);
-        assert!((p.mean - mean).abs() < 2e-3 && (p.std - std).abs() < 2e-3, "{mode:?}: {p:?} vs {mean} {std}");
+        assert!(
+            (p.mean - mean).abs() < 2e-3 && (p.std - std).abs() < 2e-3,
+            "{mode:?}: {p:?} vs {mean} {std}"
+        );
         // The delay matters: the ideal enumeration is far off.
-        let ideal = predict(&v, &Schedule::new(0.0, 0.3).unwrap(), Some(&sensor), mode, Window::Unbounded).unwrap();
+        let ideal =
+            predict(&v, &Schedule::new(0.0, 0.3).unwrap(), Some(&sensor), mode, Window::Unbounded).unwrap();
         assert!((ideal.std - std).abs() > 0.05, "{mode:?}");
     }
 }
@@ -239,20 +253,25 @@ fn gyro_noise_weight_follows_the_positions() {
         let (mean, std) = engine(&v, &noisy, &sensor, mode, n);
         let w: f64 = if mode == Propagation::Interpolate { 2.0 / 3.0 } else { 8.0 / 3.0 };
         let sd = incommensurate_std(hg, mode).unwrap();
-        let (tm, ts) = noise_tolerances(sg * w.sqrt(), sd, p.std, n as f64, 1.0 + 2.0 * hg / sensor.interval());
+        let (tm, ts) =
+            noise_tolerances(sg * w.sqrt(), sd, p.std, n as f64, 1.0 + 2.0 * hg / sensor.interval());
         assert!((p.mean - mean).abs() < tm && (p.std - std).abs() < ts, "{mode:?}: {p:?} vs {mean} {std}");
         // One measurement in the middle of every gyro interval: u = ½ (interpolation, weight ½)
         // or 3/2 (extrapolation, weight ¼ + 9/4 = 5/2) exactly, not the uniform averages.
         let mid = Schedule::new(hg / 2.0, hg).unwrap();
         let p = predict_sensors(&v, &noisy, &mid, mode, Window::Unbounded).unwrap();
         let fixed: f64 = if mode == Propagation::Interpolate { 0.5 } else { 2.5 };
-        let ideal = predict(&v, &Schedule::new(0.0, hg).unwrap(), Some(&mid), mode, Window::Unbounded).unwrap();
+        let ideal =
+            predict(&v, &Schedule::new(0.0, hg).unwrap(), Some(&mid), mode, Window::Unbounded).unwrap();
         let (_, std) = engine(&v, &noisy, &mid, mode, n);
         let (_, ts) = noise_tolerances(sg * fixed.sqrt(), ideal.std, p.std, n as f64, 1.0);
         assert!((p.std - std).abs() < ts, "{mode:?}: fixed position {} vs engine {std}", p.std);
         let uniform = (ideal.std.powi(2) + sg * sg * w).sqrt();
         // (Twice the tolerance: extrapolation's 5/2 and 8/3 are close, variances 1/6 apart.)
-        assert!((uniform - std).abs() > 2.0 * ts, "{mode:?}: the position matters ({uniform} vs {std}, tol {ts})");
+        assert!(
+            (uniform - std).abs() > 2.0 * ts,
+            "{mode:?}: the position matters ({uniform} vs {std}, tol {ts})"
+        );
     }
 }
 
@@ -269,8 +288,14 @@ fn a_drift_needs_a_finite_window() {
             predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded),
             Err(AnalyticError::UnboundedDrift { rate: -r })
         );
+        let err = predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded).unwrap_err().to_string();
+        assert_eq!(
+            err,
+            "a net rate bias of -0.001 rad/s makes the pseudonoise drift without bound: predict over a finite window"
+        );
         let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Span(2000.0)).unwrap();
-        let s = residuals(&v, &gyro, &sensor, mode, Span::Window { start: 0.0, end: 2000.0 }).unwrap().summary();
+        let s =
+            residuals(&v, &gyro, &sensor, mode, Span::Window { start: 0.0, end: 2000.0 }).unwrap().summary();
         // The oscillation–drift cross term over 2000 periods is O(1/2000) of the amplitude.
         assert!((p.mean - s.mean().unwrap()).abs() < 2e-3, "{mode:?}: {p:?} vs {:?}", s.mean());
         assert!((p.std - s.std().unwrap()).abs() < 2e-3, "{mode:?}: {p:?} vs {:?}", s.std());
@@ -284,7 +309,8 @@ fn quantization_is_simulated_with_the_real_sensor() {
     let mode = Propagation::Interpolate;
     let gyro = Schedule::new(0.0, 0.3 * 2f64.sqrt()).unwrap();
     let q = 0.05;
-    let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.1 * 3f64.sqrt()).unwrap()).with_quantum(q).unwrap();
+    let sensor =
+        DisplacementSensor::exact(Schedule::new(0.0, 0.1 * 3f64.sqrt()).unwrap()).with_quantum(q).unwrap();
     let refused = predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded);
     assert!(matches!(refused, Err(AnalyticError::NeedsSensorSimulation { .. })), "{refused:?}");
     let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Span(20_000.0)).unwrap();
@@ -418,7 +444,10 @@ fn predict_cli_matches_simulate_cli_with_sensor_errors() {
             let sd = (ps * ps - 0.01).max(0.0).sqrt();
             let (tm, ts) = noise_tolerances(0.1, sd, ps, n as f64, 1.0);
             assert!((pm - sm).abs() < tm, "{args:?}: mean {pm} vs simulate {sm} (tol {tm})");
-            assert!((ps - ss).abs() < ts, "{args:?}: std {ps} vs simulate {ss} (tol {ts}); c={rate} s={sensor}");
+            assert!(
+                (ps - ss).abs() < ts,
+                "{args:?}: std {ps} vs simulate {ss} (tol {ts}); c={rate} s={sensor}"
+            );
         }
     }
     // Without the flags nothing changes: the header-comment model (ideal sensors) and its keys.
@@ -426,7 +455,10 @@ fn predict_cli_matches_simulate_cli_with_sensor_errors() {
     assert_eq!(p.as_object().map(|o| o.len()), Some(5));
     assert!(p["mean"].as_f64() == Some(0.0) && p["method"] == "closed_form");
     // Without a sensor schedule the bias and noise still count (uniform measurement phases).
-    let p = json("predict", &["--rate-cadence", "0.57", "--mode", "extrapolate", "--sensor-bias", "0.5", "--sensor-noise", "2"]);
+    let p = json(
+        "predict",
+        &["--rate-cadence", "0.57", "--mode", "extrapolate", "--sensor-bias", "0.5", "--sensor-noise", "2"],
+    );
     assert_eq!(p["mean"].as_f64(), Some(0.5));
     let ideal = quadrature_std(0.57, 0.0, Propagation::Extrapolate);
     assert!((p["std"].as_f64().unwrap() - (ideal * ideal + 4.0).sqrt()).abs() < 1e-10, "{p}");
@@ -436,7 +468,16 @@ fn predict_cli_matches_simulate_cli_with_sensor_errors() {
 fn bad_sensor_error_flags_are_refused() {
     for (name, extra) in [("predict", &[][..]), ("simulate", &["--count", "10"][..])] {
         for (flag, value) in [("--gyro-delay", "-0.1"), ("--sensor-noise", "-1"), ("--sensor-bias", "nan")] {
-            let mut args = vec!["--rate-cadence", "0.3", "--sensor-cadence", "0.1", "--mode", "interpolate", flag, value];
+            let mut args = vec![
+                "--rate-cadence",
+                "0.3",
+                "--sensor-cadence",
+                "0.1",
+                "--mode",
+                "interpolate",
+                flag,
+                value,
+            ];
             args.extend_from_slice(extra);
             let out = Command::new(bin(name)).args(&args).output().expect("run the example");
             assert_eq!(out.status.code(), Some(2), "{name} {args:?}");

@@ -492,12 +492,15 @@ pub(crate) fn shifted_variance<T: Real>(c: T, mode: Propagation, alpha: T) -> T 
 /// assert!((s - 1.0).abs() < 1e-5);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn delayed_incommensurate_std<T: Real>(cadence: T, lag: T, mode: Propagation) -> Result<T, AnalyticError> {
+pub fn delayed_incommensurate_std<T: Real>(
+    cadence: T,
+    lag: T,
+    mode: Propagation,
+) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     let lag = error::finite("lag", lag)?;
     Ok(shifted_variance(c, mode, reduced_angle(lag).0).sqrt())
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -3,7 +3,6 @@
 use crate::error::Error;
 use crate::real::compact;
 
-
 /// What can go wrong in an analytic prediction or an evaluation helper.
 ///
 /// Model errors (a bad cadence, interval, phase or schedule) are wrapped unchanged in
@@ -65,7 +64,9 @@ pub enum AnalyticError {
     NeedsSimulation,
     /// The prediction has to simulate the sensors (`reason`: a quantum, a sensor declaring
     /// nothing), which needs a sensor with a schedule and a finite window.
-    #[error("{reason}: the prediction simulates the sensors, which needs a sensor schedule and a finite window")]
+    #[error(
+        "{reason}: the prediction simulates the sensors, which needs a sensor schedule and a finite window"
+    )]
     NeedsSensorSimulation {
         /// Why no closed form applies.
         reason: &'static str,

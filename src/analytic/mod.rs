@@ -45,8 +45,8 @@ mod resonance;
 mod spectrum;
 
 pub use closed_form::{
-    SERIES_SWITCH, delayed_incommensurate_std, high_cadence_asymptote, incommensurate_std, incommensurate_variance, interpolated_rms,
-    low_cadence_limit, pseudonoise,
+    SERIES_SWITCH, delayed_incommensurate_std, high_cadence_asymptote, incommensurate_std,
+    incommensurate_variance, interpolated_rms, low_cadence_limit, pseudonoise,
 };
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};

@@ -4,7 +4,9 @@
 use super::closed_form::{h_full, reduced_angle, shifted_variance, trig};
 use super::error::AnalyticError;
 use super::law::{Moments, PhaseLaw};
-use super::resonance::{Resonance, Verdict, Window, classify_unchecked, joint_measurements, rational, worst_tone};
+use super::resonance::{
+    Resonance, Verdict, Window, classify_unchecked, joint_measurements, rational, worst_tone,
+};
 use crate::error;
 use crate::propagation::Propagation;
 use crate::real::Real;
@@ -195,7 +197,9 @@ where
     let range = window_range(window, start)?;
     match sensor {
         Some(s) => predict_range(vibration, gyro, Side::Sensor(s), mode, range),
-        None => predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range),
+        None => {
+            predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range)
+        }
     }
 }
 
@@ -389,7 +393,9 @@ where
     let range = Some((start, end));
     match sensor {
         Some(s) => predict_range(vibration, gyro, Side::Sensor(s), mode, range),
-        None => predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range),
+        None => {
+            predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range)
+        }
     }
 }
 
@@ -567,7 +573,8 @@ fn noise_weight<T: Real>(
     });
     let Some(ss) = sensor else { return uniform };
     if let Some((start, end)) = range {
-        let (j0, j1) = (first_tag_at_or_after(ss, Time::new(start)), first_tag_at_or_after(ss, Time::new(end)));
+        let (j0, j1) =
+            (first_tag_at_or_after(ss, Time::new(start)), first_tag_at_or_after(ss, Time::new(end)));
         let n = j1.saturating_sub(j0);
         if n > 0 && (n as u64) <= ENUMERATION_MAX {
             let mut sum = T::zero();
@@ -815,7 +822,8 @@ where
     if summary.non_finite() > 0 {
         // Name the first culprit (a second pass, only on this error path).
         let bad = residuals(vibration, gyro, *sensor, mode, span)?.find(|r| !r.pseudonoise.finite());
-        let (time, value) = bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
+        let (time, value) =
+            bad.map_or((f64::NAN, f64::NAN), |r| (r.time.value().as_f64(), r.pseudonoise.as_f64()));
         return Err(AnalyticError::NonFiniteVibration { time, value });
     }
     // The classification still describes the cadences (the tone most affected).

@@ -272,7 +272,11 @@ impl<T: Real> Resonance<T> {
 /// assert_eq!(classify_schedule(&two, &exact, Window::Unbounded)?.verdict(), Verdict::Exact);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn classify_schedule<T, V, S>(vibration: &V, sensor: &S, window: Window<T>) -> Result<Resonance<T>, AnalyticError>
+pub fn classify_schedule<T, V, S>(
+    vibration: &V,
+    sensor: &S,
+    window: Window<T>,
+) -> Result<Resonance<T>, AnalyticError>
 where
     T: Real,
     V: Vibration<T> + ?Sized,
@@ -285,7 +289,9 @@ where
         let r = classify(tone.cadence_unchecked(interval), interval, window)?;
         let better = match &worst {
             None => true,
-            Some((w, a)) => r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a),
+            Some((w, a)) => {
+                r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a)
+            }
         };
         if better {
             worst = Some((r, tone.amplitude()));
@@ -296,13 +302,19 @@ where
 
 /// The classification of the tone most affected (strongest verdict, then largest amplitude) for
 /// a sampler of interval `interval` over a span (`None`: unbounded); `None` for no tones.
-pub(crate) fn worst_tone<T: Real>(tones: &[Sinusoid<T>], interval: T, span: Option<T>) -> Option<Resonance<T>> {
+pub(crate) fn worst_tone<T: Real>(
+    tones: &[Sinusoid<T>],
+    interval: T,
+    span: Option<T>,
+) -> Option<Resonance<T>> {
     let mut worst: Option<(Resonance<T>, T)> = None;
     for tone in tones {
         let r = classify_unchecked(tone.cadence_unchecked(interval), interval, span);
         let better = match &worst {
             None => true,
-            Some((w, a)) => r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a),
+            Some((w, a)) => {
+                r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a)
+            }
         };
         if better {
             worst = Some((r, tone.amplitude()));
