@@ -38,7 +38,7 @@ use crate::real::Real;
 /// assert!(Time::new(f64::NEG_INFINITY) < a && a < Time::new(f64::INFINITY));
 /// let nan = Time::new(f64::NAN);
 /// assert_eq!(nan.partial_cmp(&a), None);
-/// assert!(!(nan < a) && !(nan >= a));
+/// assert_eq!([nan < a, nan > a, nan <= a, nan >= a], [false; 4]);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -302,7 +302,9 @@ impl<T: Real> Time<T> {
         q
     }
 
-    /// `true` when `self ≤ other`.
+    /// `true` when `self ≤ other`, from the compensated difference: the same as `<=` (the
+    /// `PartialOrd` order) for finite times; `false` when either is NaN, or both are the same
+    /// infinity (whose difference is NaN).
     ///
     /// # Example
     /// ```

@@ -1,15 +1,19 @@
 //! Bad input at every public entry point of the 1-D core (issue 7, "Bad input"), `f64` and
 //! `f32` where the API is generic.
 //!
-//! Covered (34 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
+//! Covered (36 entry points): `vibration` — `Sinusoid::{new, with_angular_frequency, unit,
 //! with_amplitude, period, angular_frequency, phase_at, phase_cycles_at, cadence}`,
 //! `Vibration::displacement{,_at}`, `MultiTone::new`, `cadence`; `sensor` — `Schedule::{new,
 //! on_clock, with_count, with_tag_resolution, time, tag, last_tag_at_or_before, contains}`,
 //! `Gyro::{ideal, with_bias, with_angle_noise, with_angle_quantum, sample}`,
 //! `DisplacementSensor::{exact, with_noise, measure}`; `time` — `Time::{on_grid, since, offset,
-//! cycles_fraction, quantized}`; `propagation` — `Propagation::sample_indices`, `propagate`;
-//! `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
-//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`, `summary_by_chunks`.
+//! cycles_fraction, quantized, partial_cmp}`; `propagation` — `Propagation::sample_indices`,
+//! `propagate`; `residual` — `residuals` (all `Span` kinds), `Residuals::summary`; `stats` —
+//! `Summary::{push, merge, statistics, non_finite}`; `sweep` — `map`, `map_indexed`,
+//! `summary_by_chunks`.
+//!
+//! Issue 13 adds user vibrations that return NaN or ±∞ (`residuals` → `Summary::non_finite`)
+//! and checks `Sinusoid::cadence` against the free `cadence`.
 //!
 //! The property of every entry point: either `Ok` with finite output satisfying the invariant
 //! stated at the property, or the typed error naming the offending parameter; never a panic.
@@ -64,7 +68,8 @@ fn check_tone<T: Real>(v: &Sinusoid<T>, t: T) -> Result<(), TestCaseError> {
 
 fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseError> {
     // The smallest frequency with a finite period and the largest with a finite 2πf.
-    let (tiny, huge) = (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
+    let (tiny, huge) =
+        (1.0 / T::max_finite().as_f64(), T::max_finite().as_f64() / (2.0 * std::f64::consts::PI));
     let expected = sinusoid_expected(a.as_f64(), f.as_f64(), phase.as_f64(), tiny, huge);
     match (Sinusoid::new(a, f, phase), expected) {
         (Ok(v), None) => {
@@ -78,7 +83,10 @@ fn sinusoid_case<T: Real>(a: T, f: T, phase: T, t: T) -> Result<(), TestCaseErro
                 }
                 Err(e) => {
                     // NaN ≠ NaN: compare the variants and the values' bits through Debug.
-                    prop_assert_eq!(format!("{:?}", Err::<T, _>(e.clone())), format!("{:?}", cadence(t, v.period())));
+                    prop_assert_eq!(
+                        format!("{:?}", Err::<T, _>(e.clone())),
+                        format!("{:?}", cadence(t, v.period()))
+                    );
                     let expected = if t.finite() {
                         Error::NonPositive { parameter: "interval", value: t.as_f64() }
                     } else {
@@ -437,7 +445,7 @@ proptest! {
             let nan = a.value().is_nan() || b.value().is_nan() || a.hi().is_nan() || b.hi().is_nan();
             if nan {
                 prop_assert_eq!(a.partial_cmp(&b), None);
-                prop_assert!(!(a < b) && !(a > b) && !(a <= b) && !(a >= b));
+                prop_assert_eq!([a < b, a > b, a <= b, a >= b], [false; 4]);
                 continue;
             }
             let relations = [a < b, a == b, a > b];
@@ -568,9 +576,10 @@ proptest! {
                 // An index span whose last index is beyond i64.
                 Err(Error::OutOfRange { parameter: "count", value, min, max }) => {
                     let Span::Indices { first, count } = span else { return Err(TestCaseError::fail("window")) };
-                    prop_assert!(i128::from(first) + i128::from(count) - 1 > i128::from(i64::MAX));
-                    prop_assert_eq!((value, min), (count as f64, 1.0));
-                    prop_assert_eq!(max, (i128::from(i64::MAX) - i128::from(first) + 1) as f64);
+                    // Accepted counts: 1 ..= min(2⁶³, i64::MAX − first + 1).
+                    let limit = (i128::from(i64::MAX) - i128::from(first) + 1).min(1 << 63);
+                    prop_assert!(i128::from(count) > limit);
+                    prop_assert_eq!((value, min, max), (count as f64, 1.0, limit as f64));
                 }
                 Err(Error::Unresolvable { time, interval, .. }) => prop_assert!(unresolvable(time, interval)),
                 Err(e) => prop_assert!(false, "unexpected {e:?}"),
