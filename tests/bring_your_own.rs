@@ -11,7 +11,8 @@ use pseudonoise::three_axis::{
     star_residuals,
 };
 use pseudonoise::{
-    AttitudeSensor, GyroSample, Measurement, Propagation, RateSensor, Sampled, Schedule, Sinusoid, Span, residuals,
+    AttitudeSensor, GyroSample, Measurement, Propagation, RateSensor, Sampled, Schedule, Sinusoid, Span,
+    residuals,
 };
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -106,7 +107,11 @@ fn three_axis_residuals_from_the_same_types() {
         let t = r.observation.time.value();
         let expected = (theta(t) - theta(t - 0.05) + bias) / ARCSEC;
         // Second order: |θ|·|e| ≈ 1e-4 rad · 20″ ≈ 2e-3″ at worst.
-        assert!((r.residual_arcsec.y - expected).abs() < 3e-3, "t = {t}: {} vs {expected}", r.residual_arcsec.y);
+        assert!(
+            (r.residual_arcsec.y - expected).abs() < 3e-3,
+            "t = {t}: {} vs {expected}",
+            r.residual_arcsec.y
+        );
         // The attitude error is the truth's, not the biased measurement's: no bias in it.
         let e_x = (theta(t) - theta(t - 0.05)) / ARCSEC;
         assert!((r.attitude_error_arcsec.x - e_x).abs() < 3e-3);

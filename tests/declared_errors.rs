@@ -25,8 +25,8 @@ use pseudonoise::analytic::{
 };
 use pseudonoise::attitude::{Attitude, Motion};
 use pseudonoise::{
-    AttitudeSensor, Declared, DisplacementSensor, Gyro, GyroSample, Measurement, Propagation, RateSensor,
-    Sampled, Schedule, Sinusoid, Span, residuals,
+    AttitudeSensor, Declared, DisplacementSensor, Gyro, GyroSample, Measurement, MultiTone, Propagation,
+    RateSensor, Sampled, Schedule, Sinusoid, Span, Vibration, residuals,
 };
 use serde_json::Value;
 use std::f64::consts::TAU;
@@ -484,4 +484,84 @@ fn bad_sensor_error_flags_are_refused() {
             example_bin::assert_refused(&out, &args, flag);
         }
     }
+}
+
+#[test]
+fn several_tones_with_delays_and_noise_match_the_engine() {
+    // Two incommensurate tones; each gets its own phase lag ω_i·(D_g − D_s), the noise is added
+    // once (not per tone).
+    let v = MultiTone::new(vec![
+        Sinusoid::new(1.0, 1.0, 0.2).unwrap(),
+        Sinusoid::new(0.4, 2f64.sqrt(), 1.1).unwrap(),
+    ])
+    .unwrap();
+    let (hg, hs) = (0.3 * 3f64.sqrt() / 2.0, 0.0731 * 5f64.sqrt());
+    let (dg, ds, ss) = (0.06, 0.01, 0.1);
+    let n = 300_000;
+    for mode in MODES {
+        let gyro = Gyro::ideal(Schedule::new(0.0, hg).unwrap()).with_delay(dg).unwrap();
+        let sensor = DisplacementSensor::exact(Schedule::new(0.02, hs).unwrap())
+            .with_delay(ds)
+            .unwrap()
+            .with_noise(ss, 4)
+            .unwrap();
+        let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Unbounded).unwrap();
+        assert_eq!(p.method, Method::MultiTone { tones: 2 });
+        let s = residuals(&v, &gyro, &sensor, mode, Span::first(n)).unwrap().summary();
+        let (mean, std) = (s.mean().unwrap(), s.std().unwrap());
+        // Reference std from the quadrature, tone by tone (variances add).
+        let lag = dg - ds;
+        let var: f64 = [(1.0, 1.0), (0.4, 2f64.sqrt())]
+            .iter()
+            .map(|&(a, f)| (a * quadrature_std(f * hg, f * lag, mode)).powi(2))
+            .sum();
+        assert!((p.std - (var + ss * ss).sqrt()).abs() < 1e-9, "{mode:?}: {} vs quadrature", p.std);
+        let (tm, ts) = noise_tolerances(ss, var.sqrt(), p.std, n as f64, 1.0);
+        assert!((p.mean - mean).abs() < tm && (p.std - std).abs() < ts, "{mode:?}: {p:?} vs {mean} {std}");
+    }
+}
+
+#[test]
+fn a_near_resonance_over_a_window_includes_the_delay() {
+    // Gyro at c = 0.50001 (near 1/2: the phase of the samples drifts by 2π·10⁻⁵ per sample), a
+    // fast incommensurate sensor, a window of 400 periods (drift 0.05 rad, averaged): the window
+    // sees the resonant law at the delayed phase, not the long-run incommensurate value.
+    let v = Sinusoid::unit(0.0_f64).unwrap();
+    for mode in MODES {
+        for start in [0.0, 0.1, 0.2] {
+            let gyro = Gyro::ideal(Schedule::new(start, 0.50001).unwrap()).with_delay(0.07).unwrap();
+            let sensor = Schedule::new(0.0, 0.01 * 3f64.sqrt()).unwrap();
+            let p = predict_sensors(&v, &gyro, &sensor, mode, Window::Span(400.0)).unwrap();
+            assert_eq!(p.method, Method::RateResonance);
+            let s = residuals(&v, &gyro, &sensor, mode, Span::Window { start: 0.0, end: 400.0 })
+                .unwrap()
+                .summary();
+            // 23000 measurements at equidistributed positions: deterministic convergence, and the
+            // law's n − 1-free form differs from the sample std by ~1/n.
+            assert!((p.mean - s.mean().unwrap()).abs() < 2e-3, "{mode:?} {start}: {p:?} vs {:?}", s.mean());
+            assert!((p.std - s.std().unwrap()).abs() < 2e-3, "{mode:?} {start}: {p:?} vs {:?}", s.std());
+        }
+    }
+}
+
+#[test]
+fn classification_takes_any_vibration_and_sensor() {
+    use pseudonoise::analytic::{Verdict, classify_schedule};
+    // A weak tone at an exact half-integer cadence outranks a strong incommensurate one.
+    let v =
+        MultiTone::new(vec![Sinusoid::new(1.0, 0.37, 0.0).unwrap(), Sinusoid::new(0.01, 1.0, 0.0).unwrap()])
+            .unwrap();
+    let gyro = Gyro::ideal(Schedule::new(0.0, 0.5).unwrap()).with_delay(0.01).unwrap();
+    let r = classify_schedule(&v, &gyro, Window::Unbounded).unwrap();
+    assert_eq!((r.verdict(), r.nearest().p, r.nearest().q), (Verdict::Exact, 1, 2));
+    let sensor = DisplacementSensor::exact(Schedule::new(0.0, 1.0).unwrap());
+    assert_eq!(classify_schedule(&v, &sensor, Window::Unbounded).unwrap().verdict(), Verdict::Exact);
+    // No tones: nothing to classify.
+    struct Chirp;
+    impl Vibration<f64> for Chirp {
+        fn displacement(&self, t: f64) -> f64 {
+            (t * t).sin()
+        }
+    }
+    assert_eq!(classify_schedule(&Chirp, &gyro, Window::Unbounded), Err(AnalyticError::NeedsSimulation));
 }

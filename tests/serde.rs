@@ -483,7 +483,8 @@ fn io_summaries_round_trip() {
         let estimate = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
         let realised = star_residuals(&motion, t, estimate, Span::first(50)).unwrap().summary().focal_plane;
         let summary =
-            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised).unwrap();
+            tracker_summary(&motion, gyro.schedule(), Propagation::Interpolate, t, 10_800.0, realised)
+                .unwrap();
         // 50 exposures of the five stars of a paper tracker.
         assert_eq!(summary.realised[summary.perturbed_axis].count, 250);
         let json = round_trip(&summary);
