@@ -42,6 +42,11 @@ const MAX_DENOMINATOR: u64 = 1 << 20;
 
 /// How a [`Prediction`] was obtained.
 ///
+/// Every variant but [`Method::Simulation`] is the ideal-sensor computation it names with the
+/// declared sensor errors added in closed form: delays inside it (a phase shift), biases, drifts
+/// and white noise on top ([`predict_sensors`]). `Simulation` is the time-domain engine run with
+/// the sensors themselves, used where no closed form covers what they declare.
+///
 /// # Example
 /// ```
 /// use pseudonoise::analytic::{Method, Window, predict};
@@ -59,7 +64,8 @@ const MAX_DENOMINATOR: u64 = 1 << 20;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Method {
-    /// The incommensurate closed form ([`super::incommensurate_std`]).
+    /// The incommensurate closed form ([`super::incommensurate_std`];
+    /// [`super::delayed_incommensurate_std`] with time-tag delays).
     Incommensurate,
     /// The rate resonance's phase law ([`PhaseLaw::rate`]), at the phase of the gyro samples or
     /// averaged over its drift across a finite span.
