@@ -565,3 +565,36 @@ fn classification_takes_any_vibration_and_sensor() {
     }
     assert_eq!(classify_schedule(&Chirp, &gyro, Window::Unbounded), Err(AnalyticError::NeedsSimulation));
 }
+
+/// A gyro declaring an invalid (negative) noise through the public fields of `Declared`.
+struct BadDeclaration {
+    schedule: Schedule<f64>,
+}
+
+impl Sampled<f64> for BadDeclaration {
+    fn schedule(&self) -> &Schedule<f64> {
+        &self.schedule
+    }
+    fn declared(&self) -> Option<Declared<f64>> {
+        let mut d = Declared::exact();
+        d.noise = -1.0;
+        Some(d)
+    }
+}
+
+impl<A: Attitude<f64>> RateSensor<f64, A> for BadDeclaration {
+    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
+        GyroSample { index: k, time: self.schedule.tag(k), angle: truth.attitude_at(self.schedule.time(k)) }
+    }
+}
+
+#[test]
+fn an_invalid_declaration_is_a_typed_error() {
+    let v = Sinusoid::unit(0.0_f64).unwrap();
+    let gyro = BadDeclaration { schedule: Schedule::new(0.0, 0.3).unwrap() };
+    let r = predict(&v, &gyro, None, Propagation::Interpolate, Window::Unbounded);
+    assert_eq!(
+        r,
+        Err(AnalyticError::Model(pseudonoise::Error::Negative { parameter: "noise", value: -1.0 }))
+    );
+}

@@ -418,7 +418,15 @@ where
     G: RateSensor<T> + ?Sized,
     S: AttitudeSensor<T> + ?Sized,
 {
-    let (gd, sd) = (gyro.declared(), side.declared());
+    // The fields of a `Declared` are public: check what a sensor declares as `Declared::new`
+    // does (finite, delay and noise non-negative, quantum positive).
+    let valid = |d: Option<Declared<T>>| -> Result<Option<Declared<T>>, AnalyticError> {
+        Ok(match d {
+            Some(d) => Some(Declared::new(d.delay, d.bias, d.rate_bias, d.noise, d.quantum)?),
+            None => None,
+        })
+    };
+    let (gd, sd) = (valid(gyro.declared())?, valid(side.declared())?);
     let reason = match (vibration.tones(), gd, sd) {
         (None, _, _) => Some("the vibration has no tones"),
         (_, None, _) => Some("the gyro declares nothing about its errors"),
