@@ -166,19 +166,22 @@ fn resonances_and_locks_include_the_delays() {
     let v = Sinusoid::unit(0.0_f64).unwrap();
     let irrational = 0.1 * 3f64.sqrt(); // a sensor cadence incommensurate with everything
     for mode in MODES {
-        // Rate resonance c = 1/2 (gyro phase 40°) and c = 1 (phase 30°).
-        for (c, start) in [(0.5, 40.0 / 360.0), (1.0, 30.0 / 360.0)] {
+        // Rate resonances c = 1/2 (gyro phase 40°), c = 1 (phase 30°), c = 7/2 (phase 10°).
+        for (c, start) in [(0.5, 40.0 / 360.0), (1.0, 30.0 / 360.0), (3.5, 10.0 / 360.0)] {
             let gyro = Gyro::ideal(Schedule::new(start, c).unwrap()).with_delay(0.08).unwrap();
             let sensor =
                 DisplacementSensor::exact(Schedule::new(0.01, irrational).unwrap()).with_delay(0.02).unwrap();
             check_deterministic(&v, &gyro, &sensor, mode, Method::RateResonance);
         }
         // Sensor resonances (integer and half-integer) with an incommensurate gyro.
-        for sc in [1.0, 0.5, 2.0] {
-            let gyro = Gyro::ideal(Schedule::new(0.0, 0.3 * 2f64.sqrt()).unwrap()).with_delay(0.08).unwrap();
-            let sensor =
-                DisplacementSensor::exact(Schedule::new(0.11, sc).unwrap()).with_delay(0.02).unwrap();
-            check_deterministic(&v, &gyro, &sensor, mode, Method::SensorResonance);
+        // Rate cadences below and above 2 (the law's quadrature and closed-form branches).
+        for rc in [0.3 * 2f64.sqrt(), 2.3 * 2f64.sqrt()] {
+            for sc in [1.0, 0.5, 2.0] {
+                let gyro = Gyro::ideal(Schedule::new(0.0, rc).unwrap()).with_delay(0.08).unwrap();
+                let sensor =
+                    DisplacementSensor::exact(Schedule::new(0.11, sc).unwrap()).with_delay(0.02).unwrap();
+                check_deterministic(&v, &gyro, &sensor, mode, Method::SensorResonance);
+            }
         }
         // Gyro–sensor lock: sensor interval 2/3 of the gyro's, both incommensurate with the
         // vibration: three positions u.
