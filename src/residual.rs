@@ -159,7 +159,7 @@ pub struct Residual<T> {
 ///
 /// **Incremental path.** When the vibration is a single tone ([`Vibration::tones`] returns one
 /// [`Sinusoid`]), the gyro and the sensor promise exact samples
-/// ([`RateSensor::samples_truth_exactly`], [`AttitudeSensor::measures_truth_exactly`]: an ideal
+/// (the crate-private switch `Sampled::samples_truth_exactly` of both: an ideal
 /// [`Gyro`](crate::Gyro), a noise-free [`DisplacementSensor`](crate::DisplacementSensor)), both
 /// schedules have exact tags and `T` has at least `f64` precision, the sinusoid is evaluated by
 /// rotation recurrences re-anchored to the exact phase every 512 measurements and next to every

@@ -1,7 +1,7 @@
 //! Sampling schedules and the sensor traits, with the 1-D gyro and displacement sensor.
 //!
 //! The traits are generic over the *truth* they observe, so the same abstractions serve the 1-D
-//! model (truth: a [`Vibration`]) and the 3-axis model (truth: an attitude motion, in
+//! model (truth: a [`Vibration`](crate::Vibration)) and the 3-axis model (truth: an attitude motion, in
 //! `three_axis`). A sensor is immutable and its `k`-th output is a pure function of `k`
 //! (noise included, see the crate docs on reproducibility), so samples can be drawn in any order
 //! and from any thread.
@@ -835,7 +835,7 @@ impl<T: Real> Gyro<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`RateSensor::schedule`], which needs the
+    /// The sampling schedule (also available through [`Sampled::schedule`], which needs the
     /// truth type spelled out).
     ///
     /// # Example
@@ -1058,7 +1058,7 @@ impl<T: Real> DisplacementSensor<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`AttitudeSensor::schedule`]).
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     ///
     /// # Example
     /// ```

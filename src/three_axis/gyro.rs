@@ -168,7 +168,7 @@ impl<T: Real> Gyro3<T> {
         Ok(self)
     }
 
-    /// The sampling schedule (also available through [`RateSensor::schedule`]).
+    /// The sampling schedule (also available through [`Sampled::schedule`]).
     ///
     /// # Example
     /// ```

@@ -129,7 +129,7 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 /// or extrapolation from the last two) and `M(t_ref)` is the initial attitude. The two samples in
 /// use are cached, so each gyro sample is evaluated once while the times advance; built by
 /// [`exact`](GyroPropagated::exact), the estimate also evaluates the truth at the gyro's
-/// reference epoch only once (not once per gyro sample, see [`Gyro3::sample_with_reference`]).
+/// reference epoch only once (not once per gyro sample, see `Gyro3::sample_with_reference`).
 ///
 /// # Example
 /// ```

@@ -237,7 +237,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         self
     }
 
-    /// The exposure schedule (also available through [`AttitudeSensor::schedule`]).
+    /// The exposure schedule (also available through [`Sampled::schedule`]).
     ///
     /// # Example
     /// ```
