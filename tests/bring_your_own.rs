@@ -15,6 +15,9 @@ use pseudonoise::{
     residuals,
 };
 
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
 
 /// A gyro with a time-tag latency: the sample tagged `t_k` carries the truth at `t_k − delay`.
@@ -122,4 +125,51 @@ fn three_axis_residuals_from_the_same_types() {
     let e = tracker.expose(&m, 3);
     let truth = m.attitude(t0.schedule().time(3));
     assert!((e.attitude.angle_to(&truth) - bias).abs() < 1e-15);
+}
+
+/// The `bring_your_own` example (a user vibration with three tones, the late gyro, the biased
+/// tracker, a user estimator): its 1-D simulation agrees with the analytic prediction, which
+/// accounts for the declared delay and bias, and the 3-axis gyro-propagation residuals of the
+/// perturbed axis agree with the 3-axis prediction. The run is deterministic (no noise); what
+/// separates simulation from prediction is the finite window (1000 vibration periods, 60
+/// modulation periods), measured at 1.6e-4 relative on the std and 0.006″ on the mean
+/// (interpolation, the default). The bounds (0.3% and 0.05″) leave room for that and fail for a
+/// prediction that ignores the 0.1 s delay (the ideal-sensor std printed beside it is 0.9% lower)
+/// or the 1.5″ bias.
+#[test]
+fn the_example_compares_prediction_and_simulation() {
+    let out = std::process::Command::new(example_bin::locate("bring_your_own")).output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).expect("UTF-8");
+    let numbers = |prefix: &str| -> Vec<[f64; 2]> {
+        text.lines()
+            .filter(|l| l.trim_start().starts_with(prefix))
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+                // The last two numbers of a row are its mean and std.
+                [v[v.len() - 2], v[v.len() - 1]]
+            })
+            .collect()
+    };
+    let sim = numbers("simulated");
+    let pred = numbers("predicted");
+    assert_eq!((sim.len(), pred.len()), (1, 1), "{text}");
+    let ([sm, ss], [pm, ps]) = (sim[0], pred[0]);
+    assert!((ss / ps - 1.0).abs() < 3e-3 && (sm - pm).abs() < 0.05, "{text}");
+    let ideal = numbers("ideal sensors");
+    assert!((ideal[0][1] / ps - 1.0).abs() > 3e-3, "the delay must matter at this tolerance: {text}");
+    assert!((pm - 1.5).abs() < 1e-9, "the declared 1.5″ bias is the predicted mean: {text}");
+    for id in 0..2 {
+        let row = |what: &str| {
+            let line = text
+                .lines()
+                .find(|l| l.contains(&format!("tracker {id} {what}")))
+                .unwrap_or_else(|| panic!("no {what} row: {text}"));
+            let v: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+            [v[v.len() - 2], v[v.len() - 1]]
+        };
+        let ([gm, gs], [qm, qs]) = (row("gyro propagation"), row("predicted"));
+        assert!((gs / qs - 1.0).abs() < 3e-3 && (gm.abs() - qm.abs()).abs() < 0.05, "tracker {id}: {text}");
+        assert!((qm.abs() - 1.5).abs() < 1e-3, "the bias projects with a gain of ±1 (ρ²/2 ≲ 1e-3): {text}");
+    }
 }

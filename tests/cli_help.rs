@@ -69,6 +69,7 @@ const EXAMPLES: &[(&str, &[&str])] = &[
         ],
     ),
     ("reproduce", &["out", "cycles", "points"]),
+    ("bring_your_own", &["mode", "exposures"]),
 ];
 
 /// The example binaries, each built (up to date) once per test binary.
@@ -187,6 +188,7 @@ fn every_flag_read_is_listed() {
     );
     ok("predict", &["--rate-cadence", "0.37", "--mode", "extrapolate"]);
     ok("three_axis", &["--rate-cadence", "0.37", "--mode", "interpolate", "--hours", "0.01"]);
+    ok("bring_your_own", &["--mode", "extrapolate", "--exposures", "20"]);
     // `reproduce` reads its three flags before checking them: a refused `--points` has read all.
     let args = ["--points", "3"];
     example_bin::assert_refused(&run("reproduce", &args), &args, "--points");
