@@ -2,9 +2,8 @@
 //! here from the data types (constant-rate truth, known stars, seeded white noise).
 
 use nalgebra::{Matrix6, SymmetricEigen, Unit, UnitQuaternion, Vector3, Vector6};
-use pseudonoise::estimation::{
-    ARCSEC_PER_RAD, Bls, EstimationError, MeasurementNoise, Mekf, Problem, ProcessNoise,
-};
+use pseudonoise::estimation::{Bls, EstimationError, MeasurementNoise, Mekf, Problem, ProcessNoise};
+use pseudonoise::three_axis::ARCSEC_PER_RAD;
 use pseudonoise::three_axis::{GyroSample3, StarObservation};
 use pseudonoise::{Error, Propagation, Time};
 use std::f64::consts::FRAC_PI_2;

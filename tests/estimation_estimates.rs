@@ -11,8 +11,9 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{
-    ARCSEC_PER_RAD, Bls, EstimationError, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, Update,
+    Bls, EstimationError, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, Update,
 };
+use pseudonoise::three_axis::ARCSEC_PER_RAD;
 use pseudonoise::three_axis::{
     AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, GyroSample3, SingleAxisOscillation,
     StarObservation, StarResidual, StarSensor, StarTracker, paper_trackers, star_residuals,

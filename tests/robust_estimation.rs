@@ -153,7 +153,7 @@ proptest! {
         let bias = Vector3::new(b, 0.0, 0.0);
         let Ok(noise) = MeasurementNoise::new(sigma) else {
             // Only σ whose value in radians underflows is refused.
-            prop_assert!(sigma / pseudonoise::estimation::ARCSEC_PER_RAD < 1e-300);
+            prop_assert!(sigma / pseudonoise::three_axis::ARCSEC_PER_RAD < 1e-300);
             return Ok(());
         };
         let bls = Bls::new(noise).with_bias(estimate_bias).with_max_iterations(10);
@@ -237,7 +237,7 @@ fn absurd_initial_bias_is_refused() {
 #[test]
 fn tiny_measurement_noise() {
     let n = MeasurementNoise::new(5.0568414481998166e-291_f64).expect("representable in rad");
-    let expected = 5.0568414481998166e-291 / pseudonoise::estimation::ARCSEC_PER_RAD;
+    let expected = 5.0568414481998166e-291 / pseudonoise::three_axis::ARCSEC_PER_RAD;
     assert!((n.sigma_rad() / expected - 1.0).abs() < 1e-15);
     assert!(matches!(
         MeasurementNoise::new(5e-324_f64),

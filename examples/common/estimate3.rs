@@ -11,14 +11,13 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData};
-use pseudonoise::three_axis::{AttitudeMotion, Gyro3, StarResidual, StarSensor, StarTracker};
+use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion, Gyro3, StarResidual, StarSensor, StarTracker};
 use pseudonoise::{Propagation, Span, Time};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
 
 /// Arcseconds per radian.
-const ARCSEC_PER_RAD: f64 = 648_000.0 / std::f64::consts::PI;
 
 /// Which estimator forms the attitude the residuals are taken against.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

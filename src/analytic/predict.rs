@@ -462,7 +462,7 @@ where
         extra += drift * drift * var_t;
     }
     if extra > T::zero() {
-        p.std = hypot(p.std, extra.sqrt());
+        p.std = p.std.hypot(extra.sqrt());
     }
     Ok(p)
 }
@@ -501,7 +501,7 @@ fn predict_tones<T: Real>(
         mean += p.mean;
         // √(Σ stdᵢ²) accumulated as a scaled hypotenuse, so that it overflows only when the
         // result does.
-        std = hypot(std, p.std);
+        std = std.hypot(p.std);
         let rank = core::cmp::max(
             p.rate_resonance.map_or(Verdict::None, |r| r.verdict()),
             p.sensor_resonance.map_or(Verdict::None, |r| r.verdict()),
@@ -525,16 +525,6 @@ fn predict_tones<T: Real>(
         sensor_resonance: w.sensor_resonance,
         method: Method::MultiTone { tones: tones.len() },
     })
-}
-
-/// `√(a² + b²)` for `a, b ≥ 0` without overflowing the squares.
-fn hypot<T: Real>(a: T, b: T) -> T {
-    let (big, small) = if a >= b { (a, b) } else { (b, a) };
-    if big == T::zero() {
-        return T::zero();
-    }
-    let r = small / big;
-    big * (T::one() + r * r).sqrt()
 }
 
 /// An unbounded copy of `s` (same start, interval and tag resolution).

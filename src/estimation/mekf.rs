@@ -182,6 +182,7 @@ pub struct MekfState<T: Real> {
 /// ```
 /// use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::ARCSEC_PER_RAD;
 /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
 /// use pseudonoise::{Propagation, Time};
 /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker

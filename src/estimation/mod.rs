@@ -28,6 +28,6 @@ pub use bls::{Bls, BlsSolution};
 pub use error::EstimationError;
 pub use estimate::{BlsEstimate, MekfEstimate, Update};
 pub use mekf::{Mekf, MekfOutput, MekfState, ProcessNoise};
-pub use problem::{ARCSEC_PER_RAD, MeasurementNoise, Problem, summarize};
+pub use problem::{MeasurementNoise, Problem, summarize};
 pub use run::{Estimator, residual_statistics};
 pub use simulated::SimulatedData;

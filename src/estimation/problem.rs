@@ -11,15 +11,7 @@ use alloc::vec::Vec;
 use core::cmp::Ordering;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 
-/// Arcseconds per radian, `648000/π`.
-///
-/// # Example
-/// ```
-/// use pseudonoise::estimation::ARCSEC_PER_RAD;
-/// // 180 · 3600 / π arcseconds in one radian.
-/// assert!((ARCSEC_PER_RAD - 648_000.0 / core::f64::consts::PI).abs() < 1e-9);
-/// ```
-pub const ARCSEC_PER_RAD: f64 = 206_264.806_247_096_36;
+use crate::three_axis::ARCSEC_PER_RAD;
 
 /// The star-tracker measurement noise an estimator assumes: a sensor part and, optionally, a
 /// pseudonoise part, added in quadrature: `σ_total² = σ_sensor² + σ_pseudonoise²`.
@@ -84,7 +76,8 @@ impl<T: Real> MeasurementNoise<T> {
     ///
     /// # Example
     /// ```
-    /// use pseudonoise::estimation::{ARCSEC_PER_RAD, MeasurementNoise};
+    /// use pseudonoise::estimation::MeasurementNoise;
+    /// use pseudonoise::three_axis::ARCSEC_PER_RAD;
     /// // A 15″ vibration at a gyro cadence where the pseudonoise std is 0.2 A: 3″ of pseudonoise.
     /// let amplitude = 15.0 / ARCSEC_PER_RAD;
     /// let noise = MeasurementNoise::new(4.0_f64)?.with_pseudonoise(0.2 * amplitude)?;
@@ -110,7 +103,8 @@ impl<T: Real> MeasurementNoise<T> {
     ///
     /// # Example
     /// ```
-    /// use pseudonoise::estimation::{ARCSEC_PER_RAD, MeasurementNoise};
+    /// use pseudonoise::estimation::MeasurementNoise;
+    /// use pseudonoise::three_axis::ARCSEC_PER_RAD;
     /// let noise = MeasurementNoise::new(3.0_f64)?.with_pseudonoise(4.0 / ARCSEC_PER_RAD)?;
     /// assert!((noise.sigma_rad() - 5.0 / ARCSEC_PER_RAD).abs() < 1e-18); // √(3² + 4²) arcsec
     /// # Ok::<(), pseudonoise::Error>(())
@@ -161,6 +155,7 @@ impl<T: Real> Default for MeasurementNoise<T> {
 /// ```
 /// use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// use pseudonoise::estimation::*;
+/// use pseudonoise::three_axis::ARCSEC_PER_RAD;
 /// use pseudonoise::three_axis::{GyroSample3, StarObservation, StarResidual};
 /// use pseudonoise::{Propagation, Time};
 /// // A spacecraft at rest at the identity attitude: gyro samples every 1 s for 10 s; one tracker
@@ -793,19 +788,10 @@ fn bracket<T: Real>(
 }
 
 /// `atan2(a_m, z_m) − atan2(a_p, z_p)` reduced to `(−π, π]`, computed as the angle of the
-/// "difference" direction; a short odd series replaces `atan` when the difference is below 10⁻³ rad
-/// (truncation error below `10⁻²⁷`).
+/// "difference" direction, with the 3-axis residuals' small-angle `atan2` (one rule for both).
 #[inline]
 pub(crate) fn angle_difference<T: Real>(am: T, zm: T, ap: T, zp: T) -> T {
-    let num = am * zp - zm * ap;
-    let den = zm * zp + am * ap;
-    if den > T::zero() && num.abs() < T::of(1e-3) * den {
-        let d = num / den;
-        let d2 = d * d;
-        d * (T::one() - d2 * (T::of(1.0 / 3.0) - d2 * (T::of(0.2) - d2 * T::of(1.0 / 7.0))))
-    } else {
-        num.atan2(den)
-    }
+    crate::three_axis::small_atan2(am * zp - zm * ap, zm * zp + am * ap)
 }
 
 /// The cross-product matrix `[v×]`.

@@ -61,9 +61,12 @@ pub use predict::{
     predict_tracker,
 };
 pub use propagation::propagate_rotation;
+#[cfg(feature = "alloc")]
+pub(crate) use residual::small_atan2;
 pub use residual::{
     AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals, star_residuals,
 };
 pub use tracker::{
-    CatalogTracker, Exposure, Observations, StarSensor, StarTracker, focal_plane_angles, paper_trackers,
+    ARCSEC_PER_RAD, CatalogTracker, Exposure, Observations, StarSensor, StarTracker, focal_plane_angles,
+    paper_trackers,
 };

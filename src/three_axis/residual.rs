@@ -383,7 +383,7 @@ fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T>
 /// and `f32`, so the two branches agree to rounding; the series costs one division instead of
 /// a libm call (about half of the stream's time before this change, `docs/performance.md`).
 #[inline]
-fn small_atan2<T: Real>(y: T, x: T) -> T {
+pub(crate) fn small_atan2<T: Real>(y: T, x: T) -> T {
     if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) {
         let r = y / x;
         let r2 = r * r;

@@ -13,10 +13,21 @@ use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 /// `TRACKER_STREAM ^ (id << 32) + 2s + i`.
 const TRACKER_STREAM: u64 = 0x7374_6172_0000_0000; // "star"
 
-/// Arcseconds per radian, `180 · 3600 / π`.
+/// Arcseconds per radian, `180 · 3600 / π` (the `f64` nearest to it): the one conversion the
+/// 3-axis residuals, the predictions and the estimators use.
+///
+/// # Example
+/// ```
+/// use pseudonoise::three_axis::ARCSEC_PER_RAD;
+/// // 180 · 3600 / π arcseconds in one radian, correctly rounded.
+/// assert_eq!(ARCSEC_PER_RAD, 648_000.0 / core::f64::consts::PI);
+/// ```
+pub const ARCSEC_PER_RAD: f64 = 206_264.806_247_096_36;
+
+/// [`ARCSEC_PER_RAD`] in `T`.
 #[inline]
 pub(crate) fn arcsec_per_rad<T: Real>() -> T {
-    T::of(648_000.0) / T::pi()
+    T::of(ARCSEC_PER_RAD)
 }
 
 /// The two focal-plane angles of a tracker-frame direction `v` (boresight +z), radians:
