@@ -17,8 +17,6 @@ use pseudonoise::{Propagation, Span, Time};
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
 
-/// Arcseconds per radian.
-
 /// Which estimator forms the attitude the residuals are taken against.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
