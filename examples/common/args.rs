@@ -95,8 +95,15 @@ impl Args {
             .collect()
     }
 
+    /// Parses operating-system arguments (as [`from_env`](Self::from_env) does, without the
+    /// `--help` handling); `known` lists the accepted names (without `--`). The fuzz target's
+    /// entry point for non-UTF-8 input.
+    pub fn parse_os(args: Vec<std::ffi::OsString>, known: Vec<&'static str>) -> Result<Self, String> {
+        Self::parse(Self::utf8(args)?, known)
+    }
+
     /// Parses `args`; `known` lists the accepted names (without `--`).
-    fn parse(args: Vec<String>, known: Vec<&'static str>) -> Result<Self, String> {
+    pub fn parse(args: Vec<String>, known: Vec<&'static str>) -> Result<Self, String> {
         let mut values = BTreeMap::new();
         let mut it = args.into_iter();
         while let Some(arg) = it.next() {

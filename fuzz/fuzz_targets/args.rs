@@ -15,7 +15,8 @@ use libfuzzer_sys::fuzz_target;
 #[allow(dead_code, clippy::all)]
 mod args;
 
-/// The union of the examples' argument names (`simulate`, `predict`, `three_axis`, `reproduce`).
+/// The union of the examples' argument names (`simulate`, `predict`, `three_axis`, `reproduce`,
+/// `bring_your_own`).
 const KNOWN: &[&str] = &[
     "rate-cadence",
     "sensor-cadence",
@@ -35,6 +36,10 @@ const KNOWN: &[&str] = &[
     "out",
     "cycles",
     "points",
+    "gyro-delay",
+    "sensor-bias",
+    "sensor-noise",
+    "exposures",
 ];
 
 fn one_line(message: &str) {
@@ -49,11 +54,11 @@ fuzz_target!(|data: &[u8]| {
         use std::os::unix::ffi::OsStringExt;
         let raw: Vec<std::ffi::OsString> =
             data.split(|&b| b == 0).map(|a| std::ffi::OsString::from_vec(a.to_vec())).collect();
-        if let Err(e) = args::Args::parse_os(raw, KNOWN) {
+        if let Err(e) = args::Args::parse_os(raw, KNOWN.to_vec()) {
             one_line(&e);
         }
     }
-    let parsed = match args::Args::parse(argv, KNOWN) {
+    let parsed = match args::Args::parse(argv, KNOWN.to_vec()) {
         Ok(a) => a,
         Err(e) => return one_line(&e),
     };
