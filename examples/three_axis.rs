@@ -187,7 +187,8 @@ impl Config {
             Some(_) => Some(estimate3::Kind::Ekf),
         };
         let epoch = a.raw("epoch").unwrap_or("2000-01-01T12:00:00");
-        let epoch = pseudonoise::io::Epoch::parse(epoch, "epoch", pseudonoise::io::Position::Record(0))
+        let epoch = epoch
+            .parse::<pseudonoise::io::Epoch>()
             .map_err(|_| format!("argument `--epoch`: `{epoch}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch"))?;
         let export = match a.raw("export") {
             Some("") => return Err("argument `--export` needs a directory".into()),

@@ -209,7 +209,7 @@ fn epochs_follow_the_civil_calendar() {
     let e = Epoch::new(2025, 1, 1, 0, 0, 0.25).unwrap();
     assert_eq!(e.offset(Time::new(-0.5)).to_string(), "2024-12-31T23:59:59.750000000");
     // Parsing inverts formatting.
-    let p = Epoch::parse("2024-12-31T23:59:59.750000000", "EPOCH", Position::Line(1)).unwrap();
+    let p: Epoch = "2024-12-31T23:59:59.750000000".parse().unwrap();
     assert_eq!(p.seconds_since(&e), -0.5);
     for bad in [
         "2024-12-31 23:59:59",
@@ -218,10 +218,7 @@ fn epochs_follow_the_civil_calendar() {
         "2024-12-31T23:59:5x",
         "2024-02-30T00:00:00",
     ] {
-        assert!(
-            matches!(Epoch::parse(bad, "EPOCH", Position::Line(3)), Err(FormatError::BadEpoch { .. })),
-            "{bad}"
-        );
+        assert!(bad.parse::<Epoch>() == Err(FormatError::NotAnEpoch { text: bad.to_string() }), "{bad}");
     }
 }
 

@@ -6,9 +6,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Problem};
-use pseudonoise::io::{
-    Epoch, Position, read_aem, read_attitude_csv, read_config_csv, read_gyro_csv, read_stars_csv,
-};
+use pseudonoise::io::{Epoch, read_aem, read_attitude_csv, read_config_csv, read_gyro_csv, read_stars_csv};
 use pseudonoise::three_axis::StarSensor;
 use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation, paper_trackers};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
@@ -112,7 +110,7 @@ fn export_writes_the_contract_files_matching_the_library() {
     assert_eq!(cfg.trackers[1].alignment, *trackers[1].alignment());
 
     // AEMs: one record per exposure; truth equal to the model at the tag; epochs from --epoch.
-    let zero = Epoch::parse("2026-03-01T06:30:00", "epoch", Position::Record(0)).unwrap();
+    let zero: Epoch = "2026-03-01T06:30:00".parse().unwrap();
     let truth = read_aem(file("truth.aem").as_slice()).unwrap();
     assert_eq!(truth[0].records.len(), exposures as usize);
     assert_eq!(truth[0].get("START_TIME"), Some("2026-03-01T06:30:00.000000000"));

@@ -17,9 +17,9 @@ use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use pseudonoise::Time;
 use pseudonoise::io::{
-    ATTITUDE_HEADER, Epoch, FormatError, GYRO_HEADER, Position, STAR_HEADER, ccsds_components,
-    gyro_from_samples, observations_from, read_aem, read_attitude_csv, read_config_csv, read_gyro_csv,
-    read_stars_csv, rotation_increment, write_gyro_csv,
+    ATTITUDE_HEADER, Epoch, FormatError, GYRO_HEADER, STAR_HEADER, ccsds_components, gyro_from_samples,
+    observations_from, read_aem, read_attitude_csv, read_config_csv, read_gyro_csv, read_stars_csv,
+    rotation_increment, write_gyro_csv,
 };
 use pseudonoise::three_axis::{GyroSample3, StarObservation};
 use robust_support::any_f64;
@@ -165,7 +165,7 @@ proptest! {
                 let back = later.time_since(&e);
                 prop_assert!(!back.value().is_nan());
                 let shown = e.to_string();
-                prop_assert!(Epoch::parse(&shown, "epoch", Position::Record(0)).is_ok(), "{shown}");
+                prop_assert!(shown.parse::<Epoch>().is_ok(), "{shown}");
             }
             Err(e) => {
                 one_line(&e)?;
@@ -194,7 +194,7 @@ proptest! {
                 }
             }
         }
-        if let Err(e) = Epoch::parse(&text, "epoch", Position::Line(1)) { one_line(&e)?; }
+        if let Err(e) = text.parse::<Epoch>() { one_line(&e)?; }
     }
 
     /// `rotation_increment` and `ccsds_components` of any unit rotations: finite, the increment

@@ -260,7 +260,9 @@ impl<T: Real> MekfOutput<T> {
     /// # Ok::<(), EstimationError>(())
     /// ```
     pub fn last(&self) -> &MekfState<T> {
-        self.states.last().expect("a problem has at least one observation time")
+        // A run always updates at least once; a hand-built output with no states (the fields
+        // are public) falls back on the state the filter started from, so this never panics.
+        self.states.last().unwrap_or(&self.initial)
     }
 }
 

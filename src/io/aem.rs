@@ -128,22 +128,12 @@ impl Epoch {
         Ok(Self { seconds, fraction: second - whole })
     }
 
-    /// Parses `YYYY-MM-DDThh:mm:ss[.fff…]` (the CCSDS calendar form; a trailing `Z` is accepted).
+    /// Parses `YYYY-MM-DDThh:mm:ss[.fff…]` (the CCSDS calendar form; a trailing `Z` is accepted)
+    /// found in field `field` at `at` of a file (the readers' entry; users call `str::parse`).
     ///
     /// # Errors
     /// [`FormatError::BadEpoch`] naming `field`, at `at`.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::io::{Epoch, FormatError, Position};
-    /// let e = Epoch::parse("2026-12-14T17:00:00.5Z", "EPOCH", Position::Line(7))?;
-    /// assert_eq!(e, Epoch::new(2026, 12, 14, 17, 0, 0.5)?);
-    /// // The day-of-year form is refused, naming the field and line given.
-    /// let doy = Epoch::parse("2026-348T17:00:00", "EPOCH", Position::Line(7));
-    /// assert!(matches!(doy, Err(FormatError::BadEpoch { at: Position::Line(7), field: "EPOCH", .. })));
-    /// # Ok::<(), FormatError>(())
-    /// ```
-    pub fn parse(text: &str, field: &'static str, at: Position) -> Result<Self, FormatError> {
+    pub(crate) fn parse(text: &str, field: &'static str, at: Position) -> Result<Self, FormatError> {
         let bad = || FormatError::BadEpoch { at, field, text: text.to_string() };
         let s = text.strip_suffix('Z').unwrap_or(text);
         let (date, time) = s.split_once('T').ok_or_else(bad)?;
@@ -238,6 +228,30 @@ impl Epoch {
     /// ```
     pub fn time_since(&self, zero: &Epoch) -> Time<f64> {
         Time::new(self.seconds.saturating_sub(zero.seconds) as f64).offset(self.fraction - zero.fraction)
+    }
+}
+
+/// Parses `YYYY-MM-DDThh:mm:ss[.fff…]` (the CCSDS calendar form, UTC; a trailing `Z` is
+/// accepted).
+///
+/// # Errors
+/// [`FormatError::NotAnEpoch`] for any other text or an out-of-range field.
+///
+/// # Example
+/// ```
+/// use pseudonoise::io::{Epoch, FormatError};
+/// let e: Epoch = "2026-12-14T17:00:00.5Z".parse()?;
+/// assert_eq!(e, Epoch::new(2026, 12, 14, 17, 0, 0.5)?);
+/// // The day-of-year form is refused.
+/// let doy = "2026-348T17:00:00".parse::<Epoch>();
+/// assert_eq!(doy, Err(FormatError::NotAnEpoch { text: "2026-348T17:00:00".into() }));
+/// # Ok::<(), FormatError>(())
+/// ```
+impl core::str::FromStr for Epoch {
+    type Err = FormatError;
+    fn from_str(text: &str) -> Result<Self, FormatError> {
+        Self::parse(text, "epoch", Position::Record(0))
+            .map_err(|_| FormatError::NotAnEpoch { text: text.to_string() })
     }
 }
 

@@ -227,6 +227,13 @@ pub enum FormatError {
         /// The text found.
         text: String,
     },
+    /// A text given to `str::parse::<Epoch>` that is not a `YYYY-MM-DDThh:mm:ss[.f…]` epoch in
+    /// the supported range (not read from a file: there is no position).
+    #[error("`{text}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch")]
+    NotAnEpoch {
+        /// The text given.
+        text: String,
+    },
     /// A calendar field of [`Epoch::new`](super::Epoch::new) outside its range (not a parse
     /// error: there is no file position). Every range is half-open, `[min, max)`; `day`'s upper
     /// limit is one past the month's last day, `second`'s is 60 (no leap seconds).
