@@ -37,7 +37,8 @@ fn bench(c: &mut Criterion) {
     let stars = Schedule::new(0.0, 2.0).expect("valid schedule");
     let [tracker, _] =
         paper_trackers(&base, &Vector3::x(), stars, 8.0 * deg, 3.0 * deg).expect("valid layout");
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * v.period()).expect("valid schedule"), 0.0)
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * v.period()).expect("valid schedule"))
+        .with_reference(0.0)
         .expect("valid gyro");
 
     let mut group = c.benchmark_group("star_residuals_3axis");

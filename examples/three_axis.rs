@@ -308,7 +308,7 @@ fn run(cfg: &Config) -> Result<Printed, String> {
         ));
     }
     let gyro_schedule = Schedule::new(t0, gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
-    let gyro = Gyro3::ideal(gyro_schedule, t0).map_err(err)?;
+    let gyro = Gyro3::ideal(gyro_schedule).with_reference(t0).map_err(err)?;
     let stars = Schedule::new(0.0, cfg.star_interval).map_err(|e| format!("star schedule: {e}"))?;
     let mut trackers = Vec::new();
     for tracker in paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(err)? {

@@ -255,7 +255,8 @@ pub(crate) struct Gyro3Repr<T: Real> {
 impl<T: Real> TryFrom<Gyro3Repr<T>> for Gyro3<T> {
     type Error = ThreeAxisError;
     fn try_from(r: Gyro3Repr<T>) -> Result<Self, ThreeAxisError> {
-        let mut g = Gyro3::ideal(r.schedule, r.reference.value())?
+        let mut g = Gyro3::ideal(r.schedule)
+            .with_reference(r.reference.value())?
             .with_bias(r.bias)?
             .with_angle_noise(r.angle_noise, r.seed)?;
         if let Some(q) = r.angle_quantum {

@@ -136,7 +136,7 @@ fn three_axis_stream_allocates_nothing() {
     let motion = SingleAxisOscillation::new(base, Vector3::x(), v).unwrap();
     let [tracker, _] =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * deg, 3.0 * deg).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * v.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * v.period()).unwrap()).with_reference(0.0).unwrap();
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let est = GyroPropagated::exact(&motion, gyro, mode);
         let stream = star_residuals(&motion, &tracker, est, Span::first(1000)).unwrap();

@@ -39,7 +39,8 @@ fn scenario() -> (SingleAxisOscillation<f64, Sinusoid<f64>>, Gyro3<f64>, Vec<Tra
     let amplitude = 15.0 / ARCSEC_PER_RAD;
     let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(amplitude, 1.0 / 7.0, 0.3).unwrap())
         .unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap(), -3.0)
+    let gyro = Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap())
+        .with_reference(-3.0)
         .unwrap()
         .with_bias(Vector3::new(1e-6, -2e-6, 5e-7))
         .unwrap()
@@ -254,7 +255,7 @@ fn simulated_data_from_any_rate_sensor_is_relative_to_its_first_sample() {
     // An ideal gyro as a plain RateSensor reports the true attitude M(t_k); stored relative to
     // the first sample, R_k · M(t_first) must give back M(t_k), to a few ulps of the products.
     let (m, _, trackers) = scenario();
-    let ideal = Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap(), -3.0).unwrap();
+    let ideal = Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap()).with_reference(-3.0).unwrap();
     let data = SimulatedData::new(&m, &ideal, &trackers, Span::first(30)).unwrap();
     let first = data.gyro()[0];
     assert_eq!(data.gyro_epoch(), first.time);
@@ -287,7 +288,8 @@ fn simulated_data_refusals() {
         Err(EstimationError::Model(Error::EmptySpan))
     ));
     // A gyro schedule that ends early: the data set is built, the problem refuses it.
-    let short = Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap().with_count(20).unwrap(), 0.0).unwrap();
+    let short =
+        Gyro3::ideal(Schedule::new(0.05, 0.55).unwrap().with_count(20).unwrap()).with_reference(0.0).unwrap();
     let data = SimulatedData::from_gyro3(&m, &short, &trackers, Span::first(30)).unwrap();
     assert!(matches!(
         data.problem(Propagation::Interpolate),

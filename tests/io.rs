@@ -33,7 +33,8 @@ fn scenario(span: f64) -> Scenario {
     let axis = Vector3::new(1.0, 0.2, -0.1).normalize();
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.4).unwrap();
     let motion = SingleAxisOscillation::new(base, axis, vib).unwrap();
-    let gyro_model = Gyro3::ideal(Schedule::new(0.1, 0.37 * vib.period()).unwrap(), 0.1)
+    let gyro_model = Gyro3::ideal(Schedule::new(0.1, 0.37 * vib.period()).unwrap())
+        .with_reference(0.1)
         .unwrap()
         .with_bias(Vector3::new(2e-7, -1e-7, 5e-8))
         .unwrap()
@@ -651,7 +652,7 @@ fn summary_prediction_matches_the_realised_residuals() {
     let base = UnitQuaternion::identity();
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let trackers =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
     for t in &trackers {
@@ -773,7 +774,8 @@ fn sensor_evaluation_on_imported_telemetry_recovers_the_tracker_noise() {
     let base = UnitQuaternion::identity();
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vib).unwrap();
-    let gyro_model = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro_model =
+        Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let trackers =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG)
             .unwrap()

@@ -75,7 +75,7 @@ fn export_writes_the_contract_files_matching_the_library() {
     // The same configuration built with the library (the example's documented set-up).
     let vib = Sinusoid::new(15.0 * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let motion = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let trackers = paper_trackers(
         &UnitQuaternion::identity(),
         &Vector3::x(),

@@ -381,11 +381,9 @@ fn residuals_3d<T: Real>(mode: Propagation) -> Vec<Vector2<f64>> {
     let v = Sinusoid::new(T::of(q(15.0 * arcsec)), T::of(q(std::f64::consts::PI / 3.0)), T::zero()).unwrap();
     let base = UnitQuaternion::identity();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), v).unwrap();
-    let gyro = Gyro3::ideal(
-        Schedule::new(T::zero(), T::of(q(0.37 * 6.0 / std::f64::consts::PI))).unwrap(),
-        T::zero(),
-    )
-    .unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(T::zero(), T::of(q(0.37 * 6.0 / std::f64::consts::PI))).unwrap())
+        .with_reference(T::zero())
+        .unwrap();
     let stars = Schedule::new(T::zero(), T::of(2.0)).unwrap();
     let trackers =
         paper_trackers(&base, &Vector3::x(), stars, T::of(q(8.0 * deg)), T::of(q(3.0 * deg))).unwrap();

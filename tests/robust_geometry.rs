@@ -66,7 +66,7 @@ fn residuals_of_stars_next_to_the_boresight() {
     let tracker =
         StarTracker::new(Schedule::new(0.0, 2.0).expect("valid"), alignment, 0.05, catalog.clone(), &base)
             .expect("valid tracker");
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 1.37).expect("valid"), 0.0).expect("valid");
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 1.37).expect("valid")).with_reference(0.0).expect("valid");
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let est = GyroPropagated::exact(&m, gyro, mode);
         let mut n = 0;

@@ -150,7 +150,7 @@ fn gyro_case<T: Real>(
     let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).expect("valid");
     let schedule = Schedule::new(T::zero(), T::of(0.25)).expect("valid");
     let k = k % 100_000;
-    let g = match Gyro3::ideal(schedule, reference) {
+    let g = match Gyro3::ideal(schedule).with_reference(reference) {
         Ok(g) => g,
         Err(e) => return typed(&e, &["reference"]),
     };
@@ -311,7 +311,7 @@ proptest! {
         let Ok(v) = Sinusoid::new(amp, f, 0.4) else { return Ok(()) };
         let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).expect("valid");
         let [tracker, _] = paper_trackers(&UnitQuaternion::identity(), &Vector3::x(), Schedule::new(0.0, 2.0).expect("valid"), 0.07, 0.05).expect("valid");
-        let gyro = Gyro3::ideal(Schedule::new(0.0, gi).expect("valid"), 0.0).expect("valid");
+        let gyro = Gyro3::ideal(Schedule::new(0.0, gi).expect("valid")).with_reference(0.0).expect("valid");
         let initial = raw_quaternion(qw, 0.0, 0.0, 0.0);
         // Large amplitudes move stars out of the field: an unbounded window could then run
         // through astronomically many empty exposures before 50 residuals, so it is tried
@@ -369,7 +369,7 @@ fn gyro_sample_paths_agree() {
     let v = Sinusoid::new(1e-4_f64, 0.3, 0.1).expect("valid");
     let base = UnitQuaternion::from_euler_angles(0.3, -0.2, 0.9);
     let m = SingleAxisOscillation::new(base, Vector3::x(), v).expect("valid");
-    let ideal = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid"), 1.0).expect("valid");
+    let ideal = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid")).with_reference(1.0).expect("valid");
     let noisy = ideal
         .with_bias(Vector3::new(1e-6, -2e-6, 5e-7))
         .and_then(|g| g.with_angle_noise(1e-6, 3))
@@ -394,7 +394,7 @@ fn gyro_sample_paths_agree() {
 fn gyro3_subnormal_quantum() {
     let v = Sinusoid::new(1e-4_f64, 0.3, 0.1).expect("valid");
     let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).expect("valid");
-    let g = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid"), 0.0).expect("valid");
+    let g = Gyro3::ideal(Schedule::new(0.0, 0.25).expect("valid")).with_reference(0.0).expect("valid");
     let gq = g.with_angle_quantum(5e-324).expect("positive");
     let (a, b) = (gq.relative_sample(&m, 44_041), g.relative_sample(&m, 44_041));
     assert!(is_unit(&a.rotation) && a.rotation.angle_to(&b.rotation) < 1e-15, "{a:?}");
@@ -415,7 +415,7 @@ fn star_residuals_beyond_the_gyro_index_range() {
         0.05,
     )
     .expect("valid");
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 5e-324).expect("valid"), 0.0).expect("valid");
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 5e-324).expect("valid")).with_reference(0.0).expect("valid");
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let r = star_residuals(&m, &tracker, GyroPropagated::exact(&m, gyro, mode), Span::first(3));
         // The unbounded schedule lacks nothing (issue 13): the last exposure, t = 4 s, is out of

@@ -148,7 +148,8 @@ fn three_axis_scenario() -> (SingleAxisOscillation<f64, Sinusoid<f64>>, Gyro3<f6
     let vib = Sinusoid::new(15.0 * arcsec, std::f64::consts::PI / 3.0, 0.2).unwrap();
     let base = UnitQuaternion::from_euler_angles(0.4, -1.1, 2.3);
     let motion = SingleAxisOscillation::new(base, Vector3::new(0.6, 0.8, 0.0), vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.1)
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap())
+        .with_reference(0.1)
         .unwrap()
         .with_bias(Vector3::new(1e-6, -2e-6, AWKWARD[3]))
         .unwrap()
@@ -170,7 +171,7 @@ fn three_axis_values_round_trip() {
     let trackers =
         paper_trackers(motion.base(), &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 4.0 * deg, 3.0 * deg)
             .unwrap();
-    let ideal = Gyro3::ideal(*gyro.schedule(), 0.0).unwrap();
+    let ideal = Gyro3::ideal(*gyro.schedule()).with_reference(0.0).unwrap();
     let estimate = GyroPropagated::exact(&motion, ideal, Propagation::Interpolate);
     let residuals: Vec<_> =
         star_residuals(&motion, &trackers[0], estimate, Span::first(6)).unwrap().collect();
@@ -325,7 +326,7 @@ fn invalid_three_axis_and_estimation_values_are_refused() {
         &format!(
             r#"{{"schedule":{s},"reference":{t},"bias":[0,0,0],"angle_noise":-1.0,"angle_quantum":null,"seed":0}}"#
         ),
-        &Gyro3::ideal(ok, 0.0).unwrap().with_angle_noise(-1.0, 0).unwrap_err().to_string(),
+        &Gyro3::ideal(ok).with_reference(0.0).unwrap().with_angle_noise(-1.0, 0).unwrap_err().to_string(),
     );
 
     refused::<MeasurementNoise<f64>>(

@@ -71,7 +71,7 @@ fn first_order_error(
     let gyro_schedule = Schedule::new(0.13, cadence * v.period()).unwrap();
     let star_schedule = Schedule::new(0.0, 2.0).unwrap();
     let tracker = rolled_tracker(&base, alignment, star_schedule);
-    let gyro = Gyro3::ideal(gyro_schedule, 0.13).unwrap();
+    let gyro = Gyro3::ideal(gyro_schedule).with_reference(0.13).unwrap();
     let est = GyroPropagated::exact(&motion, gyro, mode);
     let p = pseudonoise_1d(&v, gyro_schedule, star_schedule, mode, n);
     let a_t = tracker.alignment() * Unit::new_normalize(axis).into_inner();
@@ -178,7 +178,11 @@ fn paper_layout_perturbed_axis_is_the_1d_series() {
         for tracker in &trackers {
             let gain = tracker.focal_plane_motion(&Unit::new_normalize(axis));
             let (k, other) = if gain.x.abs() > gain.y.abs() { (0, 1) } else { (1, 0) };
-            let est = GyroPropagated::exact(&motion, Gyro3::ideal(gyro_schedule, 0.0).unwrap(), mode);
+            let est = GyroPropagated::exact(
+                &motion,
+                Gyro3::ideal(gyro_schedule).with_reference(0.0).unwrap(),
+                mode,
+            );
             let (mut on, mut off) = (Summary::new(), Summary::new());
             for r in star_residuals(&motion, tracker, est, Span::first(3000)).unwrap() {
                 let pj = p[r.exposure.expect("a simulated residual") as usize] / ARCSEC;
@@ -242,7 +246,7 @@ fn perturbed_std_matches_closed_form() {
     let [t0, t1] = paper_trackers(&base, &axis, stars, 4.0 * DEG, 3.0 * DEG).unwrap();
     for mode in MODES {
         for c in [0.2317, 0.57, 1.3711, 3.3] {
-            let gyro = Gyro3::ideal(Schedule::new(0.0, c * v.period()).unwrap(), 0.0).unwrap();
+            let gyro = Gyro3::ideal(Schedule::new(0.0, c * v.period()).unwrap()).with_reference(0.0).unwrap();
             let s0 =
                 star_residuals(&motion, &t0, GyroPropagated::exact(&motion, gyro, mode), Span::first(20_000))
                     .unwrap()
@@ -285,7 +289,7 @@ fn constant_rate_is_propagated_exactly() {
         rate: Vector3::new(0.011, -0.023, 0.007),
         m0: UnitQuaternion::from_euler_angles(0.2, 1.3, -2.2),
     };
-    let g = Gyro3::ideal(Schedule::new(-0.3, 0.71).unwrap(), 1.9).unwrap();
+    let g = Gyro3::ideal(Schedule::new(-0.3, 0.71).unwrap()).with_reference(1.9).unwrap();
     for mode in MODES {
         let mut est = GyroPropagated::exact(&m, g, mode);
         for j in 0..2000 {
@@ -306,7 +310,7 @@ fn exact_at_gyro_samples() {
     let axis = Vector3::new(-0.2, 0.4, 0.9).normalize();
     let motion = SingleAxisOscillation::new(base, axis, Sinusoid::new(0.05, 0.4, 1.0).unwrap()).unwrap();
     let sched = Schedule::new(0.05, 0.83).unwrap();
-    let g = Gyro3::ideal(sched, 0.05).unwrap();
+    let g = Gyro3::ideal(sched).with_reference(0.05).unwrap();
     for mode in MODES {
         let mut est = GyroPropagated::exact(&motion, g, mode);
         for k in 0..500 {
@@ -330,7 +334,7 @@ fn boresight_parallel_to_the_axis() {
     let alignment = Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0);
     let tracker = rolled_tracker(&base, alignment, Schedule::new(0.0, 2.0).unwrap());
     assert!(tracker.focal_plane_motion(&Vector3::x_axis()).norm() < 1e-15);
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * v.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * v.period()).unwrap()).with_reference(0.0).unwrap();
     let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
     let mut on_axis = Summary::new();
     let mut worst_ratio: f64 = 0.0;
@@ -412,7 +416,8 @@ fn runs_in_f32() {
             0.05,
         )
         .unwrap();
-        let g32 = Gyro3::ideal(Schedule::new(0.0f32, 0.37 * v32.period()).unwrap(), 0.0).unwrap();
+        let g32 =
+            Gyro3::ideal(Schedule::new(0.0f32, 0.37 * v32.period()).unwrap()).with_reference(0.0).unwrap();
         let s32 = star_residuals(&m32, &t32, GyroPropagated::exact(&m32, g32, mode), Span::first(2000))
             .unwrap()
             .summary();
@@ -426,7 +431,7 @@ fn runs_in_f32() {
             0.05,
         )
         .unwrap();
-        let g = Gyro3::ideal(Schedule::new(0.0, 0.37 * v.period()).unwrap(), 0.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.0, 0.37 * v.period()).unwrap()).with_reference(0.0).unwrap();
         let s =
             star_residuals(&m, &t, GyroPropagated::exact(&m, g, mode), Span::first(2000)).unwrap().summary();
         (s32.focal_plane[1].std().unwrap() as f64, s.focal_plane[1].std().unwrap())

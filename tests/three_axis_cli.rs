@@ -73,7 +73,8 @@ fn library(cadence: f64, estimator: &Estimator<f64>) -> Vec<ResidualSummary<f64>
     let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let base = UnitQuaternion::identity();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vibration).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, cadence * vibration.period()).unwrap(), 0.0).unwrap();
+    let gyro =
+        Gyro3::ideal(Schedule::new(0.0, cadence * vibration.period()).unwrap()).with_reference(0.0).unwrap();
     let trackers =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
     let end = 2.0 * (EXPOSURES - 1) as f64;

@@ -37,7 +37,7 @@ proptest! {
     fn constant_rate_exact(m0 in attitude(), axis in direction(), rate in 1e-4..0.5f64,
                            start in -5.0..5.0f64, interval in 0.05..2.0f64, t in 0.0..50.0f64) {
         let m = ConstantRate { rate: axis * rate, m0 };
-        let g = Gyro3::ideal(Schedule::new(start, interval).unwrap(), start).unwrap();
+        let g = Gyro3::ideal(Schedule::new(start, interval).unwrap()).with_reference(start).unwrap();
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
             let q = GyroPropagated::exact(&m, g, mode).attitude(Time::new(t));
             prop_assert!(q.angle_to(&m.attitude(Time::new(t))) < 1e-12);
@@ -55,7 +55,7 @@ proptest! {
         let m = SingleAxisOscillation::new(base, axis, v).unwrap();
         let interval = cadence * v.period();
         let sched = Schedule::new(0.0, interval).unwrap();
-        let g = Gyro3::ideal(sched, 0.0).unwrap();
+        let g = Gyro3::ideal(sched).with_reference(0.0).unwrap();
         let th = |s: f64| 1e-4 * (2.0 * std::f64::consts::PI * 0.7 * s + phase).sin();
         let k = (t / interval).floor();
         for (mode, k0) in [(Propagation::Interpolate, k), (Propagation::Extrapolate, k - 1.0)] {

@@ -31,7 +31,7 @@ type Runs = (Vec<ResidualSummary<f64>>, Vec<ResidualSummary<f64>>, Vec<Vec<Vecto
 fn run(schedule: Schedule<f64>) -> Runs {
     let base = UnitQuaternion::identity();
     let motion = SingleAxisOscillation::new(base, Vector3::x(), vibration()).unwrap();
-    let gyro = Gyro3::ideal(schedule, 0.0).unwrap();
+    let gyro = Gyro3::ideal(schedule).with_reference(0.0).unwrap();
     let trackers =
         paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
     let last = (SPAN / schedule.interval()).ceil() as i64 + 1;

@@ -195,7 +195,7 @@ fn oblique_axis_and_tilted_tracker_match_the_simulation() {
     let vib = Sinusoid::new(15.0 * ARCSEC, F, 0.3).unwrap();
     let axis = oblique_axis();
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 0.0);
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         let p = predict_star_tracker(&motion, gyro.schedule(), mode, span(n), &tracker).unwrap();
@@ -222,7 +222,7 @@ fn roll_about_the_boresight_moves_only_the_off_axis_stars() {
     let vib = Sinusoid::new(15.0 * ARCSEC, F, 0.0).unwrap();
     let axis = oblique_axis();
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 1.53 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 1.53 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 0.0, 0.0, &base(), 0.0);
     let p =
         predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
@@ -243,7 +243,7 @@ fn tracker_noise_adds_in_quadrature() {
     let vib = Sinusoid::new(15.0 * ARCSEC, F, 0.0).unwrap();
     let axis = oblique_axis();
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.57 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 3.0);
     let p =
         predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
@@ -276,7 +276,9 @@ fn two_tone_vibration() {
     .unwrap();
     let axis = oblique_axis();
     let motion = SingleAxisOscillation::new(base(), axis, vib.clone()).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * 6.0 / std::f64::consts::PI).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * 6.0 / std::f64::consts::PI).unwrap())
+        .with_reference(0.0)
+        .unwrap();
     let (tracker, _) = tilted_tracker(&axis, 60.0 * DEG, 2.0 * DEG, &base(), 0.0);
     let p =
         predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
@@ -298,7 +300,8 @@ fn mean_at_a_rate_resonance_is_spread_by_the_gains() {
     let axis = oblique_axis();
     let motion = SingleAxisOscillation::new(base(), axis, vib).unwrap();
     let period = vib.period();
-    let gyro = Gyro3::ideal(Schedule::new(period / 12.0, period).unwrap(), period / 12.0).unwrap();
+    let gyro =
+        Gyro3::ideal(Schedule::new(period / 12.0, period).unwrap()).with_reference(period / 12.0).unwrap();
     let (tracker, _) = tilted_tracker(&axis, 0.0, 0.0, &base(), 0.0);
     let p =
         predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &tracker).unwrap();
@@ -322,7 +325,7 @@ fn single_precision() {
     let vib = Sinusoid::new(15.0 * arcsec, std::f32::consts::FRAC_PI_3, 0.0).unwrap();
     let axis = Vector3::new(1.0_f32, 2.0, -0.5).normalize();
     let motion = SingleAxisOscillation::new(base, axis, vib).unwrap();
-    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap(), 0.0).unwrap();
+    let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period()).unwrap()).with_reference(0.0).unwrap();
     let (t64, alignment) = tilted_tracker(&oblique_axis(), 60.0 * DEG, 2.0 * DEG, &self::base(), 0.0);
     let stars =
         t64.catalog().iter().map(|r| Unit::new_normalize(r.into_inner().cast::<f32>())).collect::<Vec<_>>();

@@ -42,7 +42,11 @@ fn tracker_noise_is_stable() {
 fn gyro_noise_is_stable() {
     let base = UnitQuaternion::identity();
     let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(0.0, 1.0, 0.0).unwrap()).unwrap();
-    let g = Gyro3::ideal(Schedule::new(0.0, 1.0).unwrap(), 0.0).unwrap().with_angle_noise(1e-5, 7).unwrap();
+    let g = Gyro3::ideal(Schedule::new(0.0, 1.0).unwrap())
+        .with_reference(0.0)
+        .unwrap()
+        .with_angle_noise(1e-5, 7)
+        .unwrap();
     let reference = [
         (0, [4.686394040782046e-6, 3.509334827240216e-6, -3.21974128781158e-6]),
         (3, [1.658856967899971e-5, -7.5093306356119285e-6, 1.0290809198075671e-5]),
@@ -152,7 +156,11 @@ fn seeded_noise_is_standard_normal() {
 
     // The gyro of `gyro_noise_is_stable`: the reported rotation vector is the noise itself.
     let m = SingleAxisOscillation::new(base, Vector3::x(), still).unwrap();
-    let g = Gyro3::ideal(Schedule::new(0.0, 1.0).unwrap(), 0.0).unwrap().with_angle_noise(1e-5, 7).unwrap();
+    let g = Gyro3::ideal(Schedule::new(0.0, 1.0).unwrap())
+        .with_reference(0.0)
+        .unwrap()
+        .with_angle_noise(1e-5, 7)
+        .unwrap();
     let mut axes = [Vec::new(), Vec::new(), Vec::new()];
     for k in 0..20_000 {
         let v = -g.relative_sample(&m, k).rotation.scaled_axis() / 1e-5;

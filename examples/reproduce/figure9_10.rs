@@ -165,7 +165,7 @@ fn setup(case: &Case) -> Result<Setup, String> {
         Timing::Clock => Schedule::on_clock(0.0, nominal, CLOCK),
     }
     .map_err(|e| format!("gyro schedule: {e}"))?;
-    let gyro = Gyro3::ideal(schedule, 0.0).map_err(e)?;
+    let gyro = Gyro3::ideal(schedule).with_reference(0.0).map_err(e)?;
     let stars = Schedule::new(0.0, STAR_INTERVAL).map_err(|e| e.to_string())?;
     let trackers = paper_trackers(&base, &axis.into_inner(), stars, 8.0 * DEG, 3.0 * DEG).map_err(e)?;
     let perturbed = trackers.each_ref().map(|t| {

@@ -165,7 +165,7 @@ fn run<T: Real>(input: &mut Input<'_>) {
             let q = Quaternion::new(p(input), p(input), p(input), p(input));
             let base = UnitQuaternion::new_unchecked(q);
             let motion = SingleAxisOscillation::new(base, axis, v);
-            let g3 = Gyro3::ideal(gs, extra);
+            let g3 = Gyro3::ideal(gs).with_reference(extra);
             if let Ok(g) = g3 {
                 let _ = g.with_bias(axis);
                 let _ = g.with_angle_noise(noise, seed);

@@ -51,7 +51,7 @@ fn covers<T: Real>(problem: &Problem<'_, T>, first: Time<T>, last: Time<T>) -> R
 /// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
 /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?).with_reference(0.0)?;
 /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(30))?;
 /// let problem = data.problem(Propagation::Interpolate)?;
 /// let sol = Bls::new(MeasurementNoise::new(1.0)?).solve(&problem, m.attitude(problem.first_time()), Vector3::zeros())?;
@@ -203,7 +203,7 @@ pub enum Update {
 /// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
 /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?).with_reference(0.0)?;
 /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(30))?;
 /// let problem = data.problem(Propagation::Interpolate)?;
 /// let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, 0.0, 0.0)) * m.attitude(problem.first_time());

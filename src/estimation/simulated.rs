@@ -31,7 +31,7 @@ use nalgebra::UnitQuaternion;
 /// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
 /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
 /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(20))?;
 /// // Two trackers, five stars each, 20 exposures (0 … 19 s); gyro samples every 0.25 s from two
 /// // before the first exposure (−0.5 s) to two after the last (19.5 s).
@@ -74,7 +74,7 @@ impl<T: Real> SimulatedData<T> {
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(1.0, 1.0)?, 0.07, 0.05)?;
     /// // The gyro as a plain `RateSensor` (absolute attitudes): its rotations start at the first
     /// // sample kept, two before the first exposure at 1 s.
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::new(&m, &gyro, &trackers, Span::first(4))?;
     /// assert_eq!(data.gyro_epoch().value(), 0.5);
     /// assert!(data.gyro()[0].rotation.angle() < 1e-15); // identity, to rounding
@@ -123,7 +123,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, -3.0)?; // reference epoch −3 s
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(-3.0)?; // reference epoch −3 s
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(4))?;
     /// assert_eq!(data.gyro_epoch().value(), -3.0);
     /// // First exposure at 0 s: the samples start two before it, at k = −2.
@@ -160,7 +160,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(10))?;
     /// let problem = data.problem(Propagation::Extrapolate)?;
     /// assert_eq!((problem.observation_count(), problem.epoch_count(), problem.trackers()), (100, 10, 2));
@@ -181,7 +181,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
     /// // Exposures at 0, 1, 2 s; gyro every 0.25 s from −0.5 s to 2.5 s.
     /// let times: Vec<f64> = data.gyro().iter().map(|g| g.time.value()).collect();
@@ -203,7 +203,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
     /// // Exposure 0 of tracker 0 (five stars), of tracker 1, then exposure 1, …
     /// let o = data.observations();
@@ -225,7 +225,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
     /// // Tracker 1 looks along body z: its alignment maps body z to its boresight.
     /// assert!((data.alignments()[1] * Vector3::z() - Vector3::z()).norm() < 1e-15);
@@ -246,7 +246,7 @@ impl<T: Real> SimulatedData<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5, 0.1, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let data = SimulatedData::from_gyro3(&m, &gyro, &trackers, Span::first(3))?;
     /// assert_eq!(data.gyro_epoch(), gyro.reference()); // the telemetry form's epoch
     /// # Ok::<(), Box<dyn std::error::Error>>(())

@@ -28,7 +28,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 /// use pseudonoise::{RateSensor, Schedule, Sinusoid};
 /// let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-3, 0.5, 0.0)?)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.125)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.125)?).with_reference(0.0)?;
 /// let s: GyroSample3<f64> = gyro.relative_sample(&m, 8);
 /// assert_eq!((s.index, s.time.value()), (8, 1.0));
 /// // The attitude at the sample is the accumulated rotation applied after M(t_ref).

@@ -38,7 +38,7 @@ const GYRO3_STREAM: u64 = 0x6779_7233_0000_0000; // "gyr3"
 /// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation};
 /// use pseudonoise::{RateSensor, Schedule, Sinusoid, Time};
 /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::unit(0.0)?)?;
-/// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+/// let g = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
 /// let s = g.relative_sample(&m, 1); // a quarter period: the body has turned by +1 rad about x
 /// assert!((s.rotation.scaled_axis() + Vector3::x()).norm() < 1e-15);
 /// assert!(s.rotation.angle_to(&m.attitude(s.time)) < 1e-15);
@@ -58,8 +58,31 @@ pub struct Gyro3<T: Real> {
 }
 
 impl<T: Real> Gyro3<T> {
-    /// An exact gyro on `schedule` whose rotations accumulate from the epoch `reference`
-    /// (seconds).
+    /// An exact gyro on `schedule` whose rotations accumulate from the time of its sample 0,
+    /// `schedule.start()` (change it with [`with_reference`](Self::with_reference)). Infallible,
+    /// as [`Gyro::ideal`](crate::Gyro::ideal).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::three_axis::Gyro3;
+    /// use pseudonoise::Schedule;
+    /// let g = Gyro3::ideal(Schedule::new(1.5_f64, 0.1)?);
+    /// assert!(g.is_ideal());
+    /// assert_eq!(g.reference().value(), 1.5); // its first sample's time
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn ideal(schedule: Schedule<T>) -> Self {
+        Self {
+            reference: Time::new(schedule.start()),
+            schedule,
+            bias: Vector3::zeros(),
+            angle_noise: T::zero(),
+            angle_quantum: None,
+            seed: 0,
+        }
+    }
+
+    /// Moves the epoch the rotations accumulate from to `reference` (seconds).
     ///
     /// # Errors
     /// [`crate::Error::NonFinite`] naming `reference`.
@@ -68,23 +91,15 @@ impl<T: Real> Gyro3<T> {
     /// ```
     /// use pseudonoise::three_axis::{Gyro3, ThreeAxisError};
     /// use pseudonoise::{Error, Schedule};
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 5.0)?;
-    /// assert!(g.is_ideal());
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?).with_reference(5.0)?;
     /// assert_eq!(g.reference().value(), 5.0);
-    /// let bad = Gyro3::ideal(Schedule::new(0.0, 0.1)?, f64::NAN);
+    /// let bad = Gyro3::ideal(Schedule::new(0.0, 0.1)?).with_reference(f64::NAN);
     /// assert!(matches!(bad, Err(ThreeAxisError::Model(Error::NonFinite { parameter: "reference", .. }))));
     /// # Ok::<(), ThreeAxisError>(())
     /// ```
-    pub fn ideal(schedule: Schedule<T>, reference: T) -> Result<Self, ThreeAxisError> {
-        let reference = Time::new(error::finite("reference", reference)?);
-        Ok(Self {
-            schedule,
-            reference,
-            bias: Vector3::zeros(),
-            angle_noise: T::zero(),
-            angle_quantum: None,
-            seed: 0,
-        })
+    pub fn with_reference(mut self, reference: T) -> Result<Self, ThreeAxisError> {
+        self.reference = Time::new(error::finite("reference", reference)?);
+        Ok(self)
     }
 
     /// Adds a constant rate bias `bias` (rad/s, body axes).
@@ -100,7 +115,7 @@ impl<T: Real> Gyro3<T> {
     /// // A spacecraft at rest (zero amplitude).
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.0, 1.0, 0.0)?)?;
     /// let b = Vector3::new(0.0, 0.0, 1e-5); // rad/s
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?, 0.0)?.with_bias(b)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?).with_reference(0.0)?.with_bias(b)?;
     /// let s = g.relative_sample(&m, 20); // t_k − t_ref = 10 s
     /// // The gyro reports a body rotation b·10 s about z that did not happen: R = exp(−b·10).
     /// assert!((s.rotation.scaled_axis() + b * 10.0).norm() < 1e-18);
@@ -127,7 +142,7 @@ impl<T: Real> Gyro3<T> {
     /// use pseudonoise::{RateSensor, Schedule, Sinusoid};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.0, 1.0, 0.0)?)?;
     /// let sigma = 1e-6; // rad per axis
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?, 0.0)?.with_angle_noise(sigma, 42)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.5)?).with_reference(0.0)?.with_angle_noise(sigma, 42)?;
     /// assert_eq!(g.relative_sample(&m, 3), g.relative_sample(&m, 3)); // a pure function of (seed, k)
     /// // At rest the reported rotation is the noise alone: E[angle²] = 3σ² (three axes).
     /// let n = 2000;
@@ -154,7 +169,7 @@ impl<T: Real> Gyro3<T> {
     /// use pseudonoise::{RateSensor, Schedule, Sinusoid};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-3, 0.3, 0.0)?)?;
     /// let q = 1e-5; // rad
-    /// let exact = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 0.0)?;
+    /// let exact = Gyro3::ideal(Schedule::new(0.0, 0.1)?).with_reference(0.0)?;
     /// let g = exact.with_angle_quantum(q)?;
     /// let phi = -g.relative_sample(&m, 4).rotation.scaled_axis(); // accumulated body rotation vector
     /// let steps = phi / q;
@@ -174,7 +189,7 @@ impl<T: Real> Gyro3<T> {
     /// ```
     /// use pseudonoise::three_axis::Gyro3;
     /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.125)?, 0.0)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.125)?).with_reference(0.0)?;
     /// assert_eq!(g.schedule().interval(), 0.125);
     /// assert_eq!(g.schedule().time(8).value(), 1.0);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
@@ -199,7 +214,7 @@ impl<T: Real> Gyro3<T> {
     /// let base = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
     /// // θ(2 s) = 1e-4·sin(2π·0.5·2) = 0: at the reference epoch the body is at its base attitude.
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.5, 0.0)?)?;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?, 2.0)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?).with_reference(2.0)?;
     /// assert!(g.reference_attitude(&m).angle_to(&base) < 1e-15);
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
@@ -217,7 +232,7 @@ impl<T: Real> Gyro3<T> {
     /// use pseudonoise::three_axis::{AttitudeMotion, Gyro3, SingleAxisOscillation};
     /// use pseudonoise::{Schedule, Sinusoid};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(0.1, 0.25, 0.0)?)?;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 1.0)?, 0.0)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 1.0)?).with_reference(0.0)?;
     /// // One second is a quarter period: the body has turned by +0.1 rad about x since t = 0.
     /// let s = g.relative_sample(&m, 1);
     /// assert!((s.rotation.scaled_axis() + Vector3::x() * 0.1).norm() < 1e-15);
@@ -262,7 +277,7 @@ impl<T: Real> Gyro3<T> {
     /// use nalgebra::Vector3;
     /// use pseudonoise::three_axis::Gyro3;
     /// use pseudonoise::Schedule;
-    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?.with_tag_resolution(0.01)?, 0.0)?;
+    /// let g = Gyro3::ideal(Schedule::new(0.0, 0.1)?.with_tag_resolution(0.01)?).with_reference(0.0)?;
     /// assert!(g.is_ideal()); // quantized tags are a clock property, not a gyro error
     /// assert!(!g.with_bias(Vector3::new(0.0, 0.0, 1e-6))?.is_ideal());
     /// assert!(!g.with_angle_noise(1e-6, 1)?.is_ideal());
@@ -353,7 +368,7 @@ mod tests {
     #[test]
     fn ideal_reports_exact_rotation_since_reference() {
         let m = motion();
-        let g = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap(), 2.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap()).with_reference(2.0).unwrap();
         let m_ref = g.reference_attitude(&m);
         for k in [-3, 0, 5, 40] {
             let s = g.relative_sample(&m, k);
@@ -366,7 +381,7 @@ mod tests {
         // The cached-reference path must reproduce the trait's sample exactly (same operations on
         // the same values), ideal or with every error source.
         let m = motion();
-        let ideal = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap(), 2.0).unwrap();
+        let ideal = Gyro3::ideal(Schedule::new(0.1, 0.7).unwrap()).with_reference(2.0).unwrap();
         let noisy = ideal
             .with_bias(Vector3::new(1e-5, -2e-5, 3e-6))
             .unwrap()
@@ -386,7 +401,7 @@ mod tests {
     fn bias_follows_the_data_model() {
         let m = motion();
         let b = Vector3::new(1e-5, -2e-5, 3e-6);
-        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 1.0).unwrap();
+        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap()).with_reference(1.0).unwrap();
         let g = ideal.with_bias(b).unwrap();
         let k = 9; // t_k = 4.5 s, t_k − t_ref = 3.5 s
         let s = g.relative_sample(&m, k);
@@ -402,7 +417,7 @@ mod tests {
     #[test]
     fn noise_and_quantum() {
         let m = motion();
-        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 0.0).unwrap();
+        let ideal = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap()).with_reference(0.0).unwrap();
         let g = ideal.with_angle_noise(1e-6, 11).unwrap();
         assert_eq!(g.relative_sample(&m, 3), g.relative_sample(&m, 3));
         let e = g.relative_sample(&m, 3).rotation.angle_to(&ideal.relative_sample(&m, 3).rotation);

@@ -29,7 +29,7 @@
 //! // 15 arcsec at π/3 Hz about body x; gyro at cadence 0.37; stars every 2 s.
 //! let vib = Sinusoid::new(15.0 * arcsec, core::f64::consts::PI / 3.0, 0.0)?;
 //! let motion = SingleAxisOscillation::new(base, Vector3::x(), vib)?;
-//! let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period())?, 0.0)?;
+//! let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period())?).with_reference(0.0)?;
 //! let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 4.0 * deg, 3.0 * deg)?;
 //! for tracker in &trackers {
 //!     let estimate = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);

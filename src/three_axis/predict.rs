@@ -22,7 +22,7 @@
 //! let base = UnitQuaternion::identity();
 //! let vib = Sinusoid::new(15.0 * arcsec, core::f64::consts::PI / 3.0, 0.0)?;
 //! let motion = SingleAxisOscillation::new(base, Vector3::x(), vib)?;
-//! let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period())?, 0.0)?;
+//! let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37 * vib.period())?).with_reference(0.0)?;
 //! let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
 //! let p = predict_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, Window::Unbounded, &t0)?;
 //! // Tracker 0 moves on its y angle with gain 1 for every star: 0.3096 · 15″ (docs/theory.md).

@@ -52,7 +52,7 @@ pub trait AttitudeEstimate<T: Real> {
     /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
     /// let a = 1e-4; // rad, θ(t) = A sin(2π t)
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(a, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let mut est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
     /// // Halfway between the samples at θ = 0 and θ = A, eq. 4 expects A/2; the truth is A sin(π/4),
     /// // so the estimate is off by the 1-D pseudonoise p = A(√2/2 − 1/2) (eq. 2).
@@ -76,7 +76,7 @@ pub trait AttitudeEstimate<T: Real> {
     /// use pseudonoise::{Error, Propagation, Schedule, Sinusoid, Time};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
     /// // Ten gyro samples: t = 0, 0.25, …, 2.25 s.
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?.with_count(10)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?.with_count(10)?).with_reference(0.0)?;
     /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
     /// assert!(est.check_coverage(Time::new(0.0), Time::new(2.0)).is_ok());
     /// // Interpolating at 3 s needs samples after the last one.
@@ -138,7 +138,7 @@ impl<T: Real, E: AttitudeEstimate<T> + ?Sized> AttitudeEstimate<T> for &mut E {
 /// use pseudonoise::three_axis::{AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, SingleAxisOscillation};
 /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
 /// let mut est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// // Exact at a gyro sample, off by the pseudonoise in between.
 /// assert!(est.attitude(Time::new(0.25)).angle_to(&m.attitude(Time::new(0.25))) < 1e-18);
@@ -176,7 +176,7 @@ where
     /// use pseudonoise::three_axis::*;
     /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// // Start 10 µrad off about z: the error is carried along unchanged.
     /// let off = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 1e-5);
     /// let mut est = GyroPropagated::new(&m, gyro, Propagation::Interpolate, off)?;
@@ -208,7 +208,7 @@ where
     /// use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
     /// let a = 1e-4; // rad, θ(t) = A sin(2π t)
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(a, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let mut est = GyroPropagated::exact(&m, gyro, Propagation::Extrapolate);
     /// // At 0.375 s the last two samples are θ(0) = 0 and θ(0.25) = A: eq. 4 extrapolates to 1.5 A,
     /// // the truth is A sin(3π/4), so the error is |p| = A(1.5 − √2/2).
@@ -239,7 +239,7 @@ where
     /// use pseudonoise::three_axis::*;
     /// use pseudonoise::{Propagation, Schedule, Sinusoid};
     /// let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), Sinusoid::new(1e-4_f64, 1.0, 0.0)?)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
     /// let off = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 2e-6);
     /// let est = GyroPropagated::new(&m, gyro, Propagation::Interpolate, off)?;
     /// assert!((est.initial_error().angle() - 2e-6).abs() < 1e-20);
@@ -332,7 +332,7 @@ where
 /// let vib = Sinusoid::new(a * core::f64::consts::PI / 648_000.0, 1.0, 0.0)?;
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), vib)?;
 /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.125, 1.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.25)?).with_reference(0.0)?;
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// // Star 0 sits on the boresight; exposure 0 is at 0.125 s, halfway between gyro samples at
 /// // θ = 0 and θ = A: the 1-D pseudonoise is p = A(√2/2 − 1/2) (eqs. 2–4).
@@ -543,7 +543,7 @@ impl<T: Real> SingleTone<T> {
 /// let base = UnitQuaternion::identity();
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
 /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// let exposures: Vec<i64> = star_residuals(&m, &tracker, est, Span::first(10))?.filter_map(|r| r.exposure).collect();
 /// // Five stars per exposure, exposure by exposure.
@@ -596,7 +596,7 @@ struct Current<T: Real, O> {
 /// let base = UnitQuaternion::identity();
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(15.0 * arcsec, 1.0 / 6.0, 0.0)?)?;
 /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 1.37)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 1.37)?).with_reference(0.0)?;
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// let s = star_residuals(&m, &tracker, est, Span::first(1000))?.summary();
 /// assert_eq!(s.focal_plane[1].count(), 5000);
@@ -657,7 +657,7 @@ where
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
     /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
     /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
     /// let s = star_residuals(&m, &tracker, est, Span::first(500))?.summary();
     /// assert_eq!(s.count(), 2500);
@@ -797,7 +797,7 @@ where
 /// let base = UnitQuaternion::identity();
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
 /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
 /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
 /// // Collect any subset of residuals: here only the boresight star's.
 /// let s: ResidualSummary<f64> =
@@ -847,7 +847,7 @@ impl<T: Real> ResidualSummary<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
     /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
     /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
     /// let mut s = ResidualSummary::new();
     /// let mut largest: f64 = 0.0;
@@ -881,7 +881,7 @@ impl<T: Real> ResidualSummary<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
     /// let trackers = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
     /// let mut all = ResidualSummary::new();
     /// for tracker in &trackers {
     ///     let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
@@ -911,7 +911,7 @@ impl<T: Real> ResidualSummary<T> {
     /// let base = UnitQuaternion::identity();
     /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(5e-5_f64, 0.3, 0.0)?)?;
     /// let [tracker, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 0.7)?, 0.07, 0.05)?;
-    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?, 0.0)?;
+    /// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
     /// let est = GyroPropagated::exact(&m, gyro, Propagation::Interpolate);
     /// // 20 exposures of 5 stars, all inside the field of view.
     /// assert_eq!(star_residuals(&m, &tracker, est, Span::first(20))?.summary().count(), 100);
@@ -950,7 +950,9 @@ mod tests {
             SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
         let [t0, _] =
             paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0).unwrap(), 0.07, 0.05).unwrap();
-        let g = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap().with_count(21).unwrap(), 0.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap().with_count(21).unwrap())
+            .with_reference(0.0)
+            .unwrap();
         let est = |mode| GyroPropagated::exact(&m, g, mode);
         assert!(matches!(
             star_residuals(&m, &t0, est(Propagation::Extrapolate), Span::first(5)),
@@ -1008,7 +1010,7 @@ mod tests {
         let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
         let m =
             SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.4).unwrap()).unwrap();
-        let ideal = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap(), 1.3).unwrap();
+        let ideal = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap()).with_reference(1.3).unwrap();
         let noisy =
             ideal.with_bias(Vector3::new(2e-6, 0.0, -1e-6)).unwrap().with_angle_noise(1e-6, 3).unwrap();
         for g in [ideal, noisy] {
@@ -1047,7 +1049,7 @@ mod tests {
                 .unwrap();
         let tracker_schedule = Schedule::new(0.0, 2.0).unwrap();
         let [t0, _] = paper_trackers(&base, &Vector3::x(), tracker_schedule, 0.07, 0.05).unwrap();
-        let g = Gyro3::ideal(Schedule::new(0.0, 0.544).unwrap(), 0.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.0, 0.544).unwrap()).with_reference(0.0).unwrap();
         let n = 200;
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
             let calls = core::cell::Cell::new(0);
@@ -1072,7 +1074,7 @@ mod tests {
         let base = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
         let m =
             SingleAxisOscillation::new(base, Vector3::y(), Sinusoid::new(1e-4, 0.3, 0.0).unwrap()).unwrap();
-        let g = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap(), 0.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.01, 0.77).unwrap()).with_reference(0.0).unwrap();
         for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
             let mut streamed = GyroPropagated::exact(&m, g, mode);
             for j in 0..300 {
@@ -1158,12 +1160,16 @@ mod tests {
             let start = 1e7 * p;
             let stars = Schedule::new(start + 0.3, 2.0).unwrap();
             for c in [0.57, 0.1, 0.03, 2.7] {
-                out.push((m, stars, Gyro3::ideal(Schedule::new(start, c * p).unwrap(), start).unwrap()));
+                out.push((
+                    m,
+                    stars,
+                    Gyro3::ideal(Schedule::new(start, c * p).unwrap()).with_reference(start).unwrap(),
+                ));
             }
             let clock = Schedule::on_clock(start, 0.57 * p, 1e-3).unwrap();
-            out.push((m, stars, Gyro3::ideal(clock, start).unwrap()));
+            out.push((m, stars, Gyro3::ideal(clock).with_reference(start).unwrap()));
             let quantized = Schedule::new(start, 0.57 * p).unwrap().with_tag_resolution(1e-4).unwrap();
-            out.push((m, stars, Gyro3::ideal(quantized, start).unwrap()));
+            out.push((m, stars, Gyro3::ideal(quantized).with_reference(start).unwrap()));
         }
         out
     }
@@ -1221,7 +1227,7 @@ mod tests {
             0.05,
         )
         .unwrap();
-        let g = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap(), 0.0).unwrap();
+        let g = Gyro3::ideal(Schedule::new(0.0, 0.5).unwrap()).with_reference(0.0).unwrap();
         let mode = Propagation::Interpolate;
         let fast = |m: &SingleAxisOscillation<f64, Sinusoid<f64>>, e| {
             star_residuals(m, &t0, e, Span::first(3)).unwrap().single_tone.is_some()

@@ -481,7 +481,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
 /// let base = UnitQuaternion::identity();
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(0.0, 0.1, 0.0)?)?; // at rest
 /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
-/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.3)?).with_reference(0.0)?;
 /// let rolled = Rolled { inner: &t0, roll: 1e-4 };
 /// let est = GyroPropagated::exact(&m, gyro, pseudonoise::Propagation::Interpolate);
 /// let s = star_residuals(&m, &rolled, est, pseudonoise::Span::first(10))?.summary();
@@ -631,7 +631,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarSensor<T> for StarTracker<T, C> 
 /// let m = SingleAxisOscillation::new(base, Vector3::x(), Sinusoid::new(0.0, 0.1, 0.0)?)?; // at rest
 /// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 1.0)?, 0.07, 0.05)?;
 /// let biased = CatalogTracker::new(Biased { schedule: Schedule::new(0.0, 1.0)?, bias: 2.0 * arcsec }, t0);
-/// let est = GyroPropagated::exact(&m, Gyro3::ideal(Schedule::new(0.0, 0.3)?, 0.0)?, Propagation::Interpolate);
+/// let est = GyroPropagated::exact(&m, Gyro3::ideal(Schedule::new(0.0, 0.3)?).with_reference(0.0)?, Propagation::Interpolate);
 /// let s = star_residuals(&m, &biased, est, Span::first(20))?.summary();
 /// // Tracker 0 sees body-x rotations on its y angle: the 2″ bias, star by star (to ρ²/2 ≈ 1e-3).
 /// let mean = s.focal_plane[1].mean().unwrap_or(0.0);
