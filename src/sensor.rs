@@ -700,6 +700,14 @@ impl<T: Real, A: Attitude<T>> AttitudeSensor<T, A> for Schedule<T> {
     }
 }
 
+/// `x` rounded to the nearest multiple of `quantum` (the sensors' quantization); a quantum
+/// below `x`'s own resolution (`x / quantum` overflows) leaves it unchanged.
+#[inline]
+pub(crate) fn quantize<T: Real>(x: T, quantum: T) -> T {
+    let n = (x / quantum).round();
+    if n.finite() { n * quantum } else { x }
+}
+
 /// Noise stream identifiers, so a gyro and a sensor sharing a seed draw independent noise.
 const GYRO_STREAM: u64 = 0x6779_726f; // "gyro"
 const SENSOR_STREAM: u64 = 0x7365_6e73; // "sens"
@@ -899,14 +907,10 @@ impl<T: Real> Gyro<T> {
         if self.angle_noise != T::zero() {
             a += self.angle_noise * noise::standard_normal::<T>(self.seed, GYRO_STREAM, k);
         }
-        if let Some(q) = self.angle_quantum {
-            // A quantum below the angle's own resolution (a/q overflows) leaves it unchanged.
-            let n = (a / q).round();
-            if n.finite() {
-                a = n * q;
-            }
+        match self.angle_quantum {
+            Some(q) => quantize(a, q),
+            None => a,
         }
-        a
     }
 }
 
@@ -1163,11 +1167,7 @@ impl<T: Real> AttitudeSensor<T, T> for DisplacementSensor<T> {
             value += self.noise * noise::standard_normal::<T>(self.seed, SENSOR_STREAM, j);
         }
         if let Some(q) = self.quantum {
-            // A quantum below the value's own resolution (value/q overflows) leaves it unchanged.
-            let n = (value / q).round();
-            if n.finite() {
-                value = n * q;
-            }
+            value = quantize(value, q);
         }
         Measurement { index: j, time: self.schedule.tag(j), value }
     }

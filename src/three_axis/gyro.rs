@@ -8,7 +8,7 @@ use crate::error;
 use crate::noise;
 use crate::real::Real;
 use crate::sample::GyroSample;
-use crate::sensor::{Declared, RateSensor, Sampled, Schedule, Token};
+use crate::sensor::{Declared, RateSensor, Sampled, Schedule, Token, quantize};
 use crate::time::Time;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -301,10 +301,7 @@ impl<T: Real> Gyro3<T> {
         }
         if let Some(q) = self.angle_quantum {
             // A quantum below a component's own resolution (x/q overflows) leaves it unchanged.
-            let phi = (-r.scaled_axis()).map(|x| {
-                let n = (x / q).round();
-                if n.finite() { n * q } else { x }
-            });
+            let phi = (-r.scaled_axis()).map(|x| quantize(x, q));
             r = UnitQuaternion::from_scaled_axis(-phi);
         }
         r
