@@ -1,4 +1,4 @@
-//! A user's own gyro and tracker, each implemented ONCE (generic over the attitude
+//! A user's own vibration, gyro, tracker and estimator, each implemented ONCE (generic over the attitude
 //! representation), driven through the 1-D residuals and the 3-axis star residuals, through the
 //! public API only. Expected values are hand derivations from the definitions (eq. 2 and eq. 4
 //! of the paper, evaluated at the gyro tags where eq. 4 reproduces a sample exactly), computed
@@ -172,4 +172,150 @@ fn the_example_compares_prediction_and_simulation() {
         assert!((gs / qs - 1.0).abs() < 3e-3 && (gm.abs() - qm.abs()).abs() < 0.05, "tracker {id}: {text}");
         assert!((qm.abs() - 1.5).abs() < 1e-3, "the bias projects with a gain of ±1 (ρ²/2 ≲ 1e-3): {text}");
     }
+}
+
+/// A user's vibration: one tone written out by hand (not the crate's `Sinusoid`), declaring it.
+struct Tone {
+    amplitude: f64,
+    frequency: f64,
+    phase: f64,
+    tones: [Sinusoid<f64>; 1],
+}
+
+impl Tone {
+    fn new(amplitude: f64, frequency: f64, phase: f64) -> Self {
+        let tones = [Sinusoid::new(amplitude, frequency, phase).expect("valid tone")];
+        Self { amplitude, frequency, phase, tones }
+    }
+    fn at(&self, t: f64) -> f64 {
+        self.amplitude * (2.0 * std::f64::consts::PI * self.frequency * t + self.phase).sin()
+    }
+}
+
+impl pseudonoise::Vibration<f64> for Tone {
+    fn displacement(&self, t: f64) -> f64 {
+        self.at(t)
+    }
+    fn tones(&self) -> Option<&[Sinusoid<f64>]> {
+        Some(&self.tones)
+    }
+}
+
+/// The late gyro, declaring its delay to the analytic layer.
+struct DeclaredLateGyro(LateGyro);
+
+impl Sampled<f64> for DeclaredLateGyro {
+    fn schedule(&self) -> &Schedule<f64> {
+        &self.0.schedule
+    }
+    fn declared(&self) -> Option<pseudonoise::Declared<f64>> {
+        pseudonoise::Declared::new(self.0.delay, 0.0, 0.0, 0.0, None).ok()
+    }
+}
+
+impl<A: Attitude<f64>> RateSensor<f64, A> for DeclaredLateGyro {
+    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
+        self.0.sample(truth, k)
+    }
+}
+
+/// A user's estimator: the attitude of the last gyro sample at or before `t` (a zero-order hold).
+struct HoldLast<'a, M> {
+    motion: &'a M,
+    gyro: &'a DeclaredLateGyro,
+}
+
+impl<M: AttitudeMotion<f64>> pseudonoise::three_axis::AttitudeEstimate<f64> for HoldLast<'_, M> {
+    fn attitude(&mut self, t: pseudonoise::Time<f64>) -> UnitQuaternion<f64> {
+        let k = self.gyro.schedule().last_tag_at_or_before(t);
+        RateSensor::<f64, UnitQuaternion<f64>>::sample(self.gyro, self.motion, k).angle
+    }
+}
+
+/// All four user roles through every layer, against values computed here from the definitions.
+#[test]
+fn every_layer_with_a_user_vibration_gyro_tracker_and_estimator() {
+    use pseudonoise::analytic::{Window, classify_schedule, predict_sensors};
+    use pseudonoise::estimation::{Bls, MeasurementNoise, SimulatedData};
+    let period = 6.0; // s
+    let tone = Tone::new(20.0 * ARCSEC, 1.0 / period, 0.3);
+    let (h, delay) = (0.4871 * period, 0.35); // gyro cadence 0.4871, 0.35 s late
+    let gyro = DeclaredLateGyro(LateGyro { schedule: Schedule::new(0.0, h).expect("valid"), delay });
+    let sensor = Schedule::new(0.05, 0.5).expect("valid"); // exact, 12 per period
+
+    // Prediction (closed form with the declared delay) against a direct evaluation of eqs. 2–4
+    // with the delayed gyro over 4·10⁵ measurements (incommensurate: equidistributed phases,
+    // whose averages converge like 1/N, far inside the bound).
+    let p = predict_sensors(&tone, &gyro, &sensor, Propagation::Interpolate, Window::Unbounded)
+        .expect("predicts");
+    let (mut s1, mut s2, n) = (0.0, 0.0, 400_000);
+    for j in 0..n {
+        let t = 0.05 + 0.5 * j as f64;
+        let k = (t / h).floor();
+        let (t0, t1) = (k * h, (k + 1.0) * h);
+        let (a0, a1) = (tone.at(t0 - delay), tone.at(t1 - delay));
+        let pn = tone.at(t) - (a0 + (a1 - a0) * (t - t0) / h);
+        s1 += pn;
+        s2 += pn * pn;
+    }
+    let mean = s1 / n as f64;
+    let std = (s2 / n as f64 - mean * mean).sqrt();
+    assert!((p.std - std).abs() < 1e-3 * tone.amplitude, "{} vs {std}", p.std / ARCSEC);
+    assert!(p.mean.abs() < 1e-3 * tone.amplitude);
+    // And the delay matters at that precision: the ideal-gyro prediction is farther off.
+    let ideal = predict_sensors(&tone, gyro.schedule(), &sensor, Propagation::Interpolate, Window::Unbounded)
+        .expect("predicts");
+    assert!((ideal.std - std).abs() > 1e-2 * tone.amplitude);
+
+    // Classification: cadence 0.4871 is 0.0129 below 1/2; q·|detuning| = 0.0258 > 0.01: no
+    // resonance (the threshold of docs/theory.md), nearest 1/2.
+    let r = classify_schedule(&tone, &gyro, Window::Unbounded).expect("classifies");
+    assert_eq!((r.nearest().p, r.nearest().q), (1, 2));
+    assert!((r.detuning() + 0.0129).abs() < 1e-12);
+
+    // 3-axis with the user's estimator: the boresight star of tracker 0 reads θ(t) on its y
+    // angle; the hold predicts θ at the last gyro sample's instant minus the delay.
+    let base = UnitQuaternion::identity();
+    let m = SingleAxisOscillation::new(base, Vector3::x(), tone).expect("valid motion");
+    let [t0, t1] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).expect("valid"), 0.07, 0.05)
+        .expect("valid layout");
+    let span = Span::first(600);
+    let hold = HoldLast { motion: &m, gyro: &gyro };
+    let mut checked = 0;
+    for r in star_residuals(&m, &t0, hold, span).expect("covered") {
+        if r.observation.star == 0 {
+            let t = r.observation.time.value();
+            let held = m.vibration().at((t / h).floor() * h - delay);
+            let expected = (m.vibration().at(t) - held) / ARCSEC;
+            // Second order in the ~40″ angles: ≲ 1e-4 relative of 40″.
+            assert!((r.residual_arcsec.y - expected).abs() < 5e-3, "t = {t}");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 600);
+
+    // Estimation from the same types: the BLS propagates with the late gyro, whose rotations
+    // follow the truth D = 0.35 s behind, and fits the attitude the biased trackers measure. So
+    // its epoch attitude is the truth D before the epoch, turned by the 1.5″ bias about body x,
+    // up to the average of the zero-mean oscillation θ(t) − θ(t − D) over 200 periods; its
+    // residuals then have no mean left. (At the epoch itself the truth differs from that by up to
+    // A·ω·D ≈ 7″.)
+    let bias = 1.5 * ARCSEC;
+    let trackers = [t0, t1].map(|t| CatalogTracker::new(BiasedTracker { schedule: *t.schedule(), bias }, t));
+    let data = SimulatedData::new(&m, &gyro, &trackers, span).expect("data");
+    let problem = data.problem(Propagation::Interpolate).expect("problem");
+    let truth0 = m.attitude(problem.first_time());
+    let bls =
+        Bls::new(MeasurementNoise::default()).solve(&problem, truth0, Vector3::zeros()).expect("solves");
+    let fitted = m.attitude(bls.epoch.offset(-delay)).perturbed([bias, 0.0, 0.0]);
+    let off = bls.attitude.angle_to(&fitted) / ARCSEC;
+    // Measured 0.012″; the window average of a zero-mean sinusoid of amplitude ≲ 7″ over 200
+    // periods stays well inside 0.05″.
+    assert!(off < 0.05, "BLS attitude {off}″ from the biased, delayed truth");
+    let s = star_residuals(&m, &trackers[0], bls.estimate(&problem).expect("estimate"), span)
+        .expect("covered")
+        .summary();
+    // Least squares leaves no mean on the axis the bias moves (measured 1e-9″); the gyro-only
+    // estimate would show the full 1.5″.
+    assert!(s.focal_plane[1].mean().is_some_and(|x| x.abs() < 0.01), "{:?}", s.focal_plane[1].mean());
 }
