@@ -701,11 +701,18 @@ impl<T: Real, A: Attitude<T>> AttitudeSensor<T, A> for Schedule<T> {
 }
 
 /// `x` rounded to the nearest multiple of `quantum` (the sensors' quantization); a quantum
-/// below `x`'s own resolution (`x / quantum` overflows) leaves it unchanged.
+/// below `x`'s own resolution (`x / quantum` overflows) leaves it unchanged. When the nearest
+/// multiple lies beyond the float range (a quantum comparable to the range, `|x|` near it), the
+/// nearest representable one, one quantum closer to zero, is taken instead of ±∞.
 #[inline]
 pub(crate) fn quantize<T: Real>(x: T, quantum: T) -> T {
     let n = (x / quantum).round();
-    if n.finite() { n * quantum } else { x }
+    if !n.finite() {
+        return x;
+    }
+    let m = n * quantum;
+    // |m| > MAX ≥ |x| means |n| ≥ 1 and |x| ≥ (|n| − ½)·quantum > (|n| − 1)·quantum: finite.
+    if m.finite() { m } else { (n - n.signum()) * quantum }
 }
 
 /// Noise stream identifiers, so a gyro and a sensor sharing a seed draw independent noise.
