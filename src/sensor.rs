@@ -711,8 +711,14 @@ pub(crate) fn quantize<T: Real>(x: T, quantum: T) -> T {
         return x;
     }
     let m = n * quantum;
-    // |m| > MAX ≥ |x| means |n| ≥ 1 and |x| ≥ (|n| − ½)·quantum > (|n| − 1)·quantum: finite.
-    if m.finite() { m } else { (n - n.signum()) * quantum }
+    if m.finite() {
+        return m;
+    }
+    // |m| > MAX ≥ |x| means |n| ≥ 1 and |x| ≥ (|n| − ½)·quantum > (|n| − 1)·quantum, which is
+    // finite when `n − 1` is exact; beyond 2⁵³ quanta (`n − 1` rounds back to `n`) the quantum is
+    // below x's resolution there, and x is left unchanged as for an overflowing `x / quantum`.
+    let below = (n - n.signum()) * quantum;
+    if below.finite() { below } else { x }
 }
 
 /// Noise stream identifiers, so a gyro and a sensor sharing a seed draw independent noise.

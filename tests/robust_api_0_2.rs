@@ -31,7 +31,7 @@ use pseudonoise::{
     AttitudeSensor, Declared, DisplacementSensor, Error, Gyro, GyroSample, Measurement, Propagation,
     RateSensor, Real, Sampled, Schedule, Sinusoid, Span,
 };
-use robust_support::{any_f32, any_f64, names_one_of};
+use robust_support::{any_f32, any_f64, names_one_of, positive_f64};
 
 /// How a constructor validates one scalar (the crate's `finite`, `non_negative`, `positive`).
 #[derive(Clone, Copy, Debug)]
@@ -550,4 +550,356 @@ fn regression_quantum_near_the_float_range() {
     assert_eq!(g.map(|g| g.sample(&v, 30).angle), Ok(q));
     displacement_case(0.0, 0.1, 0.9 * f64::MAX, 0.0, q, 3).expect("property holds");
     displacement_case(0.0, 0.1, -f64::MAX, 0.0, q, 3).expect("property holds");
+}
+
+// ---------------------------------------------------------------------------------------------
+// analytic
+
+use pseudonoise::MultiTone;
+use pseudonoise::analytic::{
+    AnalyticError, Method, Prediction, Window, classify_schedule, delayed_incommensurate_std, incommensurate_std,
+    predict, predict_sensors, predict_unsampled,
+};
+
+/// Most measurements a case lets a simulation run over (the fallback of a quantized sensor runs
+/// the time-domain engine measurement by measurement).
+const SIMULATION_BUDGET: f64 = 2e4;
+
+/// The window of a prediction case: unbounded, or a duration drawn anywhere (bad ones included).
+fn window(span: f64, bounded: bool) -> Window<f64> {
+    if bounded { Window::Duration(span) } else { Window::Unbounded }
+}
+
+/// What a prediction must be: `Ok` with a finite mean and a finite, non-negative std, or one of
+/// the errors `predict_sensors` documents (the span check, a drift over an unbounded window, a
+/// simulation that needs a finite window or a sensor schedule, the engine's refusals and the
+/// declaration checks).
+///
+/// `finite`: the declared effects are moderate, so the result must be finite; otherwise a std
+/// (or mean) beyond the float range may be ±∞, but never NaN, and the std never negative.
+fn check_prediction(
+    r: Result<Prediction<f64>, AnalyticError>,
+    what: &str,
+    finite: bool,
+) -> Result<Option<Prediction<f64>>, TestCaseError> {
+    match r {
+        Ok(p) => {
+            // A simulation's `Summary` lets an overflowing sum of squares show as NaN (its
+            // documented behaviour): only there, and only for effects beyond the moderate range.
+            let simulated = matches!(p.method, Method::Simulation { .. });
+            prop_assert!(!p.mean.is_nan() && (!p.std.is_nan() || simulated && !finite), "{what}: {p:?}");
+            prop_assert!(p.std.is_nan() || p.std >= 0.0, "{what}: {p:?}");
+            prop_assert!(!finite || (p.mean.is_finite() && p.std.is_finite()), "{what}: {p:?}");
+            Ok(Some(p))
+        }
+        Err(AnalyticError::UnboundedDrift { rate }) => {
+            prop_assert!(rate.is_finite() && rate != 0.0, "{what}: drift {rate}");
+            Ok(None)
+        }
+        Err(AnalyticError::NeedsSensorSimulation { .. }) => Ok(None),
+        // A simulation whose pseudonoise overflows (a drift r·t beyond the float range) names
+        // the first such measurement (documented for `predict`, hence `predict_sensors`).
+        Err(AnalyticError::NonFiniteVibration { time, value }) if !finite => {
+            prop_assert!(!value.is_finite() && !time.is_nan(), "{what}: {time} {value}");
+            Ok(None)
+        }
+        Err(AnalyticError::Model(e)) => {
+            let typed = matches!(
+                e,
+                Error::InvertedSpan { .. }
+                    | Error::EmptySpan
+                    | Error::InsufficientGyroData { .. }
+                    | Error::OutOfReach { .. }
+                    | Error::OutsideSchedule { .. }
+                    | Error::Unresolvable { .. }
+            ) || names_one_of(&e, &["span", "count"]).is_ok();
+            prop_assert!(typed, "{what}: {e:?}");
+            Ok(None)
+        }
+        Err(e) => Err(TestCaseError::fail(format!("{what}: undocumented {e:?}"))),
+    }
+}
+
+/// A gyro with arbitrary delay, angle noise and rate bias; the exact refusal otherwise.
+fn gyro_with_errors(s: Schedule<f64>, delay: f64, noise: f64, rate: f64) -> Result<Option<Gyro<f64>>, TestCaseError> {
+    let g = Gyro::ideal(s);
+    let g = match (g.with_delay(delay), rule_error("delay", delay, Rule::NonNegative)) {
+        (Ok(g), None) => g,
+        (Err(e), Some(x)) => return same_error(&e, &x).map(|()| None),
+        (r, x) => return Err(TestCaseError::fail(format!("with_delay: {r:?}, expected {x:?}"))),
+    };
+    let g = match (g.with_angle_noise(noise, 5), rule_error("sigma", noise, Rule::NonNegative)) {
+        (Ok(g), None) => g,
+        (Err(e), Some(x)) => return same_error(&e, &x).map(|()| None),
+        (r, x) => return Err(TestCaseError::fail(format!("with_angle_noise: {r:?}, expected {x:?}"))),
+    };
+    match (g.with_bias(rate), rule_error("bias", rate, Rule::Finite)) {
+        (Ok(g), None) => Ok(Some(g)),
+        (Err(e), Some(x)) => same_error(&e, &x).map(|()| None),
+        (r, x) => Err(TestCaseError::fail(format!("with_bias: {r:?}, expected {x:?}"))),
+    }
+}
+
+/// Effect sizes for which every closed-form term is representable: the prediction must then be
+/// finite (beyond, a variance σ² or a drift r·T may overflow, which is reported as such).
+fn moderate(x: f64) -> bool {
+    x.abs() < 1e100
+}
+
+#[allow(clippy::too_many_arguments)]
+fn predict_case(
+    a: f64,
+    f: f64,
+    gi: f64,
+    si: f64,
+    errors: [f64; 3],
+    sensor_errors: [f64; 4],
+    span: f64,
+    bounded: bool,
+    interpolate: bool,
+) -> Result<(), TestCaseError> {
+    let Ok(tone) = Sinusoid::new(a, f, 0.2) else { return Ok(()) };
+    let (Some(gs), Some(ss)) = (schedule(0.0, gi), schedule(0.1 * gi, si)) else { return Ok(()) };
+    let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+    let [delay, noise, rate] = errors;
+    let Some(gyro) = gyro_with_errors(gs, delay, noise, rate)? else { return Ok(()) };
+    let w = window(span, bounded);
+    let bad_span = bounded && rule_error("span", span, Rule::Positive).is_some();
+    // The drift r·t reaches t = start + span (the sensor starts at 0.1·gi).
+    let reach = 0.1 * gi + span.abs();
+    let finite_expected = !bad_span && moderate(noise) && moderate(rate) && moderate(rate * reach) && moderate(delay);
+    let exact = Gyro::ideal(gs);
+    // A gyro with errors through `predict` (exact sensor, or uniform phases).
+    for sensor in [None, Some(&ss)] {
+        let r = predict(&tone, &gyro, sensor, mode, w);
+        if bad_span {
+            prop_assert!(matches!(&r, Err(e) if names_one_of(e, &["span"]).is_ok()), "{r:?}");
+        }
+        if rate != 0.0 && !bounded {
+            prop_assert!(matches!(r, Err(AnalyticError::UnboundedDrift { .. })), "{r:?}");
+        }
+        check_prediction(r, "predict", finite_expected)?;
+    }
+    // With no errors the gyro is its schedule (a `Schedule` is the ideal gyro).
+    let (pe, ps) = (predict(&tone, &exact, Some(&ss), mode, w), predict(&tone, &gs, Some(&ss), mode, w));
+    prop_assert_eq!(format!("{pe:?}"), format!("{ps:?}"));
+    // A sensor with errors of its own: bias, noise, delay, and (simulated) a quantum.
+    let [bias, sigma, sdelay, quantum] = sensor_errors;
+    let sensor = DisplacementSensor::exact(ss);
+    let sensor = match (sensor.with_bias(bias), sensor.with_noise(sigma, 3), sensor.with_delay(sdelay)) {
+        (Ok(_), Ok(_), Ok(_)) => sensor
+            .with_bias(bias)
+            .and_then(|s| s.with_noise(sigma, 3))
+            .and_then(|s| s.with_delay(sdelay))
+            .expect("each accepted on its own"),
+        (b, n, d) => {
+            prop_assert!(b.is_err() == rule_error("bias", bias, Rule::Finite).is_some());
+            prop_assert!(n.is_err() == rule_error("sigma", sigma, Rule::NonNegative).is_some());
+            prop_assert!(d.is_err() == rule_error("delay", sdelay, Rule::NonNegative).is_some());
+            return Ok(());
+        }
+    };
+    let sensor_moderate = moderate(bias) && moderate(sigma) && moderate(sdelay);
+    let finite = finite_expected && sensor_moderate;
+    check_prediction(predict_sensors(&tone, &gyro, &sensor, mode, w), "predict_sensors", finite)?;
+    // The same errors declared for a sensor without a schedule.
+    match Declared::new(sdelay, bias, 0.0, sigma, None) {
+        Ok(d) => {
+            check_prediction(predict_unsampled(&tone, &gyro, d, mode, w), "predict_unsampled", finite)?;
+            // A quantum has no closed form and no schedule to simulate with.
+            if let Ok(dq) = Declared::new(sdelay, bias, 0.0, sigma, Some(1e-6)) {
+                let r = predict_unsampled(&tone, &gyro, dq, mode, w);
+                prop_assert!(
+                    bad_span && matches!(&r, Err(e) if names_one_of(e, &["span"]).is_ok())
+                        || matches!(r, Err(AnalyticError::NeedsSensorSimulation { .. })),
+                    "{r:?}"
+                );
+            }
+        }
+        Err(e) => prop_assert!(false, "Declared::new refused what the sensor accepted: {e:?}"),
+    }
+    // A quantized sensor is simulated: only over a window of a bounded number of measurements.
+    if let Ok(q) = sensor.with_quantum(quantum) {
+        let unbounded = !bounded;
+        if unbounded || bad_span || span / si <= SIMULATION_BUDGET && span / gi <= SIMULATION_BUDGET {
+            let r = predict_sensors(&tone, &gyro, &q, mode, w);
+            if unbounded {
+                prop_assert!(
+                    matches!(r, Err(AnalyticError::NeedsSensorSimulation { .. } | AnalyticError::UnboundedDrift { .. })),
+                    "{r:?}"
+                );
+            } else if let Some(p) = check_prediction(r, "quantized predict_sensors", finite)? {
+                prop_assert!(matches!(p.method, Method::Simulation { .. }), "{p:?}");
+            }
+        }
+    } else {
+        prop_assert!(rule_error("quantum", quantum, Rule::Positive).is_some());
+    }
+    Ok(())
+}
+
+fn delayed_case<T: Real>(c: T, lag: T, interpolate: bool) -> Result<(), TestCaseError> {
+    let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+    let expected = rule_error("cadence", c.as_f64(), Rule::Positive).or_else(|| rule_error("lag", lag.as_f64(), Rule::Finite));
+    match (delayed_incommensurate_std(c, lag, mode), expected) {
+        (Ok(s), None) => {
+            // |p| ≤ |θ| + |(1−u)θ₀ + uθ₁| ≤ 1 + 1 interpolating (u ∈ [0, 1]) and ≤ 1 + 3
+            // extrapolating (u ∈ [1, 2]), in units of the amplitude: std ≤ max |p|.
+            let bound = if interpolate { 2.0 } else { 4.0 };
+            let s = s.as_f64();
+            prop_assert!(s.is_finite() && (0.0..=bound).contains(&s), "std {s} at c = {c:?}, lag {lag:?}");
+            // A whole number of periods of lag is no lag at all (the closed form depends on the
+            // lag through cos/sin 2π·lag only): compare with the undelayed closed form.
+            if lag == T::zero() {
+                let s0 = incommensurate_std(c, mode).map_err(|e| TestCaseError::fail(format!("{e:?}")))?.as_f64();
+                prop_assert!((s - s0).abs() <= 1e-6 * (1.0 + s0), "{s} vs {s0}");
+            }
+        }
+        (Err(e), Some(x)) => same_error(&e, &AnalyticError::Model(x))?,
+        (r, x) => prop_assert!(false, "delayed_incommensurate_std = {r:?}, expected {x:?}"),
+    }
+    Ok(())
+}
+
+fn classify_case(f1: f64, f2: f64, a2: f64, gi: f64, delay: f64, span: f64, bounded: bool) -> Result<(), TestCaseError> {
+    let (Ok(t1), Ok(t2)) = (Sinusoid::new(1e-5, f1, 0.0), Sinusoid::new(a2, f2, 0.3)) else { return Ok(()) };
+    let Some(s) = schedule(0.0, gi) else { return Ok(()) };
+    let Ok(g) = Gyro::ideal(s).with_delay(delay) else { return Ok(()) };
+    let v = MultiTone::new(vec![t1, t2]).expect("two valid tones");
+    let w = window(span, bounded);
+    let cadences = [f1 * gi, f2 * gi];
+    match classify_schedule(&v, &g, w) {
+        Ok(r) => {
+            prop_assert_eq!(r.interval(), gi);
+            prop_assert!(cadences.iter().all(|c| *c < 2f64.powi(64)), "{r:?}");
+            prop_assert!(r.detuning().is_finite(), "{r:?}");
+        }
+        Err(AnalyticError::ResonanceBeyondRange { cadence, .. }) => {
+            prop_assert!(cadence >= 2f64.powi(64), "{cadence}");
+        }
+        Err(e) => names_one_of(&e, &["span", "cadence"])?,
+    }
+    // A bare schedule and the delayed gyro share their interval: the same classification.
+    let (a, b) = (classify_schedule(&v, &s, w), classify_schedule(&v, &g, w));
+    prop_assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(robust_support::config())]
+
+    /// `delayed_incommensurate_std`: the exact documented error, or a std within its bounds.
+    #[test]
+    fn delayed_std(c in any_f64(), lag in any_f64(), cf in any_f32(), lagf in any_f32(), interpolate in any::<bool>()) {
+        delayed_case(c, lag, interpolate)?;
+        delayed_case(cf, lagf, interpolate)?;
+        delayed_case(c, 0.0, interpolate)?;
+    }
+
+    /// `classify_schedule` with a two-tone vibration and a delayed `Gyro`.
+    #[test]
+    fn classify_multi_tone_gyro(
+        f1 in positive_f64(), f2 in positive_f64(), a2 in any_f64(), gi in any_f64(),
+        delay in any_f64(), span in any_f64(), bounded in any::<bool>(),
+    ) {
+        classify_case(f1, f2, a2, gi, delay, span, bounded)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..robust_support::config() })]
+
+    /// `predict` with a `Gyro` carrying delay, noise and rate bias; `predict_sensors`,
+    /// `predict_unsampled` (128 cases: the enumeration and the simulations run per case).
+    #[test]
+    fn predictions_with_declared_errors(
+        a in prop_oneof![Just(0.0), 1e-9..10.0_f64],
+        f in positive_f64(), gi in positive_f64(), si in positive_f64(),
+        errors in proptest::array::uniform3(prop_oneof![3 => Just(0.0), 2 => 0.0..1e-3_f64, 2 => any_f64()]),
+        sensor_errors in proptest::array::uniform4(prop_oneof![3 => Just(0.0), 2 => 0.0..1e-3_f64, 2 => any_f64()]),
+        span in prop_oneof![1.0..1e4_f64, any_f64()],
+        bounded in any::<bool>(), interpolate in any::<bool>(),
+    ) {
+        predict_case(a, f, gi, si, errors, sensor_errors, span, bounded, interpolate)?;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regressions of the analytic fixes found by the properties above.
+
+/// Regression: `delayed_incommensurate_std` was +∞ (and `predict` of a delayed gyro NaN) below a
+/// cadence of about 1e-155, where the closed form's `1/Δ²` overflowed. At a vanishing cadence the
+/// gyro samples the vibration perfectly and only the lag is seen: `p = sin(φ + α) − sin φ`,
+/// variance `1 − cos α` (the function's own documented limit), so a quarter period of lag gives
+/// std 1 in both modes. The neglected terms are O(c) = 1e-160: 1e-12 is rounding only.
+#[test]
+fn regression_delayed_std_at_tiny_cadence() {
+    for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+        for c in [1e-160_f64, 1e-200, 5e-324] {
+            let s = delayed_incommensurate_std(c, 0.25, mode).expect("valid cadence and lag");
+            assert!((s - 1.0).abs() < 1e-12, "{mode:?} c = {c}: {s}");
+            // Half a period: sin(φ + π) − sin φ = −2 sin φ, std 2/√2 = √2.
+            let s = delayed_incommensurate_std(c, 0.5, mode).expect("valid cadence and lag");
+            assert!((s - 2f64.sqrt()).abs() < 1e-12, "{mode:?} c = {c}: {s}");
+        }
+    }
+}
+
+/// Regression: a delay whose phase `2πf·D` is beyond the float range (D = MAX s at 389 Hz) gave a
+/// NaN phase lag and a NaN prediction. The exact product of two floats that overflows is a whole
+/// number of cycles (a multiple of 2^(1024 − 106)), so the lag is no phase shift at all: the
+/// prediction equals the undelayed one exactly.
+#[test]
+fn regression_delay_beyond_the_float_range() {
+    let tone = Sinusoid::new(1e-5, 389.0, 0.2).expect("valid tone");
+    let gs = Schedule::new(0.0, 0.0137).expect("valid");
+    let ss = Schedule::new(0.001, 0.0071).expect("valid");
+    let sensor = DisplacementSensor::exact(ss);
+    for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+        for w in [Window::Unbounded, Window::Duration(10.0)] {
+            let late = DisplacementSensor::exact(ss).with_delay(f64::MAX).expect("finite delay");
+            let delayed = predict_sensors(&tone, &gs, &late, mode, w).expect("a prediction");
+            let plain = predict_sensors(&tone, &gs, &sensor, mode, w).expect("a prediction");
+            assert!(delayed.std.is_finite(), "{delayed:?}");
+            assert_eq!((delayed.mean, delayed.std), (plain.mean, plain.std));
+            let g = Gyro::ideal(gs).with_delay(f64::MAX).expect("finite delay");
+            let p = predict(&tone, &g, Some(&ss), mode, w).expect("a prediction");
+            assert_eq!((p.mean, p.std), (plain.mean, plain.std));
+        }
+    }
+}
+
+/// Regression: a drift over a window holding more measurements than `i64` indexes (a sensor
+/// interval of 5e-324 s over 1 s) put the mean measurement time at the saturated index (≈ 5e-305 s
+/// instead of 0.5 s). For so many measurements the times are uniform over the window: the
+/// pseudonoise `−r·t` of a gyro rate bias `r` has mean `−r/2` and std `r/√12` (the moments of a
+/// uniform distribution on [0, 1]; a motionless vibration adds nothing). Tolerance: a few roundings.
+#[test]
+fn regression_drift_over_more_measurements_than_indices() {
+    let still = Sinusoid::new(0.0, 0.3, 0.0).expect("valid tone");
+    let r = 1e-3_f64;
+    let g = Gyro::ideal(Schedule::new(0.0, 0.1).expect("valid")).with_bias(r).expect("finite bias");
+    let ss = Schedule::new(0.0, 5e-324).expect("valid");
+    let p = predict(&still, &g, Some(&ss), Propagation::Interpolate, Window::Duration(1.0)).expect("a prediction");
+    assert!((p.mean + r / 2.0).abs() < 1e-15, "{p:?}");
+    assert!((p.std - r / 12f64.sqrt()).abs() < 1e-15, "{p:?}");
+}
+
+/// Regression: the declared errors were added as a sum of squares, so a gyro angle noise of 1e200
+/// rad (σ² = 1e400) gave an infinite std. Now `hypot`: for uniformly distributed positions the
+/// gyro noise weight is 8/3 extrapolating (`predict_sensors` docs), so the std of a motionless
+/// vibration is σ·√(8/3). The same weight applies when the gyro schedule cannot place the
+/// measurements (a 1e-300 s gyro under 1 ms measurements needs indices beyond i64), where the
+/// enumerated positions used to be huge and the std infinite. Tolerance: a few roundings.
+#[test]
+fn regression_noise_beyond_the_square_root_of_the_range() {
+    let still = Sinusoid::new(0.0, 0.3, 0.0).expect("valid tone");
+    let mode = Propagation::Extrapolate;
+    let g = Gyro::ideal(Schedule::new(0.0, 0.1).expect("valid")).with_angle_noise(1e200, 1).expect("σ ≥ 0");
+    let p = predict(&still, &g, None, mode, Window::Unbounded).expect("a prediction");
+    assert!((p.std / (1e200 * (8.0f64 / 3.0).sqrt()) - 1.0).abs() < 1e-14, "{p:?}");
+    let g = Gyro::ideal(Schedule::new(0.0, 1e-300).expect("valid")).with_angle_noise(1e-3, 1).expect("σ ≥ 0");
+    let ss = Schedule::new(0.0, 1e-3).expect("valid");
+    let p = predict(&still, &g, Some(&ss), mode, Window::Duration(1.0)).expect("a prediction");
+    assert!((p.std / (1e-3 * (8.0f64 / 3.0).sqrt()) - 1.0).abs() < 1e-14, "{p:?}");
 }

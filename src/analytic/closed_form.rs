@@ -441,16 +441,19 @@ pub fn interpolated_rms<T: Real>(phi0: T, delta_phi: T) -> Result<T, AnalyticErr
 /// Interpolation: `1 − Re m = 2(1 − cos Δ)/Δ²`, `Im m = 0`; extrapolation:
 /// `1 − Re m = 2(1 − cos Δ)(sin Δ/Δ + cos Δ/Δ²)`, `Im m = 2(1 − cos Δ)(sin Δ/Δ − cos Δ)/Δ`,
 /// `Δ = 2πc` (trigonometric functions of the reduced angle, powers of the full one).
+///
+/// Evaluated through `h = sin(θ/2)` and `h/Δ` (so `1 − cos θ = 2h²`): neither `1/Δ²` (which
+/// overflows below c ≈ 1e-155 in `f64`) nor `2h²` (which underflows) is formed, so the result is
+/// finite for every positive cadence.
 pub(crate) fn h_mean_complement<T: Real>(c: T, mode: Propagation) -> (T, T) {
     let (theta, delta) = reduced_angle(c);
-    let (sin, cos, omc) = trig(theta);
-    let inv = T::one() / delta;
-    let two = T::of(2.0);
+    let (sin, cos, _) = trig(theta);
+    let h = (theta * T::of(0.5)).sin();
+    let hi = h / delta;
+    let four = T::of(4.0);
     match mode {
-        Propagation::Interpolate => (two * omc * inv * inv, T::zero()),
-        Propagation::Extrapolate => {
-            (two * omc * (sin * inv + cos * inv * inv), two * omc * (sin * inv - cos) * inv)
-        }
+        Propagation::Interpolate => (four * hi * hi, T::zero()),
+        Propagation::Extrapolate => (four * hi * (h * sin + hi * cos), four * hi * (hi * sin - h * cos)),
     }
 }
 

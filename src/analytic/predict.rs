@@ -450,19 +450,18 @@ where
 
     // Effects that do not depend on the vibration (docs/theory.md, "Declared sensor errors").
     p.mean += sd.bias - gd.bias;
-    let mut extra = sd.noise * sd.noise;
+    // Each independent contribution is added in quadrature through `hypot` (not by summing
+    // squares, which overflow for a std beyond √MAX although the total is representable).
+    p.std = p.std.hypot(sd.noise);
     if gd.noise != T::zero() {
-        extra += gd.noise * gd.noise * noise_weight(gs, ss, mode, range);
+        p.std = p.std.hypot(gd.noise * noise_weight(gs, ss, mode, range).sqrt());
     }
     if drift != T::zero()
         && let Some((start, end)) = range
     {
-        let (mean_t, var_t) = time_moments(ss, start, end);
+        let (mean_t, std_t) = time_moments(ss, start, end);
         p.mean += drift * mean_t;
-        extra += drift * drift * var_t;
-    }
-    if extra > T::zero() {
-        p.std = p.std.hypot(extra.sqrt());
+        p.std = p.std.hypot(drift.abs() * std_t);
     }
     Ok(p)
 }
@@ -478,7 +477,10 @@ impl<T: Real> Delays<T> {
     /// The phase lag `ω(D_g − D_s)` of the measured term for `tone`, reduced to `(−π, π]`.
     fn alpha(&self, tone: &Sinusoid<T>) -> T {
         let lag = self.gyro - self.sensor;
-        if lag == T::zero() { T::zero() } else { reduced_angle(lag * tone.frequency()).0 }
+        let cycles = lag * tone.frequency();
+        // A product beyond the float range is a whole number of cycles: the exact product of two
+        // floats of p-bit significands that exceeds the range is a multiple of 2^(range − 2p) ≥ 2.
+        if lag == T::zero() || !cycles.finite() { T::zero() } else { reduced_angle(cycles).0 }
     }
 }
 
@@ -583,7 +585,14 @@ fn noise_weight<T: Real>(
         if n > 0 && (n as u64) <= ENUMERATION_MAX {
             let mut sum = T::zero();
             for j in j0..j1 {
-                sum += w(position(gyro, mode, ss.tag(j)));
+                let u = position(gyro, mode, ss.tag(j));
+                // Beyond the positions a mode uses (and their rounding), the gyro schedule cannot
+                // place the measurement (its samples would need an index beyond i64): the
+                // positions are unknown, as without a schedule.
+                if !(u.abs() <= T::of(4.0)) {
+                    return uniform;
+                }
+                sum += w(u);
             }
             return sum / T::of(n as f64);
         }
@@ -604,21 +613,24 @@ fn noise_weight<T: Real>(
     }
 }
 
-/// Mean and population variance of the measurement times in `[start, end)`: of the sensor's tags
-/// there (an arithmetic progression), or of a uniform distribution over the window without a
-/// sensor schedule.
+/// Mean and population standard deviation of the measurement times in `[start, end)`: of the
+/// sensor's tags there (an arithmetic progression), or of a uniform distribution over the window
+/// without a sensor schedule. The std, not the variance, so that neither `h²` nor `(end − start)²`
+/// can overflow (or underflow) on the way.
 fn time_moments<T: Real>(sensor: Option<&Schedule<T>>, start: T, end: T) -> (T, T) {
     let twelve = T::of(12.0);
-    let continuous = ((start + end) * T::of(0.5), (end - start) * (end - start) / twelve);
+    let continuous = ((start + end) * T::of(0.5), (end - start) / twelve.sqrt());
     let Some(ss) = sensor else { return continuous };
     let (j0, j1) = (first_tag_at_or_after(ss, Time::new(start)), first_tag_at_or_after(ss, Time::new(end)));
-    if j1 <= j0 {
+    // Beyond 2⁵³ measurements (an index past the i64 range saturates, which would put the mean
+    // at the saturated index) the discrete moments are the continuous ones to rounding.
+    if j1 <= j0 || j1.saturating_sub(j0) > 1 << 53 {
         return continuous;
     }
     let n = T::of(j1.saturating_sub(j0) as f64);
     let mean = (ss.time(j0).value() + ss.time(j1 - 1).value()) * T::of(0.5);
     let h = ss.interval();
-    (mean, h * h * (n * n - T::one()) / twelve)
+    (mean, h * ((n * n - T::one()) / twelve).sqrt())
 }
 
 fn predict_tone<T: Real>(
