@@ -903,3 +903,213 @@ fn regression_noise_beyond_the_square_root_of_the_range() {
     let p = predict(&still, &g, Some(&ss), mode, Window::Duration(1.0)).expect("a prediction");
     assert!((p.std / (1e-3 * (8.0f64 / 3.0).sqrt()) - 1.0).abs() < 1e-14, "{p:?}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// three_axis prediction
+
+use pseudonoise::three_axis::{TrackerGeometry, TrackerPredictionError, focal_plane_gain, predict_star_tracker, predict_tracker};
+
+fn vec3(s: impl Strategy<Value = f64> + Clone) -> impl Strategy<Value = Vector3<f64>> {
+    (s.clone(), s.clone(), s).prop_map(|(x, y, z)| Vector3::new(x, y, z))
+}
+
+/// The error is one `TrackerGeometry::new`/`of_tracker`/`project` or `focal_plane_gain`
+/// documents, naming one of `names`.
+fn geometry_error(e: &ThreeAxisError, names: &[&str]) -> Result<(), TestCaseError> {
+    match e {
+        ThreeAxisError::Model(m) => names_one_of(m, names),
+        ThreeAxisError::ZeroVector { parameter, .. }
+        | ThreeAxisError::NonUnitVector { parameter, .. }
+        | ThreeAxisError::NonUnitQuaternion { parameter, .. } => {
+            prop_assert!(names.contains(parameter), "{e:?} names none of {names:?}");
+            Ok(())
+        }
+        ThreeAxisError::NoStars => Ok(()),
+        ThreeAxisError::StarOutsideFieldOfView { half_angle, .. } => {
+            prop_assert_eq!(*half_angle, std::f64::consts::FRAC_PI_2);
+            Ok(())
+        }
+        _ => Err(TestCaseError::fail(format!("undocumented {e:?}"))),
+    }
+}
+
+fn gain_case(star: Vector3<f64>, axis: Vector3<f64>) -> Result<(), TestCaseError> {
+    match focal_plane_gain(&star, &Unit::new_unchecked(axis)) {
+        Ok(g) => {
+            prop_assert!(star.z > 0.0 && (axis.norm() - 1.0).abs() < 1e-6, "{star:?} {axis:?}");
+            // The first-order motion of a direction in front of the tracker: finite, and for a
+            // unit rotation at most 1/cos² of the angle off the boresight per axis (the
+            // derivative of atan(x/z)); within 60° of the boresight that is 4, plus rounding.
+            // Nearly 90° off the boresight the exact gain (∝ 1/z) may exceed the float range.
+            let off = (star / star.amax()).xy().norm().atan2(star.z / star.amax());
+            prop_assert!(g.iter().all(|x| !x.is_nan()), "{star:?}: {g:?}");
+            prop_assert!(off > 1.55 || g.iter().all(|x| x.is_finite()), "{star:?}: {g:?}");
+            if off < std::f64::consts::FRAC_PI_3 {
+                prop_assert!(g.amax() <= 4.0 * (1.0 + 1e-9), "{star:?}: {g:?}");
+            }
+            // Scale-invariant: the gain of a direction, not of a vector (compare the same star
+            // scaled by a power of two, exact).
+            // Scaled by 2 (or ½ for a star beyond 1, so it cannot overflow): the gain of the same
+            // direction, to rounding (a subnormal component may lose bits when halved: absolute
+            // tolerance).
+            let k = if star.amax() > 1.0 { 0.5 } else { 2.0 };
+            let g2 = focal_plane_gain(&(star * k), &Unit::new_unchecked(axis));
+            if g.iter().all(|x| x.is_finite()) {
+                prop_assert!(matches!(g2, Ok(h) if (h - g).amax() <= 1e-12 * (1.0 + g.amax())), "{g:?} vs {g2:?} for {star:?}");
+            }
+        }
+        Err(e) => geometry_error(&e, &["axis", "star"])?,
+    }
+    Ok(())
+}
+
+fn geometry_case(q: [f64; 4], b: [f64; 4], star: Vector3<f64>, noise: f64, mean: f64, std: f64, axis: Vector3<f64>) -> Result<(), TestCaseError> {
+    let alignment = raw_quaternion(q[0], q[1], q[2], q[3]);
+    let base = raw_quaternion(b[0], b[1], b[2], b[3]);
+    let catalog = [Unit::new_unchecked(star), Unit::new_unchecked(alignment.inverse() * Vector3::z())];
+    let p = Prediction { mean, std, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    let g = match TrackerGeometry::new(&alignment, &base, &catalog, noise) {
+        Ok(g) => g,
+        Err(e) => return geometry_error(&e, &["alignment", "base", "catalog", "noise_arcsec"]),
+    };
+    prop_assert!(is_unit(&alignment) && is_unit(&base) && noise.is_finite() && noise >= 0.0);
+    prop_assert_eq!(g.catalog().len(), 2);
+    match g.project(&Unit::new_unchecked(axis), &p) {
+        Ok(t) => {
+            prop_assert!(mean.is_finite() && std.is_finite() && std >= 0.0);
+            // Means and gains finite; the std at least the tracker noise (it adds in
+            // quadrature) and finite when the inputs' arcsec values are (|x|·206265 < MAX).
+            // (An arcsec value is the radian one times 206 265, times gains of at most a few.)
+            let moderate = |x: f64| x.abs() < 1e300;
+            prop_assert!(t.mean_gain.iter().chain(t.rms_gain.iter()).all(|x| x.is_finite()), "{t:?}");
+            if moderate(mean) && moderate(std) && moderate(noise) {
+                prop_assert!(t.std_arcsec.iter().chain(t.mean_arcsec.iter()).all(|x| x.is_finite()), "{t:?}");
+                // (The noise is stored in radians: a subnormal value there loses bits.)
+                prop_assert!(t.std_arcsec.iter().all(|&s| s >= noise * (1.0 - 1e-12) - 1e-300), "{t:?} below noise {noise}");
+            }
+        }
+        Err(e) => geometry_error(&e, &["axis", "pseudonoise.mean", "pseudonoise.std"])?,
+    }
+    Ok(())
+}
+
+fn tracker_prediction_case(a: f64, f: f64, gi: f64, ti: f64, span: f64, bounded: bool, noise: f64) -> Result<(), TestCaseError> {
+    let (Ok(v), Some(gs), Some(ts)) = (Sinusoid::new(a, f, 0.1), schedule(0.0, gi), schedule(0.05, ti)) else {
+        return Ok(());
+    };
+    let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+    let Ok(m) = SingleAxisOscillation::new(base, Vector3::x(), v) else { return Ok(()) };
+    let [t0, t1] = paper_trackers(&base, &Vector3::x(), ts, 0.07, 0.05).expect("the paper's trackers");
+    let t1 = match t1.with_noise_arcsec(noise, 3) {
+        Ok(t) => t,
+        Err(e) => return geometry_error(&e, &["sigma_arcsec"]),
+    };
+    let w = window(span, bounded);
+    let check = |r: Result<pseudonoise::three_axis::TrackerPrediction<f64>, TrackerPredictionError>| -> Result<(), TestCaseError> {
+        match r {
+            Ok(t) => {
+                // The projection of a finite 1-D prediction of amplitude ≤ 10 rad through gains
+                // of at most a few: finite, std at least the tracker noise.
+                prop_assert!(t.std_arcsec.iter().chain(t.mean_arcsec.iter()).all(|x| x.is_finite()), "{t:?}");
+                prop_assert!(t.std_arcsec.iter().all(|&s| s >= 0.0));
+            }
+            Err(TrackerPredictionError::Analytic(e)) => {
+                check_prediction(Err(e), "predict_tracker", true)?;
+            }
+            Err(TrackerPredictionError::Geometry(e)) => geometry_error(&e, &["base"])?,
+            Err(e) => prop_assert!(false, "undocumented {e:?}"),
+        }
+        Ok(())
+    };
+    let g0 = TrackerGeometry::of_tracker(&t0, &base).expect("the base the tracker was built for");
+    check(predict_tracker(&v, &Vector3::x_axis(), &gs, Some(&ts), Propagation::Interpolate, w, &g0))?;
+    check(predict_tracker(&v, &Vector3::y_axis(), &gs, None, Propagation::Extrapolate, w, &g0))?;
+    check(predict_star_tracker(&m, &gs, Propagation::Interpolate, w, &t1))?;
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(robust_support::config())]
+
+    /// `focal_plane_gain` of any star and axis.
+    #[test]
+    fn focal_plane_gain_any(
+        star in vec3(any_f64()), axis in vec3(any_f64()),
+        near in vec3(-1.0..1.0_f64), scale in any_f64(), theta in -4.0..4.0_f64,
+    ) {
+        gain_case(star, axis)?;
+        gain_case(Vector3::new(near.x, near.y, 1.0) * scale, Vector3::new(theta.cos(), theta.sin(), 0.0))?;
+        gain_case(near, Vector3::z())?;
+    }
+
+    /// `TrackerGeometry::new` and `project` with arbitrary quaternions, stars, noise, statistics.
+    #[test]
+    fn tracker_geometry(
+        q in proptest::array::uniform4(prop_oneof![Just(0.0), Just(1.0), any_f64()]),
+        b in proptest::array::uniform4(prop_oneof![Just(0.0), Just(1.0), any_f64()]),
+        e in proptest::array::uniform3(-3.0..3.0_f64),
+        star in vec3(any_f64()), noise in any_f64(), mean in any_f64(), std in any_f64(),
+        axis in vec3(any_f64()), theta in -4.0..4.0_f64,
+    ) {
+        geometry_case(q, b, star, noise, mean, std, axis)?;
+        // Valid quaternions and a unit axis: the other checks are reached.
+        let r = UnitQuaternion::from_euler_angles(e[0], e[1], e[2]);
+        let qs = [r.w, r.i, r.j, r.k];
+        let unit_axis = Vector3::new(theta.cos(), 0.0, theta.sin());
+        geometry_case(qs, [1.0, 0.0, 0.0, 0.0], Unit::new_normalize(r.inverse() * Vector3::new(0.01, 0.02, 1.0)).into_inner(), noise.abs(), mean, std, unit_axis)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..robust_support::config() })]
+
+    /// `predict_tracker` and `predict_star_tracker` (with `TrackerGeometry::of_tracker`).
+    #[test]
+    fn tracker_predictions(
+        a in prop_oneof![Just(0.0), 1e-9..10.0_f64], f in positive_f64(), gi in positive_f64(),
+        ti in positive_f64(), span in prop_oneof![1.0..1e4_f64, any_f64()], bounded in any::<bool>(),
+        noise in any_f64(),
+    ) {
+        tracker_prediction_case(a, f, gi, ti, span, bounded, noise)?;
+    }
+}
+
+/// Regression: `focal_plane_gain` of a star given by a subnormal (or huge) vector was NaN: the
+/// squares `x² + z²` underflowed to 0 (overflowed to ∞). The gain is that of the direction. The
+/// star `(3, 0, 4)·2^±1000` (exact in binary) lies ρ = atan(3/4) off the boresight along +x:
+/// under a roll about the boresight it moves on its y angle by −tan ρ = −0.75 per unit rotation
+/// and not on x (the function's documented example); about tracker y, which turns the x–z plane
+/// rigidly, its x angle moves by exactly the rotation, with the boresight star's sign (−a_y = −1),
+/// and its y angle not at all. Tolerance: rounding.
+#[test]
+fn regression_focal_plane_gain_of_tiny_and_huge_stars() {
+    for scale in [2f64.powi(-1040), 2f64.powi(1000), 1.0] {
+        let star = Vector3::new(3.0, 0.0, 4.0) * scale;
+        let g = focal_plane_gain(&star, &Vector3::z_axis()).expect("a star in front");
+        assert!(g.x.abs() < 1e-16 && (g.y + 0.75).abs() < 1e-15, "scale {scale:e}: {g:?}");
+        let g = focal_plane_gain(&star, &Vector3::y_axis()).expect("a star in front");
+        assert!((g.x + 1.0).abs() < 1e-15 && g.y.abs() < 1e-16, "scale {scale:e}: {g:?}");
+    }
+    // A star 90° off the boresight to float precision is not in front.
+    let edge = Vector3::new(0.0, f64::MAX, f64::MIN_POSITIVE);
+    assert!(matches!(
+        focal_plane_gain(&edge, &Vector3::x_axis()),
+        Err(ThreeAxisError::StarOutsideFieldOfView { star: 0, .. })
+    ));
+}
+
+/// Regression: `TrackerGeometry::project` summed the squares of arcsec values, so a tracker noise
+/// of 1e200″ gave an infinite std. For the boresight star alone and a pseudonoise of zero the
+/// predicted std is the tracker noise itself (added in quadrature); 1e-14 covers its round trip
+/// through radians.
+#[test]
+fn regression_projected_std_above_the_square_root_of_the_range() {
+    let q = UnitQuaternion::identity();
+    let stars = [Vector3::z_axis()];
+    let g = TrackerGeometry::new(&q, &q, &stars, 1e200).expect("valid geometry");
+    let p = Prediction { mean: 0.0, std: 0.0, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    let t = g.project(&Vector3::x_axis(), &p).expect("valid projection");
+    for s in t.std_arcsec.iter() {
+        assert!((*s / 1e200_f64 - 1.0).abs() < 1e-14, "{t:?}");
+    }
+}

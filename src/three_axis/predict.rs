@@ -92,7 +92,7 @@ pub enum TrackerPredictionError {
 /// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis`;
 /// [`ThreeAxisError::ZeroVector`] naming `star` for a zero or non-finite star and
 /// [`ThreeAxisError::StarOutsideFieldOfView`] (star 0, half-angle π/2) for a star not in front
-/// of the tracker (`z ≤ 0`).
+/// of the tracker (`z ≤ 0`, or `z` below the float resolution of the star's largest component).
 ///
 /// # Example
 /// ```
@@ -114,12 +114,16 @@ pub fn focal_plane_gain<T: Real>(
     axis: &Unit<Vector3<T>>,
 ) -> Result<Vector2<T>, ThreeAxisError> {
     let a = error::unit_vector("axis", axis.into_inner())?;
-    let norm = star.norm();
-    if !(norm.finite() && norm > T::zero()) {
-        return Err(ThreeAxisError::ZeroVector { parameter: "star", norm: norm.as_f64() });
+    let largest = star.amax();
+    if !(largest.finite() && largest > T::zero()) || star.iter().any(|x| !x.finite()) {
+        return Err(ThreeAxisError::ZeroVector { parameter: "star", norm: star.norm().as_f64() });
     }
-    in_front(0, star)?;
-    Ok(gain(star, &a))
+    // The gain is that of a direction: scale the largest component to 1 so that the squares in
+    // `gain` neither underflow (a subnormal star) nor overflow (a huge one). A `z` that underflows
+    // on the way is a star at 90° to float precision: not in front.
+    let s = star / largest;
+    in_front(0, &s)?;
+    Ok(gain(&s, &a))
 }
 
 /// Refuses a tracker-frame direction not in front of the tracker (`z ≤ 0`), naming `star`.
@@ -138,9 +142,15 @@ fn in_front<T: Real>(star: usize, s: &Vector3<T>) -> Result<(), ThreeAxisError> 
 /// [`focal_plane_gain`] without the checks: `s` finite with `s.z > 0`, `a` a unit vector.
 #[inline]
 fn gain<T: Real>(s: &Vector3<T>, a: &Vector3<T>) -> Vector2<T> {
-    let xz = s.x * s.x + s.z * s.z;
-    let yz = s.y * s.y + s.z * s.z;
-    Vector2::new(-a.y + s.y * (s.x * a.x + s.z * a.z) / xz, a.x - s.x * (s.y * a.y + s.z * a.z) / yz)
+    // `s.y (s.x a.x + s.z a.z) / (s.x² + s.z²)` with the squared norm divided out one factor at a
+    // time (`r = |(s.x, s.z)| ≥ s.z > 0`): no square underflows for a star nearly 90° off the
+    // boresight, and the numerator stays finite, so the gain is ±∞ only beyond the float range.
+    let xz = s.x.hypot(s.z);
+    let yz = s.y.hypot(s.z);
+    Vector2::new(
+        -a.y + s.y * ((s.x / xz) * a.x + (s.z / xz) * a.z) / xz,
+        a.x - s.x * ((s.y / yz) * a.y + (s.z / yz) * a.z) / yz,
+    )
 }
 
 /// What the prediction needs of a star tracker, independent of its concrete type: the alignment
@@ -336,7 +346,9 @@ impl<'a, T: Real> TrackerGeometry<'a, T> {
         let (square, spread) = (square / n, spread / n);
         let k = arcsec_per_rad::<T>();
         let (sp, mp, st) = (std_p * k, mean_p * k, self.noise * k);
-        let std = |i: usize| (square[i] * sp * sp + spread[i] * mp * mp + st * st).sqrt();
+        // The three independent terms in quadrature through `hypot`: the squares of arcsec
+        // values above √MAX would overflow although the std is representable.
+        let std = |i: usize| (square[i].sqrt() * sp).hypot(spread[i].sqrt() * mp).hypot(st);
         Ok(TrackerPrediction {
             pseudonoise: *pseudonoise,
             boresight_gain: Vector2::new(-a.y, a.x),
