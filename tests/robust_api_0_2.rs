@@ -20,7 +20,7 @@
 
 mod robust_support;
 
-use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use pseudonoise::attitude::{Attitude, Motion};
 use pseudonoise::three_axis::{
@@ -1111,5 +1111,274 @@ fn regression_projected_std_above_the_square_root_of_the_range() {
     let t = g.project(&Vector3::x_axis(), &p).expect("valid projection");
     for s in t.std_arcsec.iter() {
         assert!((*s / 1e200_f64 - 1.0).abs() < 1e-14, "{t:?}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// estimation
+
+use pseudonoise::estimation::{Bls, EstimationError, MeasurementNoise, Mekf, SimulatedData, Update};
+
+/// An error `SimulatedData::{new, from_gyro3}` documents: no tracker, or the span errors of
+/// `star_residuals` (a span the trackers' schedules cannot resolve).
+fn simulated_error(e: &EstimationError) -> Result<(), TestCaseError> {
+    let ok = matches!(
+        e,
+        EstimationError::TooFewObservations { .. }
+            | EstimationError::Model(
+                Error::EmptySpan
+                    | Error::InvertedSpan { .. }
+                    | Error::OutsideSchedule { .. }
+                    | Error::OutOfRange { parameter: "count", .. }
+                    | Error::NonFinite { parameter: "start" | "end", .. }
+            )
+    );
+    prop_assert!(ok, "SimulatedData refused with an undocumented {e:?}");
+    Ok(())
+}
+
+/// An error `SimulatedData::problem` documents (those of `Problem::new`).
+fn problem_error(e: &EstimationError) -> Result<(), TestCaseError> {
+    let ok = matches!(
+        e,
+        EstimationError::TooFewGyroSamples { .. }
+            | EstimationError::UnsortedGyro { .. }
+            | EstimationError::NonFiniteData { .. }
+            | EstimationError::UnknownTracker { .. }
+            | EstimationError::BehindTracker { .. }
+            | EstimationError::TooFewObservations { .. }
+            | EstimationError::Model(Error::InsufficientGyroData { .. })
+    );
+    prop_assert!(ok, "problem() refused with an undocumented {e:?}");
+    Ok(())
+}
+
+/// The data set's invariants: observations labelled by the tracker's position, at most the 5
+/// catalog stars per exposure of each tracker, unit directions; gyro samples in time order with
+/// unit rotations.
+///
+/// A biased gyro's rotation `exp(−b·(t − t_ref))` is a unit quaternion only while nalgebra's
+/// `|φ|²` is representable (as in `robust_three_axis`): `|b|·|t − t_ref| < √MAX/100`.
+fn check_data(
+    d: &SimulatedData<f64>,
+    trackers: usize,
+    exposures: u64,
+    bias: f64,
+    reference: f64,
+    relative: bool,
+) -> Result<(), TestCaseError> {
+    prop_assert_eq!(d.alignments().len(), trackers);
+    prop_assert!(d.observations().len() as u64 <= 5 * trackers as u64 * exposures.max(1));
+    for o in d.observations() {
+        prop_assert!(o.tracker < trackers);
+        prop_assert!(o.time.value().is_finite());
+        prop_assert!((o.measured.norm() - 1.0).abs() < 1e-12 && (o.reference.norm() - 1.0).abs() < 1e-12, "{o:?}");
+    }
+    for w in d.gyro().windows(2) {
+        prop_assert!(w[0].time.le(w[1].time) && w[0].index < w[1].index);
+    }
+    let root = f64::MAX.sqrt() / 100.0;
+    let representable = |t: f64| t.is_finite() && bias.abs() * (t - reference).abs() < root;
+    // `SimulatedData::new` stores rotations relative to the first sample: that one must be
+    // representable too.
+    let first_ok = !relative || d.gyro().first().is_none_or(|g| representable(g.time.value()));
+    for g in d.gyro() {
+        if first_ok && representable(g.time.value()) {
+            prop_assert!(is_unit(&g.rotation), "{g:?}");
+        }
+    }
+    prop_assert!(!d.gyro_epoch().value().is_nan());
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn estimation_case(
+    t_start: f64,
+    ti: f64,
+    g_start: f64,
+    gi: f64,
+    reference: f64,
+    bias: f64,
+    span: Span<f64>,
+    interpolate: bool,
+) -> Result<(), TestCaseError> {
+    let (Some(ts), Some(gs)) = (schedule(t_start, ti), schedule(g_start, gi)) else { return Ok(()) };
+    let base = UnitQuaternion::identity();
+    let m = oscillation(5e-5);
+    let trackers = paper_trackers(&base, &Vector3::x(), ts, 0.07, 0.05).expect("the paper's trackers");
+    let g = match Gyro3::ideal(gs).with_reference(reference) {
+        Ok(g) => g,
+        Err(e) => return same_error(&e, &ThreeAxisError::Model(rule_error("reference", reference, Rule::Finite).expect("refused"))),
+    };
+    let g = match g.with_bias(Vector3::new(0.0, 0.0, bias)) {
+        Ok(g) => g,
+        Err(e) => return same_error(&e, &ThreeAxisError::Model(rule_error("bias", bias, Rule::Finite).expect("refused"))),
+    };
+    let exposures = match span {
+        Span::Indices { count, .. } => count,
+        Span::Times { .. } => 40,
+    };
+    let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
+    // The data set is owned: it holds every exposure's stars and every gyro sample over the span,
+    // so a span of 10⁹ gyro samples allocates that many (by design; not a refusal). Keep the
+    // allocating cases small: at most 200 exposures and 10⁵ gyro samples (estimated from the
+    // span), besides the spans refused before anything is sampled.
+    let (lo, hi, n_exp) = match span {
+        Span::Indices { first, count } => {
+            (t_start + first as f64 * ti, t_start + (first as f64 + count as f64) * ti, count as f64)
+        }
+        Span::Times { start, end } => (start, end, (end - start) / ti),
+    };
+    let refused_early = match span {
+        Span::Indices { count, .. } => count == 0,
+        Span::Times { start, end } => !(start.is_finite() && end.is_finite() && end > start),
+    };
+    let small = n_exp <= 200.0 && (hi - lo).abs() / gi <= 1e5;
+    if !(small || refused_early) {
+        return Ok(());
+    }
+    // No tracker at all.
+    let none: [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 0] = [];
+    let (a, b) = (SimulatedData::from_gyro3(&m, &g, &none, span), SimulatedData::new(&m, &g, &none, span));
+    prop_assert!(matches!(a, Err(EstimationError::TooFewObservations { .. })), "{a:?}");
+    prop_assert!(matches!(b, Err(EstimationError::TooFewObservations { .. })), "{b:?}");
+    // The user's catalog tracker beside the crate's, and a user gyro through `new`.
+    let user = CatalogTracker::new(Biased { schedule: ts, bias: 1e-6, delay: 0.0 }, trackers[0]);
+    let late = LateGyro { schedule: gs, delay: 0.0 };
+    let sets = [
+        SimulatedData::from_gyro3(&m, &g, &trackers, span),
+        SimulatedData::new(&m, &g, &trackers, span),
+        SimulatedData::new(&m, &late, &[user], span),
+    ];
+    for (i, set) in sets.iter().enumerate() {
+        let d = match set {
+            Ok(d) => d,
+            Err(e) => {
+                simulated_error(e)?;
+                continue;
+            }
+        };
+        // The user gyro of the third set has no bias.
+        let b = if i == 2 { 0.0 } else { bias };
+        check_data(d, if i == 2 { 1 } else { 2 }, exposures, b, reference, i != 0)?;
+        if i == 0 {
+            prop_assert_eq!(d.gyro_epoch().value(), reference);
+        }
+        let problem = match d.problem(mode) {
+            Ok(p) => p,
+            Err(e) => {
+                problem_error(&e)?;
+                continue;
+            }
+        };
+        prop_assert_eq!(problem.observation_count(), d.observations().len());
+        let start = m.attitude_at(problem.first_time());
+        let noise = MeasurementNoise::new(1.0).expect("valid");
+        // The estimators may refuse the geometry (too few epochs, ill-conditioned, ...): any
+        // typed error; what they return must convert into estimates covering the problem.
+        if let Ok(sol) = Bls::new(noise).solve(&problem, start, Vector3::zeros()) {
+            match sol.estimate(&problem) {
+                Ok(mut est) => {
+                    for o in d.observations().iter().take(20) {
+                        let q = est.attitude(o.time);
+                        prop_assert!(is_unit(&q), "{q:?}");
+                    }
+                }
+                Err(e) => prop_assert!(matches!(e, EstimationError::Model(Error::InsufficientGyroData { .. })), "{e:?}"),
+            }
+        }
+        if let Ok(out) = Mekf::new(noise, Default::default()).run(&problem, start, Vector3::zeros()) {
+            // The same state (by address: a covariance may hold NaN, which `==` rejects).
+            prop_assert!(std::ptr::eq(out.last(), out.states.last().unwrap_or(&out.initial)));
+            // The estimate carries the filter's states by the gyro: unit wherever they are (a
+            // gyro epoch ~1e300 s from the data can make the filter itself go NaN: reported to
+            // the estimation owner, not asserted here).
+            let sane = std::iter::once(&out.initial).chain(&out.states).all(|s| is_unit(&s.attitude));
+            for update in [Update::Before, Update::After] {
+                match out.estimate(&problem, update) {
+                    Ok(mut est) => {
+                        for o in d.observations().iter().take(20) {
+                            let q = est.attitude(o.time);
+                            prop_assert!(!sane || is_unit(&q), "{update:?}: {q:?}");
+                        }
+                    }
+                    Err(e) => prop_assert!(false, "the filter's own problem: {e:?}"),
+                }
+            }
+            // An output without updates (its fields are public) reports its initial state.
+            let mut empty = out.clone();
+            empty.states.clear();
+            prop_assert!(std::ptr::eq(empty.last(), &empty.initial));
+            prop_assert!(empty.estimate(&problem, Update::After).is_ok());
+        }
+    }
+    Ok(())
+}
+
+fn span_strategy() -> impl Strategy<Value = Span<f64>> {
+    prop_oneof![
+        3 => (prop_oneof![Just(0i64), -5i64..5, any::<i64>()], prop_oneof![2 => 0u64..30, 1 => any::<u64>()])
+            .prop_map(|(first, count)| Span::Indices { first, count }),
+        1 => (any_f64(), any_f64()).prop_map(|(start, end)| Span::Times { start, end }),
+        1 => (0.0..10.0_f64, 0.0..30.0_f64).prop_map(|(start, l)| Span::Times { start, end: start + l }),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..robust_support::config() })]
+
+    /// `SimulatedData::{new, from_gyro3, problem}`, `BlsSolution::estimate`,
+    /// `MekfOutput::{estimate, last}` (32 cases: each solves up to three problems twice).
+    #[test]
+    fn estimation_data_and_estimates(
+        t_start in prop_oneof![Just(0.0), any_f64()], ti in prop_oneof![3 => 0.5..3.0_f64, 1 => any_f64()],
+        g_start in prop_oneof![Just(0.0), -2.0..0.0_f64, any_f64()], gi in prop_oneof![3 => 0.05..0.5_f64, 1 => any_f64()],
+        reference in prop_oneof![Just(0.0), any_f64()], bias in prop_oneof![Just(0.0), -1e-5..1e-5_f64, any_f64()],
+        span in span_strategy(), interpolate in any::<bool>(),
+    ) {
+        estimation_case(t_start, ti, g_start, gi, reference, bias, span, interpolate)?;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// io
+
+use pseudonoise::io::{Epoch, FormatError};
+
+fn epoch_case(text: &str) -> Result<(), TestCaseError> {
+    match text.parse::<Epoch>() {
+        Ok(e) => {
+            // What parses prints in the CCSDS form, which parses back (to the nanosecond).
+            let shown = e.to_string();
+            prop_assert!(shown.parse::<Epoch>().is_ok(), "{text:?} → {shown:?}");
+        }
+        Err(FormatError::NotAnEpoch { text: t }) => prop_assert_eq!(t, text),
+        Err(e) => prop_assert!(false, "{text:?}: undocumented {e:?}"),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(robust_support::config())]
+
+    /// `Epoch` as `FromStr`: arbitrary strings, near-epochs with arbitrary fields (non-ASCII,
+    /// huge numbers, signs, empty parts).
+    #[test]
+    fn epoch_from_str(
+        any_text in any::<String>(),
+        y in prop_oneof![0u64..10_000, any::<u64>()], mo in prop_oneof![0u64..14, any::<u64>()],
+        d in prop_oneof![0u64..33, any::<u64>()], h in prop_oneof![0u64..25, any::<u64>()],
+        mi in prop_oneof![0u64..61, any::<u64>()], s in prop_oneof![0.0..61.0_f64, any_f64()],
+        junk in prop_oneof![Just(String::new()), "[\\PC]{0,3}", "[0-9.:T\\-Zé٣]{0,4}"],
+        z in any::<bool>(),
+    ) {
+        epoch_case(&any_text)?;
+        let zone = if z { "Z" } else { "" };
+        epoch_case(&format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{s:02}{zone}"))?;
+        epoch_case(&format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{s}{junk}{zone}"))?;
+        epoch_case(&format!("{junk}{y}-{mo}-{d}T{h}:{mi}:{s:e}"))?;
+        // Valid fields always parse.
+        let text = format!("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}", 1 + y % 9999, 1 + mo % 12, 1 + d % 28, h % 24, mi % 60, (s.abs() % 60.0).floor() as u64);
+        prop_assert!(text.parse::<Epoch>().is_ok(), "{text:?}");
     }
 }
