@@ -24,8 +24,8 @@ use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use pseudonoise::attitude::{Attitude, Motion};
 use pseudonoise::three_axis::{
-    AttitudeEstimate, CatalogTracker, Gyro3, GyroPropagated, SingleAxisOscillation, StarSensor,
-    StarTracker, ThreeAxisError, paper_trackers, star_residuals,
+    AttitudeEstimate, CatalogTracker, Gyro3, GyroPropagated, SingleAxisOscillation, StarSensor, StarTracker,
+    ThreeAxisError, paper_trackers, star_residuals,
 };
 use pseudonoise::{
     AttitudeSensor, Declared, DisplacementSensor, Error, Gyro, GyroSample, Measurement, Propagation,
@@ -87,7 +87,13 @@ fn comfortably_finite<T: Real>(x: f64) -> bool {
     x.is_finite() && x.abs() < T::max_finite().as_f64() / 2.0
 }
 
-fn declared_case<T: Real>(delay: T, bias: T, rate: T, noise: T, quantum: Option<T>) -> Result<(), TestCaseError> {
+fn declared_case<T: Real>(
+    delay: T,
+    bias: T,
+    rate: T,
+    noise: T,
+    quantum: Option<T>,
+) -> Result<(), TestCaseError> {
     // Checked in parameter order, as documented.
     let expected = rule_error("delay", delay.as_f64(), Rule::NonNegative)
         .or_else(|| rule_error("bias", bias.as_f64(), Rule::Finite))
@@ -127,7 +133,10 @@ fn gyro_delay_case(start: f64, interval: f64, delay: f64, k: i64) -> Result<(), 
             prop_assert_eq!((out.index, out.time), (k, s.tag(k)));
             // A sine times A wherever the delayed instant is representable.
             if comfortably_finite::<f64>(instant(&s, k, delay)) {
-                prop_assert!(out.angle.is_finite() && out.angle.abs() <= a * (1.0 + 4.0 * f64::EPSILON), "{out:?}");
+                prop_assert!(
+                    out.angle.is_finite() && out.angle.abs() <= a * (1.0 + 4.0 * f64::EPSILON),
+                    "{out:?}"
+                );
             }
         }
         (Err(e), Some(x)) => same_error(&e, &x)?,
@@ -217,7 +226,13 @@ fn bitwise(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits()
 }
 
-fn schedule_sensor_case(start: f64, interval: f64, value: f64, q: [f64; 4], k: i64) -> Result<(), TestCaseError> {
+fn schedule_sensor_case(
+    start: f64,
+    interval: f64,
+    value: f64,
+    q: [f64; 4],
+    k: i64,
+) -> Result<(), TestCaseError> {
     let Some(s) = schedule(start, interval) else { return Ok(()) };
     // 1-D: the perfect sensor reports the truth at its tag, bit for bit (NaN payloads too).
     let g: GyroSample<f64> = RateSensor::<f64>::sample(&s, &Constant(value), k);
@@ -229,7 +244,9 @@ fn schedule_sensor_case(start: f64, interval: f64, value: f64, q: [f64; 4], k: i
     let g3: GyroSample<f64, UnitQuaternion<f64>> = RateSensor::sample(&s, &Fixed(truth), k);
     let m3: Measurement<f64, UnitQuaternion<f64>> = AttitudeSensor::measure(&s, &Fixed(truth), k);
     for c in 0..4 {
-        prop_assert!(bitwise(g3.angle.coords[c], truth.coords[c]) && bitwise(m3.value.coords[c], truth.coords[c]));
+        prop_assert!(
+            bitwise(g3.angle.coords[c], truth.coords[c]) && bitwise(m3.value.coords[c], truth.coords[c])
+        );
     }
     prop_assert!(g3.index == k && m3.index == k && g3.time == s.tag(k) && m3.time == s.tag(k));
     // A perfect sensor declares no error.
@@ -274,7 +291,9 @@ fn gyro3_case(start: f64, interval: f64, reference: f64, k: i64, q: [f64; 4]) ->
     let g = match (ideal.with_reference(reference), rule_error("reference", reference, Rule::Finite)) {
         (Ok(g), None) => g,
         (Err(e), Some(x)) => return same_error(&e, &ThreeAxisError::Model(x)),
-        (r, x) => return Err(TestCaseError::fail(format!("with_reference({reference:?}) = {r:?}, expected {x:?}"))),
+        (r, x) => {
+            return Err(TestCaseError::fail(format!("with_reference({reference:?}) = {r:?}, expected {x:?}")));
+        }
     };
     prop_assert_eq!(g.reference().value(), reference);
     let v = Sinusoid::new(1e-4, 0.3, 0.1).expect("valid tone");
@@ -321,7 +340,8 @@ impl Sampled<f64> for Biased {
 impl<A: Attitude<f64>> AttitudeSensor<f64, A> for Biased {
     fn measure<M: Motion<f64, A> + ?Sized>(&self, truth: &M, j: i64) -> Measurement<f64, A> {
         let time = self.schedule.tag(j);
-        let value = truth.attitude_at(self.schedule.time(j).offset(-self.delay)).perturbed([0.0, 0.0, self.bias]);
+        let value =
+            truth.attitude_at(self.schedule.time(j).offset(-self.delay)).perturbed([0.0, 0.0, self.bias]);
         Measurement { index: j, time, value }
     }
 }
@@ -390,7 +410,14 @@ fn catalog_tracker_case(interval: f64, bias: f64, delay: f64, j: i64) -> Result<
     Ok(())
 }
 
-fn propagated_case(interval: f64, delay: f64, w: f64, x: f64, first: i64, count: u64) -> Result<(), TestCaseError> {
+fn propagated_case(
+    interval: f64,
+    delay: f64,
+    w: f64,
+    x: f64,
+    first: i64,
+    count: u64,
+) -> Result<(), TestCaseError> {
     let Some(gs) = schedule(0.0, interval) else { return Ok(()) };
     let m = oscillation(1e-4);
     let base = UnitQuaternion::identity();
@@ -532,7 +559,6 @@ proptest! {
     }
 }
 
-
 /// Regression (found writing this file): a quantum near the float range made a measurement
 /// infinite, because the nearest multiple of the quantum lay beyond the range (0.9·MAX rounded to
 /// multiples of 0.6·MAX is 2·0.6·MAX = 1.2·MAX → +∞). It is now the nearest representable
@@ -557,8 +583,8 @@ fn regression_quantum_near_the_float_range() {
 
 use pseudonoise::MultiTone;
 use pseudonoise::analytic::{
-    AnalyticError, Method, Prediction, Window, classify_schedule, delayed_incommensurate_std, incommensurate_std,
-    predict, predict_sensors, predict_unsampled,
+    AnalyticError, Method, Prediction, Window, classify_schedule, delayed_incommensurate_std,
+    incommensurate_std, predict, predict_sensors, predict_unsampled,
 };
 
 /// Most measurements a case lets a simulation run over (the fallback of a quantized sensor runs
@@ -621,7 +647,12 @@ fn check_prediction(
 }
 
 /// A gyro with arbitrary delay, angle noise and rate bias; the exact refusal otherwise.
-fn gyro_with_errors(s: Schedule<f64>, delay: f64, noise: f64, rate: f64) -> Result<Option<Gyro<f64>>, TestCaseError> {
+fn gyro_with_errors(
+    s: Schedule<f64>,
+    delay: f64,
+    noise: f64,
+    rate: f64,
+) -> Result<Option<Gyro<f64>>, TestCaseError> {
     let g = Gyro::ideal(s);
     let g = match (g.with_delay(delay), rule_error("delay", delay, Rule::NonNegative)) {
         (Ok(g), None) => g,
@@ -667,7 +698,8 @@ fn predict_case(
     let bad_span = bounded && rule_error("span", span, Rule::Positive).is_some();
     // The drift r·t reaches t = start + span (the sensor starts at 0.1·gi).
     let reach = 0.1 * gi + span.abs();
-    let finite_expected = !bad_span && moderate(noise) && moderate(rate) && moderate(rate * reach) && moderate(delay);
+    let finite_expected =
+        !bad_span && moderate(noise) && moderate(rate) && moderate(rate * reach) && moderate(delay);
     let exact = Gyro::ideal(gs);
     // A gyro with errors through `predict` (exact sensor, or uniform phases).
     for sensor in [None, Some(&ss)] {
@@ -725,7 +757,11 @@ fn predict_case(
             let r = predict_sensors(&tone, &gyro, &q, mode, w);
             if unbounded {
                 prop_assert!(
-                    matches!(r, Err(AnalyticError::NeedsSensorSimulation { .. } | AnalyticError::UnboundedDrift { .. })),
+                    matches!(
+                        r,
+                        Err(AnalyticError::NeedsSensorSimulation { .. }
+                            | AnalyticError::UnboundedDrift { .. })
+                    ),
                     "{r:?}"
                 );
             } else if let Some(p) = check_prediction(r, "quantized predict_sensors", finite)? {
@@ -740,7 +776,8 @@ fn predict_case(
 
 fn delayed_case<T: Real>(c: T, lag: T, interpolate: bool) -> Result<(), TestCaseError> {
     let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
-    let expected = rule_error("cadence", c.as_f64(), Rule::Positive).or_else(|| rule_error("lag", lag.as_f64(), Rule::Finite));
+    let expected = rule_error("cadence", c.as_f64(), Rule::Positive)
+        .or_else(|| rule_error("lag", lag.as_f64(), Rule::Finite));
     match (delayed_incommensurate_std(c, lag, mode), expected) {
         (Ok(s), None) => {
             // |p| ≤ |θ| + |(1−u)θ₀ + uθ₁| ≤ 1 + 1 interpolating (u ∈ [0, 1]) and ≤ 1 + 3
@@ -751,7 +788,8 @@ fn delayed_case<T: Real>(c: T, lag: T, interpolate: bool) -> Result<(), TestCase
             // A whole number of periods of lag is no lag at all (the closed form depends on the
             // lag through cos/sin 2π·lag only): compare with the undelayed closed form.
             if lag == T::zero() {
-                let s0 = incommensurate_std(c, mode).map_err(|e| TestCaseError::fail(format!("{e:?}")))?.as_f64();
+                let s0 =
+                    incommensurate_std(c, mode).map_err(|e| TestCaseError::fail(format!("{e:?}")))?.as_f64();
                 prop_assert!((s - s0).abs() <= 1e-6 * (1.0 + s0), "{s} vs {s0}");
             }
         }
@@ -761,7 +799,15 @@ fn delayed_case<T: Real>(c: T, lag: T, interpolate: bool) -> Result<(), TestCase
     Ok(())
 }
 
-fn classify_case(f1: f64, f2: f64, a2: f64, gi: f64, delay: f64, span: f64, bounded: bool) -> Result<(), TestCaseError> {
+fn classify_case(
+    f1: f64,
+    f2: f64,
+    a2: f64,
+    gi: f64,
+    delay: f64,
+    span: f64,
+    bounded: bool,
+) -> Result<(), TestCaseError> {
     let (Ok(t1), Ok(t2)) = (Sinusoid::new(1e-5, f1, 0.0), Sinusoid::new(a2, f2, 0.3)) else { return Ok(()) };
     let Some(s) = schedule(0.0, gi) else { return Ok(()) };
     let Ok(g) = Gyro::ideal(s).with_delay(delay) else { return Ok(()) };
@@ -880,7 +926,8 @@ fn regression_drift_over_more_measurements_than_indices() {
     let r = 1e-3_f64;
     let g = Gyro::ideal(Schedule::new(0.0, 0.1).expect("valid")).with_bias(r).expect("finite bias");
     let ss = Schedule::new(0.0, 5e-324).expect("valid");
-    let p = predict(&still, &g, Some(&ss), Propagation::Interpolate, Window::Duration(1.0)).expect("a prediction");
+    let p = predict(&still, &g, Some(&ss), Propagation::Interpolate, Window::Duration(1.0))
+        .expect("a prediction");
     assert!((p.mean + r / 2.0).abs() < 1e-15, "{p:?}");
     assert!((p.std - r / 12f64.sqrt()).abs() < 1e-15, "{p:?}");
 }
@@ -907,7 +954,9 @@ fn regression_noise_beyond_the_square_root_of_the_range() {
 // ---------------------------------------------------------------------------------------------
 // three_axis prediction
 
-use pseudonoise::three_axis::{TrackerGeometry, TrackerPredictionError, focal_plane_gain, predict_star_tracker, predict_tracker};
+use pseudonoise::three_axis::{
+    TrackerGeometry, TrackerPredictionError, focal_plane_gain, predict_star_tracker, predict_tracker,
+};
 
 fn vec3(s: impl Strategy<Value = f64> + Clone) -> impl Strategy<Value = Vector3<f64>> {
     (s.clone(), s.clone(), s).prop_map(|(x, y, z)| Vector3::new(x, y, z))
@@ -955,7 +1004,10 @@ fn gain_case(star: Vector3<f64>, axis: Vector3<f64>) -> Result<(), TestCaseError
             let k = if star.amax() > 1.0 { 0.5 } else { 2.0 };
             let g2 = focal_plane_gain(&(star * k), &Unit::new_unchecked(axis));
             if g.iter().all(|x| x.is_finite()) {
-                prop_assert!(matches!(g2, Ok(h) if (h - g).amax() <= 1e-12 * (1.0 + g.amax())), "{g:?} vs {g2:?} for {star:?}");
+                prop_assert!(
+                    matches!(g2, Ok(h) if (h - g).amax() <= 1e-12 * (1.0 + g.amax())),
+                    "{g:?} vs {g2:?} for {star:?}"
+                );
             }
         }
         Err(e) => geometry_error(&e, &["axis", "star"])?,
@@ -963,11 +1015,25 @@ fn gain_case(star: Vector3<f64>, axis: Vector3<f64>) -> Result<(), TestCaseError
     Ok(())
 }
 
-fn geometry_case(q: [f64; 4], b: [f64; 4], star: Vector3<f64>, noise: f64, mean: f64, std: f64, axis: Vector3<f64>) -> Result<(), TestCaseError> {
+fn geometry_case(
+    q: [f64; 4],
+    b: [f64; 4],
+    star: Vector3<f64>,
+    noise: f64,
+    mean: f64,
+    std: f64,
+    axis: Vector3<f64>,
+) -> Result<(), TestCaseError> {
     let alignment = raw_quaternion(q[0], q[1], q[2], q[3]);
     let base = raw_quaternion(b[0], b[1], b[2], b[3]);
     let catalog = [Unit::new_unchecked(star), Unit::new_unchecked(alignment.inverse() * Vector3::z())];
-    let p = Prediction { mean, std, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    let p = Prediction {
+        mean,
+        std,
+        rate_resonance: None,
+        sensor_resonance: None,
+        method: Method::Incommensurate,
+    };
     let g = match TrackerGeometry::new(&alignment, &base, &catalog, noise) {
         Ok(g) => g,
         Err(e) => return geometry_error(&e, &["alignment", "base", "catalog", "noise_arcsec"]),
@@ -985,7 +1051,10 @@ fn geometry_case(q: [f64; 4], b: [f64; 4], star: Vector3<f64>, noise: f64, mean:
             if moderate(mean) && moderate(std) && moderate(noise) {
                 prop_assert!(t.std_arcsec.iter().chain(t.mean_arcsec.iter()).all(|x| x.is_finite()), "{t:?}");
                 // (The noise is stored in radians: a subnormal value there loses bits.)
-                prop_assert!(t.std_arcsec.iter().all(|&s| s >= noise * (1.0 - 1e-12) - 1e-300), "{t:?} below noise {noise}");
+                prop_assert!(
+                    t.std_arcsec.iter().all(|&s| s >= noise * (1.0 - 1e-12) - 1e-300),
+                    "{t:?} below noise {noise}"
+                );
             }
         }
         Err(e) => geometry_error(&e, &["axis", "pseudonoise.mean", "pseudonoise.std"])?,
@@ -993,8 +1062,17 @@ fn geometry_case(q: [f64; 4], b: [f64; 4], star: Vector3<f64>, noise: f64, mean:
     Ok(())
 }
 
-fn tracker_prediction_case(a: f64, f: f64, gi: f64, ti: f64, span: f64, bounded: bool, noise: f64) -> Result<(), TestCaseError> {
-    let (Ok(v), Some(gs), Some(ts)) = (Sinusoid::new(a, f, 0.1), schedule(0.0, gi), schedule(0.05, ti)) else {
+fn tracker_prediction_case(
+    a: f64,
+    f: f64,
+    gi: f64,
+    ti: f64,
+    span: f64,
+    bounded: bool,
+    noise: f64,
+) -> Result<(), TestCaseError> {
+    let (Ok(v), Some(gs), Some(ts)) = (Sinusoid::new(a, f, 0.1), schedule(0.0, gi), schedule(0.05, ti))
+    else {
         return Ok(());
     };
     let base = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
@@ -1107,7 +1185,13 @@ fn regression_projected_std_above_the_square_root_of_the_range() {
     let q = UnitQuaternion::identity();
     let stars = [Vector3::z_axis()];
     let g = TrackerGeometry::new(&q, &q, &stars, 1e200).expect("valid geometry");
-    let p = Prediction { mean: 0.0, std: 0.0, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    let p = Prediction {
+        mean: 0.0,
+        std: 0.0,
+        rate_resonance: None,
+        sensor_resonance: None,
+        method: Method::Incommensurate,
+    };
     let t = g.project(&Vector3::x_axis(), &p).expect("valid projection");
     for s in t.std_arcsec.iter() {
         assert!((*s / 1e200_f64 - 1.0).abs() < 1e-14, "{t:?}");
@@ -1172,7 +1256,10 @@ fn check_data(
     for o in d.observations() {
         prop_assert!(o.tracker < trackers);
         prop_assert!(o.time.value().is_finite());
-        prop_assert!((o.measured.norm() - 1.0).abs() < 1e-12 && (o.reference.norm() - 1.0).abs() < 1e-12, "{o:?}");
+        prop_assert!(
+            (o.measured.norm() - 1.0).abs() < 1e-12 && (o.reference.norm() - 1.0).abs() < 1e-12,
+            "{o:?}"
+        );
     }
     for w in d.gyro().windows(2) {
         prop_assert!(w[0].time.le(w[1].time) && w[0].index < w[1].index);
@@ -1208,11 +1295,21 @@ fn estimation_case(
     let trackers = paper_trackers(&base, &Vector3::x(), ts, 0.07, 0.05).expect("the paper's trackers");
     let g = match Gyro3::ideal(gs).with_reference(reference) {
         Ok(g) => g,
-        Err(e) => return same_error(&e, &ThreeAxisError::Model(rule_error("reference", reference, Rule::Finite).expect("refused"))),
+        Err(e) => {
+            return same_error(
+                &e,
+                &ThreeAxisError::Model(rule_error("reference", reference, Rule::Finite).expect("refused")),
+            );
+        }
     };
     let g = match g.with_bias(Vector3::new(0.0, 0.0, bias)) {
         Ok(g) => g,
-        Err(e) => return same_error(&e, &ThreeAxisError::Model(rule_error("bias", bias, Rule::Finite).expect("refused"))),
+        Err(e) => {
+            return same_error(
+                &e,
+                &ThreeAxisError::Model(rule_error("bias", bias, Rule::Finite).expect("refused")),
+            );
+        }
     };
     let exposures = match span {
         Span::Indices { count, .. } => count,
@@ -1284,7 +1381,10 @@ fn estimation_case(
                         prop_assert!(is_unit(&q), "{q:?}");
                     }
                 }
-                Err(e) => prop_assert!(matches!(e, EstimationError::Model(Error::InsufficientGyroData { .. })), "{e:?}"),
+                Err(e) => prop_assert!(
+                    matches!(e, EstimationError::Model(Error::InsufficientGyroData { .. })),
+                    "{e:?}"
+                ),
             }
         }
         if let Ok(out) = Mekf::new(noise, Default::default()).run(&problem, start, Vector3::zeros()) {

@@ -589,7 +589,7 @@ fn noise_weight<T: Real>(
                 // Beyond the positions a mode uses (and their rounding), the gyro schedule cannot
                 // place the measurement (its samples would need an index beyond i64): the
                 // positions are unknown, as without a schedule.
-                if !(u.abs() <= T::of(4.0)) {
+                if !u.finite() || u.abs() > T::of(4.0) {
                     return uniform;
                 }
                 sum += w(u);
