@@ -17,6 +17,15 @@
 //! The property of every entry point: either `Ok` with the documented properties (finite
 //! values, unit quaternions, counts) or the typed error its `# Errors` section documents, naming
 //! the offending parameter; never a panic.
+//!
+//! Not asserted (known, not panics): a `Gyro3` rotation `exp(−b·(t − t_ref))` whose `|φ|²`
+//! overflows is NaN (as in `robust_three_axis`); a simulated prediction whose pseudonoise
+//! squares overflow reports a NaN std (`Summary`'s documented overflow behaviour); the MEKF can
+//! return NaN states for a gyro epoch ~1e300 s from its data; `SimulatedData` and the simulated
+//! predictions allocate or run one step per sample, so the cases here keep spans small.
+//!
+//! The `regression_*` tests pin the library fixes these properties led to (each fails on the
+//! code before its fix).
 
 mod robust_support;
 
@@ -292,7 +301,9 @@ fn gyro3_case(start: f64, interval: f64, reference: f64, k: i64, q: [f64; 4]) ->
         (Ok(g), None) => g,
         (Err(e), Some(x)) => return same_error(&e, &ThreeAxisError::Model(x)),
         (r, x) => {
-            return Err(TestCaseError::fail(format!("with_reference({reference:?}) = {r:?}, expected {x:?}")));
+            return Err(TestCaseError::fail(format!(
+                "with_reference({reference:?}) = {r:?}, expected {x:?}"
+            )));
         }
     };
     prop_assert_eq!(g.reference().value(), reference);
