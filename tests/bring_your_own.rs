@@ -11,33 +11,16 @@ use pseudonoise::three_axis::{
     star_residuals,
 };
 use pseudonoise::{
-    AttitudeSensor, GyroSample, Measurement, Propagation, RateSensor, Sampled, Schedule, Sinusoid, Span,
-    residuals,
+    AttitudeSensor, Measurement, Propagation, RateSensor, Sampled, Schedule, Sinusoid, Span, residuals,
 };
 
 #[path = "common/example_bin.rs"]
 mod example_bin;
+#[path = "common/user_sensors.rs"]
+mod user_sensors;
+use user_sensors::LateGyro;
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
-
-/// A gyro with a time-tag latency: the sample tagged `t_k` carries the truth at `t_k − delay`.
-struct LateGyro {
-    schedule: Schedule<f64>,
-    delay: f64,
-}
-
-impl Sampled<f64> for LateGyro {
-    fn schedule(&self) -> &Schedule<f64> {
-        &self.schedule
-    }
-}
-
-impl<A: Attitude<f64>> RateSensor<f64, A> for LateGyro {
-    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
-        let tag = self.schedule.tag(k);
-        GyroSample { index: k, time: tag, angle: truth.attitude_at(tag.offset(-self.delay)) }
-    }
-}
 
 /// A tracker with a constant bias about the first body axis (rad).
 struct BiasedTracker {
@@ -201,28 +184,10 @@ impl pseudonoise::Vibration<f64> for Tone {
     }
 }
 
-/// The late gyro, declaring its delay to the analytic layer.
-struct DeclaredLateGyro(LateGyro);
-
-impl Sampled<f64> for DeclaredLateGyro {
-    fn schedule(&self) -> &Schedule<f64> {
-        &self.0.schedule
-    }
-    fn declared(&self) -> Option<pseudonoise::Declared<f64>> {
-        pseudonoise::Declared::new(self.0.delay, 0.0, 0.0, 0.0, None).ok()
-    }
-}
-
-impl<A: Attitude<f64>> RateSensor<f64, A> for DeclaredLateGyro {
-    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
-        self.0.sample(truth, k)
-    }
-}
-
 /// A user's estimator: the attitude of the last gyro sample at or before `t` (a zero-order hold).
 struct HoldLast<'a, M> {
     motion: &'a M,
-    gyro: &'a DeclaredLateGyro,
+    gyro: &'a LateGyro,
 }
 
 impl<M: AttitudeMotion<f64>> pseudonoise::three_axis::AttitudeEstimate<f64> for HoldLast<'_, M> {
@@ -240,7 +205,7 @@ fn every_layer_with_a_user_vibration_gyro_tracker_and_estimator() {
     let period = 6.0; // s
     let tone = Tone::new(20.0 * ARCSEC, 1.0 / period, 0.3);
     let (h, delay) = (0.4871 * period, 0.35); // gyro cadence 0.4871, 0.35 s late
-    let gyro = DeclaredLateGyro(LateGyro { schedule: Schedule::new(0.0, h).expect("valid"), delay });
+    let gyro = LateGyro { schedule: Schedule::new(0.0, h).expect("valid"), delay };
     let sensor = Schedule::new(0.05, 0.5).expect("valid"); // exact, 12 per period
 
     // Prediction (closed form with the declared delay) against a direct evaluation of eqs. 2–4

@@ -36,6 +36,9 @@ use std::sync::OnceLock;
 
 #[path = "common/example_bin.rs"]
 mod example_bin;
+#[path = "common/user_sensors.rs"]
+mod user_sensors;
+use user_sensors::LateGyro;
 
 const MODES: [Propagation; 2] = [Propagation::Interpolate, Propagation::Extrapolate];
 
@@ -190,29 +193,6 @@ fn resonances_and_locks_include_the_delays() {
         let sensor =
             DisplacementSensor::exact(Schedule::new(0.05, hg * 2.0 / 3.0).unwrap()).with_delay(0.02).unwrap();
         check_deterministic(&v, &gyro, &sensor, mode, Method::GyroSensorLock { positions: 3 });
-    }
-}
-
-/// A gyro written here (not the crate's `Gyro`): every sample carries the truth `delay` seconds
-/// before its tag, and it declares exactly that.
-struct LateGyro {
-    schedule: Schedule<f64>,
-    delay: f64,
-}
-
-impl Sampled<f64> for LateGyro {
-    fn schedule(&self) -> &Schedule<f64> {
-        &self.schedule
-    }
-    fn declared(&self) -> Option<Declared<f64>> {
-        Declared::new(self.delay, 0.0, 0.0, 0.0, None).ok()
-    }
-}
-
-impl<A: Attitude<f64>> RateSensor<f64, A> for LateGyro {
-    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
-        let tag = self.schedule.tag(k);
-        GyroSample { index: k, time: tag, angle: truth.attitude_at(tag.offset(-self.delay)) }
     }
 }
 

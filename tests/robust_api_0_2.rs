@@ -28,6 +28,9 @@
 //! code before its fix).
 
 mod robust_support;
+#[path = "common/user_sensors.rs"]
+mod user_sensors;
+use user_sensors::LateGyro;
 
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -354,27 +357,6 @@ impl<A: Attitude<f64>> AttitudeSensor<f64, A> for Biased {
         let value =
             truth.attitude_at(self.schedule.time(j).offset(-self.delay)).perturbed([0.0, 0.0, self.bias]);
         Measurement { index: j, time, value }
-    }
-}
-
-/// A user's gyro of rotations: the truth at the delayed instant (no errors otherwise).
-#[derive(Clone, Copy, Debug)]
-struct LateGyro {
-    schedule: Schedule<f64>,
-    delay: f64,
-}
-impl Sampled<f64> for LateGyro {
-    fn schedule(&self) -> &Schedule<f64> {
-        &self.schedule
-    }
-}
-impl<A: Attitude<f64>> RateSensor<f64, A> for LateGyro {
-    fn sample<M: Motion<f64, A> + ?Sized>(&self, truth: &M, k: i64) -> GyroSample<f64, A> {
-        GyroSample {
-            index: k,
-            time: self.schedule.tag(k),
-            angle: truth.attitude_at(self.schedule.time(k).offset(-self.delay)),
-        }
     }
 }
 

@@ -12,19 +12,19 @@ fn close(got: f64, want: f64) -> bool {
     (got - want).abs() <= 1e-12 * want.abs()
 }
 
+/// A tracker aligned with the body, one star on its boresight, 10″ of noise per angle (seed 7).
+fn boresight_tracker() -> StarTracker<f64, [nalgebra::Unit<Vector3<f64>>; 1]> {
+    let base = UnitQuaternion::identity();
+    StarTracker::new(Schedule::new(0.0, 1.0).unwrap(), Matrix3::identity(), 0.1, [Vector3::z_axis()], &base)
+        .unwrap()
+        .with_noise_arcsec(10.0, 7)
+        .unwrap()
+}
+
 #[test]
 fn tracker_noise_is_stable() {
     let base = UnitQuaternion::identity();
-    let t = StarTracker::new(
-        Schedule::new(0.0, 1.0).unwrap(),
-        Matrix3::identity(),
-        0.1,
-        [Vector3::z_axis()],
-        &base,
-    )
-    .unwrap()
-    .with_noise_arcsec(10.0, 7)
-    .unwrap();
+    let t = boresight_tracker();
     let reference = [
         (0, -5.512291264042045, 1.32315321597018),
         (3, -5.577552392543797, 5.976996474848026),
@@ -133,16 +133,7 @@ fn seeded_noise_is_standard_normal() {
 
     // The tracker of `tracker_noise_is_stable`: a star on the boresight, 10″ of noise per angle.
     let base = UnitQuaternion::identity();
-    let t = StarTracker::new(
-        Schedule::new(0.0, 1.0).unwrap(),
-        Matrix3::identity(),
-        0.1,
-        [Vector3::z_axis()],
-        &base,
-    )
-    .unwrap()
-    .with_noise_arcsec(10.0, 7)
-    .unwrap();
+    let t = boresight_tracker();
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for j in 0..20_000 {
         let e = Exposure { index: j, time: Time::new(j as f64), attitude: base };

@@ -199,13 +199,9 @@ where
     V: Vibration<T>,
     G: RateSensor<T> + ?Sized,
 {
-    let start = sensor.map_or(gyro.schedule().start(), |s| s.start());
-    let range = window_range(window, start)?;
     match sensor {
-        Some(s) => predict_range(vibration, gyro, Side::Sensor(s), mode, range),
-        None => {
-            predict_range(vibration, gyro, Side::<T, Schedule<T>>::Unsampled(Declared::exact()), mode, range)
-        }
+        Some(s) => predict_sensors(vibration, gyro, s, mode, window),
+        None => predict_unsampled(vibration, gyro, Declared::exact(), mode, window),
     }
 }
 
