@@ -277,9 +277,19 @@ where
 {
     let tones = vibration.tones().ok_or(AnalyticError::NeedsSimulation)?;
     let interval = sensor.schedule().interval();
+    most_affected(tones, |tone| classify(tone.cadence_unchecked(interval), interval, window))?
+        .ok_or_else(|| Error::NoTones.into())
+}
+
+/// The classification `classify_tone` gives the tone most affected (strongest verdict, then
+/// largest amplitude); `None` for no tones.
+fn most_affected<T: Real, E>(
+    tones: &[Sinusoid<T>],
+    mut classify_tone: impl FnMut(&Sinusoid<T>) -> Result<Resonance<T>, E>,
+) -> Result<Option<Resonance<T>>, E> {
     let mut worst: Option<(Resonance<T>, T)> = None;
     for tone in tones {
-        let r = classify(tone.cadence_unchecked(interval), interval, window)?;
+        let r = classify_tone(tone)?;
         let better = match &worst {
             None => true,
             Some((w, a)) => {
@@ -290,7 +300,7 @@ where
             worst = Some((r, tone.amplitude()));
         }
     }
-    worst.map(|(r, _)| r).ok_or_else(|| Error::NoTones.into())
+    Ok(worst.map(|(r, _)| r))
 }
 
 /// The classification of the tone most affected (strongest verdict, then largest amplitude) for
@@ -300,20 +310,14 @@ pub(crate) fn worst_tone<T: Real>(
     interval: T,
     span: Option<T>,
 ) -> Option<Resonance<T>> {
-    let mut worst: Option<(Resonance<T>, T)> = None;
-    for tone in tones {
-        let r = classify_unchecked(tone.cadence_unchecked(interval), interval, span);
-        let better = match &worst {
-            None => true,
-            Some((w, a)) => {
-                r.verdict() > w.verdict() || (r.verdict() == w.verdict() && tone.amplitude() > *a)
-            }
-        };
-        if better {
-            worst = Some((r, tone.amplitude()));
-        }
-    }
-    worst.map(|(r, _)| r)
+    let Ok(worst) = most_affected(tones, |tone| {
+        Ok::<_, core::convert::Infallible>(classify_unchecked(
+            tone.cadence_unchecked(interval),
+            interval,
+            span,
+        ))
+    });
+    worst
 }
 
 /// `2⁶⁴`: cadences from here on have a nearest resonance `p/1` whose `p` exceeds `u64`.

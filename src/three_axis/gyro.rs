@@ -341,11 +341,17 @@ impl<T: Real> RateSensor<T, UnitQuaternion<T>> for Gyro3<T> {
         k: i64,
     ) -> GyroSample<T, UnitQuaternion<T>> {
         let time = self.schedule.tag(k);
+        let at = truth.attitude_at(self.schedule.time(k));
         if self.is_ideal() {
-            return GyroSample { index: k, time, angle: truth.attitude_at(self.schedule.time(k)) };
+            return GyroSample { index: k, time, angle: at };
+        }
+        if self.angle_quantum.is_none() {
+            // Bias and noise multiply on the left, so they apply to `M(t_k)` as to `R_k`: one
+            // truth evaluation per sample. Only a quantum needs the relative rotation itself.
+            return GyroSample { index: k, time, angle: self.corrupt(at, k) };
         }
         let reference = truth.attitude_at(self.reference);
-        let relative = self.corrupt(truth.attitude_at(self.schedule.time(k)) * reference.inverse(), k);
+        let relative = self.corrupt(at * reference.inverse(), k);
         GyroSample { index: k, time, angle: relative * reference }
     }
 }
