@@ -14,7 +14,6 @@ pub mod analytic;
 mod approx_impls;
 pub mod attitude;
 mod error;
-#[cfg(feature = "alloc")]
 pub mod estimation;
 #[cfg(feature = "std")]
 pub mod io;

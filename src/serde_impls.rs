@@ -299,11 +299,13 @@ where
     }
 }
 
-#[cfg(feature = "alloc")]
 mod estimation {
     use crate::error::Error;
-    use crate::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise};
+    #[cfg(feature = "alloc")]
+    use crate::estimation::Bls;
+    use crate::estimation::{MeasurementNoise, Mekf, ProcessNoise};
     use crate::real::Real;
+    #[cfg(feature = "alloc")]
     use crate::time::Time;
     use serde::Deserialize;
 
@@ -336,6 +338,7 @@ mod estimation {
     }
 
     /// Raw fields of [`Bls`].
+    #[cfg(feature = "alloc")]
     #[derive(Deserialize)]
     pub(crate) struct BlsRepr<T: Real> {
         noise: MeasurementNoise<T>,
@@ -346,6 +349,7 @@ mod estimation {
         max_condition: T,
     }
 
+    #[cfg(feature = "alloc")]
     impl<T: Real> TryFrom<BlsRepr<T>> for Bls<T> {
         type Error = Error;
         fn try_from(r: BlsRepr<T>) -> Result<Self, Error> {
@@ -380,7 +384,8 @@ mod estimation {
 }
 
 #[cfg(feature = "alloc")]
-pub(crate) use estimation::{BlsRepr, MeasurementNoiseRepr, MekfRepr, ProcessNoiseRepr};
+pub(crate) use estimation::BlsRepr;
+pub(crate) use estimation::{MeasurementNoiseRepr, MekfRepr, ProcessNoiseRepr};
 
 /// The `io` summary and configuration types (`std` only).
 #[cfg(feature = "std")]

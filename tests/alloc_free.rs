@@ -6,7 +6,9 @@
 //! parallel on other threads do not disturb each other.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
+use pseudonoise::estimation::{
+    Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StreamingMekf, TrackerFrame,
+};
 use pseudonoise::three_axis::{Gyro3, GyroPropagated, SingleAxisOscillation, paper_trackers, star_residuals};
 use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Summary, residuals};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -177,4 +179,44 @@ fn estimator_allocations_do_not_grow_with_the_data() {
     assert_eq!(i1, i4);
     assert_eq!(b1, b4, "BLS allocations: {b1} for 100 epochs, {b4} for 400");
     assert!(b1 < 100 && m1 < 100, "{b1} {m1}");
+}
+
+/// The streaming MEKF's steps (gyro sample in, exposure update, residuals out through the
+/// callback, prediction) over 400 exposures of the estimation data set allocate nothing: the
+/// filter is a fixed-size value, the observations are borrowed.
+#[test]
+fn streaming_mekf_steps_allocate_nothing() {
+    let d = data(400);
+    let noise = MeasurementNoise::new(1.0).unwrap();
+    let tuning = Mekf::new(noise, ProcessNoise::default());
+    let frames: Vec<_> = d.alignments.iter().map(|a| TrackerFrame::new(*a, noise).unwrap()).collect();
+    let mut obs = d.observations.clone();
+    obs.sort_by(|a, b| a.time.since(b.time).total_cmp(&0.0));
+    let epoch = d.gyro[0].time;
+    let mut filter =
+        StreamingMekf::new(&tuning, Propagation::Interpolate, epoch, d.attitude, Vector3::zeros()).unwrap();
+    let (n, (updates, sum)) = allocations(|| {
+        let mut sum = 0.0;
+        let (mut fed, mut updates, mut i) = (0, 0, 0);
+        while i < obs.len() {
+            let t = obs[i].time;
+            let mut j = i;
+            while j < obs.len() && obs[j].time.since(t) == 0.0 {
+                j += 1;
+            }
+            // Feed the gyro up to the first sample at or after the exposure.
+            while fed < d.gyro.len() && (fed == 0 || d.gyro[fed - 1].time.since(t) < 0.0) {
+                filter.propagate(d.gyro[fed]).unwrap();
+                fed += 1;
+            }
+            filter.update(&obs[i..j], &frames, |_, r| sum += r.residual_arcsec.norm()).unwrap();
+            sum += filter.predict(t).unwrap().covariance[(0, 0)];
+            updates += 1;
+            i = j;
+        }
+        (updates, sum)
+    });
+    assert_eq!(n, 0);
+    assert_eq!(updates, 400);
+    assert!(sum.is_finite());
 }

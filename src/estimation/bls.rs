@@ -2,7 +2,8 @@
 //! star observations over a span, by Gauss–Newton on the rotation group.
 
 use super::error::EstimationError;
-use super::problem::{Corrections, Epoch, MeasurementNoise, Problem, focal_plane, summarize};
+use super::problem::{Corrections, Epoch, Problem, focal_plane, summarize};
+use super::tuning::MeasurementNoise;
 use crate::error::{self, Error};
 use crate::real::Real;
 use crate::three_axis::{ResidualSummary, StarResidual};

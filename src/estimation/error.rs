@@ -1,6 +1,7 @@
 //! Errors of the attitude estimators.
 
 use crate::error::Error;
+use crate::propagation::Propagation;
 use crate::real::compact;
 
 /// What can go wrong when setting up or solving an estimation problem.
@@ -85,6 +86,72 @@ pub enum EstimationError {
         index: usize,
         /// Its tracker-frame `z` component.
         z: f64,
+    },
+    /// A streamed input (gyro sample) holds a NaN or infinite value.
+    #[error("the {what} contains a non-finite value")]
+    NonFiniteInput {
+        /// What was refused, e.g. `"gyro sample"`.
+        what: &'static str,
+    },
+    /// A streamed input is not later than the one before it.
+    #[error("{what} at {} s is not later than the previous one at {} s", compact(.time), compact(.previous))]
+    NotLater {
+        /// `"gyro sample"`, `"update"` or `"prediction"`.
+        what: &'static str,
+        /// Its time tag, s.
+        time: f64,
+        /// The previous time tag, s.
+        previous: f64,
+    },
+    /// The gyro samples a streaming filter holds (it keeps the latest two) no longer bracket a
+    /// time as the mode needs: later samples were fed before the observations of that time.
+    #[error(
+        "cannot {} to {} s from the gyro samples held at {} s and {} s: update before feeding later gyro samples",
+        .mode.name(), compact(.time), compact(&.held[0]), compact(&.held[1])
+    )]
+    GyroPassed {
+        /// The propagation mode.
+        mode: Propagation,
+        /// The time asked for, s.
+        time: f64,
+        /// Time tags of the two held samples, s.
+        held: [f64; 2],
+    },
+    /// The observations of one update do not share one time tag.
+    #[error("observation {index} is at {} s, the first of the update at {} s", compact(.time), compact(.expected))]
+    MixedTimes {
+        /// Position of the observation in the order given.
+        index: usize,
+        /// Its time tag, s.
+        time: f64,
+        /// The first observation's time tag, s.
+        expected: f64,
+    },
+    /// An update was given no observation.
+    #[error("an update needs at least one star observation")]
+    NoObservations,
+    /// A covariance matrix given to a filter is unusable.
+    #[error("the covariance is unusable: {reason}")]
+    InvalidCovariance {
+        /// Why.
+        reason: &'static str,
+    },
+    /// An update produced a non-finite state (the data or the tuning are far out of range); the
+    /// filter keeps the state before it.
+    #[error("the filter update at {} s produced a non-finite state", compact(.time))]
+    Diverged {
+        /// Time of the update, s.
+        time: f64,
+    },
+    /// A per-tracker list does not have one entry per tracker.
+    #[error("{given} {what} entries given for {trackers} trackers")]
+    TrackerCount {
+        /// What the list holds, e.g. `"noise"`.
+        what: &'static str,
+        /// Entries given.
+        given: usize,
+        /// Trackers in the problem.
+        trackers: usize,
     },
     /// Fewer scalar measurements (two per star observation) than estimated parameters.
     #[error("{measurements} scalar measurements cannot determine {parameters} parameters")]

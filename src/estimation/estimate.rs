@@ -4,8 +4,9 @@
 
 use super::bls::BlsSolution;
 use super::error::EstimationError;
-use super::mekf::{MekfOutput, MekfState};
+use super::mekf::MekfOutput;
 use super::problem::Problem;
+use super::stream::{MekfState, Update};
 use crate::real::Real;
 use crate::three_axis::{AttitudeEstimate, ThreeAxisError};
 use crate::time::Time;
@@ -134,47 +135,6 @@ impl<T: Real> AttitudeEstimate<T> for BlsEstimate<'_, '_, T> {
     fn check_coverage(&self, first: Time<T>, last: Time<T>) -> Result<(), ThreeAxisError> {
         covers(self.problem, first, last)
     }
-}
-
-/// Which of the MEKF's two attitudes at an observation time an [`MekfEstimate`] returns there.
-///
-/// # Example
-/// ```
-/// use nalgebra::{Unit, UnitQuaternion, Vector3};
-/// use pseudonoise::estimation::{Mekf, Problem, Update};
-/// use pseudonoise::three_axis::{AttitudeEstimate, GyroSample3, StarObservation};
-/// use pseudonoise::{Propagation, Time};
-/// let gyro: Vec<_> = (0..=4)
-///     .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
-///     .collect();
-/// let obs: Vec<_> = [Vector3::z(), Vector3::new(0.05, 0.0, 1.0), Vector3::new(0.0, 0.04, 1.0)]
-///     .iter()
-///     .enumerate()
-///     .map(|(n, d)| {
-///         let d = Unit::new_normalize(*d);
-///         StarObservation { time: Time::new(1.0), tracker: 0, star: n, measured: d, reference: d }
-///     })
-///     .collect();
-/// let problem = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], Propagation::Interpolate)?;
-/// let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, 0.0, 0.0));
-/// let out = Mekf::default().run(&problem, start, Vector3::zeros())?;
-/// let t = Time::new(1.0);
-/// let before = out.estimate(&problem, Update::Before)?.attitude(t);
-/// let after = out.estimate(&problem, Update::After)?.attitude(t);
-/// // The update pulls the 1e-4 rad start error towards the stars (true attitude: identity).
-/// assert_eq!(before, start);
-/// assert!(after.angle() < 1e-6);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Update {
-    /// The attitude before the update at each observation time: the previous posterior carried
-    /// forward by the gyro. Residuals against it are the filter's innovations,
-    /// [`MekfOutput::pre_update`].
-    Before,
-    /// The attitude after the update at each observation time ([`MekfState::attitude`]).
-    /// Residuals against it are [`MekfOutput::post_update`].
-    After,
 }
 
 /// The MEKF attitude over the problem's gyro data ([`MekfOutput::estimate`]).

@@ -16,18 +16,35 @@
 //! [`GyroSample3`]: crate::three_axis::GyroSample3
 //! [`StarObservation`]: crate::three_axis::StarObservation
 
+#[cfg(feature = "alloc")]
 mod bls;
 mod error;
+#[cfg(feature = "alloc")]
 mod estimate;
+mod math;
+#[cfg(feature = "alloc")]
 mod mekf;
+#[cfg(feature = "alloc")]
 mod problem;
+#[cfg(feature = "alloc")]
 mod run;
+#[cfg(feature = "alloc")]
 mod simulated;
+mod stream;
+mod tuning;
 
+#[cfg(feature = "alloc")]
 pub use bls::{Bls, BlsSolution};
 pub use error::EstimationError;
-pub use estimate::{BlsEstimate, MekfEstimate, Update};
-pub use mekf::{Mekf, MekfOutput, MekfState, ProcessNoise};
-pub use problem::{MeasurementNoise, Problem, summarize};
+#[cfg(feature = "alloc")]
+pub use estimate::{BlsEstimate, MekfEstimate};
+#[cfg(feature = "alloc")]
+pub use mekf::MekfOutput;
+#[cfg(feature = "alloc")]
+pub use problem::{Problem, summarize};
+#[cfg(feature = "alloc")]
 pub use run::{Estimator, residual_statistics};
+#[cfg(feature = "alloc")]
 pub use simulated::SimulatedData;
+pub use stream::{MekfState, StreamingMekf, TrackerFrame, Update};
+pub use tuning::{MeasurementNoise, Mekf, ProcessNoise, axis_noise};

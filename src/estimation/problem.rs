@@ -2,6 +2,10 @@
 //! both estimators.
 
 use super::error::EstimationError;
+use super::math;
+#[cfg(test)]
+use super::math::angle_difference;
+pub(crate) use super::math::{focal_plane, initial_attitude, left_jacobian};
 use crate::error::{self, Error};
 use crate::propagation::Propagation;
 use crate::real::Real;
@@ -12,135 +16,6 @@ use core::cmp::Ordering;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
 
 use crate::three_axis::ARCSEC_PER_RAD;
-
-/// The star-tracker measurement noise an estimator assumes: a sensor part and, optionally, a
-/// pseudonoise part, added in quadrature: `σ_total² = σ_sensor² + σ_pseudonoise²`.
-///
-/// The same σ applies to each of the two focal-plane angles of every observation, independently.
-/// Feeding the analytic pseudonoise std here is the paper's conclusion on EKF tuning: when
-/// pseudonoise dominates the apparent sensor noise, the filter should be told so.
-///
-/// # Example
-/// ```
-/// use pseudonoise::estimation::MeasurementNoise;
-/// let noise = MeasurementNoise::new(3.0_f64)?.with_pseudonoise(4.0 / 206_264.806_247_096_36)?;
-/// assert!((noise.sigma_arcsec() - 5.0).abs() < 1e-12);
-/// # Ok::<(), pseudonoise::Error>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::MeasurementNoiseRepr<T>"))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
-pub struct MeasurementNoise<T> {
-    sensor_arcsec: T,
-    pseudonoise_rad: T,
-}
-
-impl<T: Real> MeasurementNoise<T> {
-    /// Sensor noise of `sensor_arcsec` arcseconds (1σ, per focal-plane angle), no pseudonoise.
-    ///
-    /// # Errors
-    /// [`Error::NonFinite`] or [`Error::NonPositive`] unless `sensor_arcsec` is finite and > 0;
-    /// [`Error::OutOfRange`] when it is so small (below `ARCSEC_PER_RAD / MAX`) that its value
-    /// in radians underflows to 0.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Error;
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// let noise = MeasurementNoise::new(2.0_f64)?;
-    /// assert_eq!((noise.sensor_arcsec(), noise.pseudonoise_rad()), (2.0, 0.0));
-    /// assert!(matches!(MeasurementNoise::new(0.0_f64), Err(Error::NonPositive { parameter: "sensor_arcsec", .. })));
-    /// # Ok::<(), Error>(())
-    /// ```
-    pub fn new(sensor_arcsec: T) -> Result<Self, Error> {
-        let sensor_arcsec = error::positive("sensor_arcsec", sensor_arcsec)?;
-        // The σ in radians must not underflow to 0 (it divides the weights).
-        let min = T::of(ARCSEC_PER_RAD) / T::max_finite();
-        if sensor_arcsec < min {
-            return Err(Error::OutOfRange {
-                parameter: "sensor_arcsec",
-                value: sensor_arcsec.as_f64(),
-                min: min.as_f64(),
-                max: f64::INFINITY,
-            });
-        }
-        Ok(Self { sensor_arcsec, pseudonoise_rad: T::zero() })
-    }
-
-    /// Adds a pseudonoise std in radians (e.g. the analytic layer's prediction times the
-    /// vibration amplitude).
-    ///
-    /// # Errors
-    /// [`Error::NonFinite`] or [`Error::Negative`] unless `pseudonoise_rad` is finite and ≥ 0.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// use pseudonoise::three_axis::ARCSEC_PER_RAD;
-    /// // A 15″ vibration at a gyro cadence where the pseudonoise std is 0.2 A: 3″ of pseudonoise.
-    /// let amplitude = 15.0 / ARCSEC_PER_RAD;
-    /// let noise = MeasurementNoise::new(4.0_f64)?.with_pseudonoise(0.2 * amplitude)?;
-    /// assert!((noise.sigma_arcsec() - 5.0).abs() < 1e-12); // √(4² + 3²)
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    pub fn with_pseudonoise(mut self, pseudonoise_rad: T) -> Result<Self, Error> {
-        self.pseudonoise_rad = error::non_negative("pseudonoise_rad", pseudonoise_rad)?;
-        Ok(self)
-    }
-
-    /// The sensor part, arcseconds.
-    pub fn sensor_arcsec(&self) -> T {
-        self.sensor_arcsec
-    }
-
-    /// The pseudonoise part, radians.
-    pub fn pseudonoise_rad(&self) -> T {
-        self.pseudonoise_rad
-    }
-
-    /// Total 1σ per focal-plane angle, radians.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// use pseudonoise::three_axis::ARCSEC_PER_RAD;
-    /// let noise = MeasurementNoise::new(3.0_f64)?.with_pseudonoise(4.0 / ARCSEC_PER_RAD)?;
-    /// assert!((noise.sigma_rad() - 5.0 / ARCSEC_PER_RAD).abs() < 1e-18); // √(3² + 4²) arcsec
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    pub fn sigma_rad(&self) -> T {
-        let s = self.sensor_arcsec / T::of(ARCSEC_PER_RAD);
-        let p = self.pseudonoise_rad;
-        // √(s² + p²) scaled by the larger part, so that tiny (or huge) σ do not square to 0 (∞).
-        let m = s.max(p);
-        if m == T::zero() {
-            return m;
-        }
-        let (a, b) = (s / m, p / m);
-        m * (a * a + b * b).sqrt()
-    }
-
-    /// Total 1σ per focal-plane angle, arcseconds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::estimation::MeasurementNoise;
-    /// let noise = MeasurementNoise::new(2.0_f64)?;
-    /// assert!((noise.sigma_arcsec() - 2.0).abs() < 1e-12); // no pseudonoise: the sensor σ
-    /// # Ok::<(), pseudonoise::Error>(())
-    /// ```
-    pub fn sigma_arcsec(&self) -> T {
-        self.sigma_rad() * T::of(ARCSEC_PER_RAD)
-    }
-}
-
-impl<T: Real> Default for MeasurementNoise<T> {
-    /// 1 arcsec of sensor noise, no pseudonoise: arcsec-level trackers, as in the paper's case.
-    fn default() -> Self {
-        Self { sensor_arcsec: T::one(), pseudonoise_rad: T::zero() }
-    }
-}
 
 /// Summarises an estimator's residuals per tracker, keeping only those at or after `from` (all
 /// when `None`): one [`ResidualSummary`] per tracker (index = tracker, `trackers` entries in
@@ -596,17 +471,13 @@ impl<'a, T: Real> Problem<'a, T> {
     /// Bias-corrected gyro sample `k`: `exp(b̂ (t_k − t_ref)) · R_k` (the data model's inverse).
     #[inline]
     pub(crate) fn corrected(&self, k: usize, bias: &Vector3<T>) -> GyroSample3<T> {
-        let g = self.gyro[k];
-        let tau = g.time.since(self.gyro_epoch);
-        GyroSample3 { rotation: UnitQuaternion::from_scaled_axis(bias * tau) * g.rotation, ..g }
+        math::corrected(&self.gyro[k], self.gyro_epoch, bias)
     }
 
     /// Propagated, bias-corrected gyro rotation `R̃(t)` at an epoch.
     #[inline]
     pub(crate) fn rotation(&self, e: &Epoch<T>, bias: &Vector3<T>) -> UnitQuaternion<T> {
-        let s0 = self.corrected(e.k0, bias);
-        let s1 = self.corrected(e.k1, bias);
-        propagate_rotation(&s0, &s1, e.time)
+        math::corrected_rotation(&self.gyro[e.k0], &self.gyro[e.k1], e.time, self.gyro_epoch, bias)
     }
 
     /// The first-order sensitivity `G` of `R̃(t)` to a bias error: `δb` rotates `R̃(t)` by
@@ -615,21 +486,7 @@ impl<'a, T: Real> Problem<'a, T> {
     /// sample moves by `exp(J(b̂τ_k) τ_k δb)` and the geodesic through them moves by the
     /// `u`-weighted mean to first order in the (small) rotation between samples.
     pub(crate) fn bias_sensitivity(&self, e: &Epoch<T>, bias: &Vector3<T>) -> Matrix3<T> {
-        let t0 = self.gyro[e.k0].time.since(self.gyro_epoch);
-        let t1 = self.gyro[e.k1].time.since(self.gyro_epoch);
-        left_jacobian(&(bias * t0)) * (t0 * (T::one() - e.u)) + left_jacobian(&(bias * t1)) * (t1 * e.u)
-    }
-
-    /// Residuals (rad) and body-frame Jacobian rows of one observation, given the attitude matrix
-    /// `C` (GCI → body) at its time: `r ≈ r₀ − h·δ` for `A → exp(δ) A`; and the predicted
-    /// tracker-frame direction.
-    #[inline]
-    pub(crate) fn measure(&self, i: usize, c: &Matrix3<T>) -> ([T; 2], [Vector3<T>; 2], Vector3<T>) {
-        let o = &self.observations[i];
-        let s = &self.alignments[o.tracker];
-        let v = s * (c * o.reference.into_inner());
-        let (r, h) = focal_plane(&o.measured, &v);
-        (r, [s.tr_mul(&h[0]), s.tr_mul(&h[1])], v)
+        math::bias_sensitivity(self.gyro[e.k0].time, self.gyro[e.k1].time, e.u, self.gyro_epoch, bias)
     }
 
     /// The residual record of observation `i` from residuals in radians and the predicted
@@ -713,42 +570,6 @@ impl<'p, 'a, T: Real> Corrections<'p, 'a, T> {
     }
 }
 
-/// Checks a caller's initial attitude: finite and of unit norm to `√ε` (then renormalised), as
-/// the 3-axis constructors check theirs; a zero or far-from-unit quaternion would make every
-/// estimate NaN.
-pub(crate) fn initial_attitude<T: Real>(q: UnitQuaternion<T>) -> Result<UnitQuaternion<T>, EstimationError> {
-    if let Some(&x) = q.coords.iter().find(|x| !x.finite()) {
-        return Err(Error::NonFinite { parameter: "initial_attitude", value: x.as_f64() }.into());
-    }
-    let norm = q.quaternion().norm();
-    let tol = T::epsilon().sqrt();
-    if (norm - T::one()).abs() > tol {
-        return Err(EstimationError::NonUnitQuaternion {
-            parameter: "initial_attitude",
-            norm: norm.as_f64(),
-        });
-    }
-    Ok(UnitQuaternion::new_normalize(q.into_inner()))
-}
-
-/// Focal-plane residuals (rad) of a measured direction `m` against a predicted tracker-frame
-/// direction `v`, and their Jacobian rows in the tracker frame: `v → v + w × v` changes the
-/// predicted angles by `h·w`, so the residuals change by `−h·w`.
-#[inline]
-pub(crate) fn focal_plane<T: Real>(m: &Vector3<T>, v: &Vector3<T>) -> ([T; 2], [Vector3<T>; 2]) {
-    let (x, y, z) = (v.x, v.y, v.z);
-    let rx = angle_difference(m.x, m.z, x, z);
-    let ry = angle_difference(m.y, m.z, y, z);
-    let nx = x * x + z * z;
-    let ny = y * y + z * z;
-    // One division for both reciprocals.
-    let inv = T::one() / (nx * ny);
-    let (ix, iy) = (ny * inv, nx * inv);
-    let hx = Vector3::new(-x * y * ix, T::one(), -y * z * ix);
-    let hy = Vector3::new(-T::one(), x * y * iy, x * z * iy);
-    ([rx, ry], [hx, hy])
-}
-
 /// The two gyro samples and the fraction `u` the mode uses at time `t`.
 fn bracket<T: Real>(
     gyro: &[GyroSample3<T>],
@@ -785,34 +606,6 @@ fn bracket<T: Real>(
         return Err(missing);
     }
     Ok((k0, k1, u))
-}
-
-/// `atan2(a_m, z_m) − atan2(a_p, z_p)` reduced to `(−π, π]`, computed as the angle of the
-/// "difference" direction, with the 3-axis residuals' small-angle `atan2` (one rule for both).
-#[inline]
-pub(crate) fn angle_difference<T: Real>(am: T, zm: T, ap: T, zp: T) -> T {
-    crate::three_axis::small_atan2(am * zp - zm * ap, zm * zp + am * ap)
-}
-
-/// The cross-product matrix `[v×]`.
-#[inline]
-pub(crate) fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
-    Matrix3::new(T::zero(), -v.z, v.y, v.z, T::zero(), -v.x, -v.y, v.x, T::zero())
-}
-
-/// Left Jacobian of SO(3) for the active convention `exp(θ) = from_scaled_axis(θ)`:
-/// `exp(θ + δ) ≈ exp(J(θ) δ) exp(θ)`, `J = I + (1 − cos φ)/φ² [θ×] + (φ − sin φ)/φ³ [θ×]²`.
-pub(crate) fn left_jacobian<T: Real>(theta: &Vector3<T>) -> Matrix3<T> {
-    let phi2 = theta.norm_squared();
-    let k = skew(theta);
-    let (a, b) = if phi2 < T::of(1e-8) {
-        // Taylor series; the next terms are O(φ⁴) ≈ 1e-16 relative.
-        (T::of(0.5) - phi2 / T::of(24.0), T::of(1.0 / 6.0) - phi2 / T::of(120.0))
-    } else {
-        let phi = phi2.sqrt();
-        ((T::one() - phi.cos()) / phi2, (phi - phi.sin()) / (phi2 * phi))
-    };
-    Matrix3::identity() + k * a + k * k * b
 }
 
 #[cfg(test)]

@@ -2,8 +2,8 @@
 
 use super::bls::Bls;
 use super::error::EstimationError;
-use super::mekf::Mekf;
 use super::problem::Problem;
+use super::tuning::Mekf;
 use crate::real::Real;
 use crate::three_axis::ResidualSummary;
 use alloc::vec::Vec;

@@ -61,7 +61,6 @@ pub use predict::{
     predict_tracker,
 };
 pub use propagation::propagate_rotation;
-#[cfg(feature = "alloc")]
 pub(crate) use residual::small_atan2;
 pub use residual::{
     AttitudeEstimate, GyroPropagated, ResidualSummary, StarResidual, StarResiduals, star_residuals,

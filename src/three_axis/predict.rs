@@ -398,6 +398,42 @@ pub struct TrackerPrediction<T: Real> {
     pub std_arcsec: Vector2<T>,
 }
 
+impl<T: Real> TrackerPrediction<T> {
+    /// The part of [`std_arcsec`](Self::std_arcsec) that pseudonoise causes, without the
+    /// tracker's own noise: `√(⟨g²⟩ σ_p² + Var(g) m_p²)` per focal-plane axis, arcsec, with
+    /// `Var(g) = ⟨g²⟩ − ḡ²` (clamped at 0 against rounding).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::analytic::{Method, Prediction};
+    /// use pseudonoise::three_axis::{ARCSEC_PER_RAD, TrackerGeometry};
+    /// // Two stars on the tracker's x axis, ±0.1 rad off the boresight, a roll pseudonoise of
+    /// // std 1e-5 rad, a tracker noise of 2″ on each axis.
+    /// let stars = [Unit::new_normalize(Vector3::new(0.1, 0.0, 1.0)), Unit::new_normalize(Vector3::new(-0.1, 0.0, 1.0))];
+    /// let p = Prediction { mean: 0.0, std: 1e-5, rate_resonance: None, sensor_resonance: None, method: Method::Incommensurate };
+    /// let q = UnitQuaternion::identity();
+    /// let t = TrackerGeometry::new(&q, &q, &stars, 2.0)?.project(&Vector3::z_axis(), &p)?;
+    /// let pn = t.pseudonoise_std_arcsec();
+    /// // A roll by θ moves each star's y angle by ±0.1 θ (x/z = ±0.1): rms gain 0.1, mean 0.
+    /// assert!((pn.y - 0.1 * 1e-5 * ARCSEC_PER_RAD).abs() < 1e-9);
+    /// // With the noise, the total is the two in quadrature.
+    /// assert!((t.std_arcsec.y - (pn.y * pn.y + 4.0).sqrt()).abs() < 1e-12);
+    /// assert!(pn.x.abs() < 1e-12 && (t.std_arcsec.x - 2.0).abs() < 1e-12);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
+    pub fn pseudonoise_std_arcsec(&self) -> Vector2<T> {
+        let k = arcsec_per_rad::<T>();
+        let (sp, mp) = (self.pseudonoise.std * k, self.pseudonoise.mean * k);
+        let axis = |i: usize| {
+            let rms = self.rms_gain[i];
+            let spread = (rms * rms - self.mean_gain[i] * self.mean_gain[i]).max(T::zero());
+            (rms * sp).hypot(spread.sqrt() * mp)
+        };
+        Vector2::new(axis(0), axis(1))
+    }
+}
+
 /// Predicts one tracker's residual statistics per focal-plane axis: [`predict`] for the
 /// oscillation `vibration` (rad) sampled by an ideal gyro on `gyro`, the tracker exposing on
 /// `exposures` (`None`: incommensurate with the vibration), propagated by `mode` over `window`,
