@@ -4,6 +4,9 @@
 //!
 //! - `mekf/run`: star-vector updates per second (one update = the two focal-plane angles of one
 //!   star, with propagation, Joseph-form updates and pre/post residuals included).
+//! - `mekf/stream`: the same updates through the streaming step API (`StreamingMekf::propagate`
+//!   per gyro sample, `update` per exposure time, residuals summed in the callback), the loop a
+//!   flight application writes.
 //! - `bls/solve`: observations processed per Gauss–Newton pass per second. `solve` from the truth
 //!   converges in one iteration and then makes one more pass (normal matrix for the covariance and
 //!   residuals), so the throughput counts `observations × (iterations + 1)`.
@@ -11,7 +14,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Matrix3, Vector3};
 use pseudonoise::Propagation;
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StreamingMekf, TrackerFrame};
 use pseudonoise::three_axis::StarObservation;
 use std::hint::black_box;
 
@@ -48,6 +51,37 @@ fn bench(c: &mut Criterion) {
     let ekf = Mekf::new(noise, ProcessNoise::default());
     group.bench_function("run", |b| {
         b.iter(|| ekf.run(black_box(&p), d.attitude, Vector3::zeros()).expect("runs").states.len())
+    });
+    // The exposures in time order, as (start, end) ranges of one time tag each.
+    let mut obs = d.observations.clone();
+    obs.sort_by(|a, b| a.time.since(b.time).total_cmp(&0.0));
+    let mut groups = Vec::new();
+    let mut i = 0;
+    while i < obs.len() {
+        let mut j = i + 1;
+        while j < obs.len() && obs[j].time.since(obs[i].time) == 0.0 {
+            j += 1;
+        }
+        groups.push((i, j));
+        i = j;
+    }
+    let frames: Vec<_> = d.alignments.iter().map(|a| TrackerFrame::new(*a, noise).expect("unit")).collect();
+    let epoch = d.gyro[0].time;
+    group.bench_function("stream", |b| {
+        b.iter(|| {
+            let mut f = StreamingMekf::new(&ekf, Propagation::Interpolate, epoch, d.attitude, Vector3::zeros())
+                .expect("valid start");
+            let (mut fed, mut acc) = (0, 0.0);
+            for &(i, j) in &groups {
+                let t = obs[i].time;
+                while fed < d.gyro.len() && (fed == 0 || d.gyro[fed - 1].time.since(t) < 0.0) {
+                    f.propagate(d.gyro[fed]).expect("increasing");
+                    fed += 1;
+                }
+                f.update(black_box(&obs[i..j]), &frames, |_, r| acc += r.residual_arcsec.x).expect("updates");
+            }
+            acc
+        })
     });
     group.finish();
 
