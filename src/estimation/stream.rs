@@ -136,6 +136,16 @@ impl<T: Real> TrackerFrame<T> {
     /// [`EstimationError::NonUnitQuaternion`] / [`Error::NonFinite`] (in
     /// [`EstimationError::Model`]) naming `alignment` unless it is a finite unit quaternion (to
     /// `√ε`).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::UnitQuaternion;
+    /// use pseudonoise::estimation::{MeasurementNoise, TrackerFrame};
+    /// let frame = TrackerFrame::new(UnitQuaternion::from_euler_angles(0.1_f64, 0.0, 0.0), MeasurementNoise::new(2.0)?)?;
+    /// assert_eq!(frame.noise()[0], frame.noise()[1]); // the same noise on both axes
+    /// assert!((frame.alignment().angle() - 0.1).abs() < 1e-12); // acos of the trace: ~1e-14
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(alignment: UnitQuaternion<T>, noise: MeasurementNoise<T>) -> Result<Self, EstimationError> {
         Self::with_axis_noise(alignment, [noise; 2])
     }
@@ -144,6 +154,16 @@ impl<T: Real> TrackerFrame<T> {
     ///
     /// # Errors
     /// As [`TrackerFrame::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::UnitQuaternion;
+    /// use pseudonoise::estimation::{MeasurementNoise, TrackerFrame};
+    /// let n = [MeasurementNoise::new(1.0)?, MeasurementNoise::new(1.0)?.with_pseudonoise(2e-5)?];
+    /// let frame = TrackerFrame::with_axis_noise(UnitQuaternion::identity(), n)?;
+    /// assert!(frame.noise()[1].sigma_arcsec() > 4.2 && frame.noise()[0].sigma_arcsec() == 1.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn with_axis_noise(
         alignment: UnitQuaternion<T>,
         noise: [MeasurementNoise<T>; 2],
@@ -303,6 +323,20 @@ impl<T: Real> StreamingMekf<T> {
     /// # Errors
     /// [`Error::NonFinite`] (in [`EstimationError::Model`]) naming `initial_bias` or
     /// `gyro_epoch`; for the attitude as [`Mekf::run`].
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::{Mekf, StreamingMekf};
+    /// use pseudonoise::{Error, Propagation, Time};
+    /// let tuning = Mekf::<f64>::default();
+    /// let q = UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1);
+    /// let f = StreamingMekf::new(&tuning, Propagation::Interpolate, Time::new(0.0), q, Vector3::zeros())?;
+    /// assert_eq!((f.attitude_estimate(), f.covariance(), f.state()), (q, tuning.initial_covariance(), None));
+    /// let bad = StreamingMekf::new(&tuning, Propagation::Interpolate, Time::new(0.0), q, Vector3::new(f64::NAN, 0.0, 0.0));
+    /// assert!(matches!(bad, Err(pseudonoise::estimation::EstimationError::Model(Error::NonFinite { parameter: "initial_bias", .. }))));
+    /// # Ok::<(), pseudonoise::estimation::EstimationError>(())
+    /// ```
     pub fn new(
         tuning: &Mekf<T>,
         mode: Propagation,
@@ -520,6 +554,31 @@ impl<T: Real> StreamingMekf<T> {
     /// - [`EstimationError::IllConditioned`] when the prior attitude variance exceeds `1/ε`
     ///   times a measurement variance;
     /// - [`EstimationError::Diverged`] when the updated state is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Unit, UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::{EstimationError, Mekf, StreamingMekf, TrackerFrame, Update};
+    /// use pseudonoise::three_axis::{GyroSample3, StarObservation};
+    /// use pseudonoise::{Error, Propagation, Time};
+    /// let tuning = Mekf::<f64>::default();
+    /// let frames = [TrackerFrame::new(UnitQuaternion::identity(), tuning.noise())?];
+    /// let mut f = StreamingMekf::new(&tuning, Propagation::Interpolate, Time::new(0.0), UnitQuaternion::identity(), Vector3::zeros())?;
+    /// let d = Unit::new_normalize(Vector3::new(0.01, 0.02, 1.0));
+    /// let obs = [StarObservation { time: Time::new(0.5), tracker: 0, star: 0, measured: d, reference: d }];
+    /// f.propagate(GyroSample3 { index: 0, time: Time::new(0.0), rotation: UnitQuaternion::identity() })?;
+    /// // Interpolation to 0.5 s needs the sample after it: the update waits.
+    /// let early = f.update(&obs, &frames, |_, _| {});
+    /// assert!(matches!(early, Err(EstimationError::Model(Error::InsufficientGyroData { .. }))));
+    /// f.propagate(GyroSample3 { index: 1, time: Time::new(1.0), rotation: UnitQuaternion::identity() })?;
+    /// let mut seen = Vec::new();
+    /// let state = f.update(&obs, &frames, |phase, r| seen.push((phase, r.residual_arcsec)))?;
+    /// assert_eq!(state.time, Time::new(0.5));
+    /// // At the true attitude: zero residuals before and after.
+    /// assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), [Update::Before, Update::After]);
+    /// assert!(seen.iter().all(|(_, r)| r.norm() < 1e-9));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn update<'o, I, F>(
         &mut self,
         observations: I,
@@ -637,6 +696,28 @@ impl<T: Real> StreamingMekf<T> {
     /// [`EstimationError::NotLater`] for `t` before the last update;
     /// [`Error::InsufficientGyroData`] (in [`EstimationError::Model`]) or
     /// [`EstimationError::GyroPassed`] when the held gyro samples do not reach `t` in the mode.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::estimation::{Mekf, StreamingMekf};
+    /// use pseudonoise::three_axis::GyroSample3;
+    /// use pseudonoise::{Propagation, Time};
+    /// // A constant rate of 1e-3 rad/s about body z: the gyro's accumulated rotation is exp(−ω t).
+    /// let w = Vector3::new(0.0, 0.0, 1e-3);
+    /// let s = |k: i64| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::from_scaled_axis(-w * k as f64) };
+    /// let tuning = Mekf::<f64>::default();
+    /// let mut f = StreamingMekf::new(&tuning, Propagation::Extrapolate, Time::new(0.0), UnitQuaternion::identity(), Vector3::zeros())?;
+    /// f.propagate(s(0))?;
+    /// f.propagate(s(1))?;
+    /// // Before any update the initial estimate is the state at any reachable time…
+    /// assert_eq!(f.predict(Time::new(1.5))?.attitude, UnitQuaternion::identity());
+    /// // …and the covariance has not grown.
+    /// assert_eq!(f.predict(Time::new(1.5))?.covariance, tuning.initial_covariance());
+    /// // Beyond one interval past the latest sample, extrapolation stops.
+    /// assert!(f.predict(Time::new(2.5)).is_err());
+    /// # Ok::<(), pseudonoise::estimation::EstimationError>(())
+    /// ```
     pub fn predict(&self, t: Time<T>) -> Result<MekfState<T>, EstimationError> {
         error::finite("time", t.value())?;
         if let Some(an) = &self.anchor
