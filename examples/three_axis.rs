@@ -38,7 +38,10 @@
 //! `--export DIR` also writes the run's data into DIR (created if missing), each file atomically:
 //! `gyro.csv`, `stars.csv` and `config.csv` (the telemetry and the configuration), `truth.csv`
 //! (the true attitude at every exposure), `truth.aem` and `propagated.aem` (CCSDS AEMs of the
-//! true and the gyro-propagated attitude at every exposure, epochs counted from `--epoch`, default 2000-01-01T12:00:00 UTC, for t = 0)
+//! true and the gyro-propagated attitude at every exposure, epochs counted from `--epoch`, default
+//! 2000-01-01T12:00:00, for t = 0, in the time system of `--time-system`, default UTC with its leap
+//! seconds; CCSDS 504.0-B-1 (`CCSDS_AEM_VERS = 1.0`) unless `--aem-version 2` asks for 504.0-B-2;
+//! `OBJECT_ID` from `--object-id`, default the placeholder designator `0000-000A`)
 //! and `summary.json` (the analytic prediction per tracker axis, the resonance classification,
 //! the realised zero-weight statistics and the printed object). Formats: `docs/formats.md`;
 //! code: `examples/common/export3.rs`. The JSON is printed as without `--export`.
@@ -77,6 +80,7 @@ mod plot;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::estimation::summarize;
+use pseudonoise::io::{AemVersion, Epoch, FormatError, TimeSystem};
 use pseudonoise::three_axis::{
     AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, StarTracker, paper_trackers, star_residuals,
 };
@@ -89,6 +93,8 @@ Usage: three_axis --rate-cadence C --mode interpolate|extrapolate [--hours H]
                   [--star-interval SECONDS] [--amplitude-arcsec A] [--frequency-hz F]
                   [--rate-phase DEG] [--seed N] [--star-noise-arcsec S]
                   [--estimator none|bls|ekf] [--export DIR] [--epoch YYYY-MM-DDThh:mm:ss]
+                  [--time-system UTC|TAI|TT|GPS|TDB] [--aem-version 1|2]
+                  [--object-id YYYY-NNNP]
 
 The paper's 3-axis simulation: a vibration A sin(wt) about body x, an exact 3-axis gyro and two
 star trackers (boresights along body y and z); prints the statistics of the star-tracker
@@ -116,8 +122,18 @@ Options:
   --export DIR          also write the run's data into DIR, created if missing
                         (docs/formats.md)
   --epoch YYYY-MM-DDThh:mm:ss[.f]
-                        UTC epoch of t = 0 in the exported AEMs (needs --export;
-                        default 2000-01-01T12:00:00)
+                        epoch of t = 0 in the exported AEMs, in --time-system; also
+                        YYYY-DDDThh:mm:ss[.f], and 23:59:60 at a UTC leap second
+                        (needs --export; default 2000-01-01T12:00:00)
+  --time-system UTC|TAI|TT|GPS|TDB
+                        TIME_SYSTEM of the exported AEMs and of --epoch (needs --export;
+                        default UTC, leap seconds counted)
+  --aem-version 1|2     CCSDS_AEM_VERS of the exported AEMs: 1 = 504.0-B-1, 2 = 504.0-B-2
+                        (needs --export; default 1)
+  --object-id YYYY-NNNP
+                        OBJECT_ID of the exported AEMs, an international designator: launch
+                        year, launch number, piece of 1 to 3 letters (needs --export;
+                        default the placeholder 0000-000A)
   -h, --help            print this help on stdout and exit
 
 Bad arguments: one line on stderr, exit status 2, nothing on stdout.
@@ -148,8 +164,31 @@ struct Config {
     star_noise_arcsec: f64,
     /// `None` for the gyro-propagated attitude, else the estimator.
     estimator: Option<estimate3::Kind>,
-    /// `--export DIR` and the AEM epoch of t = 0.
-    export: Option<(std::path::PathBuf, pseudonoise::io::Epoch)>,
+    /// `--export DIR` and the AEM settings.
+    export: Option<(std::path::PathBuf, export3::Aem)>,
+}
+
+/// `--object-id`: an international designator `YYYY-NNNP` (COSPAR form: launch year, launch
+/// number of the year, one to three letters for the piece).
+fn object_id(text: &str) -> Result<String, String> {
+    let ok = match text.split_once('-') {
+        Some((year, rest)) if rest.len() >= 4 && rest.len() <= 6 => {
+            let (number, piece) = rest.split_at(3);
+            year.len() == 4
+                && year.bytes().all(|b| b.is_ascii_digit())
+                && number.bytes().all(|b| b.is_ascii_digit())
+                && piece.bytes().all(|b| b.is_ascii_uppercase())
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(text.to_string())
+    } else {
+        Err(format!(
+            "argument `--object-id`: `{}` is not an international designator YYYY-NNNP (e.g. 1996-062A)",
+            args::shown(text)
+        ))
+    }
 }
 
 impl Config {
@@ -186,15 +225,46 @@ impl Config {
             Some("bls") => Some(estimate3::Kind::Bls),
             Some(_) => Some(estimate3::Kind::Ekf),
         };
+        let system = match a.choice("time-system", &["UTC", "TAI", "TT", "GPS", "TDB"])? {
+            Some(name) => Some(name.parse::<TimeSystem>().map_err(|e| e.to_string())?),
+            None => None,
+        };
         let epoch = a.raw("epoch").unwrap_or("2000-01-01T12:00:00");
-        let epoch = epoch
-            .parse::<pseudonoise::io::Epoch>()
-            .map_err(|_| format!("argument `--epoch`: `{epoch}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch"))?;
+        let epoch = Epoch::parse_in(epoch, system.unwrap_or(TimeSystem::Utc)).map_err(|e| match e {
+            FormatError::NotALeapSecond { .. } => format!(
+                "argument `--epoch`: `{}` is not a leap second of {}",
+                args::shown(epoch),
+                system.unwrap_or(TimeSystem::Utc)
+            ),
+            _ => format!(
+                "argument `--epoch`: `{}` is not a YYYY-MM-DDThh:mm:ss[.f] or YYYY-DDDThh:mm:ss[.f] epoch",
+                args::shown(epoch)
+            ),
+        })?;
+        let version = match a.choice("aem-version", &["1", "2"])? {
+            Some("2") => AemVersion::V2,
+            _ => AemVersion::V1,
+        };
+        let object_id = a.raw("object-id").map(object_id).transpose()?;
         let export = match a.raw("export") {
             Some("") => return Err("argument `--export` needs a directory".into()),
-            Some(dir) => Some((std::path::PathBuf::from(dir), epoch)),
-            None if a.raw("epoch").is_some() => return Err("argument `--epoch` needs `--export`".into()),
-            None => None,
+            Some(dir) => Some((
+                std::path::PathBuf::from(dir),
+                export3::Aem {
+                    epoch,
+                    time_system: system,
+                    version,
+                    object_id: object_id.unwrap_or_else(|| "0000-000A".into()),
+                },
+            )),
+            None => {
+                for flag in ["epoch", "time-system", "aem-version", "object-id"] {
+                    if a.raw(flag).is_some() {
+                        return Err(format!("argument `--{flag}` needs `--export`"));
+                    }
+                }
+                None
+            }
         };
         Ok(Self {
             export,
@@ -346,8 +416,8 @@ fn run(cfg: &Config) -> Result<Printed, String> {
     }
     let r = ratio_sum / out.len() as f64;
     let value = Printed { offaxis_ratio: offaxis, perturbed_std_over_amplitude: r, trackers: out };
-    if let Some((dir, epoch)) = &cfg.export {
-        export(cfg, dir, *epoch, &motion, &gyro, &trackers, exposures, &value)?;
+    if let Some((dir, aem)) = &cfg.export {
+        export(cfg, dir, aem, &motion, &gyro, &trackers, exposures, &value)?;
     }
     Ok(value)
 }
@@ -357,7 +427,7 @@ fn run(cfg: &Config) -> Result<Printed, String> {
 fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
     cfg: &Config,
     dir: &std::path::Path,
-    epoch: pseudonoise::io::Epoch,
+    aem: &export3::Aem,
     motion: &pseudonoise::three_axis::SingleAxisOscillation<f64, Sinusoid<f64>>,
     gyro: &Gyro3<f64>,
     trackers: &[StarTracker<f64, C>],
@@ -376,7 +446,7 @@ fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
         ));
     }
     let run =
-        export3::Run { motion, gyro, trackers, exposures, mode: cfg.mode, seed: cfg.seed, epoch, printed };
+        export3::Run { motion, gyro, trackers, exposures, mode: cfg.mode, seed: cfg.seed, aem, printed };
     export3::export(dir, &run)
 }
 

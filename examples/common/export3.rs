@@ -11,8 +11,8 @@ use super::plot::write_atomically;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::{Method, Resonance, Verdict};
 use pseudonoise::io::{
-    AemHeader, AxisStatistics, Epoch, FormatError, RunConfig, TrackerConfig, tracker_summary, write_aem,
-    write_attitude_csv, write_config_csv, write_gyro_csv, write_stars_csv,
+    AemHeader, AemVersion, AxisStatistics, Epoch, FormatError, RunConfig, TimeSystem, TrackerConfig,
+    tracker_summary, write_aem, write_attitude_csv, write_config_csv, write_gyro_csv, write_stars_csv,
 };
 use pseudonoise::three_axis::{
     AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker,
@@ -21,6 +21,19 @@ use pseudonoise::three_axis::{
 use pseudonoise::{Propagation, Sinusoid, Span, Time};
 use serde::Serialize;
 use std::path::Path;
+
+/// The AEM settings of the command line.
+pub struct Aem {
+    /// The instant of t = 0 for the AEM epochs, in the AEMs' time system.
+    pub epoch: Epoch,
+    /// `--time-system` when given (the epoch's own system; `None` is UTC and leaves
+    /// `summary.json` as it was).
+    pub time_system: Option<TimeSystem>,
+    /// `CCSDS_AEM_VERS`.
+    pub version: AemVersion,
+    /// `OBJECT_ID`.
+    pub object_id: String,
+}
 
 /// Everything the export needs from the run.
 pub struct Run<'a, C, P> {
@@ -36,8 +49,8 @@ pub struct Run<'a, C, P> {
     pub mode: Propagation,
     /// Noise seed.
     pub seed: u64,
-    /// The instant of t = 0 for the AEM epochs.
-    pub epoch: Epoch,
+    /// The AEM settings.
+    pub aem: &'a Aem,
     /// The JSON object the example prints.
     pub printed: &'a P,
 }
@@ -70,6 +83,9 @@ struct Configuration {
     sensor_phase_rad: f64,
     span_s: f64,
     star_observations: usize,
+    /// The time system of `epoch`, only with `--time-system`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    time_system: Option<&'static str>,
 }
 
 /// One entry of `trackers`, from [`pseudonoise::io::TrackerSummary`].
@@ -166,14 +182,17 @@ fn io(file: &str) -> impl Fn(FormatError) -> String + '_ {
     move |e| format!("{file}: {e}")
 }
 
-/// The creation date: now, from the system clock.
+/// The creation date: now, from the system clock, in UTC.
 fn now() -> Result<Epoch, String> {
-    let unix = Epoch::new(1970, 1, 1, 0, 0, 0.0).map_err(|e| e.to_string())?;
+    // Unix time counts 86 400 s per day, leap seconds left out, as the TAI labels do: its label
+    // counted on the TAI calendar, read as UTC, is the UTC time of day.
+    let unix = Epoch::new_in(TimeSystem::Tai, 1970, 1, 1, 0, 0, 0.0).map_err(|e| e.to_string())?;
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_err(|e| format!("system clock before 1970: {e}"))?
         .as_secs_f64();
-    Ok(unix.offset(Time::new(secs.floor())))
+    let label = unix.offset(Time::new(secs.floor())).to_string();
+    Epoch::parse_in(&label, TimeSystem::Utc).map_err(|e| e.to_string())
 }
 
 /// Writes the seven files into `dir` (created if missing).
@@ -227,7 +246,8 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
 
     // One AEM record per exposure instant (the trackers share their schedule here).
     let times: Vec<Time<f64>> = (0..=last).map(|j| first.schedule().tag(j)).collect();
-    let mut header = AemHeader::new("PSEUDONOISE SIMULATION", "SIMULATED", now()?, run.epoch);
+    let mut header = AemHeader::new("PSEUDONOISE SIMULATION", &run.aem.object_id, now()?, run.aem.epoch);
+    header.version = run.aem.version;
     header.comments.push(
         "Simulated attitude (pseudonoise crate), t = 0 at the epoch of the first exposure grid.".into(),
     );
@@ -279,7 +299,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
     let summary = SummaryFile {
         configuration: Configuration {
             amplitude_arcsec: vib.amplitude() * 648_000.0 / std::f64::consts::PI,
-            epoch: run.epoch.to_string(),
+            epoch: run.aem.epoch.to_string(),
             frequency_hz: vib.frequency(),
             gyro_samples: data.simulated.gyro().len(),
             mode: mode_name(run.mode),
@@ -290,6 +310,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
             sensor_phase_rad: config.sensor_phase_rad(),
             span_s: span,
             star_observations: data.simulated.observations().len(),
+            time_system: run.aem.time_system.map(|t| t.as_str()),
         },
         format: "pseudonoise summary 1",
         run: run.printed,

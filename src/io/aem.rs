@@ -1,341 +1,140 @@
-//! CCSDS Attitude Ephemeris Message (AEM, KVN form, CCSDS 504.0-B-1) of a quaternion attitude
-//! history: writer and a reader for the quaternion segments it writes.
+//! CCSDS Attitude Ephemeris Messages (AEM, KVN form) of a quaternion attitude history:
+//! version 1.0 (CCSDS 504.0-B-1) and 2.0 (CCSDS 504.0-B-2), written and read.
 
 use super::error::{FormatError, Position};
 use super::text;
+use super::time::{Epoch, TimeSystem};
 use crate::time::Time;
-use core::fmt;
 use nalgebra::{Quaternion, UnitQuaternion};
 use std::io::{BufRead, Write};
 
-/// Digits of the fraction of a second in written epochs: 9 (nanoseconds). An epoch written and
-/// read back is within 0.5 ns of the time tag.
+/// The AEM version (`CCSDS_AEM_VERS`): which standard's keyword rules a file follows.
+///
+/// - **1.0**, CCSDS 504.0-B-1 (2008): `ATTITUDE_DIR` (`A2B` or `B2A`) says which way the
+///   quaternion rotates; `QUATERNION_TYPE` (`FIRST` or `LAST`) where its scalar `QC` goes.
+/// - **2.0**, CCSDS 504.0-B-2 (2023): both keywords are gone. The quaternion always rotates
+///   `REF_FRAME_A` into `REF_FRAME_B` (the direction is given by the order of the frames) and a
+///   data line is always `epoch Q1 Q2 Q3 QC`, scalar last; the header may carry `MESSAGE_ID`,
+///   and the metadata `ANGVEL_FRAME` instead of 1.0's `RATE_FRAME`.
 ///
 /// # Example
 /// ```
-/// use pseudonoise::io::{EPOCH_FRACTION_DIGITS, Epoch};
-/// let e = Epoch::new(2026, 12, 14, 17, 0, 12.345678901234)?;
-/// let text = e.to_string();
-/// let (_, fraction) = text.split_once('.').ok_or("no fraction")?;
-/// assert_eq!(fraction.len(), EPOCH_FRACTION_DIGITS);
-/// assert_eq!(fraction, "345678901"); // rounded to the nearest nanosecond
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub const EPOCH_FRACTION_DIGITS: usize = 9;
-
-const SECONDS_PER_DAY: i64 = 86_400;
-
-/// An instant on a calendar with 86 400-second days (no leap seconds): whole seconds since
-/// 1970-01-01T00:00:00 and a fraction in `[0, 1)`.
-///
-/// AEM epochs are written from an `Epoch` for `t = 0` plus the crate's time tags in seconds.
-/// The arithmetic counts every day as 86 400 s, which is exact for the uniform time systems
-/// (TAI, TT, GPS, TDB) and for UTC over a span without a leap second.
-///
-/// # Example
-/// ```
-/// use pseudonoise::io::Epoch;
-/// let e = Epoch::new(2026, 12, 14, 17, 0, 0.0)?;
-/// assert_eq!(e.to_string(), "2026-12-14T17:00:00.000000000");
-/// let later = e.offset(pseudonoise::Time::new(90_000.25));
-/// assert_eq!(later.to_string(), "2026-12-15T18:00:00.250000000");
-/// assert_eq!(later.seconds_since(&e), 90_000.25);
-/// # Ok::<(), pseudonoise::io::FormatError>(())
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-pub struct Epoch {
-    seconds: i64,
-    fraction: f64,
-}
-
-/// Days from 1970-01-01 to a proleptic Gregorian date (H. Hinnant's `days_from_civil`).
-fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
-    let y = if m <= 2 { y - 1 } else { y };
-    let era = y.div_euclid(400);
-    let yoe = y - era * 400;
-    let mp = (m + 9) % 12;
-    let doy = (153 * mp + 2) / 5 + d - 1;
-    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-    era * 146_097 + doe - 719_468
-}
-
-/// The proleptic Gregorian date of a day count from 1970-01-01 (inverse of `days_from_civil`).
-fn civil_from_days(z: i64) -> (i64, i64, i64) {
-    let z = z + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    (if m <= 2 { yoe + era * 400 + 1 } else { yoe + era * 400 }, m, d)
-}
-
-fn days_in_month(y: i64, m: i64) -> i64 {
-    days_from_civil(if m == 12 { y + 1 } else { y }, if m == 12 { 1 } else { m + 1 }, 1)
-        - days_from_civil(y, m, 1)
-}
-
-impl Epoch {
-    /// The instant `year-month-day T hour:minute:second` (`second` in `[0, 60)`, may have a
-    /// fraction), years 1 to 9999.
-    ///
-    /// # Errors
-    /// [`FormatError::EpochOutOfRange`] naming the first field out of range (no file position:
-    /// nothing was read).
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::io::{Epoch, FormatError};
-    /// assert_eq!(Epoch::new(2024, 2, 29, 0, 0, 0.0)?.to_string(), "2024-02-29T00:00:00.000000000");
-    /// // 2026 is not a leap year: February has days 1 to 28.
-    /// assert_eq!(
-    ///     Epoch::new(2026, 2, 29, 0, 0, 0.0),
-    ///     Err(FormatError::EpochOutOfRange { field: "day", value: 29.0, min: 1.0, max: 29.0 })
-    /// );
-    /// assert!(Epoch::new(2026, 1, 1, 0, 0, 60.0).is_err()); // no leap seconds
-    /// # Ok::<(), FormatError>(())
-    /// ```
-    pub fn new(
-        year: i32,
-        month: u32,
-        day: u32,
-        hour: u32,
-        minute: u32,
-        second: f64,
-    ) -> Result<Self, FormatError> {
-        let range = |field, value: f64, min: f64, max: f64| {
-            // Written so that a NaN second is refused too.
-            if value >= min && value < max {
-                Ok(())
-            } else {
-                Err(FormatError::EpochOutOfRange { field, value, min, max })
-            }
-        };
-        let (y, m, d) = (year as i64, month as i64, day as i64);
-        range("year", f64::from(year), 1.0, 10_000.0)?;
-        range("month", f64::from(month), 1.0, 13.0)?;
-        range("day", f64::from(day), 1.0, (days_in_month(y, m) + 1) as f64)?;
-        range("hour", f64::from(hour), 0.0, 24.0)?;
-        range("minute", f64::from(minute), 0.0, 60.0)?;
-        range("second", second, 0.0, 60.0)?;
-        let whole = second.floor();
-        let seconds = days_from_civil(y, m, d) * SECONDS_PER_DAY
-            + hour as i64 * 3600
-            + minute as i64 * 60
-            + whole as i64;
-        Ok(Self { seconds, fraction: second - whole })
-    }
-
-    /// Parses `YYYY-MM-DDThh:mm:ss[.fff…]` (the CCSDS calendar form; a trailing `Z` is accepted)
-    /// found in field `field` at `at` of a file (the readers' entry; users call `str::parse`).
-    ///
-    /// # Errors
-    /// [`FormatError::BadEpoch`] naming `field`, at `at`.
-    pub(crate) fn parse(text: &str, field: &'static str, at: Position) -> Result<Self, FormatError> {
-        let bad = || FormatError::BadEpoch { at, field, text: text.to_string() };
-        let s = text.strip_suffix('Z').unwrap_or(text);
-        let (date, time) = s.split_once('T').ok_or_else(bad)?;
-        let d: Vec<&str> = date.split('-').collect();
-        let t: Vec<&str> = time.split(':').collect();
-        if d.len() != 3 || t.len() != 3 || d[0].len() != 4 || d[1].len() != 2 || d[2].len() != 2 {
-            return Err(bad());
-        }
-        if t[0].len() != 2
-            || t[1].len() != 2
-            || t[2].len() < 2
-            || !t[2].as_bytes()[..2].iter().all(u8::is_ascii_digit)
-        {
-            return Err(bad());
-        }
-        let int = |x: &str| -> Result<u32, FormatError> {
-            if x.bytes().all(|b| b.is_ascii_digit()) { x.parse().map_err(|_| bad()) } else { Err(bad()) }
-        };
-        let second: f64 = if t[2].bytes().all(|b| b.is_ascii_digit() || b == b'.') {
-            t[2].parse().map_err(|_| bad())?
-        } else {
-            return Err(bad());
-        };
-        Self::new(int(d[0])? as i32, int(d[1])?, int(d[2])?, int(t[0])?, int(t[1])?, second)
-            .map_err(|_| bad())
-    }
-
-    /// This instant plus the time tag `t` (seconds, may be negative), carried out on the
-    /// compensated time so that the fraction of a second is not lost to the size of `t`.
-    /// Saturates (never panics) for offsets beyond ±2⁶³ s; [`write_aem`] refuses epochs outside
-    /// years 1–9999.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Time;
-    /// use pseudonoise::io::Epoch;
-    /// let midnight = Epoch::new(2027, 1, 1, 0, 0, 0.0)?;
-    /// assert_eq!(midnight.offset(Time::new(-0.25)).to_string(), "2026-12-31T23:59:59.750000000");
-    /// // A microsecond survives an offset of 10⁹ s = 11 574 days + 6 400 s: the tag is compensated.
-    /// let t = Time::new(1e9).offset(1e-6);
-    /// assert_eq!(midnight.offset(t).to_string(), "2058-09-09T01:46:40.000001000");
-    /// # Ok::<(), pseudonoise::io::FormatError>(())
-    /// ```
-    pub fn offset(&self, t: Time<f64>) -> Self {
-        let whole = t.hi().floor();
-        let mut fraction = self.fraction + ((t.hi() - whole) + t.lo());
-        let mut seconds = self.seconds.saturating_add(whole as i64);
-        let carry = fraction.floor();
-        fraction -= carry;
-        seconds = seconds.saturating_add(carry as i64);
-        if !(0.0..1.0).contains(&fraction) {
-            // Rounding of a fraction just below 1 (or a non-finite `t`): the next whole second.
-            fraction = 0.0;
-            seconds = seconds.saturating_add(1);
-        }
-        Self { seconds, fraction }
-    }
-
-    /// `true` for instants in the years 1 to 9999 (the four-digit years of the CCSDS form).
-    fn in_range(&self) -> bool {
-        let lo = days_from_civil(1, 1, 1) * SECONDS_PER_DAY;
-        let hi = days_from_civil(10_000, 1, 1) * SECONDS_PER_DAY;
-        (lo..hi).contains(&self.seconds)
-    }
-
-    /// `self − earlier` in seconds.
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::io::Epoch;
-    /// let a = Epoch::new(2024, 2, 28, 12, 0, 0.0)?;
-    /// let b = Epoch::new(2024, 3, 1, 12, 0, 0.5)?;
-    /// assert_eq!(b.seconds_since(&a), 2.0 * 86_400.0 + 0.5); // 2024 has a 29 February
-    /// assert_eq!(a.seconds_since(&b), -(2.0 * 86_400.0 + 0.5));
-    /// # Ok::<(), pseudonoise::io::FormatError>(())
-    /// ```
-    pub fn seconds_since(&self, earlier: &Epoch) -> f64 {
-        self.seconds.saturating_sub(earlier.seconds) as f64 + (self.fraction - earlier.fraction)
-    }
-
-    /// The time tag (seconds since `zero`) of this instant, as a compensated [`Time`].
-    ///
-    /// # Example
-    /// ```
-    /// use pseudonoise::Time;
-    /// use pseudonoise::io::Epoch;
-    /// let zero = Epoch::new(2026, 12, 14, 0, 0, 0.0)?;
-    /// let t = Time::new(12_345.0).offset(0.125);
-    /// // The inverse of `offset`.
-    /// assert_eq!(zero.offset(t).time_since(&zero), t);
-    /// # Ok::<(), pseudonoise::io::FormatError>(())
-    /// ```
-    pub fn time_since(&self, zero: &Epoch) -> Time<f64> {
-        Time::new(self.seconds.saturating_sub(zero.seconds) as f64).offset(self.fraction - zero.fraction)
-    }
-}
-
-/// Parses `YYYY-MM-DDThh:mm:ss[.fff…]` (the CCSDS calendar form, UTC; a trailing `Z` is
-/// accepted).
-///
-/// # Errors
-/// [`FormatError::NotAnEpoch`] for any other text or an out-of-range field.
-///
-/// # Example
-/// ```
-/// use pseudonoise::io::{Epoch, FormatError};
-/// let e: Epoch = "2026-12-14T17:00:00.5Z".parse()?;
-/// assert_eq!(e, Epoch::new(2026, 12, 14, 17, 0, 0.5)?);
-/// // The day-of-year form is refused.
-/// let doy = "2026-348T17:00:00".parse::<Epoch>();
-/// assert_eq!(doy, Err(FormatError::NotAnEpoch { text: "2026-348T17:00:00".into() }));
-/// # Ok::<(), FormatError>(())
-/// ```
-impl core::str::FromStr for Epoch {
-    type Err = FormatError;
-    fn from_str(text: &str) -> Result<Self, FormatError> {
-        Self::parse(text, "epoch", Position::Record(0))
-            .map_err(|_| FormatError::NotAnEpoch { text: text.to_string() })
-    }
-}
-
-impl fmt::Display for Epoch {
-    /// `YYYY-MM-DDThh:mm:ss.fffffffff` with [`EPOCH_FRACTION_DIGITS`] digits, rounded to the
-    /// nearest nanosecond.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let scale = 10i64.pow(EPOCH_FRACTION_DIGITS as u32);
-        let mut frac = (self.fraction * scale as f64).round() as i64;
-        let mut secs = self.seconds;
-        if frac >= scale {
-            frac -= scale;
-            secs = secs.saturating_add(1);
-        }
-        let days = secs.div_euclid(SECONDS_PER_DAY);
-        let sod = secs.rem_euclid(SECONDS_PER_DAY);
-        let (y, m, d) = civil_from_days(days);
-        write!(
-            f,
-            "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}.{frac:0width$}",
-            sod / 3600,
-            sod / 60 % 60,
-            sod % 60,
-            width = EPOCH_FRACTION_DIGITS
-        )
-    }
-}
-
-/// The CCSDS time systems this writer offers (the `TIME_SYSTEM` keyword).
-///
-/// # Example
-/// ```
-/// use nalgebra::UnitQuaternion;
+/// use nalgebra::{UnitQuaternion, Vector3};
 /// use pseudonoise::Time;
-/// use pseudonoise::io::{AemHeader, Epoch, TimeSystem, write_aem};
+/// use pseudonoise::io::{AemHeader, AemVersion, Epoch, read_aem, write_aem};
 /// let t0 = Epoch::new(2026, 1, 1, 0, 0, 0.0)?;
 /// let mut header = AemHeader::new("SIMSAT", "2026-000A", t0, t0);
-/// header.time_system = TimeSystem::Tai;
+/// header.version = AemVersion::V2;
+/// let m = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -0.1);
 /// let mut file = Vec::new();
-/// write_aem(&mut file, &header, [(Time::new(0.0), UnitQuaternion::identity())])?;
-/// assert!(String::from_utf8_lossy(&file).lines().any(|l| l == "TIME_SYSTEM = TAI"));
+/// write_aem(&mut file, &header, [(Time::new(0.0), m)])?;
+/// let text = String::from_utf8_lossy(&file);
+/// assert!(text.starts_with("CCSDS_AEM_VERS = 2.0\n"));
+/// assert!(!text.contains("ATTITUDE_DIR") && !text.contains("QUATERNION_TYPE"));
+/// let segment = &read_aem(file.as_slice())?[0];
+/// assert_eq!((segment.version, segment.records[0].1), (AemVersion::V2, m));
 /// # Ok::<(), pseudonoise::io::FormatError>(())
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum TimeSystem {
-    /// Coordinated Universal Time (the default).
-    Utc,
-    /// International Atomic Time.
-    Tai,
-    /// Terrestrial Time.
-    Tt,
-    /// GPS time.
-    Gps,
-    /// Barycentric Dynamical Time.
-    Tdb,
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum AemVersion {
+    /// `CCSDS_AEM_VERS = 1.0` (CCSDS 504.0-B-1), the default.
+    #[default]
+    V1,
+    /// `CCSDS_AEM_VERS = 2.0` (CCSDS 504.0-B-2).
+    V2,
 }
 
-impl TimeSystem {
-    /// The keyword value.
+impl AemVersion {
+    /// The keyword value, `1.0` or `2.0`.
     ///
     /// # Example
     /// ```
-    /// use pseudonoise::io::TimeSystem;
-    /// assert_eq!(TimeSystem::Utc.as_str(), "UTC");
-    /// assert_eq!(TimeSystem::Tdb.as_str(), "TDB");
+    /// use pseudonoise::io::AemVersion;
+    /// assert_eq!((AemVersion::V1.as_str(), AemVersion::V2.as_str()), ("1.0", "2.0"));
     /// ```
     pub fn as_str(&self) -> &'static str {
         match self {
-            TimeSystem::Utc => "UTC",
-            TimeSystem::Tai => "TAI",
-            TimeSystem::Tt => "TT",
-            TimeSystem::Gps => "GPS",
-            TimeSystem::Tdb => "TDB",
+            AemVersion::V1 => "1.0",
+            AemVersion::V2 => "2.0",
         }
     }
-    fn parse(s: &str) -> Option<Self> {
-        [TimeSystem::Utc, TimeSystem::Tai, TimeSystem::Tt, TimeSystem::Gps, TimeSystem::Tdb]
-            .into_iter()
-            .find(|t| t.as_str() == s)
+
+    /// The metadata keywords this version defines for a segment (504.0-B-1 table 4-3,
+    /// 504.0-B-2 table 4-3).
+    fn metadata_keywords(&self) -> &'static [&'static str] {
+        match self {
+            AemVersion::V1 => &[
+                "OBJECT_NAME",
+                "OBJECT_ID",
+                "CENTER_NAME",
+                "REF_FRAME_A",
+                "REF_FRAME_B",
+                "ATTITUDE_DIR",
+                "TIME_SYSTEM",
+                "START_TIME",
+                "USEABLE_START_TIME",
+                "USEABLE_STOP_TIME",
+                "STOP_TIME",
+                "ATTITUDE_TYPE",
+                "QUATERNION_TYPE",
+                "EULER_ROT_SEQ",
+                "RATE_FRAME",
+                "INTERPOLATION_METHOD",
+                "INTERPOLATION_DEGREE",
+            ],
+            AemVersion::V2 => &[
+                "OBJECT_NAME",
+                "OBJECT_ID",
+                "CENTER_NAME",
+                "REF_FRAME_A",
+                "REF_FRAME_B",
+                "TIME_SYSTEM",
+                "START_TIME",
+                "USEABLE_START_TIME",
+                "USEABLE_STOP_TIME",
+                "STOP_TIME",
+                "ATTITUDE_TYPE",
+                "EULER_ROT_SEQ",
+                "ANGVEL_FRAME",
+                "INTERPOLATION_METHOD",
+                "INTERPOLATION_DEGREE",
+            ],
+        }
+    }
+
+    /// The metadata keywords a quaternion segment must have.
+    fn required(&self) -> &'static [&'static str] {
+        match self {
+            // Table 4-3 of B-1: the mandatory keywords, and `QUATERNION_TYPE`, mandatory for
+            // quaternion data (`CENTER_NAME` is optional, and always written by `write_aem`).
+            AemVersion::V1 => &[
+                "OBJECT_NAME",
+                "OBJECT_ID",
+                "REF_FRAME_A",
+                "REF_FRAME_B",
+                "ATTITUDE_DIR",
+                "TIME_SYSTEM",
+                "START_TIME",
+                "STOP_TIME",
+                "ATTITUDE_TYPE",
+                "QUATERNION_TYPE",
+            ],
+            AemVersion::V2 => &[
+                "OBJECT_NAME",
+                "OBJECT_ID",
+                "REF_FRAME_A",
+                "REF_FRAME_B",
+                "TIME_SYSTEM",
+                "START_TIME",
+                "STOP_TIME",
+                "ATTITUDE_TYPE",
+            ],
+        }
     }
 }
 
-/// Where the scalar part goes on an AEM data line (`QUATERNION_TYPE`).
+/// Where the scalar part goes on an AEM 1.0 data line (`QUATERNION_TYPE`; AEM 2.0 always puts
+/// it last).
 ///
 /// # Example
 /// ```
@@ -366,8 +165,9 @@ pub enum QuaternionType {
 /// The header and metadata of one AEM with one quaternion segment.
 ///
 /// Frames: `REF_FRAME_A` is the inertial frame the crate calls GCI (by default `EME2000`),
-/// `REF_FRAME_B` the body frame (default `SC_BODY_1`), `ATTITUDE_DIR = A2B`. See
-/// [`write_aem`] for the quaternion convention.
+/// `REF_FRAME_B` the body frame (default `SC_BODY_1`); the quaternion rotates A into B
+/// (`ATTITUDE_DIR = A2B` in version 1.0, the only direction of 2.0). See [`write_aem`] for the
+/// quaternion convention.
 ///
 /// # Example
 /// ```
@@ -403,11 +203,15 @@ pub struct AemHeader {
     pub ref_frame_a: String,
     /// `REF_FRAME_B`: the body frame.
     pub ref_frame_b: String,
-    /// `TIME_SYSTEM`.
+    /// `TIME_SYSTEM`: the epochs are written in this system ([`AemHeader::new`] takes the
+    /// system of `epoch`; set another to have the same instants labelled in it).
     pub time_system: TimeSystem,
-    /// `QUATERNION_TYPE`.
+    /// `QUATERNION_TYPE` (version 1.0 only: 2.0 requires [`QuaternionType::Last`]).
     pub quaternion_type: QuaternionType,
-    /// The instant of the crate's `t = 0`: epochs are this plus the time tags.
+    /// `CCSDS_AEM_VERS`.
+    pub version: AemVersion,
+    /// The instant of the crate's `t = 0`: epochs are this plus the time tags (seconds of its
+    /// time system, leap seconds included for UTC).
     pub epoch: Epoch,
     /// `COMMENT` lines written after `CCSDS_AEM_VERS` (one per entry, no line breaks).
     pub comments: Vec<String>,
@@ -415,17 +219,18 @@ pub struct AemHeader {
 
 impl AemHeader {
     /// A header with the given object, creation date and `t = 0` epoch, and the defaults:
-    /// originator `PSEUDONOISE`, centre `EARTH`, frames `EME2000` → `SC_BODY_1`, `UTC`, scalar
-    /// last, no comment.
+    /// originator `PSEUDONOISE`, centre `EARTH`, frames `EME2000` → `SC_BODY_1`, the time
+    /// system of `epoch`, scalar last, version 1.0, no comment.
     ///
     /// # Example
     /// ```
-    /// use pseudonoise::io::{AemHeader, Epoch, QuaternionType, TimeSystem};
+    /// use pseudonoise::io::{AemHeader, AemVersion, Epoch, QuaternionType, TimeSystem};
     /// let t0 = Epoch::new(2026, 1, 1, 0, 0, 0.0)?;
     /// let h = AemHeader::new("SIMSAT", "2026-000A", t0, t0);
     /// assert_eq!((h.object_name.as_str(), h.object_id.as_str()), ("SIMSAT", "2026-000A"));
     /// assert_eq!((h.ref_frame_a.as_str(), h.ref_frame_b.as_str()), ("EME2000", "SC_BODY_1"));
     /// assert_eq!((h.time_system, h.quaternion_type), (TimeSystem::Utc, QuaternionType::Last));
+    /// assert_eq!(h.version, AemVersion::V1);
     /// # Ok::<(), pseudonoise::io::FormatError>(())
     /// ```
     pub fn new(object_name: &str, object_id: &str, creation_date: Epoch, epoch: Epoch) -> Self {
@@ -437,8 +242,9 @@ impl AemHeader {
             center_name: "EARTH".into(),
             ref_frame_a: "EME2000".into(),
             ref_frame_b: "SC_BODY_1".into(),
-            time_system: TimeSystem::Utc,
+            time_system: epoch.system(),
             quaternion_type: QuaternionType::Last,
+            version: AemVersion::V1,
             epoch,
             comments: Vec::new(),
         }
@@ -462,6 +268,13 @@ impl AemHeader {
             if !c.bytes().all(|b| (0x20..0x7f).contains(&b)) {
                 return Err(FormatError::BadText { field: "COMMENT", value: c.clone() });
             }
+        }
+        if self.version == AemVersion::V2 && self.quaternion_type == QuaternionType::First {
+            return Err(FormatError::NotInVersion {
+                at: None,
+                keyword: "QUATERNION_TYPE".into(),
+                version: AemVersion::V2.as_str(),
+            });
         }
         Ok(())
     }
@@ -508,20 +321,24 @@ fn from_ccsds(q: [f64; 4]) -> Quaternion<f64> {
     Quaternion::new(q[3], -q[0], -q[1], -q[2])
 }
 
-/// Writes an AEM (KVN, `CCSDS_AEM_VERS = 1.0`) with one quaternion segment: the attitude `M(t)`
-/// (GCI → body, passive) at each time tag `t` (seconds from [`AemHeader::epoch`]).
+/// Writes an AEM (KVN, `CCSDS_AEM_VERS` of [`AemHeader::version`]) with one quaternion segment:
+/// the attitude `M(t)` (GCI → body, passive) at each time tag `t` (seconds from
+/// [`AemHeader::epoch`]).
 ///
-/// The data lines hold the epoch (`epoch + t`, see [`Epoch`]) and the quaternion
-/// [`ccsds_components`] in the order of [`AemHeader::quaternion_type`], each number in the
-/// shortest exponent form that parses back to the same `f64`; `START_TIME` and `STOP_TIME` are
-/// the first and last epochs. A `COMMENT` in the metadata states the convention.
+/// The data lines hold the epoch (`epoch + t`, see [`Epoch::offset`], labelled in
+/// [`AemHeader::time_system`]) and the quaternion [`ccsds_components`], scalar last unless
+/// version 1.0 with [`QuaternionType::First`], each number in the shortest exponent form that
+/// parses back to the same `f64`; `START_TIME` and `STOP_TIME` are the first and last epochs,
+/// `CREATION_DATE` is written in UTC. A `COMMENT` in the metadata states the convention.
+/// Version 1.0 writes `ATTITUDE_DIR = A2B` and `QUATERNION_TYPE`; 2.0 has neither keyword.
 ///
 /// # Errors
 /// [`FormatError::Empty`] without records; [`FormatError::OutOfOrder`] (field `EPOCH`, at the
 /// record) for a time tag before the previous one; [`FormatError::NonFinite`] /
 /// [`FormatError::NonUnitQuaternion`] for a bad record; [`FormatError::BadEpoch`] for an epoch
 /// outside the years 1–9999; [`FormatError::BadText`] for a header
-/// text value that is empty or not printable ASCII; [`FormatError::Io`].
+/// text value that is empty or not printable ASCII; [`FormatError::NotInVersion`] for
+/// [`QuaternionType::First`] in version 2.0; [`FormatError::Io`].
 ///
 /// # Example
 /// ```
@@ -566,7 +383,7 @@ where
             });
         }
         previous = Some(t);
-        let epoch = header.epoch.offset(t);
+        let epoch = header.epoch.offset(t).to_system(header.time_system);
         if !epoch.in_range() {
             return Err(FormatError::BadEpoch {
                 at,
@@ -580,11 +397,12 @@ where
         (Some(f), Some(l)) => (f.0, l.0),
         _ => return Err(FormatError::Empty),
     };
-    writeln!(out, "CCSDS_AEM_VERS = 1.0")?;
+    let v1 = header.version == AemVersion::V1;
+    writeln!(out, "CCSDS_AEM_VERS = {}", header.version.as_str())?;
     for c in &header.comments {
         writeln!(out, "COMMENT {c}")?;
     }
-    writeln!(out, "CREATION_DATE = {}", header.creation_date)?;
+    writeln!(out, "CREATION_DATE = {}", header.creation_date.to_system(TimeSystem::Utc))?;
     writeln!(out, "ORIGINATOR = {}", header.originator)?;
     writeln!(out)?;
     writeln!(out, "META_START")?;
@@ -598,16 +416,20 @@ where
     writeln!(out, "CENTER_NAME = {}", header.center_name)?;
     writeln!(out, "REF_FRAME_A = {}", header.ref_frame_a)?;
     writeln!(out, "REF_FRAME_B = {}", header.ref_frame_b)?;
-    writeln!(out, "ATTITUDE_DIR = A2B")?;
+    if v1 {
+        writeln!(out, "ATTITUDE_DIR = A2B")?;
+    }
     writeln!(out, "TIME_SYSTEM = {}", header.time_system.as_str())?;
     writeln!(out, "START_TIME = {first}")?;
     writeln!(out, "STOP_TIME = {last}")?;
     writeln!(out, "ATTITUDE_TYPE = QUATERNION")?;
-    let qt = match header.quaternion_type {
-        QuaternionType::First => "FIRST",
-        QuaternionType::Last => "LAST",
-    };
-    writeln!(out, "QUATERNION_TYPE = {qt}")?;
+    if v1 {
+        let qt = match header.quaternion_type {
+            QuaternionType::First => "FIRST",
+            QuaternionType::Last => "LAST",
+        };
+        writeln!(out, "QUATERNION_TYPE = {qt}")?;
+    }
     writeln!(out, "META_STOP")?;
     writeln!(out)?;
     writeln!(out, "DATA_START")?;
@@ -629,13 +451,14 @@ where
 /// ```
 /// use nalgebra::{UnitQuaternion, Vector3};
 /// use pseudonoise::Time;
-/// use pseudonoise::io::{AemHeader, AemSegment, Epoch, read_aem, write_aem};
+/// use pseudonoise::io::{AemHeader, AemSegment, AemVersion, Epoch, read_aem, write_aem};
 /// let t0 = Epoch::new(2026, 1, 1, 0, 0, 0.0)?;
 /// let m = |t: f64| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -1e-4 * t);
 /// let mut file = Vec::new();
 /// write_aem(&mut file, &AemHeader::new("SIMSAT", "2026-000A", t0, t0), (0..3).map(|k| (Time::new(k as f64), m(k as f64))))?;
 /// let segments: Vec<AemSegment> = read_aem(file.as_slice())?;
 /// assert_eq!(segments.len(), 1);
+/// assert_eq!(segments[0].version, AemVersion::V1);
 /// assert_eq!(segments[0].records.len(), 3);
 /// assert_eq!(segments[0].records[2], (t0.offset(Time::new(2.0)), m(2.0))); // bit for bit
 /// assert_eq!(segments[0].get("START_TIME"), Some("2026-01-01T00:00:00.000000000"));
@@ -643,10 +466,15 @@ where
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct AemSegment {
+    /// The file's `CCSDS_AEM_VERS`.
+    pub version: AemVersion,
     /// Every metadata keyword and its value, in file order (comments excluded).
     pub metadata: Vec<(String, String)>,
-    /// `(epoch, M)` per data line: `M` the attitude GCI → body in the crate's convention
-    /// (converted from `A2B` or `B2A`, and from either `QUATERNION_TYPE`).
+    /// The text of the segment's `COMMENT` lines (metadata and data sections), in file order.
+    pub comments: Vec<String>,
+    /// `(epoch, M)` per data line: the epoch in the segment's `TIME_SYSTEM`, `M` the attitude
+    /// GCI → body in the crate's convention (converted from the file's direction and quaternion
+    /// order, see [`read_aem`]).
     pub records: Vec<(Epoch, UnitQuaternion<f64>)>,
 }
 
@@ -672,46 +500,64 @@ impl AemSegment {
     }
 }
 
-/// Metadata keywords of a quaternion segment that [`read_aem`] requires (504.0-B-1, table 4-3:
-/// the mandatory ones and `QUATERNION_TYPE`, mandatory for quaternion data; `CENTER_NAME` is
-/// optional there, and always written by [`write_aem`]).
-const REQUIRED: [&str; 10] = [
-    "OBJECT_NAME",
-    "OBJECT_ID",
-    "REF_FRAME_A",
-    "REF_FRAME_B",
-    "ATTITUDE_DIR",
-    "TIME_SYSTEM",
-    "START_TIME",
-    "STOP_TIME",
-    "ATTITUDE_TYPE",
-    "QUATERNION_TYPE",
-];
-
 /// Splits `KEY = VALUE`.
 fn key_value(line: &str) -> Option<(&str, &str)> {
     let (k, v) = line.split_once('=')?;
     Some((k.trim(), v.trim()))
 }
 
-/// Reads an AEM in KVN form with quaternion segments (as [`write_aem`] writes; version 1.0 or
-/// 2.0 header line, comments and blank lines anywhere, one or more segments).
+/// `true` for the spacecraft-body frames of the SANA registry that 504.0-B-1 annex A and
+/// 504.0-B-2 annex B list for `REF_FRAME_A`/`REF_FRAME_B` (`SC_BODY_1`, `STARTRACKER_2`, …):
+/// a base name, an underscore and a label.
+fn is_body_frame(name: &str) -> bool {
+    const BASES: [&str; 15] = [
+        "ACC", "ACTUATOR", "AST", "CSS", "DSS", "ES", "GYRO", "IMU", "MTM", "RW", "SA", "SC_BODY",
+        "SENSOR", "STARTRACKER", "TAM",
+    ];
+    BASES.iter().any(|b| {
+        name.strip_prefix(b)
+            .and_then(|rest| rest.strip_prefix('_'))
+            .is_some_and(|label| !label.is_empty() && label.bytes().all(|c| c.is_ascii_alphanumeric()))
+    })
+}
+
+/// What a checked `META_STOP` fixes for the data lines of a segment.
+struct Settings {
+    /// The data line's components are those of `ccsds_components(M)` (else of `M⁻¹`).
+    external_to_body: bool,
+    order: QuaternionType,
+    system: TimeSystem,
+    start: Epoch,
+    stop: Epoch,
+}
+
+/// Reads an AEM in KVN form with quaternion segments, version 1.0 (CCSDS 504.0-B-1) or 2.0
+/// (504.0-B-2) as `CCSDS_AEM_VERS` says; comments and blank lines anywhere, one or more
+/// segments.
 ///
-/// Checks: the version line first; `CREATION_DATE` and `ORIGINATOR` in the header; in each
-/// segment the required metadata keywords (`OBJECT_NAME`, `OBJECT_ID`, `REF_FRAME_A`, `REF_FRAME_B`, `ATTITUDE_DIR` (`A2B` or `B2A`), `TIME_SYSTEM`,
-/// `START_TIME`, `STOP_TIME`, `ATTITUDE_TYPE = QUATERNION`, `QUATERNION_TYPE`), each once;
-/// data lines of an epoch and four numbers forming a unit quaternion, with epochs in
-/// non-decreasing order inside `[START_TIME, STOP_TIME]`. Epochs must be in the calendar form
-/// `YYYY-MM-DDThh:mm:ss[.f...]`; the day-of-year form `YYYY-DDDThh:mm:ss` is refused
-/// ([`FormatError::BadEpoch`]).
+/// Checks: the version line first; `CREATION_DATE` and `ORIGINATOR` in the header (and
+/// `MESSAGE_ID` only in 2.0); in each segment only the version's metadata keywords, each once,
+/// with the required ones present — 1.0: `OBJECT_NAME`, `OBJECT_ID`, `REF_FRAME_A`,
+/// `REF_FRAME_B`, `ATTITUDE_DIR` (`A2B` or `B2A`), `TIME_SYSTEM`, `START_TIME`, `STOP_TIME`,
+/// `ATTITUDE_TYPE = QUATERNION`, `QUATERNION_TYPE` (`FIRST` or `LAST`); 2.0: the same without
+/// `ATTITUDE_DIR` and `QUATERNION_TYPE`, which it refuses. `TIME_SYSTEM` is one of
+/// [`TimeSystem`]; the epochs are read in it, in the calendar or the day-of-year form, with
+/// `23:59:60` only at a UTC leap second. Data lines hold an epoch and four numbers forming a
+/// unit quaternion, with epochs in non-decreasing order inside `[START_TIME, STOP_TIME]`.
+///
+/// Direction: the quaternion rotates `REF_FRAME_A` into `REF_FRAME_B` in 2.0 and with
+/// `ATTITUDE_DIR = A2B`, B into A with `B2A`. The body frame is B, unless A is a
+/// spacecraft-body frame name (`SC_BODY_1`, `STARTRACKER_1`, …) and B is not; the records are
+/// converted to the attitude inertial → body either way.
 ///
 /// # Errors
 /// The first problem with its [`Position::Line`]: [`FormatError::Syntax`],
 /// [`FormatError::MissingKeyword`], [`FormatError::Duplicate`] (a keyword repeated),
-/// [`FormatError::Unsupported`], [`FormatError::BadEpoch`], [`FormatError::FieldCount`],
-/// [`FormatError::BadNumber`], [`FormatError::NonFinite`], [`FormatError::NonUnitQuaternion`],
-/// [`FormatError::OutOfOrder`]; [`FormatError::Empty`] for no segment or a segment without
-/// data; [`FormatError::Io`].
+/// [`FormatError::NotInVersion`] (a keyword of the other version or of none),
+/// [`FormatError::Unsupported`], [`FormatError::BadEpoch`], [`FormatError::NotALeapSecond`],
+/// [`FormatError::FieldCount`], [`FormatError::BadNumber`], [`FormatError::NonFinite`],
+/// [`FormatError::NonUnitQuaternion`], [`FormatError::OutOfOrder`]; [`FormatError::Empty`] for
+/// no segment or a segment without data; [`FormatError::Io`].
 ///
 /// # Example
 /// ```
@@ -744,6 +590,10 @@ fn key_value(line: &str) -> Option<(&str, &str)> {
 /// // A quaternion that is not unit is refused at its line.
 /// let bad = file.replace("0.0 0.0 0.0 1.0", "0.0 0.0 0.0 2.0");
 /// assert!(matches!(read_aem(bad.as_bytes()), Err(FormatError::NonUnitQuaternion { at: Position::Line(17), .. })));
+/// // AEM 2.0 has no ATTITUDE_DIR.
+/// let v2 = file.replace("CCSDS_AEM_VERS = 1.0", "CCSDS_AEM_VERS = 2.0");
+/// let err = read_aem(v2.as_bytes()).err().map(|e| e.to_string());
+/// assert_eq!(err.as_deref(), Some("line 9: keyword `ATTITUDE_DIR` is not part of AEM 2.0"));
 /// # Ok::<(), FormatError>(())
 /// ```
 pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
@@ -757,11 +607,13 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
         Data,
     }
     let mut state = State::Version;
+    let mut version = AemVersion::V1;
     let mut header: Vec<(String, Position)> = Vec::new();
     let mut segments = Vec::new();
     let mut meta: Vec<(String, String, Position)> = Vec::new();
+    let mut comments: Vec<String> = Vec::new();
     let mut records: Vec<(Epoch, UnitQuaternion<f64>)> = Vec::new();
-    let mut settings: Option<(bool, QuaternionType, Epoch, Epoch)> = None;
+    let mut settings: Option<Settings> = None;
     let mut last_line = 0;
     for line in text::lines(input) {
         let (n, raw) = line?;
@@ -772,11 +624,18 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
             if state == State::Version && !l.is_empty() {
                 return Err(FormatError::Syntax { at, expected: "CCSDS_AEM_VERS first", found: raw });
             }
+            if matches!(state, State::Meta | State::AfterMeta | State::Data) && !l.is_empty() {
+                comments.push(l["COMMENT".len()..].trim_start().to_string());
+            }
             continue;
         }
         match state {
             State::Version => match key_value(l) {
-                Some(("CCSDS_AEM_VERS", "1.0" | "2.0")) => state = State::Header,
+                Some(("CCSDS_AEM_VERS", "1.0")) => state = State::Header,
+                Some(("CCSDS_AEM_VERS", "2.0")) => {
+                    version = AemVersion::V2;
+                    state = State::Header;
+                }
                 Some(("CCSDS_AEM_VERS", v)) => {
                     return Err(FormatError::Unsupported {
                         at,
@@ -784,7 +643,13 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
                         value: v.into(),
                     });
                 }
-                _ => return Err(FormatError::Syntax { at, expected: "CCSDS_AEM_VERS = 1.0", found: raw }),
+                _ => {
+                    return Err(FormatError::Syntax {
+                        at,
+                        expected: "CCSDS_AEM_VERS = 1.0 or 2.0",
+                        found: raw,
+                    });
+                }
             },
             State::Header | State::Between if l == "META_START" => {
                 if state == State::Header {
@@ -795,15 +660,23 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
                     }
                 }
                 meta.clear();
+                comments.clear();
                 state = State::Meta;
             }
             State::Header => match key_value(l) {
+                Some(("MESSAGE_ID", _)) if version == AemVersion::V1 => {
+                    return Err(FormatError::NotInVersion {
+                        at: Some(at),
+                        keyword: "MESSAGE_ID".into(),
+                        version: version.as_str(),
+                    });
+                }
                 Some((k @ ("CREATION_DATE" | "ORIGINATOR" | "MESSAGE_ID"), v)) => {
                     if let Some((_, previous)) = header.iter().find(|(h, _)| h == k) {
                         return Err(FormatError::Duplicate { at, previous: *previous });
                     }
                     if k == "CREATION_DATE" {
-                        Epoch::parse(v, "CREATION_DATE", at)?;
+                        Epoch::parse(v, TimeSystem::Utc, "CREATION_DATE", Some(at))?;
                     }
                     header.push((k.to_string(), at));
                 }
@@ -823,39 +696,7 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
                 });
             }
             State::Meta if l == "META_STOP" => {
-                let get = |k: &str| meta.iter().find(|(m, _, _)| m == k).map(|(_, v, p)| (v.as_str(), *p));
-                for k in REQUIRED {
-                    if get(k).is_none() {
-                        return Err(FormatError::MissingKeyword { at, keyword: k.into() });
-                    }
-                }
-                let value = |k: &'static str| get(k).expect("required keywords were checked above");
-                let unsupported = |k: &str, (v, p): (&str, Position)| FormatError::Unsupported {
-                    at: p,
-                    keyword: k.into(),
-                    value: v.into(),
-                };
-                let a2b = match value("ATTITUDE_DIR") {
-                    ("A2B", _) => true,
-                    ("B2A", _) => false,
-                    v => return Err(unsupported("ATTITUDE_DIR", v)),
-                };
-                if value("ATTITUDE_TYPE").0 != "QUATERNION" {
-                    return Err(unsupported("ATTITUDE_TYPE", value("ATTITUDE_TYPE")));
-                }
-                let qt = match value("QUATERNION_TYPE") {
-                    ("FIRST", _) => QuaternionType::First,
-                    ("LAST", _) => QuaternionType::Last,
-                    v => return Err(unsupported("QUATERNION_TYPE", v)),
-                };
-                if TimeSystem::parse(value("TIME_SYSTEM").0).is_none() {
-                    return Err(unsupported("TIME_SYSTEM", value("TIME_SYSTEM")));
-                }
-                let (s, sp) = value("START_TIME");
-                let start = Epoch::parse(s, "START_TIME", sp)?;
-                let (s, sp) = value("STOP_TIME");
-                let stop = Epoch::parse(s, "STOP_TIME", sp)?;
-                settings = Some((a2b, qt, start, stop));
+                settings = Some(check_metadata(&meta, version, at)?);
                 state = State::AfterMeta;
             }
             State::Meta => match key_value(l) {
@@ -863,6 +704,13 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
                     if !k.is_empty()
                         && k.bytes().all(|b| b.is_ascii_uppercase() || b == b'_' || b.is_ascii_digit()) =>
                 {
+                    if !version.metadata_keywords().contains(&k) {
+                        return Err(FormatError::NotInVersion {
+                            at: Some(at),
+                            keyword: k.into(),
+                            version: version.as_str(),
+                        });
+                    }
                     if let Some((_, _, previous)) = meta.iter().find(|(m, _, _)| m == k) {
                         return Err(FormatError::Duplicate { at, previous: *previous });
                     }
@@ -886,52 +734,18 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
                     return Err(FormatError::Empty);
                 }
                 segments.push(AemSegment {
+                    version,
                     metadata: meta.iter().map(|(k, v, _)| (k.clone(), v.clone())).collect(),
+                    comments: core::mem::take(&mut comments),
                     records: core::mem::take(&mut records),
                 });
                 state = State::Between;
             }
             State::Data => {
-                let (a2b, qt, start, stop) = settings.expect("DATA_START only follows a checked META_STOP");
-                let f: Vec<&str> = l.split_whitespace().collect();
-                if f.len() != 5 {
-                    return Err(FormatError::FieldCount { at, expected: 5, found: f.len() });
-                }
-                let epoch = Epoch::parse(f[0], "EPOCH", at)?;
-                let names = match qt {
-                    QuaternionType::Last => ["Q1", "Q2", "Q3", "QC"],
-                    QuaternionType::First => ["QC", "Q1", "Q2", "Q3"],
+                let Some(s) = settings.as_ref() else {
+                    return Err(FormatError::Syntax { at, expected: "META_STOP before the data", found: raw });
                 };
-                let mut v = [0.0; 4];
-                for i in 0..4 {
-                    v[i] = text::real(f[1 + i], names[i], at)?;
-                }
-                let q = match qt {
-                    QuaternionType::Last => v,
-                    QuaternionType::First => [v[1], v[2], v[3], v[0]],
-                };
-                // A2B: the components are those of `ccsds_components(M)`; B2A: of its inverse.
-                let m = from_ccsds(q);
-                let m = if a2b { m } else { m.conjugate() };
-                let m = text::unit_quaternion(m, names[0], at)?;
-                if let Some((p, _)) = records.last()
-                    && epoch.seconds_since(p) < 0.0
-                {
-                    return Err(FormatError::OutOfOrder {
-                        at,
-                        field: "EPOCH",
-                        value: epoch.seconds_since(&start),
-                        previous: p.seconds_since(&start),
-                    });
-                }
-                if epoch.seconds_since(&start) < 0.0 || stop.seconds_since(&epoch) < 0.0 {
-                    return Err(FormatError::Syntax {
-                        at,
-                        expected: "an epoch within START_TIME..STOP_TIME",
-                        found: raw,
-                    });
-                }
-                records.push((epoch, m));
+                records.push(data_line(l, s, records.last(), at)?);
             }
         }
     }
@@ -943,4 +757,102 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
         State::AfterMeta => Err(FormatError::MissingKeyword { at: end, keyword: "DATA_START".into() }),
         State::Data => Err(FormatError::MissingKeyword { at: end, keyword: "DATA_STOP".into() }),
     }
+}
+
+/// The checks at `META_STOP` (at `at`) of a segment's metadata, and what they fix for its data.
+fn check_metadata(
+    meta: &[(String, String, Position)],
+    version: AemVersion,
+    at: Position,
+) -> Result<Settings, FormatError> {
+    let get = |k: &str| meta.iter().find(|(m, _, _)| m == k).map(|(_, v, p)| (v.as_str(), *p));
+    let value = |k: &str| get(k).ok_or_else(|| FormatError::MissingKeyword { at, keyword: k.into() });
+    for k in version.required() {
+        value(k)?;
+    }
+    let unsupported =
+        |k: &str, (v, p): (&str, Position)| FormatError::Unsupported { at: p, keyword: k.into(), value: v.into() };
+    // Version 1.0 says the direction; 2.0 always rotates A into B.
+    let a2b = match version {
+        AemVersion::V1 => match value("ATTITUDE_DIR")? {
+            ("A2B", _) => true,
+            ("B2A", _) => false,
+            v => return Err(unsupported("ATTITUDE_DIR", v)),
+        },
+        AemVersion::V2 => true,
+    };
+    let body_is_a = is_body_frame(value("REF_FRAME_A")?.0) && !is_body_frame(value("REF_FRAME_B")?.0);
+    if value("ATTITUDE_TYPE")?.0 != "QUATERNION" {
+        return Err(unsupported("ATTITUDE_TYPE", value("ATTITUDE_TYPE")?));
+    }
+    let order = match version {
+        AemVersion::V1 => match value("QUATERNION_TYPE")? {
+            ("FIRST", _) => QuaternionType::First,
+            ("LAST", _) => QuaternionType::Last,
+            v => return Err(unsupported("QUATERNION_TYPE", v)),
+        },
+        AemVersion::V2 => QuaternionType::Last,
+    };
+    let (ts, tp) = value("TIME_SYSTEM")?;
+    let system = ts.parse::<TimeSystem>().map_err(|_| unsupported("TIME_SYSTEM", (ts, tp)))?;
+    let epoch = |k: &'static str| -> Result<Epoch, FormatError> {
+        let (text, p) = value(k)?;
+        Epoch::parse(text, system, k, Some(p))
+    };
+    let start = epoch("START_TIME")?;
+    let stop = epoch("STOP_TIME")?;
+    for k in ["USEABLE_START_TIME", "USEABLE_STOP_TIME"] {
+        if get(k).is_some() {
+            epoch(k)?;
+        }
+    }
+    Ok(Settings { external_to_body: a2b != body_is_a, order, system, start, stop })
+}
+
+/// One data line `l` (at `at`) of a segment with settings `s`, after the record `previous`.
+fn data_line(
+    l: &str,
+    s: &Settings,
+    previous: Option<&(Epoch, UnitQuaternion<f64>)>,
+    at: Position,
+) -> Result<(Epoch, UnitQuaternion<f64>), FormatError> {
+    let f: Vec<&str> = l.split_whitespace().collect();
+    if f.len() != 5 {
+        return Err(FormatError::FieldCount { at, expected: 5, found: f.len() });
+    }
+    let epoch = Epoch::parse(f[0], s.system, "EPOCH", Some(at))?;
+    let names = match s.order {
+        QuaternionType::Last => ["Q1", "Q2", "Q3", "QC"],
+        QuaternionType::First => ["QC", "Q1", "Q2", "Q3"],
+    };
+    let mut v = [0.0; 4];
+    for i in 0..4 {
+        v[i] = text::real(f[1 + i], names[i], at)?;
+    }
+    let q = match s.order {
+        QuaternionType::Last => v,
+        QuaternionType::First => [v[1], v[2], v[3], v[0]],
+    };
+    // External → body: the components are those of `ccsds_components(M)`; otherwise of M⁻¹.
+    let m = from_ccsds(q);
+    let m = if s.external_to_body { m } else { m.conjugate() };
+    let m = text::unit_quaternion(m, names[0], at)?;
+    if let Some((p, _)) = previous
+        && epoch.seconds_since(p) < 0.0
+    {
+        return Err(FormatError::OutOfOrder {
+            at,
+            field: "EPOCH",
+            value: epoch.seconds_since(&s.start),
+            previous: p.seconds_since(&s.start),
+        });
+    }
+    if epoch.seconds_since(&s.start) < 0.0 || s.stop.seconds_since(&epoch) < 0.0 {
+        return Err(FormatError::Syntax {
+            at,
+            expected: "an epoch within START_TIME..STOP_TIME",
+            found: l.to_string(),
+        });
+    }
+    Ok((epoch, m))
 }

@@ -227,16 +227,41 @@ pub enum FormatError {
         /// The text found.
         text: String,
     },
-    /// A text given to `str::parse::<Epoch>` that is not a `YYYY-MM-DDThh:mm:ss[.f…]` epoch in
-    /// the supported range (not read from a file: there is no position).
-    #[error("`{text}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch")]
+    /// A text given to `str::parse::<Epoch>` that is not a `YYYY-MM-DDThh:mm:ss[.f…]` or
+    /// `YYYY-DDDThh:mm:ss[.f…]` epoch in the supported range (not read from a file: there is no
+    /// position).
+    #[error("`{text}` is not a YYYY-MM-DDThh:mm:ss[.f] or YYYY-DDDThh:mm:ss[.f] epoch")]
     NotAnEpoch {
         /// The text given.
         text: String,
     },
+    /// An epoch with a second of 60 (`23:59:60`) at an instant that is not a leap second: UTC has
+    /// one only at the end of the days IERS Bulletin C announced, TAI, TT, GPS and TDB never.
+    #[error("{}`{text}` is not a leap second of {system}", located(.at, .field))]
+    NotALeapSecond {
+        /// Where, for an epoch read from a file.
+        at: Option<Position>,
+        /// The field or keyword.
+        field: &'static str,
+        /// The text found.
+        text: String,
+        /// The time system the epoch was read in.
+        system: super::TimeSystem,
+    },
+    /// A keyword that the AEM version of the file (`CCSDS_AEM_VERS`) does not have, or a header
+    /// setting that the version cannot express (e.g. `QUATERNION_TYPE = FIRST` for 2.0).
+    #[error("{}keyword `{keyword}` is not part of AEM {version}", located(.at, &""))]
+    NotInVersion {
+        /// Where, for a keyword read from a file.
+        at: Option<Position>,
+        /// The keyword.
+        keyword: String,
+        /// The AEM version, `1.0` or `2.0`.
+        version: &'static str,
+    },
     /// A calendar field of [`Epoch::new`](super::Epoch::new) outside its range (not a parse
     /// error: there is no file position). Every range is half-open, `[min, max)`; `day`'s upper
-    /// limit is one past the month's last day, `second`'s is 60 (no leap seconds).
+    /// limit is one past the month's last day, `second`'s is 60, or 61 at a UTC leap second.
     #[error("epoch `{field}` = {} is outside [{}, {})", compact(.value), compact(.min), compact(.max))]
     EpochOutOfRange {
         /// The field: `year`, `month`, `day`, `hour`, `minute` or `second`.
@@ -257,6 +282,16 @@ pub enum FormatError {
         /// The value given.
         value: String,
     },
+}
+
+/// `"line 7, field `EPOCH`: "`, `"line 7: "` or nothing: the start of a message about a value
+/// that may or may not come from a file.
+fn located(at: &Option<Position>, field: &str) -> String {
+    match (at, field) {
+        (None, _) => String::new(),
+        (Some(at), "") => format!("{at}: "),
+        (Some(at), field) => format!("{at}, field `{field}`: "),
+    }
 }
 
 impl From<std::io::Error> for FormatError {

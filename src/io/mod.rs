@@ -12,7 +12,8 @@
 //!   e.g. the truth at every observation;
 //! - [`write_config_csv`] / [`read_config_csv`]: a [`RunConfig`];
 //! - [`write_aem`] / [`read_aem`]: an attitude history `M(t)` (GCI → body) as a CCSDS AEM (KVN,
-//!   504.0-B-1), epochs from an [`Epoch`] for `t = 0`;
+//!   version 1.0 of 504.0-B-1 or 2.0 of 504.0-B-2, [`AemVersion`]), epochs from an [`Epoch`]
+//!   for `t = 0` in UTC (leap seconds counted), TAI, TT, GPS or TDB ([`TimeSystem`]);
 //! - [`gyro_from_samples`] / [`observations_from`]: the readers' checks for data already in
 //!   memory;
 //! - [`tracker_summary`]: predicted and realised statistics per tracker axis.
@@ -70,13 +71,12 @@ mod error;
 mod summary;
 mod telemetry;
 mod text;
+mod time;
 
-pub use aem::{
-    AemHeader, AemSegment, EPOCH_FRACTION_DIGITS, Epoch, QuaternionType, TimeSystem, ccsds_components,
-    read_aem, write_aem,
-};
+pub use aem::{AemHeader, AemSegment, AemVersion, QuaternionType, ccsds_components, read_aem, write_aem};
 pub use config::{CONFIG_HEADER, RunConfig, TrackerConfig, read_config_csv, write_config_csv};
 pub use error::{FormatError, Position};
+pub use time::{EPOCH_FRACTION_DIGITS, Epoch, TimeSystem, tai_minus_utc};
 pub use summary::{AxisStatistics, TrackerSummary, tracker_summary};
 pub use telemetry::{
     ANGLE_TOLERANCE, ATTITUDE_HEADER, AttitudeRecord, GYRO_HEADER, STAR_HEADER, gyro_from_samples,
