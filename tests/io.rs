@@ -198,10 +198,15 @@ fn config_csv_round_trips() {
 
 #[test]
 fn epochs_follow_the_civil_calendar() {
-    // J2000.0 = 2000-01-01T12:00:00 is Unix time 946 728 000 s (no leap seconds counted).
-    let unix = Epoch::new(1970, 1, 1, 0, 0, 0.0).unwrap();
+    // J2000.0 = 2000-01-01T12:00:00 is Unix time 946 728 000 s, and 1972-01-01 is day 730 of
+    // it: on the uniform TAI labels the span is 946 728 000 − 730·86 400 = 883 656 000 s. UTC
+    // counts the 22 leap seconds IERS Bulletin C inserted in between (TAI − UTC went from 10 s
+    // on 1972-01-01 to 32 s on 1999-01-01).
+    let tai = |y, mo, d, h| Epoch::new_in(TimeSystem::Tai, y, mo, d, h, 0, 0.0).unwrap();
+    assert_eq!(tai(2000, 1, 1, 12).seconds_since(&tai(1972, 1, 1, 0)), 883_656_000.0);
+    let start = Epoch::new(1972, 1, 1, 0, 0, 0.0).unwrap();
     let j2000 = Epoch::new(2000, 1, 1, 12, 0, 0.0).unwrap();
-    assert_eq!(j2000.seconds_since(&unix), 946_728_000.0);
+    assert_eq!(j2000.seconds_since(&start), 883_656_022.0);
     // Leap days: 2024 has Feb 29, 2023 and 1900 do not, 2000 does.
     assert!(Epoch::new(2024, 2, 29, 0, 0, 0.0).is_ok() && Epoch::new(2000, 2, 29, 0, 0, 0.0).is_ok());
     assert!(Epoch::new(2023, 2, 29, 0, 0, 0.0).is_err() && Epoch::new(1900, 2, 29, 0, 0, 0.0).is_err());

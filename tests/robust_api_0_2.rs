@@ -1446,6 +1446,11 @@ fn epoch_case(text: &str) -> Result<(), TestCaseError> {
             prop_assert!(shown.parse::<Epoch>().is_ok(), "{text:?} → {shown:?}");
         }
         Err(FormatError::NotAnEpoch { text: t }) => prop_assert_eq!(t, text),
+        // A second of 60 away from a leap second (issue 16): refused with its own variant.
+        Err(FormatError::NotALeapSecond { at: None, text: t, .. }) => {
+            prop_assert_eq!(&t, text);
+            prop_assert!(t.contains(":60"), "{t:?}");
+        }
         Err(e) => prop_assert!(false, "{text:?}: undocumented {e:?}"),
     }
     Ok(())
