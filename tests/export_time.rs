@@ -63,7 +63,8 @@ fn utc_run_across_the_end_of_2016_labels_the_leap_second() {
     assert!(aem.contains("\nSTOP_TIME = 2017-01-01T00:59:58.000000000\n"), "7199 s after the start");
     // A leap-second-aware reader gets the time tags back.
     let zero: Epoch = "2016-12-31T23:00:00".parse().unwrap();
-    for seg in [read_aem(aem.as_bytes()).unwrap(), read_aem(text(&dir, "propagated.aem").as_bytes()).unwrap()] {
+    for seg in [read_aem(aem.as_bytes()).unwrap(), read_aem(text(&dir, "propagated.aem").as_bytes()).unwrap()]
+    {
         assert_eq!(seg[0].records.len(), 7200);
         for (j, (e, _)) in seg[0].records.iter().enumerate() {
             assert_eq!(e.seconds_since(&zero), j as f64);
@@ -104,7 +105,16 @@ fn leap_second_epoch_is_accepted_only_where_it_exists() {
     for (epoch, system) in [("2017-12-31T23:59:60", "UTC"), ("2016-12-31T23:59:60", "TAI")] {
         let mut args = BASE.to_vec();
         let d = scratch("refused");
-        args.extend(["--hours", "0.01", "--export", d.to_str().unwrap(), "--epoch", epoch, "--time-system", system]);
+        args.extend([
+            "--hours",
+            "0.01",
+            "--export",
+            d.to_str().unwrap(),
+            "--epoch",
+            epoch,
+            "--time-system",
+            system,
+        ]);
         let out = run(&args);
         assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);

@@ -21,7 +21,9 @@ fn data(name: &str) -> String {
 
 /// The three attitudes of the hand-written files, in the crate's convention.
 fn expected() -> [UnitQuaternion<f64>; 3] {
-    let m = |axis: Vector3<f64>, deg: f64| UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), -deg.to_radians());
+    let m = |axis: Vector3<f64>, deg: f64| {
+        UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), -deg.to_radians())
+    };
     [m(Vector3::z(), 10.0), m(Vector3::new(1.0, 2.0, 2.0), 20.0), m(Vector3::new(1.0, -1.0, 0.0), 30.0)]
 }
 
@@ -162,7 +164,10 @@ fn version_2_cannot_write_scalar_first() {
         err,
         Some(FormatError::NotInVersion { at: None, keyword: "QUATERNION_TYPE".into(), version: "2.0" })
     );
-    assert_eq!(err.map(|e| e.to_string()).as_deref(), Some("keyword `QUATERNION_TYPE` is not part of AEM 2.0"));
+    assert_eq!(
+        err.map(|e| e.to_string()).as_deref(),
+        Some("keyword `QUATERNION_TYPE` is not part of AEM 2.0")
+    );
 }
 
 /// `read_aem` of `text` fails with a one-line message that starts with `line N` and names
@@ -188,7 +193,9 @@ fn each_version_refuses_the_other_versions_keywords() {
         let bad = v2.replacen("REF_FRAME_B = SC_BODY_1\n", &format!("REF_FRAME_B = SC_BODY_1\n{k}\n"), 1);
         let keyword = k.split(' ').next().unwrap();
         let e = refused(&bad, at, keyword);
-        assert!(matches!(e, FormatError::NotInVersion { at: Some(Position::Line(n)), version: "2.0", .. } if n == at));
+        assert!(
+            matches!(e, FormatError::NotInVersion { at: Some(Position::Line(n)), version: "2.0", .. } if n == at)
+        );
     }
     let v1 = data("b1_two_segments.aem");
     let at = line_of(&v1, "ATTITUDE_DIR = A2B");
@@ -218,7 +225,9 @@ fn bad_values_are_refused_at_their_line() {
     refused(&v1.replacen("CCSDS_AEM_VERS = 1.0", "CCSDS_AEM_VERS = 3.0", 1), 1, "CCSDS_AEM_VERS");
     // A 23:59:60 where IERS Bulletin C has no leap second (end of 2015: the 2015 one was in June).
     let leap = data("b1_leap_second.aem");
-    let bad = leap.replace("2016-12-31T23:59:59", "2015-12-31T23:59:59").replace("2016-12-31T23:59:60", "2015-12-31T23:59:60");
+    let bad = leap
+        .replace("2016-12-31T23:59:59", "2015-12-31T23:59:59")
+        .replace("2016-12-31T23:59:60", "2015-12-31T23:59:60");
     let e = refused(&bad, line_of(&bad, "2015-12-31T23:59:60"), "EPOCH");
     assert!(matches!(e, FormatError::NotALeapSecond { system: TimeSystem::Utc, .. }), "{e:?}");
     // In a keyword too.

@@ -115,7 +115,10 @@ fn tt_and_gps_are_fixed_offsets_of_tai() {
     // GPS time was UTC at its origin, and is 18 s ahead of UTC since 2017.
     let origin = utc(1980, 1, 6, 0, 0, 0.0);
     assert_eq!(origin.to_system(TimeSystem::Gps), in_system(TimeSystem::Gps, 1980, 1, 6, 0, 0, 0.0));
-    assert_eq!(utc(2017, 1, 1, 0, 0, 0.0).to_system(TimeSystem::Gps).to_string(), "2017-01-01T00:00:18.000000000");
+    assert_eq!(
+        utc(2017, 1, 1, 0, 0, 0.0).to_system(TimeSystem::Gps).to_string(),
+        "2017-01-01T00:00:18.000000000"
+    );
     // J2000.0 is 2000-01-01T12:00:00 TT = 11:59:27.816 TAI = 11:58:55.816 UTC (TAI − UTC = 32 s).
     let j2000 = in_system(TimeSystem::Tt, 2000, 1, 1, 12, 0, 0.0);
     assert_eq!(j2000.to_system(TimeSystem::Utc).to_string(), "2000-01-01T11:58:55.816000000");
@@ -170,7 +173,14 @@ fn second_60_only_at_a_utc_leap_second() {
         not_leap("2016-12-31T23:59:60", s); // uniform time scales have none
     }
     // Past the leap second itself: not an epoch at all.
-    for bad in ["2016-12-31T23:59:61", "2016-12-31T23:59:60x", "2015-366T00:00:00", "2016-000T00:00:00", "2016-367T00:00:00", "2016-1T00:00:00"] {
+    for bad in [
+        "2016-12-31T23:59:61",
+        "2016-12-31T23:59:60x",
+        "2015-366T00:00:00",
+        "2016-000T00:00:00",
+        "2016-367T00:00:00",
+        "2016-1T00:00:00",
+    ] {
         assert_eq!(bad.parse::<Epoch>(), Err(FormatError::NotAnEpoch { text: bad.into() }), "{bad}");
     }
     // `Epoch::new` names the second's range, one past 60 only at a leap second.

@@ -10,9 +10,9 @@ use std::io::{BufRead, Write};
 
 /// The AEM version (`CCSDS_AEM_VERS`): which standard's keyword rules a file follows.
 ///
-/// - **1.0**, CCSDS 504.0-B-1 (2008): `ATTITUDE_DIR` (`A2B` or `B2A`) says which way the
+/// - **1.0**, CCSDS 504.0-B-1: `ATTITUDE_DIR` (`A2B` or `B2A`) says which way the
 ///   quaternion rotates; `QUATERNION_TYPE` (`FIRST` or `LAST`) where its scalar `QC` goes.
-/// - **2.0**, CCSDS 504.0-B-2 (2023): both keywords are gone. The quaternion always rotates
+/// - **2.0**, CCSDS 504.0-B-2: both keywords are gone. The quaternion always rotates
 ///   `REF_FRAME_A` into `REF_FRAME_B` (the direction is given by the order of the frames) and a
 ///   data line is always `epoch Q1 Q2 Q3 QC`, scalar last; the header may carry `MESSAGE_ID`,
 ///   and the metadata `ANGVEL_FRAME` instead of 1.0's `RATE_FRAME`.
@@ -511,8 +511,21 @@ fn key_value(line: &str) -> Option<(&str, &str)> {
 /// a base name, an underscore and a label.
 fn is_body_frame(name: &str) -> bool {
     const BASES: [&str; 15] = [
-        "ACC", "ACTUATOR", "AST", "CSS", "DSS", "ES", "GYRO", "IMU", "MTM", "RW", "SA", "SC_BODY",
-        "SENSOR", "STARTRACKER", "TAM",
+        "ACC",
+        "ACTUATOR",
+        "AST",
+        "CSS",
+        "DSS",
+        "ES",
+        "GYRO",
+        "IMU",
+        "MTM",
+        "RW",
+        "SA",
+        "SC_BODY",
+        "SENSOR",
+        "STARTRACKER",
+        "TAM",
     ];
     BASES.iter().any(|b| {
         name.strip_prefix(b)
@@ -743,7 +756,11 @@ pub fn read_aem<R: BufRead>(input: R) -> Result<Vec<AemSegment>, FormatError> {
             }
             State::Data => {
                 let Some(s) = settings.as_ref() else {
-                    return Err(FormatError::Syntax { at, expected: "META_STOP before the data", found: raw });
+                    return Err(FormatError::Syntax {
+                        at,
+                        expected: "META_STOP before the data",
+                        found: raw,
+                    });
                 };
                 records.push(data_line(l, s, records.last(), at)?);
             }
@@ -770,8 +787,11 @@ fn check_metadata(
     for k in version.required() {
         value(k)?;
     }
-    let unsupported =
-        |k: &str, (v, p): (&str, Position)| FormatError::Unsupported { at: p, keyword: k.into(), value: v.into() };
+    let unsupported = |k: &str, (v, p): (&str, Position)| FormatError::Unsupported {
+        at: p,
+        keyword: k.into(),
+        value: v.into(),
+    };
     // Version 1.0 says the direction; 2.0 always rotates A into B.
     let a2b = match version {
         AemVersion::V1 => match value("ATTITUDE_DIR")? {

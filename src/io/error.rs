@@ -250,7 +250,7 @@ pub enum FormatError {
     },
     /// A keyword that the AEM version of the file (`CCSDS_AEM_VERS`) does not have, or a header
     /// setting that the version cannot express (e.g. `QUATERNION_TYPE = FIRST` for 2.0).
-    #[error("{}keyword `{keyword}` is not part of AEM {version}", located(.at, &""))]
+    #[error("{}keyword `{keyword}` is not part of AEM {version}", located(.at, ""))]
     NotInVersion {
         /// Where, for a keyword read from a file.
         at: Option<Position>,

@@ -76,10 +76,10 @@ mod time;
 pub use aem::{AemHeader, AemSegment, AemVersion, QuaternionType, ccsds_components, read_aem, write_aem};
 pub use config::{CONFIG_HEADER, RunConfig, TrackerConfig, read_config_csv, write_config_csv};
 pub use error::{FormatError, Position};
-pub use time::{EPOCH_FRACTION_DIGITS, Epoch, TimeSystem, tai_minus_utc};
 pub use summary::{AxisStatistics, TrackerSummary, tracker_summary};
 pub use telemetry::{
     ANGLE_TOLERANCE, ATTITUDE_HEADER, AttitudeRecord, GYRO_HEADER, STAR_HEADER, gyro_from_samples,
     observations_from, read_attitude_csv, read_gyro_csv, read_stars_csv, rotation_increment,
     write_attitude_csv, write_gyro_csv, write_stars_csv,
 };
+pub use time::{EPOCH_FRACTION_DIGITS, Epoch, TimeSystem, tai_minus_utc};

@@ -665,7 +665,11 @@ impl fmt::Display for Epoch {
         let (y, m, d) = civil_from_days(days);
         let (hour, minute, second) =
             if sod == SECONDS_PER_DAY { (23, 59, 60) } else { (sod / 3600, sod / 60 % 60, sod % 60) };
-        write!(f, "{y:04}-{m:02}-{d:02}T{hour:02}:{minute:02}:{second:02}.{frac:0width$}", width = EPOCH_FRACTION_DIGITS)
+        write!(
+            f,
+            "{y:04}-{m:02}-{d:02}T{hour:02}:{minute:02}:{second:02}.{frac:0width$}",
+            width = EPOCH_FRACTION_DIGITS
+        )
     }
 }
 
