@@ -225,10 +225,8 @@ impl Config {
             Some("bls") => Some(estimate3::Kind::Bls),
             Some(_) => Some(estimate3::Kind::Ekf),
         };
-        let system = match a.choice("time-system", &["UTC", "TAI", "TT", "GPS", "TDB"])? {
-            Some(name) => Some(name.parse::<TimeSystem>().map_err(|e| e.to_string())?),
-            None => None,
-        };
+        let system =
+            a.choice("time-system", &["UTC", "TAI", "TT", "GPS", "TDB"])?.and_then(TimeSystem::from_keyword);
         let epoch = a.raw("epoch").unwrap_or("2000-01-01T12:00:00");
         let epoch = Epoch::parse_in(epoch, system.unwrap_or(TimeSystem::Utc)).map_err(|e| match e {
             FormatError::NotALeapSecond { .. } => format!(

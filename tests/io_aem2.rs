@@ -243,3 +243,32 @@ fn bad_values_are_refused_at_their_line() {
     let e = refused(&bad, line_of(&bad, "2016-12-31T23:59:60"), "EPOCH");
     assert!(matches!(e, FormatError::NotALeapSecond { system: TimeSystem::Tai, .. }), "{e:?}");
 }
+
+#[test]
+fn version_1_body_frame_first_is_read_as_body_to_inertial() {
+    // The second segment of the B-1 file holds the inverse rotations (body → EME2000) under
+    // `REF_FRAME_A = EME2000, REF_FRAME_B = SC_BODY_1, ATTITUDE_DIR = B2A`. Naming the frames the
+    // other way round with `A2B` says the same thing, and must read the same attitudes.
+    let v1 = data("b1_two_segments.aem");
+    let swapped = v1.replacen(
+        "REF_FRAME_A = EME2000\nREF_FRAME_B = SC_BODY_1\nATTITUDE_DIR = B2A",
+        "REF_FRAME_A = SC_BODY_1\nREF_FRAME_B = EME2000\nATTITUDE_DIR = A2B",
+        1,
+    );
+    assert_ne!(swapped, v1);
+    let segments = read_aem(swapped.as_bytes()).expect("valid file");
+    let want = expected();
+    for (k, (_, m)) in segments[1].records.iter().enumerate() {
+        assert!(close(m, &want[k]), "record {k}: {m:?}");
+    }
+    // With B2A the body-first segment's components are GCI → body: the conjugates.
+    let b2a = swapped.replacen(
+        "REF_FRAME_B = EME2000\nATTITUDE_DIR = A2B",
+        "REF_FRAME_B = EME2000\nATTITUDE_DIR = B2A",
+        1,
+    );
+    let segments = read_aem(b2a.as_bytes()).expect("valid file");
+    for (k, (_, m)) in segments[1].records.iter().enumerate() {
+        assert!(close(m, &want[k].inverse()), "record {k}: {m:?}");
+    }
+}

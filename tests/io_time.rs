@@ -217,6 +217,7 @@ fn epochs_of_different_systems_are_not_ordered() {
     assert!(a < a.offset(Time::new(1e-9)));
     assert_eq!(b.seconds_since(&a), 0.0);
     assert_eq!(b.time_since(&a), Time::new(0.0));
-    assert_eq!("TDB".parse::<TimeSystem>(), Ok(TimeSystem::Tdb));
-    assert!("TCB".parse::<TimeSystem>().is_err());
+    assert_eq!(TimeSystem::from_keyword("TDB"), Some(TimeSystem::Tdb));
+    assert_eq!(TimeSystem::from_keyword("TCB"), None);
+    assert_eq!(TimeSystem::from_keyword("utc"), None); // the keyword values are upper case
 }

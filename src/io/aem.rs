@@ -814,7 +814,7 @@ fn check_metadata(
         AemVersion::V2 => QuaternionType::Last,
     };
     let (ts, tp) = value("TIME_SYSTEM")?;
-    let system = ts.parse::<TimeSystem>().map_err(|_| unsupported("TIME_SYSTEM", (ts, tp)))?;
+    let system = TimeSystem::from_keyword(ts).ok_or_else(|| unsupported("TIME_SYSTEM", (ts, tp)))?;
     let epoch = |k: &'static str| -> Result<Epoch, FormatError> {
         let (text, p) = value(k)?;
         Epoch::parse(text, system, k, Some(p))

@@ -117,7 +117,6 @@ impl TimeSystem {
     /// use pseudonoise::io::TimeSystem;
     /// assert_eq!(TimeSystem::Utc.as_str(), "UTC");
     /// assert_eq!(TimeSystem::Tdb.as_str(), "TDB");
-    /// assert_eq!("GPS".parse::<TimeSystem>(), Ok(TimeSystem::Gps));
     /// ```
     pub fn as_str(&self) -> &'static str {
         match self {
@@ -130,24 +129,24 @@ impl TimeSystem {
     }
 }
 
-impl fmt::Display for TimeSystem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+impl TimeSystem {
+    /// The time system of a `TIME_SYSTEM` value (`UTC`, `TAI`, `TT`, `GPS`, `TDB`, upper case):
+    /// the inverse of [`as_str`](Self::as_str); `None` for any other text.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::io::TimeSystem;
+    /// assert_eq!(TimeSystem::from_keyword("GPS"), Some(TimeSystem::Gps));
+    /// assert_eq!(TimeSystem::from_keyword("TCB"), None);
+    /// ```
+    pub fn from_keyword(s: &str) -> Option<Self> {
+        TimeSystem::ALL.into_iter().find(|t| t.as_str() == s)
     }
 }
 
-/// Parses a `TIME_SYSTEM` value (`UTC`, `TAI`, `TT`, `GPS`, `TDB`, upper case).
-///
-/// # Errors
-/// [`FormatError::Unsupported`] (keyword `TIME_SYSTEM`, no file position) for any other text.
-impl core::str::FromStr for TimeSystem {
-    type Err = FormatError;
-    fn from_str(s: &str) -> Result<Self, FormatError> {
-        TimeSystem::ALL.into_iter().find(|t| t.as_str() == s).ok_or_else(|| FormatError::Unsupported {
-            at: Position::Record(0),
-            keyword: "TIME_SYSTEM".into(),
-            value: s.into(),
-        })
+impl fmt::Display for TimeSystem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 
@@ -458,8 +457,8 @@ impl Epoch {
             TimeSystem::Gps => (self.seconds.saturating_add(TAI_MINUS_GPS), self.fraction),
             TimeSystem::Tt => normalise(self.seconds, self.fraction - TT_MINUS_TAI),
             TimeSystem::Tdb => {
-                // TT from TDB: TDB − TT varies by at most 2e-9 s per second, so two fixed-point
-                // steps give TT to far below a nanosecond.
+                // TT from TDB: TDB − TT varies by at most 2e-9 s per second, so each fixed-point
+                // step shrinks the error by that factor; three are far below a nanosecond.
                 let tdb = self.seconds as f64 + self.fraction;
                 let mut tt = tdb;
                 for _ in 0..3 {
