@@ -107,6 +107,13 @@ pub enum TimeSystem {
 
 impl TimeSystem {
     /// Every time system, in the order of the enum.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::io::TimeSystem;
+    /// let names: Vec<&str> = TimeSystem::ALL.iter().map(TimeSystem::as_str).collect();
+    /// assert_eq!(names, ["UTC", "TAI", "TT", "GPS", "TDB"]);
+    /// ```
     pub const ALL: [TimeSystem; 5] =
         [TimeSystem::Utc, TimeSystem::Tai, TimeSystem::Tt, TimeSystem::Gps, TimeSystem::Tdb];
 
