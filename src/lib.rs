@@ -19,6 +19,7 @@ pub mod estimation;
 #[cfg(feature = "std")]
 pub mod io;
 mod noise;
+pub mod periodogram;
 mod propagation;
 mod real;
 mod residual;

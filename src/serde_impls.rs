@@ -474,6 +474,11 @@ mod io {
         gain: [f64; 2],
         perturbed_axis: usize,
         predicted_std_arcsec: [f64; 2],
+        /// Absent in the form of 0.2.0: then the noise is 0 and the pseudonoise part the std.
+        #[serde(default)]
+        predicted_pseudonoise_std_arcsec: Option<[f64; 2]>,
+        #[serde(default)]
+        noise_arcsec: Option<f64>,
         predicted_mean_arcsec: [f64; 2],
         prediction: Prediction<f64>,
         realised: [AxisStatistics; 2],
@@ -491,6 +496,11 @@ mod io {
             for s in r.predicted_std_arcsec {
                 non_negative("predicted_std_arcsec", s)?;
             }
+            let pseudonoise = r.predicted_pseudonoise_std_arcsec.unwrap_or(r.predicted_std_arcsec);
+            for s in pseudonoise {
+                non_negative("predicted_pseudonoise_std_arcsec", s)?;
+            }
+            let noise = non_negative("noise_arcsec", r.noise_arcsec.unwrap_or(0.0))?;
             let larger = if r.gain[0].abs() > r.gain[1].abs() { 0 } else { 1 };
             if r.perturbed_axis != larger {
                 return Err(IoValueError::Inconsistent { field: "perturbed_axis" });
@@ -500,6 +510,8 @@ mod io {
                 gain: r.gain,
                 perturbed_axis: r.perturbed_axis,
                 predicted_std_arcsec: r.predicted_std_arcsec,
+                predicted_pseudonoise_std_arcsec: pseudonoise,
+                noise_arcsec: noise,
                 predicted_mean_arcsec: r.predicted_mean_arcsec,
                 prediction: r.prediction,
                 realised: r.realised,

@@ -174,8 +174,20 @@ fn config_csv_round_trips() {
     let mut out = Vec::new();
     write_config_csv(&mut out, &cfg).unwrap();
     let text = String::from_utf8(out).unwrap();
-    assert!(text.contains("\nseed,18446744073709551612,1\n"), "{text}");
+    // u64::MAX − 3 = 0xFFFF_FFFF · 2³² + 0xFFFF_FFFC, each half exact as an f64.
+    assert!(text.contains("\nseed_high,4294967295,"), "{text}");
+    assert!(text.contains("\nseed_low,4294967292,"), "{text}");
     assert_eq!(read_config_csv(text.as_bytes()).unwrap(), cfg);
+    // The 0.2.0 layout, one `seed` row, still reads.
+    let unit = "1 (seed = seed_high * 2^32 + seed_low)";
+    let old = text
+        .replace(&format!("seed_high,4294967295,{unit}\n"), "")
+        .replace(&format!("seed_low,4294967292,{unit}"), "seed,18446744073709551612,1");
+    assert!(!old.contains("seed_"), "{old}");
+    assert_eq!(read_config_csv(old.as_bytes()).unwrap(), cfg);
+    // A half of 2³² or more is refused.
+    let big = text.replace("\nseed_low,4294967292,", "\nseed_low,4294967296,");
+    assert!(matches!(read_config_csv(big.as_bytes()), Err(FormatError::BadNumber { .. })));
     // An edited derived row is caught.
     let line = text.lines().find(|l| l.starts_with("rate_cadence,")).unwrap();
     let edited = text.replace(line, "rate_cadence,0.5,1 (derived)");

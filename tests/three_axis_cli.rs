@@ -267,6 +267,8 @@ fn summary_json_layout_is_unchanged() {
             [
                 "mean_arcsec",
                 "method",
+                "noise_arcsec",
+                "pseudonoise_std_arcsec",
                 "rate_resonance",
                 "sensor_resonance",
                 "std_arcsec",

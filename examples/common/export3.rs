@@ -82,11 +82,15 @@ struct TrackerEntry {
     realised: [Axis; 2],
 }
 
-/// `predicted`: the analytic prediction projected on the focal-plane axes.
+/// `predicted`: the analytic prediction projected on the focal-plane axes: `std_arcsec` combines
+/// the pseudonoise part `pseudonoise_std_arcsec` and the tracker noise `noise_arcsec` in
+/// quadrature.
 #[derive(Serialize)]
 struct Predicted {
     mean_arcsec: [f64; 2],
     method: String,
+    noise_arcsec: f64,
+    pseudonoise_std_arcsec: [f64; 2],
     rate_resonance: Option<ResonanceEntry>,
     sensor_resonance: Option<ResonanceEntry>,
     std_arcsec: [f64; 2],
@@ -268,6 +272,8 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
             predicted: Predicted {
                 mean_arcsec: s.predicted_mean_arcsec,
                 method: method_name(s.prediction.method),
+                noise_arcsec: s.noise_arcsec,
+                pseudonoise_std_arcsec: s.predicted_pseudonoise_std_arcsec,
                 rate_resonance: s.prediction.rate_resonance.map(ResonanceEntry::from),
                 sensor_resonance: s.prediction.sensor_resonance.map(ResonanceEntry::from),
                 std_arcsec: s.predicted_std_arcsec,

@@ -325,7 +325,10 @@ impl RunConfig {
             ("star_start".into(), self.star_start_s, "s"),
             ("star_interval".into(), self.star_interval_s, "s"),
             ("span".into(), self.span_s, "s"),
-            ("seed".into(), self.seed as f64, "1"),
+            // The seed in two 32-bit halves: every integer of the file stays below 2³², exact for a
+            // reader that holds numbers as f64 (a 64-bit seed in one cell would not be).
+            ("seed_high".into(), (self.seed >> 32) as f64, "1 (seed = seed_high * 2^32 + seed_low)"),
+            ("seed_low".into(), (self.seed & 0xffff_ffff) as f64, "1 (seed = seed_high * 2^32 + seed_low)"),
             ("trackers".into(), self.trackers.len() as f64, "1"),
         ];
         for (j, t) in self.trackers.iter().enumerate() {
@@ -407,7 +410,8 @@ pub fn write_config_csv<W: Write>(mut out: W, config: &RunConfig) -> Result<(), 
     writeln!(out, "{CONFIG_HEADER}")?;
     for (name, v, unit) in rows {
         let value = match name.as_str() {
-            "seed" => config.seed.to_string(),
+            "seed_high" => (config.seed >> 32).to_string(),
+            "seed_low" => (config.seed & 0xffff_ffff).to_string(),
             "trackers" => config.trackers.len().to_string(),
             _ => num(v),
         };
@@ -418,6 +422,9 @@ pub fn write_config_csv<W: Write>(mut out: W, config: &RunConfig) -> Result<(), 
 }
 
 /// Reads a configuration written by [`write_config_csv`].
+///
+/// The seed is read from `seed_high` and `seed_low` (each below 2³²), or from the single `seed`
+/// row of the layout 0.2.0 wrote, which is still accepted.
 ///
 /// Every parameter must appear exactly once, none may be unknown, and the derived rows must
 /// agree with the values computed from the others to 10⁻¹² relative (they are printed from the
@@ -520,7 +527,7 @@ pub fn read_config_csv<R: BufRead>(input: R) -> Result<RunConfig, FormatError> {
         star_start_s: t.value("star_start")?,
         star_interval_s: t.value("star_interval")?,
         span_s: t.value("span")?,
-        seed: t.unsigned("seed")?,
+        seed: t.seed()?,
         trackers: Vec::new(),
     };
     let (n, n_text, n_at) = {
@@ -589,5 +596,22 @@ impl Table {
     fn unsigned(&mut self, name: &str) -> Result<u64, FormatError> {
         let (v, at) = self.text(name)?;
         text::unsigned(&v, "value", at)
+    }
+    /// The seed: `seed_high · 2³² + seed_low` (each below 2³²), or the single `seed` row of the
+    /// files written by 0.2.0 (then `seed_high` and `seed_low` must be absent: they are unknown
+    /// parameters there).
+    fn seed(&mut self) -> Result<u64, FormatError> {
+        if self.rows.iter().any(|(k, _, _)| k == "seed") {
+            return self.unsigned("seed");
+        }
+        let mut half = |name: &str| -> Result<u64, FormatError> {
+            let (v, at) = self.text(name)?;
+            let x = text::unsigned(&v, "value", at)?;
+            if x > u64::from(u32::MAX) {
+                return Err(FormatError::BadNumber { at, field: "value", text: v });
+            }
+            Ok(x)
+        };
+        Ok((half("seed_high")? << 32) | half("seed_low")?)
     }
 }

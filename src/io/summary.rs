@@ -5,7 +5,10 @@ use crate::analytic::{Prediction, Window};
 use crate::propagation::Propagation;
 use crate::sensor::Schedule;
 use crate::stats::Summary;
-use crate::three_axis::{SingleAxisOscillation, StarTracker, TrackerPredictionError, predict_star_tracker};
+use crate::three_axis::{
+    ARCSEC_PER_RAD, SingleAxisOscillation, StarTracker, TrackerGeometry, TrackerPredictionError,
+    predict_star_tracker,
+};
 use crate::vibration::Vibration;
 use nalgebra::{Unit, Vector3};
 
@@ -75,6 +78,15 @@ impl From<&Summary<f64>> for AxisStatistics {
 /// // Every star has gain −1 there, so the predicted std is the 1-D prediction, in arcsec.
 /// assert!((s.predicted_std_arcsec[0] - s.prediction.std / arcsec).abs() < 1e-9);
 /// assert_eq!(s.realised[0].count, 0); // nothing realised yet
+/// // An exact tracker: no noise, the pseudonoise part is the whole prediction.
+/// assert_eq!((s.noise_arcsec, s.predicted_pseudonoise_std_arcsec), (0.0, s.predicted_std_arcsec));
+/// // With 2″ of noise the pseudonoise part is unchanged and the parts add in quadrature.
+/// let noisy = tracker_summary(&m, &gyro, Propagation::Interpolate, &t1.with_noise_arcsec(2.0, 1)?, 10_800.0, [Summary::new(); 2])?;
+/// assert_eq!(noisy.predicted_pseudonoise_std_arcsec, s.predicted_std_arcsec);
+/// assert!((noisy.noise_arcsec - 2.0).abs() < 1e-12);
+/// for i in 0..2 {
+///     assert!((noisy.predicted_std_arcsec[i] - s.predicted_std_arcsec[i].hypot(2.0)).abs() < 1e-12);
+/// }
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
@@ -98,6 +110,12 @@ pub struct TrackerSummary {
     /// ([`TrackerPrediction::std_arcsec`](crate::three_axis::TrackerPrediction::std_arcsec); first order in the amplitude, docs/theory.md,
     /// "3-axis prediction per tracker axis").
     pub predicted_std_arcsec: [f64; 2],
+    /// The pseudonoise part of [`predicted_std_arcsec`](Self::predicted_std_arcsec) per axis,
+    /// arcsec: the same projection without the tracker noise, `√(⟨g²⟩σ_p² + Var(g)m_p²)`.
+    pub predicted_pseudonoise_std_arcsec: [f64; 2],
+    /// The tracker's configured white noise per focal-plane angle (1σ), arcsec:
+    /// `predicted_std_arcsec[i] = √(predicted_pseudonoise_std_arcsec[i]² + noise_arcsec²)`.
+    pub noise_arcsec: f64,
     /// Predicted mean per axis, arcsec: the catalog's mean gain times the 1-D mean
     /// ([`TrackerPrediction::mean_arcsec`](crate::three_axis::TrackerPrediction::mean_arcsec)).
     pub predicted_mean_arcsec: [f64; 2],
@@ -152,12 +170,18 @@ where
     C: AsRef<[Unit<Vector3<f64>>]>,
 {
     let p = predict_star_tracker(motion, gyro, mode, Window::Duration(span_s), tracker)?;
+    // The same projection of the same 1-D prediction without the tracker noise: the pseudonoise
+    // part on its own (not the difference of squares, which would cancel for a noisy tracker).
+    let quiet = TrackerGeometry::new(tracker.alignment(), motion.base(), tracker.catalog(), 0.0)
+        .and_then(|g| g.project(motion.axis(), &p.pseudonoise))?;
     let g = p.boresight_gain;
     Ok(TrackerSummary {
         tracker: tracker.id(),
         gain: [g.x, g.y],
         perturbed_axis: if g.x.abs() > g.y.abs() { 0 } else { 1 },
         predicted_std_arcsec: [p.std_arcsec.x, p.std_arcsec.y],
+        predicted_pseudonoise_std_arcsec: [quiet.std_arcsec.x, quiet.std_arcsec.y],
+        noise_arcsec: tracker.noise() * ARCSEC_PER_RAD,
         predicted_mean_arcsec: [p.mean_arcsec.x, p.mean_arcsec.y],
         prediction: p.pseudonoise,
         realised: [AxisStatistics::from(&realised[0]), AxisStatistics::from(&realised[1])],
