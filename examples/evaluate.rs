@@ -51,7 +51,7 @@ use std::path::Path;
 
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
-Usage: evaluate --gyro FILE --stars FILE (--config FILE | --alignments Q[;Q..])
+Usage: evaluate --gyro FILE --stars FILE [--config FILE] [--alignments Q[;Q..]]
                 [--estimator bls|ekf|none] [--reference FILE] [--epoch YYYY-MM-DDThh:mm:ss]
                 [--mode interpolate|extrapolate] [--sigma-arcsec S]
                 [--amplitude-arcsec A --frequency-hz F --axis X,Y,Z [--phase-deg P]]
@@ -60,6 +60,7 @@ Usage: evaluate --gyro FILE --stars FILE (--config FILE | --alignments Q[;Q..])
 Evaluates star trackers from telemetry files: runs an estimator on gyro.csv and stars.csv
 (docs/formats.md), reports per tracker axis the residual statistics, the pseudonoise predicted
 for a vibration, and the tracker noise separated from it, as one JSON object on stdout.
+The trackers come from --config or --alignments (exactly one of them).
 
 Options:
   --gyro FILE           gyro samples (gyro.csv format; required)
@@ -121,9 +122,14 @@ fn numbers(name: &str, text: &str, count: usize) -> Result<Vec<f64>, String> {
         .split(',')
         .map(|s| s.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
         .collect::<Option<_>>()
-        .ok_or_else(|| format!("argument `--{name}`: `{}` is not {count} comma-separated numbers", args::shown(text)))?;
+        .ok_or_else(|| {
+            format!("argument `--{name}`: `{}` is not {count} comma-separated numbers", args::shown(text))
+        })?;
     if v.len() != count {
-        return Err(format!("argument `--{name}`: `{}` is not {count} comma-separated numbers", args::shown(text)));
+        return Err(format!(
+            "argument `--{name}`: `{}` is not {count} comma-separated numbers",
+            args::shown(text)
+        ));
     }
     Ok(v)
 }
@@ -155,7 +161,10 @@ impl Options {
                     let v = numbers("alignments", q, 4)?;
                     let q = nalgebra::Quaternion::new(v[0], v[1], v[2], v[3]);
                     if (q.norm() - 1.0).abs() > 1e-6 {
-                        return Err(format!("argument `--alignments`: `{}` is not a unit quaternion", args::shown(text)));
+                        return Err(format!(
+                            "argument `--alignments`: `{}` is not a unit quaternion",
+                            args::shown(text)
+                        ));
                     }
                     Ok(UnitQuaternion::from_quaternion(q))
                 })
@@ -163,9 +172,12 @@ impl Options {
         };
         let estimator = a.choice("estimator", &["bls", "ekf", "none"])?.unwrap_or("bls");
         let epoch_text = a.raw("epoch").unwrap_or("2000-01-01T12:00:00");
-        let epoch = epoch_text
-            .parse::<Epoch>()
-            .map_err(|_| format!("argument `--epoch`: `{}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch", args::shown(epoch_text)))?;
+        let epoch = epoch_text.parse::<Epoch>().map_err(|_| {
+            format!(
+                "argument `--epoch`: `{}` is not a YYYY-MM-DDThh:mm:ss[.f] epoch",
+                args::shown(epoch_text)
+            )
+        })?;
         let reference = match a.raw("reference") {
             Some(path) => Some((path.to_string(), epoch)),
             None if a.raw("epoch").is_some() => return Err("argument `--epoch` needs `--reference`".into()),
@@ -177,7 +189,8 @@ impl Options {
             Some(_) => Propagation::Extrapolate,
             None => config.as_ref().map_or(Propagation::Interpolate, |c| c.mode),
         };
-        let configured = config.as_ref().map_or(0.0, |c| c.trackers.iter().fold(0.0, |m: f64, t| m.max(t.noise_arcsec)));
+        let configured =
+            config.as_ref().map_or(0.0, |c| c.trackers.iter().fold(0.0, |m: f64, t| m.max(t.noise_arcsec)));
         let sigma_arcsec =
             a.positive_f64("sigma-arcsec")?.unwrap_or(if configured > 0.0 { configured } else { 1.0 });
         let given = [a.raw("amplitude-arcsec"), a.raw("frequency-hz"), a.raw("axis"), a.raw("phase-deg")];
@@ -191,7 +204,10 @@ impl Options {
                     Some(text) => {
                         let v = numbers("band-hz", text, 2)?;
                         if !(v[0] >= 0.0 && v[1] > v[0]) {
-                            return Err(format!("argument `--band-hz`: need 0 <= LOW < HIGH, got `{}`", args::shown(text)));
+                            return Err(format!(
+                                "argument `--band-hz`: need 0 <= LOW < HIGH, got `{}`",
+                                args::shown(text)
+                            ));
                         }
                         Some((v[0], v[1]))
                     }
@@ -214,7 +230,9 @@ impl Options {
                         let phase_rad = a.f64("phase-deg")?.unwrap_or(0.0).to_radians();
                         VibrationChoice::Given { amplitude_arcsec, frequency_hz, axis, phase_rad }
                     }
-                    _ => return Err("a vibration needs both `--amplitude-arcsec` and `--frequency-hz`".into()),
+                    _ => {
+                        return Err("a vibration needs both `--amplitude-arcsec` and `--frequency-hz`".into());
+                    }
                 }
             }
         };
@@ -324,7 +342,9 @@ impl Reference {
                 if let Some((last, _)) = records.last()
                     && t <= *last
                 {
-                    return Err(format!("{path}: epochs must increase across segments ({t} s after {last} s)"));
+                    return Err(format!(
+                        "{path}: epochs must increase across segments ({t} s after {last} s)"
+                    ));
                 }
                 records.push((t, q));
             }
@@ -343,7 +363,10 @@ impl Reference {
             return Ok(self.records[0].1);
         }
         if i == 0 || (i == self.records.len() && t - last > 1e-9) {
-            return Err(format!("{}: t = {t} s is outside the attitude history [{first}, {last}] s", self.path));
+            return Err(format!(
+                "{}: t = {t} s is outside the attitude history [{first}, {last}] s",
+                self.path
+            ));
         }
         let (t0, q0) = self.records[i - 1];
         let Some(&(t1, q1)) = self.records.get(i) else { return Ok(q0) };
@@ -362,7 +385,8 @@ fn reference_statistics(
     for o in obs {
         let m = reference.at(o.time.value())?;
         let predicted = alignments[o.tracker] * (m * o.reference.into_inner());
-        let d = (focal_plane_angles(&o.measured.into_inner()) - focal_plane_angles(&predicted)) * ARCSEC_PER_RAD;
+        let d =
+            (focal_plane_angles(&o.measured.into_inner()) - focal_plane_angles(&predicted)) * ARCSEC_PER_RAD;
         out[o.tracker][0].push(d.x);
         out[o.tracker][1].push(d.y);
     }
@@ -437,7 +461,8 @@ fn run(o: &Options) -> Result<Output, String> {
     let start = match &reference {
         Some(r) => r.at(first.time.value())?,
         None => {
-            let at_first: Vec<&StarObservation<f64>> = obs.iter().take_while(|x| x.time == first.time).collect();
+            let at_first: Vec<&StarObservation<f64>> =
+                obs.iter().take_while(|x| x.time == first.time).collect();
             wahba(&at_first, &o.alignments).ok_or_else(|| {
                 format!(
                     "{}: the first exposure (t = {} s) does not fix an attitude (fewer than two distinct stars): give --reference",
@@ -450,8 +475,8 @@ fn run(o: &Options) -> Result<Output, String> {
     let statistics: Vec<[Summary<f64>; 2]> = match o.estimator {
         "none" => reference_statistics(&obs, &o.alignments, reference.as_ref().ok_or("no reference")?)?,
         kind => {
-            let mut problem =
-                Problem::new(&gyro, &obs, &o.alignments, o.mode).map_err(|e| format!("estimation problem: {e}"))?;
+            let mut problem = Problem::new(&gyro, &obs, &o.alignments, o.mode)
+                .map_err(|e| format!("estimation problem: {e}"))?;
             if let Some(c) = &o.config {
                 problem = problem
                     .with_gyro_epoch(Time::new(c.gyro_reference_s))
@@ -474,8 +499,10 @@ fn run(o: &Options) -> Result<Output, String> {
         }
     };
     let gyro_times: Vec<f64> = gyro.iter().map(|g| g.time.value()).collect();
-    let gyro_interval = mean_interval(&gyro_times).ok_or_else(|| format!("{}: fewer than two samples", o.gyro))?;
-    let gyro_schedule = Schedule::new(gyro[0].time.value(), gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
+    let gyro_interval =
+        mean_interval(&gyro_times).ok_or_else(|| format!("{}: fewer than two samples", o.gyro))?;
+    let gyro_schedule =
+        Schedule::new(gyro[0].time.value(), gyro_interval).map_err(|e| format!("gyro schedule: {e}"))?;
     let (vibration, entry) = match &o.vibration {
         VibrationChoice::None => (None, None),
         VibrationChoice::Given { amplitude_arcsec, frequency_hz, axis, phase_rad } => {
@@ -514,12 +541,21 @@ fn run(o: &Options) -> Result<Output, String> {
         let interval = mean_interval(&times).unwrap_or(0.0);
         let predicted = match (&vibration, interval > 0.0) {
             (Some((v, axis)), true) => {
-                let schedule = Schedule::new(times[0], interval).map_err(|e| format!("tracker {id} schedule: {e}"))?;
+                let schedule =
+                    Schedule::new(times[0], interval).map_err(|e| format!("tracker {id} schedule: {e}"))?;
                 let geometry = TrackerGeometry::new(alignment, &start, &stars, 0.0)
                     .map_err(|e| format!("tracker {id} geometry: {e}"))?;
                 let span = times[times.len() - 1] - times[0] + interval;
-                let p = predict_tracker(v, axis, &gyro_schedule, Some(&schedule), o.mode, Window::Duration(span), &geometry)
-                    .map_err(|e| format!("tracker {id} prediction: {e}"))?;
+                let p = predict_tracker(
+                    v,
+                    axis,
+                    &gyro_schedule,
+                    Some(&schedule),
+                    o.mode,
+                    Window::Duration(span),
+                    &geometry,
+                )
+                .map_err(|e| format!("tracker {id} prediction: {e}"))?;
                 [(p.std_arcsec.x, p.mean_arcsec.x), (p.std_arcsec.y, p.mean_arcsec.y)]
             }
             _ => [(0.0, 0.0); 2],
@@ -538,7 +574,12 @@ fn run(o: &Options) -> Result<Output, String> {
                 std_arcsec: s.std(),
             })
         };
-        trackers.push(TrackerEntry { axes: [axis(0)?, axis(1)?], id, interval_s: interval, observations: mine.len() });
+        trackers.push(TrackerEntry {
+            axes: [axis(0)?, axis(1)?],
+            id,
+            interval_s: interval,
+            observations: mine.len(),
+        });
     }
     Ok(Output {
         estimator: o.estimator,

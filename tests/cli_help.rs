@@ -70,6 +70,27 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ),
     ("reproduce", &["out", "cycles", "points"]),
     ("bring_your_own", &["mode", "exposures"]),
+    // Issue 16; its runs that read every flag are in tests/evaluate_cli.rs (they need files).
+    (
+        "evaluate",
+        &[
+            "gyro",
+            "stars",
+            "config",
+            "alignments",
+            "estimator",
+            "reference",
+            "epoch",
+            "mode",
+            "sigma-arcsec",
+            "amplitude-arcsec",
+            "frequency-hz",
+            "axis",
+            "phase-deg",
+            "vibration",
+            "band-hz",
+        ],
+    ),
 ];
 
 /// The example binaries, each built (up to date) once per test binary.
