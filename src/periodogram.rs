@@ -101,14 +101,48 @@ pub enum PeriodogramError {
 
 /// The largest scan [`dominant_tone`] accepts, in (frequency, sample) evaluations: about a
 /// minute of work in an optimised build.
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::{MAX_WORK, PeriodogramError, dominant_tone};
+/// // 4 samples over 10⁶ s searched up to 10⁴ Hz: 10¹⁰ grid points, 4·10¹⁰ evaluations.
+/// let (t, y) = ([0.0, 1.0, 2.0, 1e6], [0.0, 1.0, 0.0, 2.0]);
+/// assert!(4e10 > MAX_WORK as f64);
+/// assert!(matches!(dominant_tone(&t, [&y[..]], 0.0, 1e4, 1.0), Err(PeriodogramError::TooMuchWork { .. })));
+/// ```
 pub const MAX_WORK: u64 = 20_000_000_000;
 
 /// Power ratio above which another peak or an alias counts as comparable to the highest one
 /// ([`Aliasing::Ambiguous`]): at half the explained variance the two hypotheses differ by
 /// far less than any realistic noise model could decide on its own.
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::{Aliasing, COMPARABLE, dominant_tone};
+/// // Tones of amplitude 1 and 0.8 explain variances in the ratio 0.64 ≥ COMPARABLE.
+/// let t: Vec<f64> = (0..600).map(|k| k as f64 + 0.3 * (k as f64 * 1.7).sin()).collect();
+/// let tau = core::f64::consts::TAU;
+/// let y: Vec<f64> = t.iter().map(|t| (tau * 0.1 * t).sin() + 0.8 * (tau * 0.27 * t).sin()).collect();
+/// let d = dominant_tone(&t, [y.as_slice()], 0.0, 0.5, 5.0)?;
+/// assert!(0.64 >= COMPARABLE && d.aliasing == Aliasing::Ambiguous);
+/// assert!((d.rivals[0].frequency - 0.27).abs() < 1e-3);
+/// # Ok::<(), pseudonoise::periodogram::PeriodogramError>(())
+/// ```
 pub const COMPARABLE: f64 = 0.5;
 
 /// The fit of one channel at one frequency: `y(t) ≈ offset + amplitude · sin(2πft + phase)`.
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::fit;
+/// // 2 − 0.5 cos(2π·0.1 t) = 2 + 0.5 sin(2π·0.1 t − π/2), exactly the model.
+/// let t: Vec<f64> = (0..40).map(|k| 0.7 * k as f64).collect();
+/// let y: Vec<f64> = t.iter().map(|t| 2.0 - 0.5 * (core::f64::consts::TAU * 0.1 * t).cos()).collect();
+/// let c = fit(&t, [y.as_slice()], 0.1)?.channels[0];
+/// assert!((c.amplitude - 0.5).abs() < 1e-12 && (c.phase + core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert!((c.offset - 2.0).abs() < 1e-12 && (c.power - 1.0).abs() < 1e-12);
+/// # Ok::<(), pseudonoise::periodogram::PeriodogramError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ChannelFit<T> {
     /// Amplitude (≥ 0), the channel's unit.
@@ -124,6 +158,19 @@ pub struct ChannelFit<T> {
 }
 
 /// The fit of `N` channels at one frequency ([`fit`]).
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::fit;
+/// // A tone on one channel, pure offset on the other: the pooled power is the tone's share of
+/// // the summed variance, all of it.
+/// let t: Vec<f64> = (0..30).map(f64::from).collect();
+/// let x: Vec<f64> = t.iter().map(|t| (core::f64::consts::TAU * 0.2 * t).sin()).collect();
+/// let z = vec![1.0; 30];
+/// let f = fit(&t, [x.as_slice(), z.as_slice()], 0.2)?;
+/// assert!((f.power - 1.0).abs() < 1e-12 && f.channels[1].variance == 0.0);
+/// # Ok::<(), pseudonoise::periodogram::PeriodogramError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fit<T, const N: usize> {
     /// The trial frequency, Hz.
@@ -179,16 +226,23 @@ impl<T: Real, const N: usize> Sums<T, N> {
     }
     #[inline]
     fn add(&mut self, cos: T, sin: T, values: [T; N]) {
+        self.add_trig(cos, sin, &values);
+        for (i, v) in values.into_iter().enumerate() {
+            self.y[i] += v;
+            self.yy[i] += v * v;
+        }
+    }
+    /// The frequency-dependent sums only (the scan adds the moments `y`, `yy` once).
+    #[inline]
+    fn add_trig(&mut self, cos: T, sin: T, values: &[T; N]) {
         self.c += cos;
         self.s += sin;
         self.cc += cos * cos;
         self.ss += sin * sin;
         self.cs += cos * sin;
-        for (i, v) in values.into_iter().enumerate() {
-            self.y[i] += v;
-            self.yy[i] += v * v;
-            self.yc[i] += v * cos;
-            self.ys[i] += v * sin;
+        for (i, v) in values.iter().enumerate() {
+            self.yc[i] += *v * cos;
+            self.ys[i] += *v * sin;
         }
     }
 
@@ -324,6 +378,17 @@ fn fit_checked<T: Real, const N: usize>(
 }
 
 /// How far the frequency of a [`Detection`] can be trusted.
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::{Aliasing, dominant_tone};
+/// // 0.3 Hz sampled at 1 Hz: alone below Nyquist, but 0.7 Hz fits equally in a wider band.
+/// let t: Vec<f64> = (0..300).map(f64::from).collect();
+/// let y: Vec<f64> = t.iter().map(|t| (core::f64::consts::TAU * 0.3 * t).sin()).collect();
+/// assert_eq!(dominant_tone(&t, [y.as_slice()], 0.0, 0.5, 5.0)?.aliasing, Aliasing::None);
+/// assert_eq!(dominant_tone(&t, [y.as_slice()], 0.0, 0.9, 5.0)?.aliasing, Aliasing::Ambiguous);
+/// # Ok::<(), pseudonoise::periodogram::PeriodogramError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Aliasing {
     /// The highest peak stands alone in the band and lies below the Nyquist frequency of the
@@ -338,6 +403,18 @@ pub enum Aliasing {
 }
 
 /// The dominant tone found by [`dominant_tone`].
+///
+/// # Example
+/// ```
+/// use pseudonoise::periodogram::dominant_tone;
+/// // 200 samples every 0.5 s: f_s = 2 Hz, Nyquist 1 Hz, resolution 1/99.5 Hz.
+/// let t: Vec<f64> = (0..200).map(|k| 0.5 * k as f64).collect();
+/// let y: Vec<f64> = t.iter().map(|t| (core::f64::consts::TAU * 0.4 * t).sin()).collect();
+/// let d = dominant_tone(&t, [y.as_slice()], 0.0, 1.0, 5.0)?;
+/// assert!((d.sampling_rate - 2.0).abs() < 1e-12 && (d.nyquist() - 1.0).abs() < 1e-12);
+/// assert!((d.resolution - 1.0 / 99.5).abs() < 1e-15 && (d.best.frequency - 0.4).abs() < 1e-9);
+/// # Ok::<(), pseudonoise::periodogram::PeriodogramError>(())
+/// ```
 #[cfg(feature = "alloc")]
 #[derive(Clone, Debug, PartialEq)]
 pub struct Detection<T, const N: usize> {
@@ -446,6 +523,11 @@ pub fn dominant_tone<T: Real, const N: usize>(
     // which keeps the accumulated rounding near 1e-13 in f64.
     const REANCHOR: usize = 256;
     let advance: Vec<(T, T)> = times.iter().map(|t| cos_sin_cycles(step * (*t - t0))).collect();
+    // The channels' moments do not depend on the frequency: summed once.
+    let mut moments = Sums::new();
+    for v in &centred {
+        moments.add(T::one(), T::zero(), *v);
+    }
     let mut phase: Vec<(T, T)> = Vec::with_capacity(n);
     let mut power: Vec<T> = Vec::with_capacity(count);
     for j in 0..count {
@@ -455,8 +537,10 @@ pub fn dominant_tone<T: Real, const N: usize>(
             phase.extend(times.iter().map(|t| cos_sin_cycles(f * (*t - t0))));
         }
         let mut sums = Sums::new();
+        sums.y = moments.y;
+        sums.yy = moments.yy;
         for (k, (c, s)) in phase.iter_mut().enumerate() {
-            sums.add(*c, *s, centred[k]);
+            sums.add_trig(*c, *s, &centred[k]);
             let (ac, as_) = advance[k];
             let (nc, ns) = (*c * ac - *s * as_, *s * ac + *c * as_);
             *c = nc;

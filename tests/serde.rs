@@ -512,6 +512,25 @@ fn io_summaries_round_trip() {
         std["predicted_std_arcsec"] = serde_json::json!([-1.0, 2.0]);
         let e = serde_json::from_value::<TrackerSummary>(std).unwrap_err().to_string();
         assert!(e.contains("predicted_std_arcsec"), "{e}");
+        // The form 0.2.0 wrote, without the two parts: an exact tracker (noise 0), whose
+        // pseudonoise part is the whole predicted std. The paper trackers here are exact, so
+        // that is also the summary itself.
+        let mut old = v.clone();
+        let fields = old.as_object_mut().unwrap();
+        assert!(
+            fields.remove("predicted_pseudonoise_std_arcsec").is_some()
+                && fields.remove("noise_arcsec").is_some()
+        );
+        let back: TrackerSummary = serde_json::from_value(old).unwrap();
+        assert_eq!(
+            (back.noise_arcsec, back.predicted_pseudonoise_std_arcsec),
+            (0.0, summary.predicted_std_arcsec)
+        );
+        assert_eq!(back, summary);
+        let mut noise = v.clone();
+        noise["noise_arcsec"] = serde_json::json!(-2.0);
+        let e = serde_json::from_value::<TrackerSummary>(noise).unwrap_err().to_string();
+        assert!(e.contains("noise_arcsec"), "{e}");
     }
 }
 

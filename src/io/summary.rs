@@ -93,7 +93,9 @@ impl From<&Summary<f64>> for AxisStatistics {
 /// With the `serde` feature it serialises with these field names (the prediction as
 /// [`Prediction`]'s serde form); on input the derived fields (`perturbed_axis`,
 /// `predicted_std_arcsec`, `predicted_mean_arcsec`) are ignored and recomputed from `gain` and
-/// `prediction`, as [`tracker_summary`] computes them, and `gain` must be finite.
+/// `prediction`, as [`tracker_summary`] computes them, and `gain` must be finite;
+/// `predicted_pseudonoise_std_arcsec` and `noise_arcsec` may be absent (the form 0.2.0 wrote:
+/// then the noise is 0 and the pseudonoise part is `predicted_std_arcsec`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_impls::TrackerSummaryRepr"))]
