@@ -318,7 +318,7 @@ fn wahba(obs: &[&StarObservation<f64>], alignments: &[UnitQuaternion<f64>]) -> O
     // Two non-parallel directions give rank 2 at least.
     let mut singular = svd.singular_values;
     singular.as_mut_slice().sort_by(|x, y| y.total_cmp(x));
-    if !(singular[1] > 1e-9 * singular[0]) {
+    if singular[1].is_nan() || singular[1] <= 1e-9 * singular[0] {
         return None;
     }
     let d = (u.determinant() * v_t.determinant()).signum();
@@ -398,11 +398,14 @@ fn mean_interval(t: &[f64]) -> Option<f64> {
     (t.len() >= 2).then(|| (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64)
 }
 
+/// A vibration and its axis (body frame).
+type Tone = (Sinusoid<f64>, Unit<Vector3<f64>>);
+
 /// `--vibration auto`: the dominant tone of the gyro rates, converted to the angle's amplitude.
 fn estimate_vibration(
     gyro: &[GyroSample3<f64>],
     band: Option<(f64, f64)>,
-) -> Result<(Sinusoid<f64>, Unit<Vector3<f64>>, VibrationEntry), String> {
+) -> Result<(Tone, VibrationEntry), String> {
     let mut times = Vec::with_capacity(gyro.len());
     let mut rates: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
     for w in gyro.windows(2) {
@@ -447,7 +450,7 @@ fn estimate_vibration(
         power: Some(d.best.power),
         source: "auto",
     };
-    Ok((vibration, axis, entry))
+    Ok(((vibration, axis), entry))
 }
 
 fn run(o: &Options) -> Result<Output, String> {
@@ -522,8 +525,8 @@ fn run(o: &Options) -> Result<Output, String> {
             (Some((v, *axis)), Some(entry))
         }
         VibrationChoice::Auto { band } => {
-            let (v, axis, entry) = estimate_vibration(&gyro, *band)?;
-            (Some((v, axis)), Some(entry))
+            let (tone, entry) = estimate_vibration(&gyro, *band)?;
+            (Some(tone), Some(entry))
         }
     };
     let mut trackers = Vec::new();

@@ -258,7 +258,7 @@ impl<T: Real, const N: usize> Sums<T, N> {
         let d = cc * ss - cs * cs;
         // The design is singular when every sample sits at the same phase (cos and sin then
         // constant): its determinant is then rounding only.
-        if !(d > T::of(1e-12) * (cc + ss) * (cc + ss)) {
+        if d.partial_cmp(&(T::of(1e-12) * (cc + ss) * (cc + ss))) != Some(core::cmp::Ordering::Greater) {
             return Err(PeriodogramError::BadFrequency {
                 frequency_hz: frequency.as_f64(),
                 reason: "the samples do not determine a sinusoid there (all at one phase)",
@@ -498,7 +498,7 @@ pub fn dominant_tone<T: Real, const N: usize>(
     // The grid starts one step above a zero low edge: f = 0 is the offset, not a tone.
     let first = if low > T::zero() { low } else { step };
     let count = ((high - first) / step).floor().as_f64() + 1.0;
-    if !(count >= 1.0) {
+    if count.is_nan() || count < 1.0 {
         return Err(bad(high, "the band is narrower than one grid step"));
     }
     let work = count * n as f64;
@@ -571,12 +571,14 @@ pub fn dominant_tone<T: Real, const N: usize>(
     while T::of(k) * sampling_rate - best.frequency <= high {
         for f in [T::of(k) * sampling_rate - best.frequency, T::of(k) * sampling_rate + best.frequency] {
             let known = rivals.iter().any(|r| (r.frequency - f).abs() <= T::of(2.0) * resolution);
-            if f >= low && f <= high && separated(f) && !known {
-                if let Ok(r) = fit_checked(times, &channels, &mean, f) {
-                    if r.power >= threshold {
-                        rivals.push(r);
-                    }
-                }
+            if f >= low
+                && f <= high
+                && separated(f)
+                && !known
+                && let Ok(r) = fit_checked(times, &channels, &mean, f)
+                && r.power >= threshold
+            {
+                rivals.push(r);
             }
         }
         k += 1.0;

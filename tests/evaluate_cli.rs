@@ -292,9 +292,12 @@ fn set_field(line: &str, i: usize, value: &str) -> String {
     f.join(",")
 }
 
+/// An edit of a file's text.
+type Edit = Box<dyn Fn(&str) -> String>;
+
 #[test]
 fn broken_files_are_refused_with_file_line_and_field() {
-    let cases: Vec<(&str, &str, Box<dyn Fn(&str) -> String>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, &str, Edit, Vec<&str>)> = vec![
         (
             "truncated",
             "gyro.csv",
