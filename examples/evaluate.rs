@@ -26,7 +26,7 @@
 //! `three_axis::predict_tracker` with the gyro's and each tracker's mean sampling interval.
 //!
 //! Output (keys sorted): `{"estimator", "mode", "gyro": {samples, interval_s},
-//! "vibration": {…} | null, "trackers": [{"id", "observations", "axes": [{count, mean_arcsec,
+//! "vibration": {…} | null, "trackers": [{"id", "interval_s", "observations", "axes": [{count, mean_arcsec,
 //! std_arcsec, rms_arcsec, predicted_pseudonoise_std_arcsec, predicted_mean_arcsec, noise_arcsec,
 //! noise_uncertainty_arcsec}, …]}, …]}`. Bad input: one line on stderr naming the file, the line
 //! and the field, exit status 2, nothing on stdout.
