@@ -58,6 +58,16 @@ pub enum AnalyticError {
         /// Denominator.
         q: u64,
     },
+    /// The finite-span closed form ([`predict_count`](super::predict_count),
+    /// [`joint_resonance`](super::joint_resonance)) does not reach rate cadences this small: its
+    /// terms, of order 1, would cancel to a variance of order `(2πc)⁴` below rounding.
+    #[error("rate cadence {} is below {}: the finite-span closed form loses its precision there", compact(.cadence), compact(.min))]
+    CadenceBelowFiniteSpan {
+        /// The rate cadence.
+        cadence: f64,
+        /// The smallest accepted cadence.
+        min: f64,
+    },
     /// The vibration has no tones (no closed form), and the time-domain fallback needs a sensor
     /// schedule and a finite data span to simulate.
     #[error("the vibration has no closed form: give a sensor schedule and a finite span to simulate it")]

@@ -39,6 +39,7 @@
 mod closed_form;
 mod error;
 mod evaluation;
+mod joint;
 mod law;
 mod predict;
 mod resonance;
@@ -50,6 +51,10 @@ pub use closed_form::{
 };
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};
+pub use joint::{
+    CountMethod, CountPrediction, FINITE_SPAN_MIN_CADENCE, FOURIER_TERMS, JOINT_MIN_AMPLITUDE, JointResonance,
+    Relation, joint_resonance, predict_count,
+};
 pub use law::{LawKind, Moments, PhaseLaw};
 pub use predict::{
     ENUMERATION_MAX, Method, Prediction, predict, predict_sensors, predict_unsampled, predict_window,

@@ -550,7 +550,7 @@ fn first_tag_at_or_after<T: Real>(s: &Schedule<T>, t: Time<T>) -> i64 {
 
 /// Position `u` of a measurement tagged `t` between the two gyro samples `mode` uses, counted
 /// from the older one (in `[0, 1]` interpolating, `[1, 2]` extrapolating).
-fn position<T: Real>(gyro: &Schedule<T>, mode: Propagation, t: Time<T>) -> T {
+pub(super) fn position<T: Real>(gyro: &Schedule<T>, mode: Propagation, t: Time<T>) -> T {
     let (k0, k1) = gyro.sample_indices(mode, t);
     let (t0, t1) = (gyro.tag(k0), gyro.tag(k1));
     let h = t1.since(t0);
