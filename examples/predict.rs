@@ -1,5 +1,6 @@
-//! Analytic prediction of the 1-D model's pseudonoise statistics (the `simulate` example's model,
-//! unbounded data span), as one JSON object.
+//! Analytic prediction of the 1-D model's pseudonoise statistics (the `simulate` example's model),
+//! over an unbounded data span or, with `--count N`, over the N measurements `simulate` would
+//! evaluate with the same flags, as one JSON object.
 //!
 //! `cargo run --release --example predict -- ARGS`; the arguments, their units and defaults are
 //! [`USAGE`], which `--help` prints.
@@ -14,8 +15,27 @@
 //!
 //! ```text
 //! {"std": …, "mean": …, "method": "closed_form"|"enumeration"|"simulation",
-//!  "rate_resonance": {"kind": "none"|"exact"|"near", "p": …, "q": …}, "sensor_resonance": {…}}
+//!  "rate_resonance": {"kind": "none"|"exact"|"near", "p": …, "q": …}, "sensor_resonance": {…},
+//!  "joint_resonance": {"kind": "none"|"exact"|"near", "beat_cycles": …, "relation": [j, K, m],
+//!                      "detuning": …, "amplitude": …, "effect": …}}
 //! ```
+//!
+//! With `--count N` the object also has `"count": N` and `"rms"`, and `mean`, `std` (with N − 1)
+//! and `rms` are those of the N measurements, in closed form (`analytic::predict_count`: Fourier
+//! series in the gyro position, each summed over the span exactly; `docs/theory.md`, "Joint
+//! resonances and finite spans"), `method` `closed_form`. Time is measured in the same exact
+//! units as `simulate` when the numbers are short decimals, so coincident samples are decided
+//! alike. The sensor noise enters as its expected variance (one `simulate` run scatters about it
+//! by about `S²/√(2N)` in variance); `--seed` is accepted for the same command line and does not
+//! change the prediction.
+//!
+//! `joint_resonance` classifies the three clocks together: the relation `j·f + K·f_g ≈ m·f_s`
+//! (vibration, gyro and sensor rates) whose term changes the statistics most, its beat period
+//! `beat_cycles` in vibration periods (`null` when `kind` is `none` or the relation is exact),
+//! its `detuning` in cycles per measurement, its `amplitude` (the most it can change the std,
+//! relative) and its `effect` over the span (the amplitude times the span's Dirichlet kernel;
+//! over the unbounded span 0 unless exact). Without `--sensor-cadence` it is `none`; below a rate
+//! cadence of 10⁻³ it is not computed and reported `none`.
 //!
 //! - `std` is the long-run standard deviation (the limit of `simulate`'s std as the count grows),
 //!   `mean` the long-run mean; both include the delay (a phase shift of the measured term), the
@@ -37,18 +57,23 @@
 
 #[path = "common/args.rs"]
 mod args;
+#[path = "common/exact_time.rs"]
+mod exact_time;
 
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
 Usage: predict --rate-cadence C [--sensor-cadence S] [--rate-phase DEG] [--sensor-phase DEG]
-               --mode interpolate|extrapolate [--gyro-delay D] [--sensor-bias B]
-               [--sensor-noise S]
+               --mode interpolate|extrapolate [--count N] [--gyro-delay D] [--sensor-bias B]
+               [--sensor-noise S] [--seed N]
 
-Analytic long-run statistics of the pseudonoise of the 1-D model of the simulate example
-(unbounded data span), in units of the vibration amplitude. Prints one line:
+Analytic statistics of the pseudonoise of the 1-D model of the simulate example, in units of
+the vibration amplitude: long-run (unbounded data span), or with --count over the N
+measurements simulate evaluates with the same flags (closed form, std with N-1). Prints one
+line:
 {\"mean\":..,\"method\":\"closed_form\"|\"enumeration\"|\"simulation\",
  \"rate_resonance\":{\"kind\":\"none\"|\"exact\"|\"near\",\"p\":..,\"q\":..},
- \"sensor_resonance\":{..},\"std\":..}
+ \"sensor_resonance\":{..},\"joint_resonance\":{\"kind\":..,\"beat_cycles\":..,..},\"std\":..}
+(with --count also \"count\" and \"rms\").
 
 Options:
   --rate-cadence C      gyro sample interval, vibration periods (> 0; required)
@@ -58,30 +83,41 @@ Options:
   --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
   --mode interpolate|extrapolate
                         how the attitude between gyro samples is formed (required)
+  --count N             number of measurements, an integer >= 1 (default: none, the unbounded
+                        span); needs --sensor-cadence
   --gyro-delay D        gyro time-tag latency, vibration periods (>= 0; default 0): the gyro
                         sample tagged t carries the angle at t - D
   --sensor-bias B       constant added to every measurement, amplitudes (default 0)
   --sensor-noise S      standard deviation of white Gaussian noise added to every measurement,
-                        amplitudes (>= 0; default 0)
+                        amplitudes (>= 0; default 0); with --count its expected variance
+  --seed N              seed of simulate's sensor noise, an integer (default 0): accepted for
+                        the same command line, it does not change the prediction
   -h, --help            print this help on stdout and exit
 
 Phases the case does not need are ignored. Bad arguments: one line on stderr, exit status 2,
 nothing on stdout.
 ";
 
+use exact_time::{Setup, exact_setup};
 use pseudonoise::analytic::{
-    Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled,
+    JointResonance, Method, Prediction, Resonance, Verdict, Window, classify, joint_resonance,
+    predict_count, predict_sensors, predict_unsampled,
 };
 use pseudonoise::{Declared, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
 use serde::Serialize;
 
 /// The JSON object printed on stdout (keys in alphabetical order, as the output has always had
-/// them).
+/// them; `count` and `rms` only with `--count`).
 #[derive(Serialize)]
 struct Output {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    count: Option<u64>,
+    joint_resonance: JointOut,
     mean: f64,
     method: &'static str,
     rate_resonance: ResonanceOut,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rms: Option<f64>,
     sensor_resonance: ResonanceOut,
     std: f64,
 }
@@ -94,19 +130,68 @@ struct ResonanceOut {
     q: Option<u64>,
 }
 
-impl From<Option<Resonance<f64>>> for ResonanceOut {
-    fn from(r: Option<Resonance<f64>>) -> Self {
-        let kind = match r.map(|r| r.verdict()) {
-            None | Some(Verdict::None) => return Self { kind: "none", p: None, q: None },
-            Some(Verdict::Exact) => "exact",
-            Some(Verdict::Near) => "near",
-        };
-        let nearest = r.map(|r| r.nearest());
-        Self { kind, p: nearest.map(|n| n.p), q: nearest.map(|n| n.q) }
+fn kind(v: Verdict) -> &'static str {
+    match v {
+        Verdict::None => "none",
+        Verdict::Exact => "exact",
+        Verdict::Near => "near",
     }
 }
 
-fn run() -> Result<Prediction<f64>, String> {
+impl From<Option<Resonance<f64>>> for ResonanceOut {
+    fn from(r: Option<Resonance<f64>>) -> Self {
+        match r.filter(|r| r.verdict() != Verdict::None) {
+            None => Self { kind: "none", p: None, q: None },
+            Some(r) => Self { kind: kind(r.verdict()), p: Some(r.nearest().p), q: Some(r.nearest().q) },
+        }
+    }
+}
+
+/// The joint classification: `beat_cycles` (vibration periods) and `relation` `[j, K, m]` are
+/// `null` when `kind` is `none`; `beat_cycles` is also `null` exactly at the relation.
+#[derive(Serialize)]
+struct JointOut {
+    amplitude: f64,
+    beat_cycles: Option<f64>,
+    detuning: f64,
+    effect: f64,
+    kind: &'static str,
+    relation: Option<[i64; 3]>,
+}
+
+impl From<Option<JointResonance<f64>>> for JointOut {
+    fn from(j: Option<JointResonance<f64>>) -> Self {
+        match j.filter(|j| j.verdict() != Verdict::None) {
+            None => Self { amplitude: 0.0, beat_cycles: None, detuning: 0.0, effect: 0.0, kind: "none", relation: None },
+            Some(j) => Self {
+                amplitude: j.amplitude(),
+                beat_cycles: j.beat_cycles(),
+                detuning: j.detuning(),
+                effect: j.effect(),
+                kind: kind(j.verdict()),
+                relation: j.relation().map(|r| [i64::from(r.vibration), r.gyro, r.sensor]),
+            },
+        }
+    }
+}
+
+/// The command line, read and checked.
+struct Inputs {
+    c: f64,
+    s: Option<f64>,
+    rate_phase: f64,
+    sensor_phase: f64,
+    mode: Propagation,
+    count: Option<u64>,
+    gyro_delay: f64,
+    bias: f64,
+    noise: f64,
+    seed: u64,
+    /// The raw spellings of the cadences, phases and delay (for the exact time units).
+    texts: [String; 5],
+}
+
+fn inputs() -> Result<Inputs, String> {
     let a = args::Args::from_env(USAGE)?;
     let c = a.required_positive_f64("rate-cadence")?;
     let s = a.positive_f64("sensor-cadence")?;
@@ -117,6 +202,13 @@ fn run() -> Result<Prediction<f64>, String> {
         Some(_) => Propagation::Extrapolate,
         None => return Err("missing required argument `--mode`".into()),
     };
+    let count = a.u64("count")?;
+    if count == Some(0) {
+        return Err("argument `--count` must be at least 1, got 0".into());
+    }
+    if count.is_some() && s.is_none() {
+        return Err("argument `--count` needs `--sensor-cadence` (the measurements it counts)".into());
+    }
     let gyro_delay = a.f64("gyro-delay")?.unwrap_or(0.0);
     if gyro_delay < 0.0 {
         let text = a.raw("gyro-delay").unwrap_or_default();
@@ -128,31 +220,102 @@ fn run() -> Result<Prediction<f64>, String> {
         let text = a.raw("sensor-noise").unwrap_or_default();
         return Err(format!("argument `--sensor-noise` must be >= 0, got `{}`", args::shown(text)));
     }
-    // Unit vibration: time in periods, so a phase of DEG degrees is a start time of DEG/360.
-    let v = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
-    let schedule =
-        Schedule::new(rate_phase / 360.0, c).map_err(|e| format!("argument `--rate-cadence`: {e}"))?;
-    let gyro =
-        Gyro::ideal(schedule).with_delay(gyro_delay).map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
-    let w = Window::Unbounded;
-    match s {
+    let seed = a.u64("seed")?.unwrap_or(0);
+    let texts = [
+        a.raw("rate-cadence").unwrap_or("1"),
+        a.raw("sensor-cadence").unwrap_or("1"),
+        a.raw("rate-phase").unwrap_or("0"),
+        a.raw("sensor-phase").unwrap_or("0"),
+        a.raw("gyro-delay").unwrap_or("0"),
+    ]
+    .map(String::from);
+    Ok(Inputs { c, s, rate_phase, sensor_phase, mode, count, gyro_delay, bias, noise, seed, texts })
+}
+
+/// The vibration, gyro and sensor of the model, in `simulate`'s time unit for `count`
+/// measurements (exact integer units for short decimals), else in vibration periods.
+fn model(
+    inp: &Inputs,
+    s: f64,
+    count: Option<u64>,
+) -> Result<(Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>), String> {
+    let texts = inp.texts.each_ref().map(String::as_str);
+    let setup = count.and_then(|n| exact_setup(texts, n)).unwrap_or(Setup {
+        frequency: 1.0,
+        rate_start: inp.rate_phase / 360.0,
+        rate_interval: inp.c,
+        sensor_start: inp.sensor_phase / 360.0,
+        sensor_interval: s,
+        gyro_delay: inp.gyro_delay,
+    });
+    let v = Sinusoid::new(1.0, setup.frequency, 0.0).map_err(|e| format!("vibration: {e}"))?;
+    let schedule = Schedule::new(setup.rate_start, setup.rate_interval)
+        .map_err(|e| format!("argument `--rate-cadence`: {e}"))?;
+    let gyro = Gyro::ideal(schedule)
+        .with_delay(setup.gyro_delay)
+        .map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
+    let schedule = Schedule::new(setup.sensor_start, setup.sensor_interval)
+        .map_err(|e| format!("argument `--sensor-cadence`: {e}"))?;
+    let sensor = DisplacementSensor::exact(schedule)
+        .with_bias(inp.bias)
+        .map_err(|e| format!("argument `--sensor-bias`: {e}"))?
+        .with_noise(inp.noise, inp.seed)
+        .map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
+    Ok((v, gyro, sensor))
+}
+
+fn run() -> Result<Output, String> {
+    let inp = inputs()?;
+    if let (Some(n), Some(s)) = (inp.count, inp.s) {
+        let (v, gyro, sensor) = model(&inp, s, Some(n))?;
+        let p = predict_count(&v, &gyro, &sensor, inp.mode, n).map_err(|e| e.to_string())?;
+        // The cadences classified over the span of the N measurements (in vibration periods).
+        let span = Window::Duration(n as f64 * s);
+        let classified = |c: f64| classify(c, c, span).ok();
+        return Ok(Output {
+            count: Some(p.count),
+            joint_resonance: Some(p.joint).into(),
+            mean: p.mean,
+            method: "closed_form",
+            rate_resonance: classified(inp.c).into(),
+            rms: Some(p.rms),
+            sensor_resonance: classified(s).into(),
+            std: p.std,
+        });
+    }
+    let (v, gyro, p, joint) = match inp.s {
         Some(s) => {
-            let schedule = Schedule::new(sensor_phase / 360.0, s)
-                .map_err(|e| format!("argument `--sensor-cadence`: {e}"))?;
-            let sensor = DisplacementSensor::exact(schedule)
-                .with_bias(bias)
-                .map_err(|e| format!("argument `--sensor-bias`: {e}"))?
-                .with_noise(noise, 0)
-                .map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
-            predict_sensors(&v, &gyro, &sensor, mode, w)
+            let (v, gyro, sensor) = model(&inp, s, None)?;
+            let p = predict_sensors(&v, &gyro, &sensor, inp.mode, Window::Unbounded);
+            // Not classified below the finite-span closed form's smallest rate cadence.
+            let joint = joint_resonance(&v, &gyro, &sensor, inp.mode, None).ok();
+            (v, gyro, p, joint)
         }
         None => {
-            let declared = Declared::new(0.0, bias, 0.0, noise, None)
+            let v = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
+            let schedule = Schedule::new(inp.rate_phase / 360.0, inp.c)
+                .map_err(|e| format!("argument `--rate-cadence`: {e}"))?;
+            let gyro = Gyro::ideal(schedule)
+                .with_delay(inp.gyro_delay)
+                .map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
+            let declared = Declared::new(0.0, inp.bias, 0.0, inp.noise, None)
                 .map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
-            predict_unsampled(&v, &gyro, declared, mode, w)
+            let p = predict_unsampled(&v, &gyro, declared, inp.mode, Window::Unbounded);
+            (v, gyro, p, None)
         }
-    }
-    .map_err(|e| e.to_string())
+    };
+    let _ = (v, gyro);
+    let p: Prediction<f64> = p.map_err(|e| e.to_string())?;
+    Ok(Output {
+        count: None,
+        joint_resonance: joint.into(),
+        mean: p.mean,
+        method: method_name(p.method),
+        rate_resonance: p.rate_resonance.into(),
+        rms: None,
+        sensor_resonance: p.sensor_resonance.into(),
+        std: p.std,
+    })
 }
 
 /// The `method` key: how the numbers were obtained.
@@ -167,19 +330,10 @@ fn method_name(m: Method) -> &'static str {
 
 fn main() {
     match run() {
-        Ok(p) => {
-            let out = Output {
-                mean: p.mean,
-                method: method_name(p.method),
-                rate_resonance: p.rate_resonance.into(),
-                sensor_resonance: p.sensor_resonance.into(),
-                std: p.std,
-            };
-            match serde_json::to_string(&out) {
-                Ok(json) => println!("{json}"),
-                Err(e) => args::fail(format!("cannot format the result: {e}")),
-            }
-        }
+        Ok(out) => match serde_json::to_string(&out) {
+            Ok(json) => println!("{json}"),
+            Err(e) => args::fail(format!("cannot format the result: {e}")),
+        },
         Err(e) => args::fail(e),
     }
 }

@@ -85,7 +85,8 @@ pub struct Relation {
 /// let j = joint_resonance(&v, &gyro, &sensor, Propagation::Extrapolate, Some(5400))?;
 /// assert_eq!(j.verdict(), Verdict::Near);
 /// let r = j.relation().ok_or("a relation")?;
-/// assert_eq!((r.vibration, r.gyro.abs()), (0, 11)); // 11 gyro intervals ≈ 183 sensor intervals... per 183/11
+/// // 0·f + 11·f_g ≈ 183·f_s: 11 tracker intervals last almost exactly 183 gyro intervals.
+/// assert_eq!((r.vibration, r.gyro, r.sensor), (0, 11, 183));
 /// assert!(j.beat_cycles().ok_or("a beat")? > 5000.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -95,9 +96,11 @@ pub struct Relation {
 pub struct JointResonance<T> {
     relation: Option<Relation>,
     detuning: T,
+    resolution: T,
     sensor_cadence: T,
     amplitude: T,
     effect: T,
+    shift: T,
     verdict: Verdict,
 }
 
@@ -107,15 +110,18 @@ impl<T: Real> JointResonance<T> {
     pub fn relation(&self) -> Option<Relation> {
         self.relation
     }
-    /// Detuning `j·s + K·r − m` in cycles per measurement (0 without a relation).
+    /// Detuning `j·s + K·r − m` in cycles per measurement, as computed (0 without a relation).
     pub fn detuning(&self) -> T {
         self.detuning
     }
-    /// Beat period in measurements, `1/|detuning|`; `None` without a relation or exactly at it.
+    /// Beat period in measurements, `1/|detuning|`; `None` without a relation. For a relation
+    /// exact to rounding (detuning within 8 ulps of `j·s + K·r`) it is the lower bound
+    /// `1/(8 ulps)`: the cadences, known to rounding, fix the beat no better.
     pub fn beat_measurements(&self) -> Option<T> {
-        (self.relation.is_some() && self.detuning != T::zero()).then(|| T::one() / self.detuning.abs())
+        self.relation.map(|_| T::one() / self.detuning.abs().max(self.resolution))
     }
-    /// Beat period in vibration periods, `s/|detuning|`; `None` as [`Self::beat_measurements`].
+    /// Beat period in vibration periods, `s/|detuning|`; `None` without a relation (bounded as
+    /// [`Self::beat_measurements`]).
     pub fn beat_cycles(&self) -> Option<T> {
         self.beat_measurements().map(|b| b * self.sensor_cadence)
     }
@@ -129,6 +135,12 @@ impl<T: Real> JointResonance<T> {
     /// measurements (0 for an unbounded span unless the relation is exact).
     pub fn effect(&self) -> T {
         self.effect
+    }
+    /// The term's own signed change of the std over the span, relative (half its change of the
+    /// mean square over the incommensurate variance, at the actual phases): the leading-order
+    /// finite-span correction this relation causes. For an unbounded span 0 unless exact.
+    pub fn shift(&self) -> T {
+        self.shift
     }
     /// Exact (detuning within rounding, or drifting by at most [`EXACT_DRIFT`] of a beat over the
     /// span), near (a beat of at least `1/`[`NEAR_DRIFT_PER_SAMPLE`] measurements), or none.
@@ -433,8 +445,9 @@ fn setup<T: Real>(
     Ok(Setup::new(c, s, r, x0, phi0, alpha, mode))
 }
 
-/// Classifies the joint near-commensurability of `tone`, the gyro schedule and the sensor
-/// schedule for `count` measurements (`None`: an unbounded record).
+/// Classifies the joint near-commensurability of `tone`, the gyro and the sensor (their schedules,
+/// and the phase lag of their declared delays) for `count` measurements (`None`: an unbounded
+/// record).
 ///
 /// Every term `j·f + K·f_g ≈ m·f_s` (`j ∈ {0, 1, 2}`, `|K − m'·round(c)| ≤ 256` about the
 /// centres `m' ∈ {−2, −1, 0, 1}`) whose relative size is at least [`JOINT_MIN_AMPLITUDE`] and
@@ -461,14 +474,21 @@ fn setup<T: Real>(
 /// assert_eq!(j.beat_cycles(), None);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn joint_resonance<T: Real>(
+pub fn joint_resonance<T, G, S>(
     tone: &Sinusoid<T>,
-    gyro: &Schedule<T>,
-    sensor: &Schedule<T>,
+    gyro: &G,
+    sensor: &S,
     mode: Propagation,
     count: Option<u64>,
-) -> Result<JointResonance<T>, AnalyticError> {
-    let setup = setup(tone, gyro, sensor, mode, (T::zero(), T::zero()))?;
+) -> Result<JointResonance<T>, AnalyticError>
+where
+    T: Real,
+    G: RateSensor<T> + ?Sized,
+    S: AttitudeSensor<T> + ?Sized,
+{
+    let delay = |d: Option<crate::sensor::Declared<T>>| d.map_or(T::zero(), |d| d.delay);
+    let delays = (delay(gyro.declared()), delay(sensor.declared()));
+    let setup = setup(tone, gyro.schedule(), sensor.schedule(), mode, delays)?;
     check_cadence(setup.c)?;
     Ok(classify_setup(&setup, count))
 }
@@ -485,9 +505,11 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
     let none = JointResonance {
         relation: None,
         detuning: T::zero(),
+        resolution: T::zero(),
         sensor_cadence: setup.s,
         amplitude: T::zero(),
         effect: T::zero(),
+        shift: T::zero(),
         verdict: Verdict::None,
     };
     if !(var > T::zero()) {
@@ -508,11 +530,19 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
                 if j == 0 && k <= 0 {
                     continue;
                 }
+                let coef = match j {
+                    0 => setup.coefficient(&setup.abs2, k),
+                    1 => setup.coefficient(&setup.h, k),
+                    _ => setup.coefficient(&setup.sq, k),
+                };
+                // Relative std change: half the relative change of the mean square.
+                let half = T::of(0.5);
                 let amp = match j {
-                    0 => setup.coefficient(&setup.abs2, k).abs() / var,
-                    1 => setup.coefficient(&setup.h, k).norm2() / var,
-                    _ => setup.coefficient(&setup.sq, k).abs() * T::of(0.5) / var,
-                } * T::of(0.5); // relative std change: half the relative variance change
+                    0 => coef.abs(),
+                    1 => coef.norm2(),
+                    _ => coef.abs() * half,
+                } * half
+                    / var;
                 if amp < T::of(JOINT_MIN_AMPLITUDE * 0.5) {
                     continue;
                 }
@@ -524,17 +554,19 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
                     continue;
                 }
                 let m = (raw - eps).round();
-                let exact_rounding = eps.abs() <= T::of(8.0) * T::epsilon() * raw.abs().max(T::one());
+                let resolution = T::of(8.0) * T::epsilon() * raw.abs().max(T::one());
+                let exact_rounding = eps.abs() <= resolution;
+                // G_N(ε)/N: 1 exactly at the relation over an unbounded record, 0 off it.
                 let (verdict, kernel) = match n {
                     None => {
                         if exact_rounding {
-                            (Verdict::Exact, T::one())
+                            (Verdict::Exact, Cx::real(T::one()))
                         } else {
-                            (Verdict::Near, T::zero())
+                            (Verdict::Near, Cx::zero())
                         }
                     }
                     Some(n) => {
-                        let kernel = dirichlet(eps, n).abs() / n;
+                        let kernel = dirichlet(eps, n).scale(T::one() / n);
                         let v = if exact_rounding || n * eps.abs() <= T::of(EXACT_DRIFT) {
                             Verdict::Exact
                         } else {
@@ -543,7 +575,15 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
                         (v, kernel)
                     }
                 };
-                let eps = if exact_rounding { T::zero() } else { eps };
+                let term = coef.mul(Cx::turn(frac_prod(kt, setup.x0))).mul(kernel);
+                let e1 = Cx::cis(setup.phi0);
+                let shift = match j {
+                    0 => term.re,
+                    1 => -e1.mul(term).im * e1.mul(term).im,
+                    _ => -half * e1.mul(e1).mul(term).re,
+                } * half
+                    / var;
+                let kernel = kernel.abs();
                 let effect = amp * kernel;
                 // Rank: the effect over the span; for an unbounded record (no effect unless exact)
                 // the amplitude of the longest-lasting terms.
@@ -551,9 +591,11 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
                 let candidate = JointResonance {
                     relation: Some(Relation { vibration: j, gyro: k, sensor: m.as_f64() as i64 }),
                     detuning: eps,
+                    resolution,
                     sensor_cadence: setup.s,
                     amplitude: amp,
                     effect,
+                    shift,
                     verdict,
                 };
                 let better = match &best {
