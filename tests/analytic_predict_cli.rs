@@ -46,7 +46,10 @@ fn check_resonance(v: &Value, kind: &str, pq: Option<(u64, u64)>) {
 fn json_shape_and_values() {
     // The extrapolation peak (reference: tests/analytic_accuracy.rs, mpmath).
     let v = json(&["--rate-cadence", "0.57", "--mode", "extrapolate"]);
-    assert_eq!(v.as_object().unwrap().len(), 5);
+    // Five keys, plus `joint_resonance` (issue 17; no sensor cadence: none).
+    assert_eq!(v.as_object().unwrap().len(), 6);
+    assert_eq!(v["joint_resonance"]["kind"], "none");
+    assert!(v["joint_resonance"]["beat_cycles"].is_null());
     assert_eq!(v["method"], "closed_form");
     assert!((v["std"].as_f64().unwrap() - 1.819_069_890_109_411_2).abs() < 1e-12);
     assert_eq!(v["mean"].as_f64().unwrap(), 0.0);
@@ -122,6 +125,13 @@ fn bad_input_fails_cleanly() {
         vec!["--rate-cadence", "0.5", "--rate-cadence", "0.6", "--mode", "interpolate"],
         vec!["--rate-cadence", "0.5", "--mode"],
         vec!["stray"],
+        // --count needs the sensor whose measurements it counts, and at least one of them.
+        vec!["--rate-cadence", "0.3", "--mode", "interpolate", "--count", "10"],
+        vec!["--rate-cadence", "0.3", "--sensor-cadence", "0.7", "--mode", "interpolate", "--count", "0"],
+        vec!["--rate-cadence", "0.3", "--sensor-cadence", "0.7", "--mode", "interpolate", "--count", "-3"],
+        // Below the finite-span closed form's precision (std 2.5e-8 at c = √2·10⁻⁴, and an
+        // irrational s/c, so no lock): refused, not guessed.
+        vec!["--rate-cadence", "1.4142135623730951e-4", "--sensor-cadence", "0.7", "--mode", "interpolate", "--count", "10"],
     ] {
         let out = run(&args);
         assert!(!out.status.success(), "{args:?} succeeded");

@@ -21,7 +21,7 @@ mod example_bin;
 
 /// The examples and their flags (the contract, as the examples accepted them before issue 13,
 /// plus the sensor-error flags of issue 12: `--gyro-delay`, `--sensor-bias`, `--sensor-noise`,
-/// and `simulate`'s `--seed`).
+/// and `simulate`'s `--seed`; issue 17: `predict`'s `--count` and `--seed`, `simulate`'s flags).
 const EXAMPLES: &[(&str, &[&str])] = &[
     (
         "simulate",
@@ -46,9 +46,11 @@ const EXAMPLES: &[(&str, &[&str])] = &[
             "rate-phase",
             "sensor-phase",
             "mode",
+            "count",
             "gyro-delay",
             "sensor-bias",
             "sensor-noise",
+            "seed",
         ],
     ),
     (

@@ -59,13 +59,18 @@ pub enum AnalyticError {
         q: u64,
     },
     /// The finite-span closed form ([`predict_count`](super::predict_count),
-    /// [`joint_resonance`](super::joint_resonance)) does not reach rate cadences this small: its
-    /// terms, of order 1, would cancel to a variance of order `(2πc)⁴` below rounding.
-    #[error("rate cadence {} is below {}: the finite-span closed form loses its precision there", compact(.cadence), compact(.min))]
-    CadenceBelowFiniteSpan {
-        /// The rate cadence.
-        cadence: f64,
-        /// The smallest accepted cadence.
+    /// [`joint_resonance`](super::joint_resonance)) sums terms of order 1 that cancel to the
+    /// variance; below this incommensurate std (per unit amplitude, at small rate cadence) their
+    /// rounding would matter.
+    #[error(
+        "the pseudonoise std {} per unit amplitude is below {}, where the finite-span closed form loses its precision",
+        compact(.std),
+        compact(.min)
+    )]
+    BelowFiniteSpanPrecision {
+        /// The incommensurate std per unit amplitude.
+        std: f64,
+        /// The smallest accepted.
         min: f64,
     },
     /// The vibration has no tones (no closed form), and the time-domain fallback needs a sensor

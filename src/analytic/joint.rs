@@ -11,6 +11,7 @@
 //! `j·s + K·r` (`j` a harmonic of the vibration, `K` of the gyro grid, `s` the sensor cadence),
 //! is close to an integer `m` are the joint resonances `j·f + K·f_g ≈ m·f_s`.
 
+use super::closed_form::shifted_variance;
 use super::error::AnalyticError;
 use super::predict::position;
 use super::resonance::{EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE, Verdict, rational};
@@ -40,9 +41,18 @@ const LOCK_MAX: u64 = 4096;
 /// Gyro harmonics about each centre the classifier examines.
 const CLASSIFY_TERMS: i64 = 256;
 
-/// Smallest rate cadence the finite-span closed form accepts: below it the terms of `|h|²`, of
-/// order 1, cancel to a variance of order `(2πc)⁴`, and rounding would exceed 10⁻⁶ of it.
-pub const FINITE_SPAN_MIN_CADENCE: f64 = 1e-3;
+/// Smallest incommensurate pseudonoise std (per unit amplitude) for which [`predict_count`] sums
+/// Fourier series: 2·10⁻⁵. The series' terms are of order 1 and cancel to the variance, of order
+/// `(2πc)⁴` at small rate cadence `c`; summing `2·FOURIER_TERMS` of them leaves a rounding of
+/// about `10⁻¹⁶·√(2·FOURIER_TERMS)` absolute, 3·10⁻⁵ of a variance of `(2·10⁻⁵)²` (measured:
+/// 4.6·10⁻⁴ at std 5·10⁻⁶). With the delay's phase lag the std is larger and the limit is
+/// rarely reached; a gyro–sensor lock ([`CountMethod::Lock`]) evaluates the kernel without
+/// cancellation and has no such limit.
+pub const FINITE_SPAN_MIN_STD: f64 = 2e-5;
+
+/// Smallest incommensurate std (per unit amplitude) for which [`joint_resonance`] classifies:
+/// 10⁻⁷; the relative sizes of the terms are then still good to 10⁻².
+pub const JOINT_MIN_STD: f64 = 1e-7;
 
 /// A relation `j·f + K·f_g ≈ m·f_s` between the vibration frequency `f`, the gyro rate `f_g` and
 /// the sensor rate `f_s`, i.e. `j·s + K·s/c ≈ m` with the cadences `c` (gyro) and `s` (sensor).
@@ -300,6 +310,8 @@ struct Setup<T> {
     c: T,
     s: T,
     r: T,
+    /// Phase lag of the delays, `ω(D_g − D_s)`.
+    alpha: T,
     /// Position of measurement 0 between the gyro samples, `x₀ ∈ [0, 1]`.
     x0: T,
     /// Vibration phase carried by measurement 0.
@@ -363,7 +375,7 @@ impl<T: Real> Setup<T> {
             t(Cx::real(two), 0, 2),
         ];
         let chat_i = chat.as_f64().clamp(-9.0e15, 9.0e15) as i64;
-        Self { c, s, r, x0, phi0, offset, chat: chat_i, nu, h, abs2, sq, weight }
+        Self { c, s, r, alpha, x0, phi0, offset, chat: chat_i, nu, h, abs2, sq, weight }
     }
 
     /// The Fourier coefficient of the terms at total gyro harmonic `k_total`.
@@ -457,7 +469,7 @@ fn setup<T: Real>(
 /// [`classify`](super::classify) and the gyro–sensor lock as special relations.
 ///
 /// # Errors
-/// [`AnalyticError::CadenceBelowFiniteSpan`] for a rate cadence below [`FINITE_SPAN_MIN_CADENCE`];
+/// [`AnalyticError::BelowFiniteSpanPrecision`] for an incommensurate std below [`JOINT_MIN_STD`];
 /// [`AnalyticError::Model`] for cadences or an interval ratio beyond 10¹²;
 /// [`AnalyticError::NeedsSensorSimulation`] for schedules with rounded tags.
 ///
@@ -489,13 +501,15 @@ where
     let delay = |d: Option<crate::sensor::Declared<T>>| d.map_or(T::zero(), |d| d.delay);
     let delays = (delay(gyro.declared()), delay(sensor.declared()));
     let setup = setup(tone, gyro.schedule(), sensor.schedule(), mode, delays)?;
-    check_cadence(setup.c)?;
+    check_precision(&setup, mode, JOINT_MIN_STD)?;
     Ok(classify_setup(&setup, count))
 }
 
-fn check_cadence<T: Real>(c: T) -> Result<(), AnalyticError> {
-    if c.as_f64() < FINITE_SPAN_MIN_CADENCE {
-        return Err(AnalyticError::CadenceBelowFiniteSpan { cadence: c.as_f64(), min: FINITE_SPAN_MIN_CADENCE });
+/// Refuses a setup whose incommensurate std (accurate, `closed_form`) is below `min`.
+fn check_precision<T: Real>(setup: &Setup<T>, mode: Propagation, min: f64) -> Result<(), AnalyticError> {
+    let std = shifted_variance(setup.c, mode, setup.alpha).sqrt().as_f64();
+    if std < min {
+        return Err(AnalyticError::BelowFiniteSpanPrecision { std, min });
     }
     Ok(())
 }
@@ -626,8 +640,9 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
 /// sample std of one noise realisation scatters about it by about `σ²/√(2N)` in variance).
 ///
 /// # Errors
-/// [`AnalyticError::Model`] for `count = 0`; [`AnalyticError::CadenceBelowFiniteSpan`] for a rate
-/// cadence below [`FINITE_SPAN_MIN_CADENCE`]; [`AnalyticError::NeedsSensorSimulation`] for a sensor that
+/// [`AnalyticError::Model`] for `count = 0`; [`AnalyticError::BelowFiniteSpanPrecision`] when the
+/// Fourier series are needed and the incommensurate std is below [`FINITE_SPAN_MIN_STD`];
+/// [`AnalyticError::NeedsSensorSimulation`] for a sensor that
 /// declares nothing, a quantum, a rate bias (its cross term with the pseudonoise over a finite
 /// span is not summed here) or rounded tags.
 ///
@@ -673,7 +688,6 @@ where
     }
     let (gs, ss) = (gyro.schedule(), sensor.schedule());
     let setup = setup(tone, gs, ss, mode, (gd.delay, sd.delay))?;
-    check_cadence(setup.c)?;
     let n = T::of(count as f64);
     let joint = classify_setup(&setup, Some(count));
 
@@ -686,6 +700,7 @@ where
             (s1, s2, sw, CountMethod::Lock { positions: q.q })
         }
         None => {
+            check_precision(&setup, mode, FINITE_SPAN_MIN_STD)?;
             let mut h = setup.fourier_sum(&setup.h, 1, n);
             let mut abs2 = setup.fourier_sum(&setup.abs2, 0, n);
             let mut sq = setup.fourier_sum(&setup.sq, 2, n);
@@ -753,8 +768,7 @@ fn lock_sums<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analytic::closed_form::shifted_variance;
-
+    
     #[test]
     fn moments_match_their_series_and_recursion_at_the_switch() {
         // The two evaluations of ∫x^d e^{iλx} agree where they meet (|λ| = 1).

@@ -52,8 +52,8 @@ pub use closed_form::{
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};
 pub use joint::{
-    CountMethod, CountPrediction, FINITE_SPAN_MIN_CADENCE, FOURIER_TERMS, JOINT_MIN_AMPLITUDE, JointResonance,
-    Relation, joint_resonance, predict_count,
+    CountMethod, CountPrediction, FINITE_SPAN_MIN_STD, FOURIER_TERMS, JOINT_MIN_AMPLITUDE, JOINT_MIN_STD,
+    JointResonance, Relation, joint_resonance, predict_count,
 };
 pub use law::{LawKind, Moments, PhaseLaw};
 pub use predict::{
