@@ -433,9 +433,10 @@ fn predict_cli_matches_simulate_cli_with_sensor_errors() {
             );
         }
     }
-    // Without the flags nothing changes: the header-comment model (ideal sensors) and its keys.
+    // Without the flags nothing changes: the header-comment model (ideal sensors) and its keys
+    // (five, and `joint_resonance` since issue 17).
     let p = json("predict", &["--rate-cadence", "0.57", "--mode", "extrapolate"]);
-    assert_eq!(p.as_object().map(|o| o.len()), Some(5));
+    assert_eq!(p.as_object().map(|o| o.len()), Some(6));
     assert!(p["mean"].as_f64() == Some(0.0) && p["method"] == "closed_form");
     // Without a sensor schedule the bias and noise still count (uniform measurement phases).
     let p = json(
