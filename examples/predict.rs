@@ -34,8 +34,9 @@
 //! `beat_cycles` in vibration periods (`null` when `kind` is `none` or the relation is exact),
 //! its `detuning` in cycles per measurement, its `amplitude` (the most it can change the std,
 //! relative) and its `effect` over the span (the amplitude times the span's Dirichlet kernel;
-//! over the unbounded span 0 unless exact). Without `--sensor-cadence` it is `none`; below a rate
-//! cadence of 10⁻³ it is not computed and reported `none`.
+//! over the unbounded span 0 unless exact). Without `--sensor-cadence` it is `none`; where the
+//! incommensurate std is below `analytic::JOINT_MIN_STD` (10⁻⁷ of the amplitude, rate cadences
+//! below about 10⁻⁴) it is not computed and reported `none`.
 //!
 //! - `std` is the long-run standard deviation (the limit of `simulate`'s std as the count grows),
 //!   `mean` the long-run mean; both include the delay (a phase shift of the measured term), the
@@ -100,8 +101,8 @@ nothing on stdout.
 
 use exact_time::{Setup, exact_setup};
 use pseudonoise::analytic::{
-    JointResonance, Method, Prediction, Resonance, Verdict, Window, classify, joint_resonance,
-    predict_count, predict_sensors, predict_unsampled,
+    JointResonance, Method, Prediction, Resonance, Verdict, Window, classify, joint_resonance, predict_count,
+    predict_sensors, predict_unsampled,
 };
 use pseudonoise::{Declared, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
 use serde::Serialize;
@@ -162,7 +163,14 @@ struct JointOut {
 impl From<Option<JointResonance<f64>>> for JointOut {
     fn from(j: Option<JointResonance<f64>>) -> Self {
         match j.filter(|j| j.verdict() != Verdict::None) {
-            None => Self { amplitude: 0.0, beat_cycles: None, detuning: 0.0, effect: 0.0, kind: "none", relation: None },
+            None => Self {
+                amplitude: 0.0,
+                beat_cycles: None,
+                detuning: 0.0,
+                effect: 0.0,
+                kind: "none",
+                relation: None,
+            },
             Some(j) => Self {
                 amplitude: j.amplitude(),
                 beat_cycles: j.beat_cycles(),
@@ -232,13 +240,12 @@ fn inputs() -> Result<Inputs, String> {
     Ok(Inputs { c, s, rate_phase, sensor_phase, mode, count, gyro_delay, bias, noise, seed, texts })
 }
 
+/// The vibration, gyro and sensor of the model.
+type Model = (Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>);
+
 /// The vibration, gyro and sensor of the model, in `simulate`'s time unit for `count`
 /// measurements (exact integer units for short decimals), else in vibration periods.
-fn model(
-    inp: &Inputs,
-    s: f64,
-    count: Option<u64>,
-) -> Result<(Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>), String> {
+fn model(inp: &Inputs, s: f64, count: Option<u64>) -> Result<Model, String> {
     let texts = inp.texts.each_ref().map(String::as_str);
     let setup = count.and_then(|n| exact_setup(texts, n)).unwrap_or(Setup {
         frequency: 1.0,
@@ -283,13 +290,13 @@ fn run() -> Result<Output, String> {
             std: p.std,
         });
     }
-    let (v, gyro, p, joint) = match inp.s {
+    let (p, joint) = match inp.s {
         Some(s) => {
             let (v, gyro, sensor) = model(&inp, s, None)?;
             let p = predict_sensors(&v, &gyro, &sensor, inp.mode, Window::Unbounded);
-            // Not classified below the finite-span closed form's smallest rate cadence.
+            // Not classified below JOINT_MIN_STD (reported `none`, as the module docs say).
             let joint = joint_resonance(&v, &gyro, &sensor, inp.mode, None).ok();
-            (v, gyro, p, joint)
+            (p, joint)
         }
         None => {
             let v = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
@@ -300,11 +307,9 @@ fn run() -> Result<Output, String> {
                 .map_err(|e| format!("argument `--gyro-delay`: {e}"))?;
             let declared = Declared::new(0.0, inp.bias, 0.0, inp.noise, None)
                 .map_err(|e| format!("argument `--sensor-noise`: {e}"))?;
-            let p = predict_unsampled(&v, &gyro, declared, inp.mode, Window::Unbounded);
-            (v, gyro, p, None)
+            (predict_unsampled(&v, &gyro, declared, inp.mode, Window::Unbounded), None)
         }
     };
-    let _ = (v, gyro);
     let p: Prediction<f64> = p.map_err(|e| e.to_string())?;
     Ok(Output {
         count: None,

@@ -131,7 +131,16 @@ fn bad_input_fails_cleanly() {
         vec!["--rate-cadence", "0.3", "--sensor-cadence", "0.7", "--mode", "interpolate", "--count", "-3"],
         // Below the finite-span closed form's precision (std 2.5e-8 at c = √2·10⁻⁴, and an
         // irrational s/c, so no lock): refused, not guessed.
-        vec!["--rate-cadence", "1.4142135623730951e-4", "--sensor-cadence", "0.7", "--mode", "interpolate", "--count", "10"],
+        vec![
+            "--rate-cadence",
+            "1.4142135623730951e-4",
+            "--sensor-cadence",
+            "0.7",
+            "--mode",
+            "interpolate",
+            "--count",
+            "10",
+        ],
     ] {
         let out = run(&args);
         assert!(!out.status.success(), "{args:?} succeeded");

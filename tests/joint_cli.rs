@@ -46,25 +46,115 @@ fn predict_count_matches_simulate() {
         // Figure 9's set 1, extrapolating over 3 hours: 4.6% below the long-run value.
         ([&fig9[..], &["--mode", "extrapolate", "--count", "5400"]].concat(), "near"),
         ([&fig9[..], &["--mode", "interpolate", "--count", "5400"]].concat(), "none"),
-        (vec!["--rate-cadence", "0.3", "--sensor-cadence", "0.1", "--mode", "extrapolate", "--count", "1000"], "exact"),
         (
             vec![
-                "--rate-cadence", "0.37", "--sensor-cadence", "0.211", "--rate-phase", "30", "--sensor-phase",
-                "10", "--mode", "interpolate", "--count", "300", "--gyro-delay", "0.01", "--sensor-bias", "0.1",
+                "--rate-cadence",
+                "0.3",
+                "--sensor-cadence",
+                "0.1",
+                "--mode",
+                "extrapolate",
+                "--count",
+                "1000",
+            ],
+            "exact",
+        ),
+        (
+            vec![
+                "--rate-cadence",
+                "0.37",
+                "--sensor-cadence",
+                "0.211",
+                "--rate-phase",
+                "30",
+                "--sensor-phase",
+                "10",
+                "--mode",
+                "interpolate",
+                "--count",
+                "300",
+                "--gyro-delay",
+                "0.01",
+                "--sensor-bias",
+                "0.1",
             ],
             "",
         ),
         (
             vec![
-                "--rate-cadence", "0.5001", "--sensor-cadence", "0.173", "--mode", "extrapolate", "--count",
-                "3000", "--sensor-noise", "0.002", "--seed", "3",
+                "--rate-cadence",
+                "0.5001",
+                "--sensor-cadence",
+                "0.173",
+                "--mode",
+                "extrapolate",
+                "--count",
+                "3000",
+                "--sensor-noise",
+                "0.002",
+                "--seed",
+                "3",
             ],
             "near",
         ),
-        (vec!["--rate-cadence", "1.5", "--sensor-cadence", "1.0003", "--rate-phase", "45", "--mode", "interpolate", "--count", "2000"], ""),
-        (vec!["--rate-cadence", "0.4242640687119285", "--sensor-cadence", "0.17320508075688773", "--sensor-phase", "77", "--mode", "extrapolate", "--count", "2500"], ""),
-        (vec!["--rate-cadence", "0.001", "--sensor-cadence", "0.0173", "--mode", "interpolate", "--count", "500"], ""),
-        (vec!["--rate-cadence", "2.7", "--sensor-cadence", "1.001", "--mode", "extrapolate", "--count", "1", "--sensor-bias", "-0.3"], ""),
+        (
+            vec![
+                "--rate-cadence",
+                "1.5",
+                "--sensor-cadence",
+                "1.0003",
+                "--rate-phase",
+                "45",
+                "--mode",
+                "interpolate",
+                "--count",
+                "2000",
+            ],
+            "",
+        ),
+        (
+            vec![
+                "--rate-cadence",
+                "0.4242640687119285",
+                "--sensor-cadence",
+                "0.17320508075688773",
+                "--sensor-phase",
+                "77",
+                "--mode",
+                "extrapolate",
+                "--count",
+                "2500",
+            ],
+            "",
+        ),
+        (
+            vec![
+                "--rate-cadence",
+                "0.001",
+                "--sensor-cadence",
+                "0.0173",
+                "--mode",
+                "interpolate",
+                "--count",
+                "500",
+            ],
+            "",
+        ),
+        (
+            vec![
+                "--rate-cadence",
+                "2.7",
+                "--sensor-cadence",
+                "1.001",
+                "--mode",
+                "extrapolate",
+                "--count",
+                "1",
+                "--sensor-bias",
+                "-0.3",
+            ],
+            "",
+        ),
     ];
     for (args, want_kind) in flag_sets {
         let sim = json("simulate", &args);
@@ -82,7 +172,10 @@ fn predict_count_matches_simulate() {
             assert_eq!(f(&pre, "std"), 0.0, "{args:?}");
         }
         assert!((f(&pre, "rms") / rms - 1.0).abs() < 3e-3, "{args:?}: {pre} vs {sim}");
-        assert!((f(&pre, "mean") - f(&sim, "mean")).abs() <= 3e-3 * std.max(1e-12) + 1e-12 * rms, "{args:?}: {pre} vs {sim}");
+        assert!(
+            (f(&pre, "mean") - f(&sim, "mean")).abs() <= 3e-3 * std.max(1e-12) + 1e-12 * rms,
+            "{args:?}: {pre} vs {sim}"
+        );
     }
 }
 
@@ -104,7 +197,10 @@ fn every_predict_output_has_the_joint_key() {
     // the relation 2f = f_g, exact over the unbounded span.
     let v = json("predict", &["--rate-cadence", "0.57", "--mode", "extrapolate"]);
     assert_eq!(check_joint(&v), "none");
-    let v = json("predict", &["--rate-cadence", "0.5", "--sensor-cadence", "0.17320508075688773", "--mode", "interpolate"]);
+    let v = json(
+        "predict",
+        &["--rate-cadence", "0.5", "--sensor-cadence", "0.17320508075688773", "--mode", "interpolate"],
+    );
     assert_eq!(check_joint(&v), "exact");
     assert_eq!(v["joint_resonance"]["relation"], serde_json::json!([2, -1, 0]));
 }

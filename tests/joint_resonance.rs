@@ -47,7 +47,12 @@ fn both(
 }
 
 /// The closed form alone (for spans too long to simulate in a test).
-fn both_closed(c: f64, s: f64, mode: Propagation, n: u64) -> (pseudonoise::analytic::CountPrediction<f64>, ()) {
+fn both_closed(
+    c: f64,
+    s: f64,
+    mode: Propagation,
+    n: u64,
+) -> (pseudonoise::analytic::CountPrediction<f64>, ()) {
     let v = Sinusoid::unit(0.0).unwrap();
     let gyro = Schedule::new(0.0, c).unwrap();
     let sensor = Schedule::new(0.0, s).unwrap();
@@ -150,7 +155,10 @@ fn classifier_verdicts_and_relations() {
     // The rate resonance c = 1/2 is the relation 2f − f_g = 0, exact; the beat is only bounded
     // by the rounding of the cadences.
     let j = classify(0.5, 0.1 * 3f64.sqrt(), I, None);
-    assert_eq!((j.verdict(), j.relation()), (Verdict::Exact, Some(Relation { vibration: 2, gyro: -1, sensor: 0 })));
+    assert_eq!(
+        (j.verdict(), j.relation()),
+        (Verdict::Exact, Some(Relation { vibration: 2, gyro: -1, sensor: 0 }))
+    );
     assert!(j.beat_cycles().unwrap() > 1e13);
     // Detuned by 10⁻⁴: near, beat 1/|2 − 1/c| vibration periods; over 10 measurements (drift
     // below 1% of a beat) exact.

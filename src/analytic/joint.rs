@@ -526,7 +526,7 @@ fn classify_setup<T: Real>(setup: &Setup<T>, count: Option<u64>) -> JointResonan
         shift: T::zero(),
         verdict: Verdict::None,
     };
-    if !(var > T::zero()) {
+    if var.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
         return none;
     }
     let n = count.map(|n| T::of(n as f64));
@@ -676,7 +676,9 @@ where
         return Err(error::Error::NonPositive { parameter: "count", value: 0.0 }.into());
     }
     let (Some(gd), Some(sd)) = (gyro.declared(), sensor.declared()) else {
-        return Err(AnalyticError::NeedsSensorSimulation { reason: "a sensor declares nothing about its errors" });
+        return Err(AnalyticError::NeedsSensorSimulation {
+            reason: "a sensor declares nothing about its errors",
+        });
     };
     if gd.quantum.is_some() || sd.quantum.is_some() {
         return Err(AnalyticError::NeedsSensorSimulation { reason: "a sensor quantizes its output" });
@@ -733,7 +735,14 @@ where
     let bias = sd.bias - gd.bias;
     let mean = a * mean_p + bias;
     let ms = a * a * s2 / n + T::of(2.0) * a * bias * mean_p + bias * bias + noise_var;
-    Ok(CountPrediction { count, mean, std: var.max(T::zero()).sqrt(), rms: ms.max(T::zero()).sqrt(), joint, method })
+    Ok(CountPrediction {
+        count,
+        mean,
+        std: var.max(T::zero()).sqrt(),
+        rms: ms.max(T::zero()).sqrt(),
+        joint,
+        method,
+    })
 }
 
 /// `(Σ p, Σ p², Σ w)` when the measurements sit at `Q` positions: each position's measurements
@@ -768,7 +777,7 @@ fn lock_sums<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    
+
     #[test]
     fn moments_match_their_series_and_recursion_at_the_switch() {
         // The two evaluations of ∫x^d e^{iλx} agree where they meet (|λ| = 1).
