@@ -250,3 +250,38 @@ fn small_cadences_down_to_the_precision_limit() {
     assert_eq!(p.method, CountMethod::Lock { positions: 10 });
     assert!((p.std / sim.std().unwrap() - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn extreme_inputs_give_finite_answers_or_typed_errors() {
+    let v = Sinusoid::unit(0.0_f64).unwrap();
+    let cases: &[(f64, f64, f64, f64, u64)] = &[
+        (0.37, 0.61, 0.0, 0.0, u64::MAX),
+        (1e11 + 0.3, 0.61, 0.0, 0.0, 100),
+        (0.37, 1e13, 0.0, 0.0, 100),
+        (0.37, 1e-9, 0.0, 0.0, 1000),
+        (0.37, 0.61, 1e12, -1e12, 1000),
+        (3.3, 3.3, 0.0, 0.0, 10),
+    ];
+    for &(c, s, g0, s0, n) in cases {
+        for mode in [I, E] {
+            let gyro = Schedule::new(g0, c).unwrap();
+            let sensor = Schedule::new(s0, s).unwrap();
+            match predict_count(&v, &gyro, &sensor, mode, n) {
+                Ok(p) => {
+                    assert!(
+                        p.mean.is_finite() && p.std.is_finite() && p.rms.is_finite(),
+                        "{c} {s} {n}: {p:?}"
+                    );
+                    assert!(p.std <= 4.0 && p.rms <= 4.0, "{c} {s} {n}: |p| ≤ 1 + 3 for these modes");
+                }
+                Err(e) => assert!(
+                    matches!(e, AnalyticError::Model(_) | AnalyticError::BelowFiniteSpanPrecision { .. }),
+                    "{e:?}"
+                ),
+            }
+            if let Ok(j) = joint_resonance(&v, &gyro, &sensor, mode, Some(n)) {
+                assert!(j.amplitude().is_finite() && j.effect().is_finite());
+            }
+        }
+    }
+}

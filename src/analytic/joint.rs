@@ -443,8 +443,13 @@ fn setup<T: Real>(
     let c = tone.cadence_unchecked(gyro.interval());
     let s = tone.cadence_unchecked(sensor.interval());
     let r = sensor.interval() / gyro.interval();
-    if !(c.finite() && s.finite() && r.finite()) || c.as_f64() > 1e12 || r.as_f64() > 1e12 {
-        return Err(error::Error::NonFinite { parameter: "cadence", value: c.as_f64() }.into());
+    // Beyond 10¹² the gyro harmonics `m·round(c)` and the products `K·r` leave the range where
+    // their reduction modulo 1 is exact enough.
+    for (parameter, value) in [("rate cadence", c), ("sensor/gyro interval ratio", r)] {
+        let v = value.as_f64();
+        if !(v.is_finite() && v <= 1e12) {
+            return Err(error::Error::OutOfRange { parameter, value: v, min: 0.0, max: 1e12 }.into());
+        }
     }
     let x0 = position(gyro, mode, sensor.tag(0))
         - match mode {

@@ -14,6 +14,9 @@
 //! - [`PhaseLaw`]: the phase-dependent statistics at the resonances that matter (`c = p/q`,
 //!   `q ∈ {1, 2}`, rate or sensor; the paper's Figure 8 is [`PhaseLaw::rate`]`(1, 2, mode)`).
 //! - [`classify`]: nearest resonance, detuning, beat period and an exact/near/none verdict.
+//! - [`predict_count`]: the statistics of exactly the first `N` measurements, in closed form, and
+//!   [`joint_resonance`]: the relation `j·f + K·f_g ≈ m·f_s` between vibration, gyro and sensor
+//!   that changes them most over the span, with its beat and size.
 //! - [`transfer`] and [`psd_std`]: the single-tone response as a function of frequency and its
 //!   integral against a power spectral density.
 //! - [`sensor_noise`], [`ekf_measurement_noise`], [`longest_interval`]: sensor-evaluation helpers.
