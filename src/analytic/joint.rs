@@ -27,11 +27,35 @@ use crate::vibration::Sinusoid;
 /// samples, decay as `1/K`; the truncation then misplaces the measurements within about `1/K` of
 /// a gyro sample, a relative error of order `10⁻⁴` of the variance (measured against the engine
 /// in `tests/joint_resonance.rs`).
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{CountMethod, FOURIER_TERMS, predict_count};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // An irrational sensor/gyro ratio: the Fourier route, with this many harmonics.
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let (gyro, sensor) = (Schedule::new(0.0, 0.3 * 2f64.sqrt())?, Schedule::new(0.0, 0.1 * 3f64.sqrt())?);
+/// let p = predict_count(&v, &gyro, &sensor, Propagation::Interpolate, 100)?;
+/// assert_eq!(p.method, CountMethod::Fourier { terms: FOURIER_TERMS });
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
 pub const FOURIER_TERMS: i64 = 1 << 13;
 
 /// Smallest relative size of a joint term, as a fraction of the incommensurate variance, that the
 /// classifier reports: 1% (a term of that size moves the std by up to 0.5% over a span shorter
 /// than its beat).
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{JOINT_MIN_AMPLITUDE, joint_resonance};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // A reported relation can move the std by at least half the threshold.
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let (gyro, sensor) = (Schedule::new(0.1, 0.5)?, Schedule::new(0.0, 0.1 * 3f64.sqrt())?);
+/// let j = joint_resonance(&v, &gyro, &sensor, Propagation::Interpolate, None)?;
+/// assert!(j.amplitude() >= 0.5 * JOINT_MIN_AMPLITUDE);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
 pub const JOINT_MIN_AMPLITUDE: f64 = 0.01;
 
 /// Largest number of gyro positions `Q` (sensor/gyro interval ratio `P/Q`) summed position by
@@ -48,10 +72,36 @@ const CLASSIFY_TERMS: i64 = 256;
 /// 4.6·10⁻⁴ at std 5·10⁻⁶). With the delay's phase lag the std is larger and the limit is
 /// rarely reached; a gyro–sensor lock ([`CountMethod::Lock`]) evaluates the kernel without
 /// cancellation and has no such limit.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{AnalyticError, FINITE_SPAN_MIN_STD, predict_count};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // c = √2·10⁻⁴ interpolating: std ≈ (2πc)²/√240 ≈ 5e-8, below the limit (and s/c irrational).
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let (gyro, sensor) = (Schedule::new(0.0, 1e-4 * 2f64.sqrt())?, Schedule::new(0.0, 0.7)?);
+/// match predict_count(&v, &gyro, &sensor, Propagation::Interpolate, 10) {
+///     Err(AnalyticError::BelowFiniteSpanPrecision { std, min }) => {
+///         assert!(std < min && min == FINITE_SPAN_MIN_STD)
+///     }
+///     other => panic!("expected a refusal, got {other:?}"),
+/// }
+/// # Ok::<(), pseudonoise::Error>(())
+/// ```
 pub const FINITE_SPAN_MIN_STD: f64 = 2e-5;
 
 /// Smallest incommensurate std (per unit amplitude) for which [`joint_resonance`] classifies:
 /// 10⁻⁷; the relative sizes of the terms are then still good to 10⁻².
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{JOINT_MIN_STD, incommensurate_std};
+/// use pseudonoise::Propagation;
+/// // Interpolating, reached near c = 2·10⁻⁴ (std ≈ (2πc)²/√240).
+/// assert!(incommensurate_std(1e-4_f64, Propagation::Interpolate)? < JOINT_MIN_STD);
+/// assert!(incommensurate_std(3e-4_f64, Propagation::Interpolate)? > JOINT_MIN_STD);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
 pub const JOINT_MIN_STD: f64 = 1e-7;
 
 /// A relation `j·f + K·f_g ≈ m·f_s` between the vibration frequency `f`, the gyro rate `f_g` and
@@ -160,6 +210,18 @@ impl<T: Real> JointResonance<T> {
 }
 
 /// How [`predict_count`] summed the measurements.
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::{CountMethod, predict_count};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // Sensor interval 2.5 gyro intervals: two positions, summed one by one.
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let (gyro, sensor) = (Schedule::new(0.0, 0.37)?, Schedule::new(0.01, 0.925)?);
+/// let p = predict_count(&v, &gyro, &sensor, Propagation::Extrapolate, 777)?;
+/// assert_eq!(p.method, CountMethod::Lock { positions: 2 });
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
@@ -179,6 +241,19 @@ pub enum CountMethod {
 
 /// Statistics of the pseudonoise over the first `count` measurements of a sensor, in closed form
 /// ([`predict_count`]).
+///
+/// # Example
+/// ```
+/// use pseudonoise::analytic::predict_count;
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// // One measurement: its pseudonoise is the mean, the std (with N − 1) is 0, the RMS |p|.
+/// let v = Sinusoid::unit(0.0_f64)?;
+/// let (gyro, sensor) = (Schedule::new(0.0, 0.37)?, Schedule::new(0.1, 0.61)?);
+/// let p = predict_count(&v, &gyro, &sensor, Propagation::Interpolate, 1)?;
+/// assert_eq!((p.count, p.std), (1, 0.0));
+/// assert!((p.rms - p.mean.abs()).abs() < 1e-7);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(bound(deserialize = "T: crate::Real + serde::Deserialize<'de>")))]
