@@ -58,6 +58,21 @@ pub enum AnalyticError {
         /// Denominator.
         q: u64,
     },
+    /// The finite-span closed form ([`predict_count`](super::predict_count),
+    /// [`joint_resonance`](super::joint_resonance)) sums terms of order 1 that cancel to the
+    /// variance; below this incommensurate std (per unit amplitude, at small rate cadence) their
+    /// rounding would matter.
+    #[error(
+        "the pseudonoise std {} per unit amplitude is below {}, where the finite-span closed form loses its precision",
+        compact(.std),
+        compact(.min)
+    )]
+    BelowFiniteSpanPrecision {
+        /// The incommensurate std per unit amplitude.
+        std: f64,
+        /// The smallest accepted.
+        min: f64,
+    },
     /// The vibration has no tones (no closed form), and the time-domain fallback needs a sensor
     /// schedule and a finite data span to simulate.
     #[error("the vibration has no closed form: give a sensor schedule and a finite span to simulate it")]
