@@ -12,8 +12,8 @@ use common::reference as r;
 use proptest::prelude::*;
 use pseudonoise::analytic::{
     AnalyticError, MaxInterval, Method, PhaseLaw, PsdOptions, Ratio, Verdict, Window, classify,
-    classify_schedule, ekf_measurement_noise, incommensurate_std, longest_interval, predict, predict_window,
-    psd_std, pseudonoise, sensor_noise, transfer,
+    classify_schedule, ekf_measurement_noise, incommensurate_std, longest_interval, predict, predict_count,
+    predict_window, psd_std, pseudonoise, sensor_noise, transfer,
 };
 use pseudonoise::*;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
@@ -36,6 +36,25 @@ fn mode_of(extrapolate: bool) -> Propagation {
     if extrapolate { Propagation::Extrapolate } else { Propagation::Interpolate }
 }
 
+/// The case that showed `closed_form_matches_engine` had to leave joint near-resonances out (a
+/// local run drew it): at c = 0.5765… the engine's mean over 40 000 measurements is −3.0 % of the
+/// std, and the finite-span closed form says the same, so the assumption there skips it for a
+/// reason the theory gives, not to hide a disagreement.
+#[test]
+fn a_joint_near_resonance_explains_the_finite_span_mean() {
+    let (c, phase) = (0.5765013446182463, 0.052535789252821305);
+    let mode = Propagation::Extrapolate;
+    let sim = engine(c, phase, sensor_cadence(), 0.0, mode, 40_000);
+    let gyro = Gyro::ideal(Schedule::new(phase / TAU, c).unwrap());
+    let sensor = DisplacementSensor::exact(Schedule::new(0.0, sensor_cadence()).unwrap());
+    let finite = predict_count(&Sinusoid::unit(0.0).unwrap(), &gyro, &sensor, mode, 40_000).unwrap();
+    let inc = incommensurate_std(c, mode).unwrap();
+    assert!(sim.mean / inc < -0.029, "engine mean {}", sim.mean);
+    // The closed form's stated accuracy for extrapolation is ~1e-4 relative (tests/joint_resonance.rs).
+    assert!((finite.mean - sim.mean).abs() < 1e-3 * inc, "{} vs {}", finite.mean, sim.mean);
+    assert!((finite.std - sim.std).abs() < 1e-3 * inc, "{} vs {}", finite.std, sim.std);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
@@ -43,10 +62,21 @@ proptest! {
     /// relative is 8.5 iid standard errors; the cadence stays ≥ 0.05 from every n/2, so the
     /// 4 000-period record covers ≥ 40 beats of the nearest resonance and its leftover partial
     /// beat biases the variance by ≤ 0.5/40.
+    ///
+    /// Joint near-resonances of vibration, gyro and sensor (docs/theory.md §14) also leave a
+    /// finite-span deviation from the incommensurate values: e.g. c = 0.5765 with this sensor
+    /// cadence gives a mean of −3.0 % of the std over 40 000 measurements (−0.3 % over 400 000).
+    /// Cases whose finite-span closed form (`predict_count`, an independent Fourier-series
+    /// computation) deviates from the incommensurate values by more than 1 % are left out.
     #[test]
     fn closed_form_matches_engine(c in 0.05f64..5.0, phase in 0.0f64..TAU, ext in any::<bool>()) {
         prop_assume!(((2.0 * c) - (2.0 * c).round()).abs() > 0.1);
         let mode = mode_of(ext);
+        let inc = incommensurate_std(c, mode).unwrap();
+        let gyro = Gyro::ideal(Schedule::new(phase / TAU, c).unwrap());
+        let sensor = DisplacementSensor::exact(Schedule::new(0.0, sensor_cadence()).unwrap());
+        let finite = predict_count(&Sinusoid::unit(0.0).unwrap(), &gyro, &sensor, mode, 40_000).unwrap();
+        prop_assume!((finite.std - inc).abs() <= 0.01 * inc && finite.mean.abs() <= 0.01 * inc);
         let sim = engine(c, phase, sensor_cadence(), 0.0, mode, 40_000);
         let s = incommensurate_std(c, mode).unwrap();
         prop_assert!((sim.std - s).abs() <= 0.03 * s, "c={} {:?}: engine {} closed {}", c, mode, sim.std, s);
