@@ -142,6 +142,14 @@ pub enum Error {
         /// The gyro interval in seconds.
         interval: f64,
     },
+    /// A part of the crate that does not support this propagation scheme (yet) was asked to use it.
+    #[error("propagation `{}` is not supported by {context}", .mode.name())]
+    UnsupportedPropagation {
+        /// The scheme.
+        mode: crate::Propagation,
+        /// What refused it.
+        context: &'static str,
+    },
 }
 
 /// Checks that `value` is finite, naming `parameter` otherwise.

@@ -37,7 +37,7 @@ pub use error::Error;
 /// The linear-algebra crate of the 3-axis types (`UnitQuaternion`, `Vector3`, …), re-exported so
 /// that users name the same version as the crate: `use pseudonoise::nalgebra::UnitQuaternion;`.
 pub use nalgebra;
-pub use propagation::{Propagation, propagate};
+pub use propagation::{Propagation, UnknownPropagation, propagate, propagate_stencil};
 pub use real::Real;
 pub use residual::{Residual, Residuals, Span, residuals};
 pub use sensor::{

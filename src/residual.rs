@@ -1,7 +1,7 @@
 //! The streaming pseudonoise generator of the 1-D model.
 
 use crate::error::Error;
-use crate::propagation::{Propagation, propagate};
+use crate::propagation::{Propagation, propagate, propagate_stencil};
 use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
 use crate::stats::Summary;
@@ -203,6 +203,8 @@ pub struct Residuals<T, V, G, S> {
     last: i64,
     done: bool,
     cache: Option<(GyroSample<T>, GyroSample<T>)>,
+    /// The stencil samples of the higher-order schemes in use (oldest first).
+    wide: [Option<GyroSample<T>>; 4],
     fast: Option<Fast<T>>,
     _t: PhantomData<T>,
 }
@@ -330,8 +332,9 @@ impl<T: Real> Fast<T> {
         G: RateSensor<T>,
         S: AttitudeSensor<T>,
     {
-        // Double precision or better: in f32 the recurrence's rounding would show.
-        if T::epsilon().as_f64() > 2.3e-16 {
+        // Double precision or better: in f32 the recurrence's rounding would show. The
+        // higher-order schemes always take the direct path.
+        if T::epsilon().as_f64() > 2.3e-16 || !mode.is_linear() {
             return None;
         }
         let tone = match vibration.tones() {
@@ -551,7 +554,10 @@ where
 {
     let (first, last) = span.resolve(sensor.schedule())?;
     let gs = gyro.schedule();
-    for j in [first, last] {
+    if !mode.is_linear() {
+        check_stencils(gs, sensor.schedule(), mode, first, last)?;
+    }
+    for j in [first, last].into_iter().filter(|_| mode.is_linear()) {
         let t = sensor.schedule().tag(j);
         let (k0, k1) = gs.sample_indices(mode, t);
         if !(gs.contains(k0) && gs.contains(k1)) {
@@ -565,6 +571,8 @@ where
             && match mode {
                 Propagation::Interpolate => gs.tag(k0).le(t) && t.le(gs.tag(k1)),
                 Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
+                // Checked by `check_stencils` (this loop runs for the linear schemes only).
+                Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => true,
             };
         if !reached && gs.count().is_none() {
             return Err(Error::OutOfReach { time: t.value().as_f64(), interval: gs.interval().as_f64() });
@@ -577,7 +585,7 @@ where
     // propagation divide 0 by 0 (found in `f32` far from t = 0).
     let eps = T::epsilon();
     let part = T::of(1.0 / 1_048_576.0);
-    for j in [first, last] {
+    for j in [first, last].into_iter().filter(|_| mode.is_linear()) {
         let t = sensor.schedule().tag(j);
         let (k0, k1) = gs.sample_indices(mode, t);
         for (index, time) in [(j, t), (k0, gs.tag(k0)), (k1, gs.tag(k1))] {
@@ -598,12 +606,65 @@ where
         last,
         done: false,
         cache: None,
+        wide: [None; 4],
         fast: Fast::new(&vibration, &gyro, &sensor, mode),
         vibration,
         gyro,
         sensor,
         _t: PhantomData,
     })
+}
+
+/// The coverage checks of [`residuals`] for the higher-order schemes: every stencil sample of
+/// the first and last measurement must exist (bounded schedule), be reachable and finite
+/// (unbounded schedule), and the tags must resolve the gyro interval.
+fn check_stencils<T: Real>(
+    gs: &Schedule<T>,
+    ss: &Schedule<T>,
+    mode: Propagation,
+    first: i64,
+    last: i64,
+) -> Result<(), Error> {
+    let eps = T::epsilon();
+    let part = T::of(1.0 / 1_048_576.0);
+    for j in [first, last] {
+        let t = ss.tag(j);
+        let (k0, kn) = check_stencil_at(gs, mode, t)?;
+        for (index, time) in [(j, t), (k0, gs.tag(k0)), (kn, gs.tag(kn))] {
+            // Written so that a NaN time is refused too.
+            let resolved = time.value().abs() * eps * eps <= gs.interval() * part;
+            if !resolved {
+                return Err(Error::Unresolvable { index, time: time.value().as_f64(), interval: gs.interval().as_f64() });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The stencil of `mode` at `t` (first and last index) if the gyro schedule holds it: every
+/// sample exists ([`Error::InsufficientGyroData`] otherwise) and, for an unbounded schedule, the
+/// samples are finite and around (interpolating) or before (extrapolating) `t`
+/// ([`Error::OutOfReach`] otherwise).
+pub(crate) fn check_stencil_at<T: Real>(gs: &Schedule<T>, mode: Propagation, t: Time<T>) -> Result<(i64, i64), Error> {
+    let (k0, n) = gs.stencil(mode, t);
+    let kn = k0.saturating_add(n as i64 - 1);
+    if !(gs.contains(k0) && gs.contains(kn)) {
+        return Err(Error::InsufficientGyroData { mode, time: t.value().as_f64() });
+    }
+    let finite = gs.tag(k0).value().finite() && gs.tag(kn).value().finite();
+    // Saturated indices would repeat a sample.
+    let distinct = kn - k0 == n as i64 - 1;
+    let reached = finite
+        && distinct
+        && if mode.interpolates() {
+            gs.tag(k0).le(t) && t.le(gs.tag(kn))
+        } else {
+            gs.tag(kn).le(t) && !gs.tag(kn.saturating_add(1)).le(t)
+        };
+    if !reached && gs.count().is_none() {
+        return Err(Error::OutOfReach { time: t.value().as_f64(), interval: gs.interval().as_f64() });
+    }
+    Ok((k0, kn))
 }
 
 impl<T, V, G, S> Residuals<T, V, G, S>
@@ -645,6 +706,12 @@ where
     #[inline(never)]
     fn exact(&mut self, j: i64) -> Residual<T> {
         let m = self.sensor.measure(&self.vibration, j);
+        if !self.mode.is_linear() {
+            let (first, n) = self.gyro.schedule().stencil(self.mode, m.time);
+            let stencil = self.stencil(first, n);
+            let expected = propagate_stencil(&stencil[..n], m.time);
+            return Residual { index: j, time: m.time, measured: m.value, expected, pseudonoise: m.value - expected };
+        }
         let (k0, _) = self.gyro.schedule().sample_indices(self.mode, m.time);
         let (s0, s1) = self.samples(k0);
         let expected = propagate(&s0, &s1, m.time);
@@ -652,6 +719,21 @@ where
             fast.anchor(self.sensor.schedule(), self.gyro.schedule(), j, m.time, k0);
         }
         Residual { index: j, time: m.time, measured: m.value, expected, pseudonoise: m.value - expected }
+    }
+
+    /// The `n ≤ 4` gyro samples from `first` on, reusing those of the previous stencil.
+    fn stencil(&mut self, first: i64, n: usize) -> [GyroSample<T>; 4] {
+        let previous = self.wide;
+        let mut out = [GyroSample { index: first, time: Time::new(T::zero()), angle: T::zero() }; 4];
+        for (i, slot) in out.iter_mut().enumerate().take(n) {
+            let k = first.saturating_add(i as i64);
+            *slot = match previous.iter().flatten().find(|s| s.index == k) {
+                Some(s) => *s,
+                None => self.gyro.sample(&self.vibration, k),
+            };
+            self.wide[i] = Some(*slot);
+        }
+        out
     }
 
     #[inline]

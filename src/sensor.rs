@@ -243,7 +243,10 @@ impl<T: Real> Schedule<T> {
     }
 
     /// The indices `(k₀, k₁)`, `k₁ = k₀ + 1`, of the two samples of this (gyro) schedule that `mode` uses
-    /// at time `t`.
+    /// at time `t`. For the higher-order schemes, which use more samples (see
+    /// [`stencil`](Self::stencil)), the pair of the linear scheme of the same kind:
+    /// `CubicInterpolate` gives `Interpolate`'s pair (the samples around `t`),
+    /// `QuadraticExtrapolate` gives `Extrapolate`'s (the two most recent).
     ///
     /// Interpolation takes the last sample at or before `t` and the next one (at a sample's own
     /// tag the result does not depend on the other sample; at the end of a bounded schedule the
@@ -278,7 +281,53 @@ impl<T: Real> Schedule<T> {
                     (k, k.saturating_add(1))
                 }
             }
-            Propagation::Extrapolate => (k.saturating_sub(1), k),
+            Propagation::Extrapolate | Propagation::QuadraticExtrapolate => (k.saturating_sub(1), k),
+            Propagation::CubicInterpolate => self.sample_indices(Propagation::Interpolate, t),
+        }
+    }
+
+    /// The gyro samples `mode` propagates from at time `t`: `(first, n)`, the samples
+    /// `first, first+1, …, first+n−1` (`n =` [`Propagation::stencil_len`]), whose polynomial is
+    /// evaluated at the position `u = (t − tag(first))/interval ∈ [offset, offset + 1]`
+    /// (`offset =` [`Propagation::position_offset`]).
+    ///
+    /// For the linear schemes this is [`sample_indices`](Self::sample_indices)' pair. Cubic
+    /// interpolation takes the two samples at or before `t` and the two after; at a sample's own
+    /// tag near either end of a bounded schedule the stencil is moved (the polynomial passes
+    /// through that sample, so the value is its angle wherever it sits in the stencil).
+    /// Quadratic extrapolation takes the last three samples at or before `t`.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Propagation, Schedule, Time};
+    /// let gyro = Schedule::new(0.0_f64, 1.0)?; // gyro samples at t = k seconds
+    /// let t = Time::new(2.5);
+    /// assert_eq!(gyro.stencil(Propagation::Interpolate, t), (2, 2));
+    /// assert_eq!(gyro.stencil(Propagation::CubicInterpolate, t), (1, 4));
+    /// assert_eq!(gyro.stencil(Propagation::QuadraticExtrapolate, t), (0, 3));
+    /// // At the last tag of a bounded schedule the cubic stencil ends there.
+    /// let bounded = gyro.with_count(6)?;
+    /// assert_eq!(bounded.stencil(Propagation::CubicInterpolate, Time::new(5.0)), (2, 4));
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    pub fn stencil(&self, mode: Propagation, t: Time<T>) -> (i64, usize) {
+        match mode {
+            Propagation::Interpolate | Propagation::Extrapolate => (self.sample_indices(mode, t).0, 2),
+            Propagation::QuadraticExtrapolate => (self.last_tag_at_or_before(t).saturating_sub(2), 3),
+            Propagation::CubicInterpolate => {
+                let k = self.last_tag_at_or_before(t);
+                let mut first = k.saturating_sub(1);
+                if self.tag(k) == t {
+                    // Move the stencil inside a bounded schedule while it still holds sample k.
+                    while !self.contains(first.saturating_add(3)) && first > k.saturating_sub(3) {
+                        first -= 1;
+                    }
+                    while !self.contains(first) && first < k {
+                        first += 1;
+                    }
+                }
+                (first, 4)
+            }
         }
     }
 

@@ -191,6 +191,8 @@ fn asymptotes() {
             let (limit_var, truncation) = match mode {
                 Interpolate => (0.5 + 1.0 / 3.0 + d.cos() / 6.0, 4.0 / (d * d)),
                 Extrapolate => (0.5 + 4.0 / 3.0 - 5.0 * d.cos() / 6.0, 3.0 / d + 4.0 / (d * d)),
+                // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+                other => unreachable!("not a scheme of this test: {other:?}"),
             };
             let b = low_cadence_limit(c, mode).unwrap();
             // Both sides round a cosine of a ~1e4 rad argument (ε·Δ ≈ 3e-12): 1e-10.

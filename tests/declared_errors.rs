@@ -49,6 +49,8 @@ fn quadrature_std(c: f64, lag: f64, mode: Propagation) -> f64 {
     let (a, b) = match mode {
         Propagation::Interpolate => (0.0, 1.0),
         Propagation::Extrapolate => (1.0, 2.0),
+        // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+        other => unreachable!("not a scheme of this test: {other:?}"),
     };
     let (d, alpha) = (TAU * c, TAU * lag);
     let f = |u: f64| {

@@ -62,6 +62,8 @@ fn offset(mode: Propagation) -> f64 {
     match mode {
         Propagation::Interpolate => 0.0,
         Propagation::Extrapolate => 1.0,
+        // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+        other => unreachable!("not a scheme of this test: {other:?}"),
     }
 }
 
@@ -102,6 +104,8 @@ fn closed_form(mode: Propagation, c: f64) -> f64 {
     match mode {
         Propagation::Interpolate => r::variance_interpolate(c),
         Propagation::Extrapolate => r::variance_extrapolate(c),
+        // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+        other => unreachable!("not a scheme of this test: {other:?}"),
     }
 }
 
@@ -207,6 +211,8 @@ proptest! {
         let leading = match mode {
             Propagation::Interpolate => (1.0_f64 / 240.0).sqrt(),
             Propagation::Extrapolate => (31.0_f64 / 240.0).sqrt(),
+            // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+            other => unreachable!("not a scheme of this test: {other:?}"),
         };
         let ratio = run.p.std / (d * d) / leading;
         // Allowed: the O(Δ²) correction, the midpoint rule's relative error for the polynomial
@@ -255,6 +261,8 @@ proptest! {
         let (var_exp, truncation, p_max, ms_max) = match mode {
             Propagation::Interpolate => (1.0 / 3.0 + d.cos() / 6.0, 4.0 / (d * d), 2.0, 1.0),
             Propagation::Extrapolate => (4.0 / 3.0 - 5.0 / 6.0 * d.cos(), 3.0 / d + 4.0 / (d * d), 4.0, 3.0),
+            // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+            other => unreachable!("not a scheme of this test: {other:?}"),
         };
         let se = p_max * (ms_max / n).sqrt();
         let ve = run.expected.std.powi(2);
@@ -294,6 +302,8 @@ proptest! {
         let (bound, weight) = match mode {
             Propagation::Interpolate => (a * w * w * h * h / 8.0, 1.0 / 8.0),
             Propagation::Extrapolate => (a * w * w * h * h, 3.0 / 8.0),
+            // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+            other => unreachable!("not a scheme of this test: {other:?}"),
         };
         let rounding = tol::rounding::<f64>() * a;
         // Any sensor schedule: the bound holds measurement by measurement.
@@ -310,6 +320,8 @@ proptest! {
         let slack = match mode {
             Propagation::Interpolate => delta / 2.0,
             Propagation::Extrapolate => 1.5 * delta,
+            // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+            other => unreachable!("not a scheme of this test: {other:?}"),
         };
         let floor = weight * a * delta * delta * (1.0 - delta * delta / 8.0 - slack) - rounding;
         prop_assert!(worst >= floor, "{:?} Δ = {}: max|p| = {} < {}", mode, delta, worst, floor);
@@ -341,6 +353,8 @@ proptest! {
         let closed = match mode {
             Propagation::Interpolate => r::half_cadence_interpolate_ms(phi),
             Propagation::Extrapolate => r::half_cadence_extrapolate_ms(phi),
+            // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+            other => unreachable!("not a scheme of this test: {other:?}"),
         };
         let count = run.p.count as f64;
         // Midpoint rule for h²: ≤ 132/(24 n²) (see half_cadence_forms_match_quadrature).
@@ -467,6 +481,8 @@ fn residual_at_a_billionth_measurement() {
             let k0 = match mode {
                 Propagation::Interpolate => k_at,
                 Propagation::Extrapolate => k_at - 1,
+                // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+                other => unreachable!("not a scheme of this test: {other:?}"),
             };
             let t0 = r_u + k0 * c_u;
             let cyc = |x: i128| x.rem_euclid(1024) as f64 / 1024.0; // exact phase in cycles

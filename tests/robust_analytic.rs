@@ -84,6 +84,8 @@ fn closed_forms_case<T: Real>(c: T) -> Result<(), TestCaseError> {
                 let (lo, hi) = match mode {
                     Propagation::Interpolate => ((2.0f64 / 3.0).sqrt(), 1.0),
                     Propagation::Extrapolate => (1.0, (8.0f64 / 3.0).sqrt()),
+                    // `Propagation` is `#[non_exhaustive]`; this test uses the two linear schemes only.
+                    other => unreachable!("not a scheme of this test: {other:?}"),
                 };
                 prop_assert!(s >= lo - tol && s <= hi + tol, "limit {s}");
             }

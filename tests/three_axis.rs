@@ -225,6 +225,8 @@ fn closed_form_std(mode: Propagation, c: f64) -> f64 {
                 + (2.0 * (2.0 * d).sin() - 4.0 * d.sin()) / d
                 + (2.0 - 4.0 * d.cos() + 2.0 * (2.0 * d).cos()) / (d * d))
         }
+        // `Propagation` is `#[non_exhaustive]`; this helper is only called with the two above.
+        other => panic!("no closed form in this test for {other:?}"),
     };
     var.sqrt()
 }

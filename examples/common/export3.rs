@@ -156,10 +156,7 @@ fn method_name(m: Method) -> String {
 }
 
 fn mode_name(mode: Propagation) -> &'static str {
-    match mode {
-        Propagation::Interpolate => "interpolate",
-        Propagation::Extrapolate => "extrapolate",
-    }
+    mode.name()
 }
 
 fn io(file: &str) -> impl Fn(FormatError) -> String + '_ {
@@ -245,6 +242,7 @@ pub fn export<C: AsRef<[Unit<Vector3<f64>>]>, P: Serialize>(
         match run.mode {
             Propagation::Interpolate => "interpolated rates",
             Propagation::Extrapolate => "extrapolated rates",
+            other => other.name(),
         }
     ));
     let mut estimate = GyroPropagated::exact(run.motion, *run.gyro, run.mode);

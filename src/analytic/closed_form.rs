@@ -125,6 +125,10 @@ fn variance_closed<T: Real>(c: T, mode: Propagation) -> T {
         Propagation::Extrapolate => {
             T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos - T::of(2.0) * omc * (sin * inv + cos * inv * inv)
         }
+        // Reached through `std_unchecked`, which routes these to `scheme`.
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::integrals(mode, c).var
+        }
     };
     v.max(T::zero())
 }
@@ -134,7 +138,10 @@ fn variance_closed<T: Real>(c: T, mode: Propagation) -> T {
 fn reduced_series<T: Real>(delta: T, mode: Propagation) -> T {
     let table: &[f64] = match mode {
         Propagation::Interpolate => &SERIES_INTERPOLATE,
-        Propagation::Extrapolate => &SERIES_EXTRAPOLATE,
+        // The higher-order schemes never come here (`std_unchecked`, `incommensurate_variance`).
+        Propagation::Extrapolate | Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            &SERIES_EXTRAPOLATE
+        }
     };
     horner(table, delta * delta)
 }
@@ -142,6 +149,9 @@ fn reduced_series<T: Real>(delta: T, mode: Propagation) -> T {
 /// The incommensurate std without validation (`c` finite and > 0).
 #[inline]
 pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
+    if !mode.is_linear() {
+        return super::scheme::std(mode, c);
+    }
     if c <= T::of(SERIES_SWITCH) {
         let delta = c * T::two_pi();
         // std = Δ²·√(var/Δ⁴), multiplied in this order so that it underflows only when the
@@ -212,6 +222,10 @@ pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, A
 /// ```
 pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
+    if !mode.is_linear() {
+        let i = super::scheme::integrals(mode, c);
+        return Ok(i.unscale(i.var, 2 * i.power));
+    }
     if c <= T::of(SERIES_SWITCH) {
         let delta = c * T::two_pi();
         let d2 = delta * delta;
@@ -248,14 +262,20 @@ pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result
 pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     let delta = c * T::two_pi();
-    let k = T::of(match mode {
-        Propagation::Interpolate => 1.0 / 240.0,
-        Propagation::Extrapolate => 31.0 / 240.0,
-    });
-    let s = (delta * k.sqrt()) * delta;
+    let k = T::of(super::scheme::asymptote_coefficient(mode));
+    // √k·Δ^N, N the stencil length.
+    let n = mode.stencil_len() as i32;
+    let mut s = delta * k.sqrt();
+    for _ in 1..n {
+        s *= delta;
+    }
     if !s.finite() {
-        // Δ²√k beyond the float range: c above √(MAX/√k)/2π.
-        let max = T::max_finite().sqrt() / k.sqrt().sqrt() / T::two_pi();
+        // Δ^N√k beyond the float range: c above (MAX/√k)^{1/N}/2π.
+        let max = if n == 2 {
+            T::max_finite().sqrt() / k.sqrt().sqrt() / T::two_pi()
+        } else {
+            (T::max_finite() / k.sqrt()).powf(T::one() / T::of(n as f64)) / T::two_pi()
+        };
         return Err(Error::OutOfRange {
             parameter: "cadence",
             value: c.as_f64(),
@@ -297,6 +317,9 @@ pub fn low_cadence_limit<T: Real>(cadence: T, mode: Propagation) -> Result<T, An
     let v = match mode {
         Propagation::Interpolate => T::of(5.0 / 6.0) + cos / T::of(6.0),
         Propagation::Extrapolate => T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos,
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::low_cadence_variance(mode, c).max(T::zero())
+        }
     };
     Ok(v.sqrt())
 }
@@ -454,6 +477,11 @@ pub(crate) fn h_mean_complement<T: Real>(c: T, mode: Propagation) -> (T, T) {
     match mode {
         Propagation::Interpolate => (four * hi * hi, T::zero()),
         Propagation::Extrapolate => (four * hi * (h * sin + hi * cos), four * hi * (hi * sin - h * cos)),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            let i = super::scheme::integrals(mode, c);
+            let (re, im) = (i.unscale(i.h1.re, i.power), i.unscale(i.h1.im, i.power));
+            (T::one() - re, im)
+        }
     }
 }
 

@@ -96,7 +96,7 @@ pub enum MaxInterval<T> {
 
 /// Cadence of the global maximum of the extrapolation std (its first peak, c ≈ 0.57305, std
 /// 1.81918), found by golden-section search on `[0.45, 0.7]`.
-fn extrapolation_peak<T: Real>() -> T {
+pub(crate) fn extrapolation_peak<T: Real>() -> T {
     let (mut a, mut b) = (T::of(0.45), T::of(0.7));
     let g = T::of(0.618_033_988_749_894_9);
     for _ in 0..80 {
@@ -151,18 +151,20 @@ pub fn longest_interval<T: Real>(
     let peak = match mode {
         Propagation::Interpolate => T::one(),
         Propagation::Extrapolate => extrapolation_peak(),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => super::scheme::peak_cadence(mode),
     };
     if b >= std_unchecked(peak, mode) {
         return Ok(MaxInterval::Unlimited);
     }
     // Bracket: the asymptote k·Δ² over-estimates σ on the first rise, so its inverse is a lower
     // bound on the root; halve it once more for safety.
-    let k = T::of(match mode {
-        Propagation::Interpolate => 1.0 / 240.0,
-        Propagation::Extrapolate => 31.0 / 240.0,
-    })
-    .sqrt();
-    let mut lo = ((b / k).sqrt() / T::two_pi() * T::of(0.5)).min(peak * T::of(0.5));
+    let k = T::of(super::scheme::asymptote_coefficient(mode)).sqrt();
+    // The inverse of √k·Δ^N (N = 2 for the paper's schemes).
+    let root = match mode.stencil_len() {
+        2 => (b / k).sqrt(),
+        n => (b / k).powf(T::one() / T::of(n as f64)),
+    };
+    let mut lo = (root / T::two_pi() * T::of(0.5)).min(peak * T::of(0.5));
     while std_unchecked(lo, mode) > b && lo > T::zero() {
         lo *= T::of(0.5);
     }

@@ -1,6 +1,7 @@
 //! Phase-dependent statistics at a resonance: the rate resonances `c = p/q`, `q ∈ {1, 2}`, and
 //! the sensor resonances (`docs/theory.md`, "Resonances").
 
+use super::scheme;
 use super::closed_form::{h_scaled, reduced_angle, sinc};
 use super::error::AnalyticError;
 use crate::error::{self, Error};
@@ -89,7 +90,7 @@ pub struct PhaseLaw<T> {
 
 /// 24-point Gauss–Legendre nodes on `[0, 1]` (computed with mpmath at 40 digits by Newton
 /// iteration on P₂₄; exact for polynomials of degree ≤ 47).
-const GL_NODES: [f64; 24] = [
+pub(crate) const GL_NODES: [f64; 24] = [
     0.9975936099985107,
     0.9873642779856547,
     0.9691372760013663,
@@ -117,7 +118,7 @@ const GL_NODES: [f64; 24] = [
 ];
 
 /// The matching weights (sum 1).
-const GL_WEIGHTS: [f64; 24] = [
+pub(crate) const GL_WEIGHTS: [f64; 24] = [
     0.0061706148999936,
     0.014265694314466832,
     0.022138719408709904,
@@ -202,6 +203,12 @@ impl<T: Real> PhaseLaw<T> {
                     Propagation::Extrapolate => {
                         (T::of(13.0 / 3.0) + T::of(8.0) * inv * inv, -T::of(4.0) * inv)
                     }
+                    Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+                        // E[p²] = ½(1 + ∫G²) − Re J − ½ Re(e^{2iφ}(∫G² − 2J)) (docs/theory.md
+                        // section 14): k = ∫G² − 2 Re J, e₂ = −Im J.
+                        let (g2, j) = scheme::half_integer_integrals::<T>(mode, p);
+                        (g2 - T::of(2.0) * j.re, -j.im)
+                    }
                 };
                 // sin²φ = (1 − cos 2φ)/2, sin φ cos φ = sin 2φ / 2
                 Ok(Self {
@@ -248,10 +255,17 @@ impl<T: Real> PhaseLaw<T> {
         let c = error::positive("rate_cadence", rate_cadence)?;
         let half = T::of(0.5);
         let (scale, mean_sin, mean_cos, m2) = if c <= T::of(SENSOR_QUADRATURE_MAX) {
+            if !mode.is_linear() {
+                let i = scheme::integrals(mode, c);
+                let s = i.unscale(T::one(), i.power);
+                let (mean_sin, mean_cos) = (i.h1.re, i.h1.im);
+                let law = (s, mean_sin, mean_cos, [i.var, -half * i.h2.re, half * i.h2.im]);
+                return Ok(Self::sensor_from(law, half_integer));
+            }
             let delta = c * T::two_pi();
             let offset = match mode {
                 Propagation::Interpolate => T::zero(),
-                Propagation::Extrapolate => T::one(),
+                _ => T::one(),
             };
             let (mut r, mut i, mut rr, mut ii, mut ri) =
                 (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
@@ -270,12 +284,18 @@ impl<T: Real> PhaseLaw<T> {
             let (h1r, h1i, h2r, h2i, g2) = closed_sensor_integrals(c, mode);
             (T::one(), h1r, h1i, [half * g2, -half * h2r, half * h2i])
         };
+        Ok(Self::sensor_from((scale, mean_sin, mean_cos, m2), half_integer))
+    }
+
+    /// The sensor law from `(scale, Re H₁, Im H₁, [½G₂, −½ Re H₂, ½ Im H₂])`.
+    fn sensor_from(law: (T, T, T, [T; 3]), half_integer: bool) -> Self {
+        let (scale, mean_sin, mean_cos, m2) = law;
         let (kind, mean_sin, mean_cos) = if half_integer {
             (LawKind::SensorHalfInteger, T::zero(), T::zero())
         } else {
             (LawKind::SensorInteger, mean_sin, mean_cos)
         };
-        Ok(Self { kind, scale, mean_sin, mean_cos, m2 })
+        Self { kind, scale, mean_sin, mean_cos, m2 }
     }
 
     /// [`PhaseLaw::rate`] when the measured term lags the interpolated one by the phase `alpha`
@@ -296,6 +316,10 @@ impl<T: Real> PhaseLaw<T> {
         let (g2, jr, ji) = match mode {
             Propagation::Interpolate => (T::of(1.0 / 3.0), T::of(4.0) * inv * inv, T::zero()),
             Propagation::Extrapolate => (T::of(13.0 / 3.0), -T::of(4.0) * inv * inv, T::of(4.0) * inv),
+            Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+                let (g2, j) = scheme::half_integer_integrals::<T>(mode, p);
+                (g2, j.re, j.im)
+            }
         };
         let (sa, ca) = (alpha.sin(), alpha.cos());
         let (er, ei) = (ca * jr - sa * ji, ca * ji + sa * jr);
@@ -459,6 +483,13 @@ fn closed_sensor_integrals<T: Real>(c: T, mode: Propagation) -> (T, T, T, T, T) 
     let inv = T::one() / d;
     let (two, three_, four_, six, eight) = (T::of(2.0), T::of(3.0), T::of(4.0), T::of(6.0), T::of(8.0));
     match mode {
+        // Only the linear modes come here (`PhaseLaw::sensor`); the general route for the others.
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            let i = scheme::integrals(mode, c);
+            let u = |x: T, k: i32| i.unscale(x, k);
+            let p = i.power;
+            (u(i.h1.re, p), u(i.h1.im, p), u(i.h2.re, 2 * p), u(i.h2.im, 2 * p), u(T::of(2.0) * i.var, 2 * p))
+        }
         Propagation::Interpolate => {
             let h1r = T::one() - two * omc * inv * inv;
             let h2r = T::one() - three_ * omc * inv * inv + s1 * omc * inv * inv * inv;

@@ -42,6 +42,7 @@ mod evaluation;
 mod law;
 mod predict;
 mod resonance;
+mod scheme;
 mod spectrum;
 
 pub use closed_form::{

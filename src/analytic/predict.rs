@@ -551,7 +551,13 @@ fn first_tag_at_or_after<T: Real>(s: &Schedule<T>, t: Time<T>) -> i64 {
 /// Position `u` of a measurement tagged `t` between the two gyro samples `mode` uses, counted
 /// from the older one (in `[0, 1]` interpolating, `[1, 2]` extrapolating).
 fn position<T: Real>(gyro: &Schedule<T>, mode: Propagation, t: Time<T>) -> T {
-    let (k0, k1) = gyro.sample_indices(mode, t);
+    // The higher-order schemes count from the oldest stencil sample.
+    let (k0, k1) = if mode.is_linear() {
+        gyro.sample_indices(mode, t)
+    } else {
+        let first = gyro.stencil(mode, t).0;
+        (first, first.saturating_add(1))
+    };
     let (t0, t1) = (gyro.tag(k0), gyro.tag(k1));
     let h = t1.since(t0);
     let u = t.since(t0) / h;
@@ -568,11 +574,20 @@ fn noise_weight<T: Real>(
     mode: Propagation,
     range: Option<(T, T)>,
 ) -> T {
-    let w = |u: T| (T::one() - u) * (T::one() - u) + u * u;
-    let uniform = T::of(match mode {
-        Propagation::Interpolate => 2.0 / 3.0,
-        Propagation::Extrapolate => 8.0 / 3.0,
-    });
+    let w = |u: T| {
+        if mode.is_linear() {
+            (T::one() - u) * (T::one() - u) + u * u
+        } else {
+            super::scheme::noise_weight_at(mode, u)
+        }
+    };
+    let uniform = match mode {
+        Propagation::Interpolate => T::of(2.0 / 3.0),
+        Propagation::Extrapolate => T::of(8.0 / 3.0),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::noise_weight_uniform(mode)
+        }
+    };
     let Some(ss) = sensor else { return uniform };
     if let Some((start, end)) = range {
         let (j0, j1) =
@@ -595,10 +610,7 @@ fn noise_weight<T: Real>(
     }
     match lock_positions(gyro, ss) {
         Some((u0, q)) => {
-            let offset = match mode {
-                Propagation::Interpolate => T::zero(),
-                Propagation::Extrapolate => T::one(),
-            };
+            let offset = T::of(mode.position_offset() as f64);
             let mut sum = T::zero();
             for k in 0..q {
                 sum += w(offset + wrap_unit(u0 + T::of(k as f64) / T::of(q as f64)));
@@ -787,10 +799,7 @@ fn gyro_sensor_lock<T: Real>(
     alpha: T,
 ) -> Option<(T, u64)> {
     let (u0, q) = lock_positions(gyro, sensor)?;
-    let offset = match mode {
-        Propagation::Interpolate => T::zero(),
-        Propagation::Extrapolate => T::one(),
-    };
+    let offset = T::of(mode.position_offset() as f64);
     // e^{iα} − 1
     let (sa, _, omc) = trig(alpha);
     let (ar, ai) = (-omc, sa);
@@ -798,7 +807,12 @@ fn gyro_sensor_lock<T: Real>(
     for k in 0..q {
         let x = u0 + T::of(k as f64) / T::of(q as f64);
         let u = offset + wrap_unit(x);
-        let (re, im) = h_full(u, c);
+        let (re, im) = if mode.is_linear() {
+            h_full(u, c)
+        } else {
+            let h = super::scheme::h_value(mode, u, c);
+            (h.re, h.im)
+        };
         let (re, im) = if alpha == T::zero() { (re, im) } else { (re + ar, im + ai) };
         sum += re * re + im * im;
     }

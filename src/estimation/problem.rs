@@ -324,6 +324,9 @@ impl<'a, T: Real> Problem<'a, T> {
         alignments: &[UnitQuaternion<T>],
         mode: Propagation,
     ) -> Result<Self, EstimationError> {
+        if !mode.is_linear() {
+            return Err(EstimationError::Model(Error::UnsupportedPropagation { mode, context: "the estimation problem" }));
+        }
         if gyro.len() < 2 {
             return Err(EstimationError::TooFewGyroSamples { count: gyro.len() });
         }
@@ -554,7 +557,8 @@ impl<'a, T: Real> Problem<'a, T> {
                 let k = at_or_before.clamp(1, n - 1);
                 (k - 1, k)
             }
-            Propagation::Extrapolate => {
+            // `Problem::new` refuses the other schemes.
+            Propagation::Extrapolate | Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
                 let k = at_or_before.clamp(2, n);
                 (k - 2, k - 1)
             }
@@ -779,6 +783,7 @@ fn bracket<T: Real>(
             }
             (at_or_before - 2, at_or_before - 1)
         }
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => return Err(EstimationError::Model(Error::UnsupportedPropagation { mode, context: "the estimation problem" })),
     };
     let u = t.since(gyro[k0].time) / gyro[k1].time.since(gyro[k0].time);
     if mode == Propagation::Extrapolate && u > T::of(2.0) {

@@ -301,6 +301,8 @@ impl RunConfig {
         let mode = match self.mode {
             Propagation::Interpolate => 0.0,
             Propagation::Extrapolate => 1.0,
+            Propagation::CubicInterpolate => 2.0,
+            Propagation::QuadraticExtrapolate => 3.0,
         };
         let mut rows: Vec<(String, f64, &'static str)> = vec![
             ("amplitude".into(), self.amplitude_rad, "rad"),
@@ -313,7 +315,7 @@ impl RunConfig {
             ("base_q_x".into(), q.i, "1"),
             ("base_q_y".into(), q.j, "1"),
             ("base_q_z".into(), q.k, "1"),
-            ("mode_extrapolate".into(), mode, "0 interpolate / 1 extrapolate"),
+            ("mode_extrapolate".into(), mode, "0 interpolate / 1 extrapolate / 2 cubic-interpolate / 3 quadratic-extrapolate"),
             ("gyro_start".into(), self.gyro_start_s, "s"),
             ("gyro_interval".into(), self.gyro_interval_s, "s"),
             ("gyro_reference".into(), self.gyro_reference_s, "s"),
@@ -493,6 +495,10 @@ pub fn read_config_csv<R: BufRead>(input: R) -> Result<RunConfig, FormatError> {
         Propagation::Interpolate
     } else if m == 1.0 {
         Propagation::Extrapolate
+    } else if m == 2.0 {
+        Propagation::CubicInterpolate
+    } else if m == 3.0 {
+        Propagation::QuadraticExtrapolate
     } else {
         return Err(FormatError::Unsupported { at, keyword: "mode_extrapolate".into(), value: num(m) });
     };

@@ -60,7 +60,7 @@ pub use predict::{
     TrackerGeometry, TrackerPrediction, TrackerPredictionError, focal_plane_gain, predict_star_tracker,
     predict_tracker,
 };
-pub use propagation::propagate_rotation;
+pub use propagation::{propagate_rotation, propagate_rotation_stencil};
 #[cfg(feature = "alloc")]
 pub(crate) use residual::small_atan2;
 pub use residual::{

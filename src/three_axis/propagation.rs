@@ -85,6 +85,65 @@ pub fn propagate_rotation<T: Real>(
     }
 }
 
+/// The rotation at time `t` from the higher-order schemes' stencil of gyro samples (oldest
+/// first, 2 to 4): the Lagrange polynomial through the rotation vectors
+/// `φ_j = log(R_j R_k⁻¹)` relative to the stencil sample `k` nearest `t`, then
+/// `R(t) = exp(Σ_j w_j(t) φ_j) · R_k`, with the weights `w_j` built on the actual tags.
+///
+/// For rotations about one fixed axis, `φ_j = (θ_j − θ_k)·a`, and this is exactly the 1-D
+/// model's Lagrange propagation of the angle ([`propagate_stencil`](crate::propagate_stencil)).
+/// The rotation between the reference and every other stencil sample must stay below π (the
+/// logarithm takes the shortest rotation). Exact at every sample time. With two equal tags (no
+/// polynomial can be formed) the nearest sample's rotation is returned; an empty stencil gives
+/// the identity.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::{propagate_rotation_stencil, GyroSample3};
+/// use pseudonoise::Time;
+/// // θ(t) = 0.1 t² about z, sampled at t = 0, 1, 2: the quadratic reproduces it at t = 2.5.
+/// let axis = Vector3::z_axis();
+/// let s: Vec<_> = (0..3)
+///     .map(|k| {
+///         let t = k as f64;
+///         GyroSample3 { index: k, time: Time::new(t), rotation: UnitQuaternion::from_axis_angle(&axis, 0.1 * t * t) }
+///     })
+///     .collect();
+/// let r = propagate_rotation_stencil(&s, Time::new(2.5));
+/// assert!((r.angle() - 0.625).abs() < 1e-14);
+/// ```
+pub fn propagate_rotation_stencil<T: Real>(stencil: &[GyroSample3<T>], t: Time<T>) -> UnitQuaternion<T> {
+    let Some(first) = stencil.first() else {
+        return UnitQuaternion::identity();
+    };
+    let near = stencil
+        .iter()
+        .min_by(|a, b| {
+            let (da, db) = (t.since(a.time).abs(), t.since(b.time).abs());
+            da.partial_cmp(&db).unwrap_or(core::cmp::Ordering::Equal)
+        })
+        .unwrap_or(first);
+    let inverse = near.rotation.inverse();
+    let mut phi = Vector3::zeros();
+    for (j, sj) in stencil.iter().enumerate() {
+        let mut weight = T::one();
+        for (l, sl) in stencil.iter().enumerate() {
+            if l != j {
+                let den = sj.time.since(sl.time);
+                if !(den != T::zero()) {
+                    return near.rotation;
+                }
+                weight *= t.since(sl.time) / den;
+            }
+        }
+        if sj.index != near.index {
+            phi += small_scaled_axis(&(sj.rotation * inverse)) * weight;
+        }
+    }
+    small_from_scaled_axis(phi) * near.rotation
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -133,6 +192,32 @@ mod tests {
         assert!(propagate_rotation(&s0, &s1, Time::new(2.0)).angle_to(&s1.rotation) < 1e-15);
         for t in [0.3, 1.0, 1.7, 2.5, 3.9] {
             assert!(propagate_rotation(&s0, &s1, Time::new(t)).angle_to(&at(t)) < 1e-14, "t={t}");
+        }
+    }
+
+    /// The stencil propagation about one fixed axis against the 1-D Lagrange propagation of the
+    /// angle (`propagate_stencil`), for three- and four-sample stencils on unequal tags; and a
+    /// constant-acceleration rotation about a fixed axis is reproduced exactly by the quadratic.
+    #[test]
+    fn stencil_single_axis_matches_1d() {
+        use crate::sample::GyroSample;
+        let axis = Vector3::new(0.3, -0.5, 0.81).normalize();
+        let axis = nalgebra::Unit::new_unchecked(axis);
+        let base = UnitQuaternion::from_euler_angles(0.2, 0.4, -0.9);
+        let tags = [0.0, 0.9, 2.1, 3.0];
+        let theta = |t: f64| 0.02 * (1.3 * t + 0.4).sin() + 0.003 * t * t;
+        for n in [3usize, 4] {
+            let s3: Vec<_> = (0..n)
+                .map(|k| sample(k as i64, tags[k], UnitQuaternion::from_axis_angle(&axis, theta(tags[k])) * base))
+                .collect();
+            let s1: Vec<_> = (0..n)
+                .map(|k| GyroSample { index: k as i64, time: Time::new(tags[k]), angle: theta(tags[k]) })
+                .collect();
+            for t in [0.0, 0.4, 1.5, 2.1, 2.7, 3.4] {
+                let r = propagate_rotation_stencil(&s3, Time::new(t));
+                let expected = UnitQuaternion::from_axis_angle(&axis, crate::propagate_stencil(&s1, Time::new(t))) * base;
+                assert!(r.angle_to(&expected) < 1e-15, "n={n} t={t}: {:e}", r.angle_to(&expected));
+            }
         }
     }
 

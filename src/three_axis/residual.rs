@@ -3,7 +3,7 @@
 use super::data::{GyroSample3, StarObservation};
 use super::error::{self, ThreeAxisError};
 use super::motion::{AttitudeMotion, SingleToneOscillation};
-use super::propagation::{propagate_rotation, small_scaled_axis};
+use super::propagation::{propagate_rotation, propagate_rotation_stencil, small_scaled_axis};
 use super::tracker::{Exposure, StarSensor, arcsec_per_rad};
 use crate::error::Error;
 use crate::propagation::Propagation;
@@ -274,6 +274,15 @@ where
 {
     #[inline]
     fn attitude(&mut self, t: Time<T>) -> UnitQuaternion<T> {
+        if !self.mode.is_linear() {
+            let (first, n) = self.gyro.schedule().stencil(self.mode, t);
+            let mut stencil = [GyroSample3 { index: first, time: t, rotation: UnitQuaternion::identity() }; 4];
+            for (i, slot) in stencil.iter_mut().enumerate().take(n) {
+                let s = self.gyro.sample(&self.motion, first.saturating_add(i as i64));
+                *slot = GyroSample3 { index: s.index, time: s.time, rotation: s.angle };
+            }
+            return propagate_rotation_stencil(&stencil[..n], t) * self.initial_error;
+        }
         let (k0, _) = self.gyro.schedule().sample_indices(self.mode, t);
         let (s0, s1) = self.samples(k0);
         propagate_rotation(&s0, &s1, t) * self.initial_error
@@ -281,6 +290,12 @@ where
 
     fn check_coverage(&self, first: Time<T>, last: Time<T>) -> Result<(), ThreeAxisError> {
         let gs = self.gyro.schedule();
+        if !self.mode.is_linear() {
+            for t in [first, last] {
+                crate::residual::check_stencil_at(gs, self.mode, t)?;
+            }
+            return Ok(());
+        }
         for t in [first, last] {
             let (k0, k1) = gs.sample_indices(self.mode, t);
             // As for the 1-D residuals: an unbounded schedule still has only i64 indices and
@@ -290,6 +305,8 @@ where
                 && match self.mode {
                     Propagation::Interpolate => gs.tag(k0).le(t) && t.le(gs.tag(k1)),
                     Propagation::Extrapolate => gs.tag(k1).le(t) && !gs.tag(k1.saturating_add(1)).le(t),
+                    // Returned above.
+                    Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => true,
                 };
             if !(gs.contains(k0) && gs.contains(k1)) {
                 return Err(Error::InsufficientGyroData { mode: self.mode, time: t.value().as_f64() }.into());
