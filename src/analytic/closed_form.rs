@@ -417,6 +417,53 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Analy
     Ok(phi_m.sin() * re + phi_m.cos() * im)
 }
 
+/// The pseudonoise of one measurement for any propagation scheme, unit amplitude:
+/// `p = Im(e^{iφ₀} g(u))`, `g(u) = e^{iuΔ} − Σ_j w_j(u) e^{ijΔ}` (`docs/theory.md` section 14),
+/// with `φ₀` the vibration phase of the *oldest* gyro sample of the scheme's stencil, `u` the
+/// measurement's position in gyro intervals from it and `w_j` the Lagrange weights of the stencil
+/// nodes `0 … N−1`. For the linear schemes this is [`pseudonoise`].
+///
+/// # Errors
+/// [`Error::NonFinite`] naming `phase_oldest` or `u`; [`Error::OutOfRange`] naming `u` outside
+/// `[a, a + 1]` (`a =` [`Propagation::position_offset`]; `[0, 2]` for the linear schemes, as
+/// [`pseudonoise`] takes them), or `cadence` beyond half the float range; [`Error::NonPositive`]
+/// naming `cadence` (all wrapped in [`AnalyticError::Model`]).
+///
+/// # Example
+/// ```
+/// use pseudonoise::{Propagation, analytic::scheme_pseudonoise};
+/// use std::f64::consts::TAU;
+/// // Cubic interpolation at cadence 0.2, oldest stencil sample at phase 0.4, measurement at u = 1.3:
+/// // the cubic through sin(0.4 + jΔ), j = 0 … 3, against the truth.
+/// let (phi, u, c) = (0.4_f64, 1.3, 0.2);
+/// let d = TAU * c;
+/// let w = |j: usize| (0..4).filter(|&l| l != j).map(|l| (u - l as f64) / (j as f64 - l as f64)).product::<f64>();
+/// let expected: f64 = (0..4).map(|j| w(j) * (phi + j as f64 * d).sin()).sum();
+/// let p = scheme_pseudonoise(Propagation::CubicInterpolate, phi, u, c)?;
+/// assert!((p - ((phi + u * d).sin() - expected)).abs() < 1e-15);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn scheme_pseudonoise<T: Real>(mode: Propagation, phase_oldest: T, u: T, cadence: T) -> Result<T, AnalyticError> {
+    if mode.is_linear() {
+        return pseudonoise(phase_oldest, u, cadence);
+    }
+    let phi0 = error::finite("phase_oldest", phase_oldest)?;
+    let u = error::finite("u", u)?;
+    let a = mode.position_offset() as f64;
+    if !(u >= T::of(a) && u <= T::of(a + 1.0)) {
+        return Err(Error::OutOfRange { parameter: "u", value: u.as_f64(), min: a, max: a + 1.0 }.into());
+    }
+    let c = error::positive("cadence", cadence)?;
+    let max = T::max_finite() * T::of(0.25);
+    if c > max {
+        // j·c and u·c must stay representable for j, u ≤ 3.
+        return Err(Error::OutOfRange { parameter: "cadence", value: c.as_f64(), min: 0.0, max: max.as_f64() }.into());
+    }
+    let phi_m = phi0 + reduced_angles(u, c).0;
+    let h = super::scheme::h_value(mode, u, c);
+    Ok(phi_m.sin() * h.re + phi_m.cos() * h.im)
+}
+
 /// `h(u)` (not scaled), `(Re, Im)`: through [`h_scaled`] for `c ≤ 2`, from reduced angles above.
 #[inline]
 pub(crate) fn h_full<T: Real>(u: T, c: T) -> (T, T) {

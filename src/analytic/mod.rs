@@ -47,7 +47,7 @@ mod spectrum;
 
 pub use closed_form::{
     SERIES_SWITCH, delayed_incommensurate_std, high_cadence_asymptote, incommensurate_std,
-    incommensurate_variance, interpolated_rms, low_cadence_limit, pseudonoise,
+    incommensurate_variance, interpolated_rms, low_cadence_limit, pseudonoise, scheme_pseudonoise,
 };
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};

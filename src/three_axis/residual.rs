@@ -513,7 +513,9 @@ impl<T: Real> SingleTone<T> {
         }
         let truth = motion.single_tone_oscillation(Token)?;
         let (sampled, gyro_schedule, mode) = estimate.exact_single_tone_gyro(Token)?;
-        if sampled != truth {
+        // The angle-only path implements eq. 4's two-sample line; the higher-order schemes take
+        // the general path.
+        if sampled != truth || !mode.is_linear() {
             return None;
         }
         Some(Self {
