@@ -41,7 +41,7 @@ mod args;
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
 Usage: predict --rate-cadence C [--sensor-cadence S] [--rate-phase DEG] [--sensor-phase DEG]
-               --mode interpolate|extrapolate [--gyro-delay D] [--sensor-bias B]
+               --mode MODE [--gyro-delay D] [--sensor-bias B]
                [--sensor-noise S]
 
 Analytic long-run statistics of the pseudonoise of the 1-D model of the simulate example
@@ -56,8 +56,10 @@ Options:
                         measurement phases are then uniformly distributed)
   --rate-phase DEG      vibration phase at gyro sample 0, degrees (default 0)
   --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
-  --mode interpolate|extrapolate
-                        how the attitude between gyro samples is formed (required)
+  --mode interpolate|extrapolate|cubic-interpolate|quadratic-extrapolate
+                        how the attitude between gyro samples is formed (required): the
+                        paper's straight lines, or the cubic through 4 / the quadratic
+                        through the last 3 gyro samples (docs/theory.md section 14)
   --gyro-delay D        gyro time-tag latency, vibration periods (>= 0; default 0): the gyro
                         sample tagged t carries the angle at t - D
   --sensor-bias B       constant added to every measurement, amplitudes (default 0)
@@ -112,9 +114,9 @@ fn run() -> Result<Prediction<f64>, String> {
     let s = a.positive_f64("sensor-cadence")?;
     let rate_phase = a.f64("rate-phase")?.unwrap_or(0.0);
     let sensor_phase = a.f64("sensor-phase")?.unwrap_or(0.0);
-    let mode = match a.choice("mode", &["interpolate", "extrapolate"])? {
-        Some("interpolate") => Propagation::Interpolate,
-        Some(_) => Propagation::Extrapolate,
+    let names = Propagation::ALL.map(Propagation::name);
+    let mode = match a.choice("mode", &names)? {
+        Some(name) => name.parse::<Propagation>().map_err(|e| e.to_string())?,
         None => return Err("missing required argument `--mode`".into()),
     };
     let gyro_delay = a.f64("gyro-delay")?.unwrap_or(0.0);

@@ -42,7 +42,7 @@ mod args;
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
 Usage: simulate --rate-cadence C --sensor-cadence S [--rate-phase DEG] [--sensor-phase DEG]
-                --mode interpolate|extrapolate --count N [--gyro-delay D] [--sensor-bias B]
+                --mode MODE --count N [--gyro-delay D] [--sensor-bias B]
                 [--sensor-noise S] [--seed N]
 
 Pseudonoise statistics of the deterministic 1-D model: the unit vibration theta = sin(phi),
@@ -56,8 +56,10 @@ Options:
   --sensor-cadence S    measurement interval, vibration periods (> 0; required)
   --rate-phase DEG      vibration phase at gyro sample 0, degrees (default 0)
   --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
-  --mode interpolate|extrapolate
-                        how the attitude between gyro samples is formed (required)
+  --mode interpolate|extrapolate|cubic-interpolate|quadratic-extrapolate
+                        how the attitude between gyro samples is formed (required): the
+                        paper's straight lines, or the cubic through 4 / the quadratic
+                        through the last 3 gyro samples (docs/theory.md section 14)
   --count N             number of measurements, an integer >= 1 (required)
   --gyro-delay D        gyro time-tag latency, vibration periods (>= 0; default 0): the gyro
                         sample tagged t carries the angle at t - D
@@ -187,9 +189,9 @@ fn run() -> Result<String, String> {
     let sensor_cadence = args.required_positive_f64("sensor-cadence")?;
     let rate_phase = args.f64("rate-phase")?.unwrap_or(0.0);
     let sensor_phase = args.f64("sensor-phase")?.unwrap_or(0.0);
-    let mode = match args.choice("mode", &["interpolate", "extrapolate"])? {
-        Some("interpolate") => Propagation::Interpolate,
-        Some(_) => Propagation::Extrapolate,
+    let names = Propagation::ALL.map(Propagation::name);
+    let mode = match args.choice("mode", &names)? {
+        Some(name) => name.parse::<Propagation>().map_err(|e| e.to_string())?,
         None => return Err("missing required argument `--mode`".into()),
     };
     let count = args.u64("count")?.ok_or("missing required argument `--count`")?;

@@ -634,7 +634,11 @@ fn check_stencils<T: Real>(
             // Written so that a NaN time is refused too.
             let resolved = time.value().abs() * eps * eps <= gs.interval() * part;
             if !resolved {
-                return Err(Error::Unresolvable { index, time: time.value().as_f64(), interval: gs.interval().as_f64() });
+                return Err(Error::Unresolvable {
+                    index,
+                    time: time.value().as_f64(),
+                    interval: gs.interval().as_f64(),
+                });
             }
         }
     }
@@ -645,7 +649,11 @@ fn check_stencils<T: Real>(
 /// sample exists ([`Error::InsufficientGyroData`] otherwise) and, for an unbounded schedule, the
 /// samples are finite and around (interpolating) or before (extrapolating) `t`
 /// ([`Error::OutOfReach`] otherwise).
-pub(crate) fn check_stencil_at<T: Real>(gs: &Schedule<T>, mode: Propagation, t: Time<T>) -> Result<(i64, i64), Error> {
+pub(crate) fn check_stencil_at<T: Real>(
+    gs: &Schedule<T>,
+    mode: Propagation,
+    t: Time<T>,
+) -> Result<(i64, i64), Error> {
     let (k0, n) = gs.stencil(mode, t);
     let kn = k0.saturating_add(n as i64 - 1);
     if !(gs.contains(k0) && gs.contains(kn)) {
@@ -710,7 +718,13 @@ where
             let (first, n) = self.gyro.schedule().stencil(self.mode, m.time);
             let stencil = self.stencil(first, n);
             let expected = propagate_stencil(&stencil[..n], m.time);
-            return Residual { index: j, time: m.time, measured: m.value, expected, pseudonoise: m.value - expected };
+            return Residual {
+                index: j,
+                time: m.time,
+                measured: m.value,
+                expected,
+                pseudonoise: m.value - expected,
+            };
         }
         let (k0, _) = self.gyro.schedule().sample_indices(self.mode, m.time);
         let (s0, s1) = self.samples(k0);

@@ -6,16 +6,18 @@
 //! to the 1-D result.
 
 use nalgebra::{UnitQuaternion, Vector3};
+use proptest::prelude::*;
 use pseudonoise::analytic::{
     LawKind, MaxInterval, Method, PhaseLaw, Window, high_cadence_asymptote, incommensurate_std,
     incommensurate_variance, longest_interval, low_cadence_limit, predict, scheme_pseudonoise,
 };
-use pseudonoise::three_axis::{AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, SingleAxisOscillation};
-use pseudonoise::{
-    DisplacementSensor, Error, Gyro, Propagation, Schedule, Sinusoid, Span, Time, Vibration, propagate_stencil,
-    residuals,
+use pseudonoise::three_axis::{
+    AttitudeEstimate, AttitudeMotion, Gyro3, GyroPropagated, SingleAxisOscillation,
 };
-use proptest::prelude::*;
+use pseudonoise::{
+    DisplacementSensor, Error, Gyro, Propagation, Schedule, Sinusoid, Span, Time, Vibration,
+    propagate_stencil, residuals,
+};
 use std::f64::consts::{PI, TAU};
 
 const NEW: [Propagation; 2] = [Propagation::CubicInterpolate, Propagation::QuadraticExtrapolate];
@@ -59,12 +61,14 @@ fn docs_variance(mode: Propagation, c: f64) -> f64 {
     let (s, co) = (d.sin(), d.cos());
     match mode {
         Propagation::CubicInterpolate => {
-            839.0 / 945.0 + 257.0 * co / 1680.0 - 3.0 * (2.0 * d).cos() / 70.0 + 31.0 * (3.0 * d).cos() / 15120.0
+            839.0 / 945.0 + 257.0 * co / 1680.0 - 3.0 * (2.0 * d).cos() / 70.0
+                + 31.0 * (3.0 * d).cos() / 15120.0
                 - 2.0 * (d * d + 6.0) * (1.0 - co).powi(2) / (3.0 * d.powi(4))
         }
         Propagation::QuadraticExtrapolate => {
             let omc = 1.0 - co;
-            39.0 / 10.0 - 58.0 * co / 15.0 + 29.0 * (2.0 * d).cos() / 30.0
+            39.0 / 10.0 - 58.0 * co / 15.0
+                + 29.0 * (2.0 * d).cos() / 30.0
                 + 2.0 * s * omc * (2.0 * co - 1.0) / d
                 - 3.0 * omc * omc * (2.0 * co + 1.0) / (d * d)
                 - 2.0 * s * omc * (2.0 * co - 1.0) / d.powi(3)
@@ -99,7 +103,10 @@ fn quoted_values() {
     let q = Propagation::QuadraticExtrapolate;
     let peak = incommensurate_std(0.532_812_429_200_107_6_f64, q).unwrap();
     assert!((peak - 3.197_825_472_550_117).abs() < 1e-12, "{peak}");
-    assert!((incommensurate_std(0.05_f64, Propagation::CubicInterpolate).unwrap() - 1.150_879_093_519_4e-4).abs() < 1e-15);
+    assert!(
+        (incommensurate_std(0.05_f64, Propagation::CubicInterpolate).unwrap() - 1.150_879_093_519_4e-4).abs()
+            < 1e-15
+    );
     assert!((incommensurate_std(0.25_f64, q).unwrap() - 0.979_930_679_089_755).abs() < 1e-12);
     for c in [1.0_f64, 2.0, 17.0] {
         for mode in NEW {
@@ -149,7 +156,12 @@ fn engine_matches_scheme_pseudonoise_per_residual() {
                 let p = scheme_pseudonoise(mode, phi0, u, c).unwrap();
                 // φ₀ = 2π·t up to t ≈ 220 s carries ~2e-13 rad of rounding, which |g| ≤ 6
                 // (quadratic extrapolation) turns into ~1e-12 of p.
-                assert!((p - r.pseudonoise).abs() < 1e-11, "{mode:?} c={c} t={}: {p} vs {}", r.time.value(), r.pseudonoise);
+                assert!(
+                    (p - r.pseudonoise).abs() < 1e-11,
+                    "{mode:?} c={c} t={}: {p} vs {}",
+                    r.time.value(),
+                    r.pseudonoise
+                );
                 assert!((p_direct(mode, phi0, u, c) - p).abs() < 1e-11);
             }
         }
@@ -197,7 +209,9 @@ proptest! {
 fn low_cadence_limit_values() {
     let cub = |c: f64| {
         let d = TAU * c;
-        (839.0 / 945.0 + 257.0 * d.cos() / 1680.0 - 3.0 * (2.0 * d).cos() / 70.0 + 31.0 * (3.0 * d).cos() / 15120.0).sqrt()
+        (839.0 / 945.0 + 257.0 * d.cos() / 1680.0 - 3.0 * (2.0 * d).cos() / 70.0
+            + 31.0 * (3.0 * d).cos() / 15120.0)
+            .sqrt()
     };
     let quad = |c: f64| {
         let d = TAU * c;
@@ -231,8 +245,14 @@ fn exact_rate_resonances_against_enumeration() {
                 let pr = predict(&v, &g, Some(&sensor), mode, Window::Unbounded).unwrap();
                 assert!(matches!(pr.method, Method::Enumeration { .. }), "{:?}", pr.method);
                 let m = law.at(phase).unwrap();
-                assert!((pr.mean - m.mean).abs() < 1e-3 && (pr.std - m.std).abs() < 1e-3,
-                    "{mode:?} {p}/{q} φ={phase}: enumeration {} {} vs law {} {}", pr.mean, pr.std, m.mean, m.std);
+                assert!(
+                    (pr.mean - m.mean).abs() < 1e-3 && (pr.std - m.std).abs() < 1e-3,
+                    "{mode:?} {p}/{q} φ={phase}: enumeration {} {} vs law {} {}",
+                    pr.mean,
+                    pr.std,
+                    m.mean,
+                    m.std
+                );
                 if q == 1 {
                     assert!((m.mean + phase.sin()).abs() < 1e-14 && (m.std - 0.5f64.sqrt()).abs() < 1e-14);
                 }
@@ -264,7 +284,27 @@ fn half_integer_law_against_quadrature() {
                 let n = (2 * m) as f64;
                 let (mean, var) = (s1 / n, s2 / n - (s1 / n).powi(2));
                 let l = law.at(phase).unwrap();
-                assert!((l.mean - mean).abs() < 1e-9 && (l.std - var.sqrt()).abs() < 1e-6, "{mode:?} {p} {phase}: {l:?} vs {mean} {}", var.sqrt());
+                assert!(
+                    (l.mean - mean).abs() < 1e-9 && (l.std - var.sqrt()).abs() < 1e-6,
+                    "{mode:?} {p} {phase}: {l:?} vs {mean} {}",
+                    var.sqrt()
+                );
+                // And the docs' sympy forms: E[p²] = ½(1 + ∫G²) − Re J − ½ Re(e^{2iφ}(∫G² − 2J)).
+                let d = p as f64 * PI;
+                let (g2, jr, ji) = match mode {
+                    Propagation::CubicInterpolate => {
+                        (359.0 / 945.0, 8.0 / (3.0 * d * d) + 16.0 / d.powi(4), 0.0)
+                    }
+                    _ => (247.0 / 15.0, -12.0 / (d * d), 8.0 / d - 8.0 / d.powi(3)),
+                };
+                let (kr, ki) = (g2 - 2.0 * jr, -2.0 * ji);
+                let m2 = 0.5 * (1.0 + g2) - jr - 0.5 * ((2.0 * phase).cos() * kr - (2.0 * phase).sin() * ki);
+                assert!(
+                    (l.std - m2.sqrt()).abs() < 1e-12,
+                    "{mode:?} {p} {phase}: {} vs docs {}",
+                    l.std,
+                    m2.sqrt()
+                );
             }
         }
     }
@@ -283,7 +323,10 @@ fn sensor_resonance_against_enumeration() {
             let pr = predict(&v, &g, Some(&sensor), mode, Window::Unbounded).unwrap();
             assert!(matches!(pr.method, Method::Enumeration { .. }));
             let m = law.at(phase).unwrap();
-            assert!((pr.mean - m.mean).abs() < 1e-3 && (pr.std - m.std).abs() < 1e-3, "{mode:?} φ={phase}: {pr:?} vs {m:?}");
+            assert!(
+                (pr.mean - m.mean).abs() < 1e-3 && (pr.std - m.std).abs() < 1e-3,
+                "{mode:?} φ={phase}: {pr:?} vs {m:?}"
+            );
         }
     }
 }
@@ -295,7 +338,9 @@ fn sensor_resonance_against_enumeration() {
 fn predict_per_scheme_and_gyro_noise() {
     let v = Sinusoid::new(1.0_f64, 1.0, 0.2).unwrap();
     let sensor = Schedule::new(0.0, 0.0731 * 2f64.sqrt()).unwrap();
-    for (mode, weight) in [(Propagation::CubicInterpolate, 733.0 / 945.0), (Propagation::QuadraticExtrapolate, 34.0 / 5.0)] {
+    for (mode, weight) in
+        [(Propagation::CubicInterpolate, 733.0 / 945.0), (Propagation::QuadraticExtrapolate, 34.0 / 5.0)]
+    {
         let g = Gyro::ideal(Schedule::new(0.0, 0.37).unwrap());
         let pr = predict(&v, &g, Some(&sensor), mode, Window::Unbounded).unwrap();
         assert_eq!(pr.method, Method::Incommensurate);
@@ -305,7 +350,9 @@ fn predict_per_scheme_and_gyro_noise() {
         let pr = predict(&v, &noisy, Some(&sensor), mode, Window::Unbounded).unwrap();
         let expected = (incommensurate_std(0.37_f64, mode).unwrap().powi(2) + sigma * sigma * weight).sqrt();
         assert!((pr.std / expected - 1.0).abs() < 1e-12, "{mode:?}: {} vs {expected}", pr.std);
-        let s = residuals(&v, &noisy, DisplacementSensor::exact(sensor), mode, Span::first(200_000)).unwrap().summary();
+        let s = residuals(&v, &noisy, DisplacementSensor::exact(sensor), mode, Span::first(200_000))
+            .unwrap()
+            .summary();
         let sim = s.std().unwrap();
         assert!((sim / expected - 1.0).abs() < 1e-2, "{mode:?}: simulated {sim} vs {expected}");
     }
@@ -328,9 +375,18 @@ fn longest_interval_per_scheme() {
             assert!((s / budget - 1.0).abs() < 1e-9, "{mode:?} {budget}: {s}");
         }
     }
-    assert_eq!(longest_interval(&tone, 10e-6 * 1.0001, Propagation::CubicInterpolate).unwrap(), MaxInterval::Unlimited);
-    assert_eq!(longest_interval(&tone, 10e-6 * 3.1979, Propagation::QuadraticExtrapolate).unwrap(), MaxInterval::Unlimited);
-    assert!(matches!(longest_interval(&tone, 10e-6 * 3.1977, Propagation::QuadraticExtrapolate).unwrap(), MaxInterval::Limited(_)));
+    assert_eq!(
+        longest_interval(&tone, 10e-6 * 1.0001, Propagation::CubicInterpolate).unwrap(),
+        MaxInterval::Unlimited
+    );
+    assert_eq!(
+        longest_interval(&tone, 10e-6 * 3.1979, Propagation::QuadraticExtrapolate).unwrap(),
+        MaxInterval::Unlimited
+    );
+    assert!(matches!(
+        longest_interval(&tone, 10e-6 * 3.1977, Propagation::QuadraticExtrapolate).unwrap(),
+        MaxInterval::Limited(_)
+    ));
     // At a budget of 1e-3 amplitudes the asymptotes √k Δ^N give the ratio
     // (1e-3/√(103/725760))^{1/4} / (1e-3/√(1/240))^{1/2} ≈ 4.3.
     let b = 1e-8;
@@ -349,22 +405,33 @@ fn coverage_errors_are_typed() {
     let cubic = Propagation::CubicInterpolate;
     let quad = Propagation::QuadraticExtrapolate;
     // (0, 0.25): no sample before the first.
-    assert!(matches!(residuals(&v, &gyro, at(0.1), cubic, Span::first(5)), Err(Error::InsufficientGyroData { mode, .. }) if mode == cubic));
+    assert!(
+        matches!(residuals(&v, &gyro, at(0.1), cubic, Span::first(5)), Err(Error::InsufficientGyroData { mode, .. }) if mode == cubic)
+    );
     assert!(residuals(&v, &gyro, at(0.25), cubic, Span::first(5)).is_ok());
     // At t = 0 itself the stencil 0..3 holds the sample.
     assert!(residuals(&v, &gyro, at(0.0), cubic, Span::first(1)).is_ok());
     // The end: up to t = 9.75 interpolates, and t = 10 (the last tag) is exact.
     assert!(residuals(&v, &gyro, at(9.7), cubic, Span::first(1)).is_ok());
-    assert!(matches!(residuals(&v, &gyro, at(9.8), cubic, Span::first(1)), Err(Error::InsufficientGyroData { .. })));
+    assert!(matches!(
+        residuals(&v, &gyro, at(9.8), cubic, Span::first(1)),
+        Err(Error::InsufficientGyroData { .. })
+    ));
     let last = residuals(&v, &gyro, at(10.0), cubic, Span::first(1)).unwrap().next().unwrap();
     assert!(last.pseudonoise.abs() < 1e-15);
     // Quadratic extrapolation: three samples at or before.
-    assert!(matches!(residuals(&v, &gyro, at(0.45), quad, Span::first(1)), Err(Error::InsufficientGyroData { .. })));
+    assert!(matches!(
+        residuals(&v, &gyro, at(0.45), quad, Span::first(1)),
+        Err(Error::InsufficientGyroData { .. })
+    ));
     assert!(residuals(&v, &gyro, at(0.5), quad, Span::first(1)).is_ok());
     // Unbounded schedule beyond i64 indices: out of reach, not a panic.
     let tiny = Gyro::ideal(Schedule::new(0.0, 1e-300).unwrap());
     for mode in NEW {
-        assert!(matches!(residuals(&v, &tiny, at(1.0), mode, Span::first(1)), Err(Error::OutOfReach { .. } | Error::Unresolvable { .. })));
+        assert!(matches!(
+            residuals(&v, &tiny, at(1.0), mode, Span::first(1)),
+            Err(Error::OutOfReach { .. } | Error::Unresolvable { .. })
+        ));
     }
 }
 
@@ -377,7 +444,8 @@ fn estimation_refuses_the_new_schemes() {
         .map(|k| GyroSample3 { index: k, time: Time::new(k as f64), rotation: UnitQuaternion::identity() })
         .collect();
     let star = Vector3::z_axis();
-    let obs = [StarObservation { time: Time::new(1.5), tracker: 0, star: 0, measured: star, reference: star }];
+    let obs =
+        [StarObservation { time: Time::new(1.5), tracker: 0, star: 0, measured: star, reference: star }];
     for mode in NEW {
         let r = Problem::new(&gyro, &obs, &[UnitQuaternion::identity()], mode);
         assert!(
@@ -401,12 +469,18 @@ fn three_axis_reduces_to_1d() {
     let sched = Schedule::new(0.013, 0.31).unwrap();
     let sensor = DisplacementSensor::exact(Schedule::new(1.0, 0.0417).unwrap());
     for mode in NEW {
-        let mut est = GyroPropagated::exact(&motion, Gyro3::ideal(sched).with_reference(0.013).unwrap(), mode);
+        let mut est =
+            GyroPropagated::exact(&motion, Gyro3::ideal(sched).with_reference(0.013).unwrap(), mode);
         let mut n = 0;
         for r in residuals(&tone, &Gyro::ideal(sched), &sensor, mode, Span::first(2000)).unwrap() {
             let q = est.attitude(r.time);
             let err = q.angle_to(&motion.attitude(r.time));
-            assert!((err - r.pseudonoise.abs()).abs() < 1e-14, "{mode:?} t={}: {err} vs {}", r.time.value(), r.pseudonoise);
+            assert!(
+                (err - r.pseudonoise.abs()).abs() < 1e-14,
+                "{mode:?} t={}: {err} vs {}",
+                r.time.value(),
+                r.pseudonoise
+            );
             // And the 1-D expected angle is the polynomial through the gyro's samples of θ.
             let (first, k) = sched.stencil(mode, r.time);
             let samples: Vec<_> = (0..k as i64)

@@ -19,6 +19,7 @@ mod plot;
 
 mod figure4;
 mod figure5;
+mod figure5_schemes;
 mod figure8;
 mod figure9_10;
 
@@ -30,8 +31,9 @@ const USAGE: &str = "\
 Usage: reproduce [--out DIR] [--cycles N] [--points N]
 
 Reproduces the paper's figures 4, 5, 8, 9 and 10 by time-domain simulation and from the analytic
-layer: writes their CSV and SVG files into the output directory and prints a short table per
-figure, then the total wall time (docs/reproduction.md).
+layer, and Figure 5 for the higher-order propagation schemes (docs/beyond.md): writes their CSV
+and SVG files into the output directory and prints a short table per figure, then the total
+wall time (docs/reproduction.md).
 
 Options:
   --out DIR             output directory, created if missing (default figures)
@@ -91,6 +93,7 @@ type Figure = (&'static str, fn(&Options) -> Result<(), String>);
 const FIGURES: &[Figure] = &[
     ("figure 4", figure4::run),
     ("figure 5", figure5::run),
+    ("figure 5 per propagation scheme", figure5_schemes::run),
     ("figure 8", figure8::run),
     ("figures 9 and 10", figure9_10::run),
 ];

@@ -443,7 +443,12 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Analy
 /// assert!((p - ((phi + u * d).sin() - expected)).abs() < 1e-15);
 /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 /// ```
-pub fn scheme_pseudonoise<T: Real>(mode: Propagation, phase_oldest: T, u: T, cadence: T) -> Result<T, AnalyticError> {
+pub fn scheme_pseudonoise<T: Real>(
+    mode: Propagation,
+    phase_oldest: T,
+    u: T,
+    cadence: T,
+) -> Result<T, AnalyticError> {
     if mode.is_linear() {
         return pseudonoise(phase_oldest, u, cadence);
     }
@@ -457,7 +462,13 @@ pub fn scheme_pseudonoise<T: Real>(mode: Propagation, phase_oldest: T, u: T, cad
     let max = T::max_finite() * T::of(0.25);
     if c > max {
         // j·c and u·c must stay representable for j, u ≤ 3.
-        return Err(Error::OutOfRange { parameter: "cadence", value: c.as_f64(), min: 0.0, max: max.as_f64() }.into());
+        return Err(Error::OutOfRange {
+            parameter: "cadence",
+            value: c.as_f64(),
+            min: 0.0,
+            max: max.as_f64(),
+        }
+        .into());
     }
     let phi_m = phi0 + reduced_angles(u, c).0;
     let h = super::scheme::h_value(mode, u, c);

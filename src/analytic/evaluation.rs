@@ -151,7 +151,9 @@ pub fn longest_interval<T: Real>(
     let peak = match mode {
         Propagation::Interpolate => T::one(),
         Propagation::Extrapolate => extrapolation_peak(),
-        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => super::scheme::peak_cadence(mode),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::peak_cadence(mode)
+        }
     };
     if b >= std_unchecked(peak, mode) {
         return Ok(MaxInterval::Unlimited);

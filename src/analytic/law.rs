@@ -1,9 +1,9 @@
 //! Phase-dependent statistics at a resonance: the rate resonances `c = p/q`, `q ∈ {1, 2}`, and
 //! the sensor resonances (`docs/theory.md`, "Resonances").
 
-use super::scheme;
 use super::closed_form::{h_scaled, reduced_angle, sinc};
 use super::error::AnalyticError;
+use super::scheme;
 use crate::error::{self, Error};
 use crate::propagation::Propagation;
 use crate::real::Real;

@@ -299,13 +299,7 @@ pub(crate) fn integrals<T: Real>(mode: Propagation, c: T) -> Integrals<T> {
     }
     let one = Cx::new(T::one(), T::zero());
     let var = (T::of(0.5) * (T::one() + quad - T::of(2.0) * cross)).max(T::zero());
-    Integrals {
-        var,
-        h1: one.sub(s1),
-        h2: one.sub(s1.scale(T::of(2.0))).add(s2),
-        delta: T::one(),
-        power: 0,
-    }
+    Integrals { var, h1: one.sub(s1), h2: one.sub(s1.scale(T::of(2.0))).add(s2), delta: T::one(), power: 0 }
 }
 
 /// The incommensurate std of `mode` at cadence `c > 0`, `√(½∫|h|²)`.
@@ -406,7 +400,8 @@ mod tests {
     use crate::analytic::closed_form::{h_mean_complement, incommensurate_variance};
     use crate::analytic::law::PhaseLaw;
 
-    const CADENCES: [f64; 12] = [1e-3, 0.02, 0.11, 0.2499, 0.2501, 0.37, 0.57, 0.93, 1.5, 2.3, 7.45, 1234.567];
+    const CADENCES: [f64; 12] =
+        [1e-3, 0.02, 0.11, 0.2499, 0.2501, 0.37, 0.57, 0.93, 1.5, 2.3, 7.45, 1234.567];
 
     /// The general route applied to the two linear schemes against their own closed forms and
     /// series (`docs/theory.md` sections 2 and 5): two independent derivations of the same
@@ -434,7 +429,9 @@ mod tests {
         for p in [1u64, 3, 7, 101] {
             let d = p as f64 * core::f64::consts::PI;
             let (g2, j) = half_integer_integrals::<f64>(Interpolate, p);
-            assert!((g2 - 1.0 / 3.0).abs() < 1e-15 && (j.re - 4.0 / (d * d)).abs() < 1e-15 && j.im.abs() < 1e-15);
+            assert!(
+                (g2 - 1.0 / 3.0).abs() < 1e-15 && (j.re - 4.0 / (d * d)).abs() < 1e-15 && j.im.abs() < 1e-15
+            );
             let (g2, j) = half_integer_integrals::<f64>(Extrapolate, p);
             assert!((g2 - 13.0 / 3.0).abs() < 1e-14);
             assert!((j.re + 4.0 / (d * d)).abs() < 1e-14 && (j.im - 4.0 / d).abs() < 1e-14, "{p} {j:?}");
@@ -454,10 +451,14 @@ mod tests {
                 for phi in [0.3_f64, 1.9, -2.4] {
                     let m = law.at(phi).unwrap();
                     let mean = s * (phi.sin() * i.h1.re + phi.cos() * i.h1.im);
-                    let m2 = s * s * (i.var - 0.5 * ((2.0 * phi).cos() * i.h2.re - (2.0 * phi).sin() * i.h2.im));
+                    let m2 =
+                        s * s * (i.var - 0.5 * ((2.0 * phi).cos() * i.h2.re - (2.0 * phi).sin() * i.h2.im));
                     let std = (m2 - mean * mean).max(0.0).sqrt();
                     let tol = 1e-11 * m.std.max(1e-300) + 1e-13;
-                    assert!((m.mean - mean).abs() < tol + 1e-13 && (m.std - std).abs() < tol.max(1e-12 * s * s), "{mode:?} c={c} φ={phi}: {m:?} vs {mean} {std}");
+                    assert!(
+                        (m.mean - mean).abs() < tol + 1e-13 && (m.std - std).abs() < tol.max(1e-12 * s * s),
+                        "{mode:?} c={c} φ={phi}: {m:?} vs {mean} {std}"
+                    );
                 }
             }
         }
@@ -477,7 +478,10 @@ mod tests {
                     s = s.scale(delta);
                 }
                 let d = h_direct(mode, u, c);
-                assert!((s.re - d.re).abs() < 1e-14 && (s.im - d.im).abs() < 1e-14, "{mode:?} u={u}: {s:?} {d:?}");
+                assert!(
+                    (s.re - d.re).abs() < 1e-14 && (s.im - d.im).abs() < 1e-14,
+                    "{mode:?} u={u}: {s:?} {d:?}"
+                );
             }
             let below = std(mode, c * (1.0 - 1e-12));
             let above = std(mode, c * (1.0 + 1e-12));

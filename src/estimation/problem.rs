@@ -325,7 +325,10 @@ impl<'a, T: Real> Problem<'a, T> {
         mode: Propagation,
     ) -> Result<Self, EstimationError> {
         if !mode.is_linear() {
-            return Err(EstimationError::Model(Error::UnsupportedPropagation { mode, context: "the estimation problem" }));
+            return Err(EstimationError::Model(Error::UnsupportedPropagation {
+                mode,
+                context: "the estimation problem",
+            }));
         }
         if gyro.len() < 2 {
             return Err(EstimationError::TooFewGyroSamples { count: gyro.len() });
@@ -783,7 +786,12 @@ fn bracket<T: Real>(
             }
             (at_or_before - 2, at_or_before - 1)
         }
-        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => return Err(EstimationError::Model(Error::UnsupportedPropagation { mode, context: "the estimation problem" })),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            return Err(EstimationError::Model(Error::UnsupportedPropagation {
+                mode,
+                context: "the estimation problem",
+            }));
+        }
     };
     let u = t.since(gyro[k0].time) / gyro[k1].time.since(gyro[k0].time);
     if mode == Propagation::Extrapolate && u > T::of(2.0) {

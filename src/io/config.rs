@@ -315,7 +315,11 @@ impl RunConfig {
             ("base_q_x".into(), q.i, "1"),
             ("base_q_y".into(), q.j, "1"),
             ("base_q_z".into(), q.k, "1"),
-            ("mode_extrapolate".into(), mode, "0 interpolate / 1 extrapolate / 2 cubic-interpolate / 3 quadratic-extrapolate"),
+            (
+                "mode_extrapolate".into(),
+                mode,
+                "0 interpolate / 1 extrapolate / 2 cubic-interpolate / 3 quadratic-extrapolate",
+            ),
             ("gyro_start".into(), self.gyro_start_s, "s"),
             ("gyro_interval".into(), self.gyro_interval_s, "s"),
             ("gyro_reference".into(), self.gyro_reference_s, "s"),

@@ -208,14 +208,18 @@ mod tests {
         let theta = |t: f64| 0.02 * (1.3 * t + 0.4).sin() + 0.003 * t * t;
         for n in [3usize, 4] {
             let s3: Vec<_> = (0..n)
-                .map(|k| sample(k as i64, tags[k], UnitQuaternion::from_axis_angle(&axis, theta(tags[k])) * base))
+                .map(|k| {
+                    sample(k as i64, tags[k], UnitQuaternion::from_axis_angle(&axis, theta(tags[k])) * base)
+                })
                 .collect();
             let s1: Vec<_> = (0..n)
                 .map(|k| GyroSample { index: k as i64, time: Time::new(tags[k]), angle: theta(tags[k]) })
                 .collect();
             for t in [0.0, 0.4, 1.5, 2.1, 2.7, 3.4] {
                 let r = propagate_rotation_stencil(&s3, Time::new(t));
-                let expected = UnitQuaternion::from_axis_angle(&axis, crate::propagate_stencil(&s1, Time::new(t))) * base;
+                let expected =
+                    UnitQuaternion::from_axis_angle(&axis, crate::propagate_stencil(&s1, Time::new(t)))
+                        * base;
                 assert!(r.angle_to(&expected) < 1e-15, "n={n} t={t}: {:e}", r.angle_to(&expected));
             }
         }

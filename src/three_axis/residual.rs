@@ -276,7 +276,8 @@ where
     fn attitude(&mut self, t: Time<T>) -> UnitQuaternion<T> {
         if !self.mode.is_linear() {
             let (first, n) = self.gyro.schedule().stencil(self.mode, t);
-            let mut stencil = [GyroSample3 { index: first, time: t, rotation: UnitQuaternion::identity() }; 4];
+            let mut stencil =
+                [GyroSample3 { index: first, time: t, rotation: UnitQuaternion::identity() }; 4];
             for (i, slot) in stencil.iter_mut().enumerate().take(n) {
                 let s = self.gyro.sample(&self.motion, first.saturating_add(i as i64));
                 *slot = GyroSample3 { index: s.index, time: s.time, rotation: s.angle };
