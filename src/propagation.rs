@@ -179,8 +179,8 @@ pub(crate) fn lagrange_weights<T: Real>(n: usize, u: T) -> [T; 4] {
         let mut den = T::one();
         for l in 0..n {
             if l != j {
-                num = num * (u - T::of(l as f64));
-                den = den * T::of(j as f64 - l as f64);
+                num *= u - T::of(l as f64);
+                den *= T::of(j as f64 - l as f64);
             }
         }
         *wj = num / den;
@@ -225,7 +225,7 @@ pub fn propagate_stencil<T: Real>(stencil: &[GyroSample<T>], t: Time<T>) -> T {
                 if !(den != T::zero()) {
                     return near.angle;
                 }
-                weight = weight * (t.since(sl.time) / den);
+                weight *= t.since(sl.time) / den;
             }
         }
         value += weight * (sj.angle - near.angle);

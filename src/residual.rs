@@ -520,7 +520,8 @@ impl<T: Real> Fast<T> {
 /// `2·10²⁵` s in `f64`); [`Error::InsufficientGyroData`] when
 /// a bounded gyro schedule lacks the samples a measurement needs (for extrapolation: two samples
 /// at or before the first measurement; for interpolation: one at or before the first and one at or
-/// after the last); [`Error::OutOfReach`] when an unbounded gyro schedule cannot place samples
+/// after the last; for cubic interpolation two on each side, for quadratic extrapolation three at
+/// or before, see [`Schedule::stencil`]); [`Error::OutOfReach`] when an unbounded gyro schedule cannot place samples
 /// around a measurement (their index would exceed `i64` or their time the float range);
 /// [`Error::OutOfRange`] naming `count` for a [`Span::Indices`] whose last index exceeds `i64`
 /// (or that holds more than `2⁶³` indices).

@@ -495,3 +495,60 @@ fn three_axis_reduces_to_1d() {
         assert_eq!(n, 2000);
     }
 }
+
+/// Extreme cadences and `f32`: finite, non-negative answers and typed errors, never a panic; the
+/// `f32` evaluation agrees with `f64` to 1e-5 relative (its rounding after the antiderivatives'
+/// cancellation of up to three digits).
+#[test]
+fn extreme_inputs_and_f32() {
+    for mode in NEW {
+        for c in [1e-300, 1e-100, 1e-30, 1e-3, 1e10, 1e300, f64::MAX / 8.0] {
+            let s = incommensurate_std(c, mode).unwrap();
+            assert!(s.is_finite() && s >= 0.0, "{mode:?} {c}: {s}");
+            let l = low_cadence_limit(c, mode).unwrap();
+            assert!(l.is_finite() && l > 0.0);
+            let law = PhaseLaw::<f64>::sensor(c, false, mode).unwrap().at(0.3).unwrap();
+            assert!(law.mean.is_finite() && law.std.is_finite() && law.std >= 0.0, "{mode:?} {c}: {law:?}");
+            assert!(
+                scheme_pseudonoise(mode, 0.3, mode.position_offset() as f64 + 0.4, c).unwrap().is_finite()
+            );
+        }
+        assert!(high_cadence_asymptote(1e200, mode).is_err());
+        assert!(incommensurate_std(0.0, mode).is_err() && incommensurate_std(f64::NAN, mode).is_err());
+        assert!(scheme_pseudonoise(mode, 0.0, 5.0, 0.3).is_err());
+        for c in [0.01_f32, 0.2, 0.3, 0.57, 1.3, 7.45] {
+            let a = incommensurate_std(c, mode).unwrap() as f64;
+            let b = incommensurate_std(c as f64, mode).unwrap();
+            assert!((a / b - 1.0).abs() < 1e-5, "{mode:?} {c}: {a} vs {b}");
+        }
+    }
+}
+
+/// A declared gyro delay with the new schemes: `predict` (the delayed form of section 13 with
+/// the scheme's `∫h`) against the engine with a delayed gyro over 2·10⁵ measurements
+/// (tolerance 1e-3, as `closed_form_matches_simulation`).
+#[test]
+fn gyro_delay_against_simulation() {
+    let v = Sinusoid::unit(0.0_f64).unwrap();
+    let sensor = Schedule::new(0.0, 0.0731 * 2f64.sqrt()).unwrap();
+    for mode in NEW {
+        for c in [0.13, 0.37] {
+            let g = Gyro::ideal(Schedule::new(0.0, c).unwrap()).with_delay(0.021).unwrap();
+            let pr = predict(&v, &g, Some(&sensor), mode, Window::Unbounded).unwrap();
+            assert_eq!(pr.method, Method::Incommensurate);
+            let s = residuals(
+                &v,
+                &g,
+                DisplacementSensor::exact(sensor),
+                mode,
+                Span::Indices { first: 100, count: 200_000 },
+            )
+            .unwrap()
+            .summary();
+            let sim = s.std().unwrap();
+            assert!((sim / pr.std - 1.0).abs() < 1e-3, "{mode:?} c={c}: sim {sim} vs {}", pr.std);
+            // The delay matters here: the undelayed value differs by far more than the tolerance.
+            assert!((incommensurate_std(c, mode).unwrap() / pr.std - 1.0).abs() > 1e-2);
+        }
+    }
+}

@@ -200,7 +200,7 @@ fn h_series<T: Real>(mode: Propagation, u: T, delta: T) -> Cx<T> {
     hm[0] = T::one();
     let mut add_point = |y: T| {
         for m in 1..M {
-            hm[m] = hm[m] + y * hm[m - 1];
+            hm[m] += y * hm[m - 1];
         }
     };
     for j in 0..n {
