@@ -53,6 +53,16 @@ pub enum Propagation {
 
 impl Propagation {
     /// Every scheme, in declaration order.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::{Propagation, analytic::incommensurate_std};
+    /// // At every integer cadence each scheme's rates vanish: std 1 for all four.
+    /// for mode in Propagation::ALL {
+    ///     assert!((incommensurate_std(3.0_f64, mode)? - 1.0).abs() < 1e-12);
+    /// }
+    /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+    /// ```
     pub const ALL: [Propagation; 4] = [
         Propagation::Interpolate,
         Propagation::Extrapolate,
@@ -147,6 +157,13 @@ impl core::fmt::Display for Propagation {
 }
 
 /// A name that is not one of [`Propagation::name`]'s.
+///
+/// # Example
+/// ```
+/// use pseudonoise::{Propagation, UnknownPropagation};
+/// assert_eq!("spline".parse::<Propagation>(), Err(UnknownPropagation));
+/// assert!(UnknownPropagation.to_string().contains("cubic-interpolate"));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct UnknownPropagation;
 
