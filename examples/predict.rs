@@ -64,7 +64,7 @@ mod exact_time;
 /// The command line (printed by `--help`; the flags its `Options:` list are the ones accepted).
 const USAGE: &str = "\
 Usage: predict --rate-cadence C [--sensor-cadence S] [--rate-phase DEG] [--sensor-phase DEG]
-               --mode interpolate|extrapolate [--count N] [--gyro-delay D] [--sensor-bias B]
+               --mode MODE [--count N] [--gyro-delay D] [--sensor-bias B]
                [--sensor-noise S] [--seed N]
 
 Analytic statistics of the pseudonoise of the 1-D model of the simulate example, in units of
@@ -82,8 +82,10 @@ Options:
                         measurement phases are then uniformly distributed)
   --rate-phase DEG      vibration phase at gyro sample 0, degrees (default 0)
   --sensor-phase DEG    vibration phase at measurement 0, degrees (default 0)
-  --mode interpolate|extrapolate
-                        how the attitude between gyro samples is formed (required)
+  --mode interpolate|extrapolate|cubic-interpolate|quadratic-extrapolate
+                        how the attitude between gyro samples is formed (required): the
+                        paper's straight lines, or the cubic through 4 / the quadratic
+                        through the last 3 gyro samples (docs/theory.md section 15)
   --count N             number of measurements, an integer >= 1 (default: none, the unbounded
                         span); needs --sensor-cadence
   --gyro-delay D        gyro time-tag latency, vibration periods (>= 0; default 0): the gyro
@@ -205,9 +207,9 @@ fn inputs() -> Result<Inputs, String> {
     let s = a.positive_f64("sensor-cadence")?;
     let rate_phase = a.f64("rate-phase")?.unwrap_or(0.0);
     let sensor_phase = a.f64("sensor-phase")?.unwrap_or(0.0);
-    let mode = match a.choice("mode", &["interpolate", "extrapolate"])? {
-        Some("interpolate") => Propagation::Interpolate,
-        Some(_) => Propagation::Extrapolate,
+    let names = Propagation::ALL.map(Propagation::name);
+    let mode = match a.choice("mode", &names)? {
+        Some(name) => name.parse::<Propagation>().map_err(|e| e.to_string())?,
         None => return Err("missing required argument `--mode`".into()),
     };
     let count = a.u64("count")?;

@@ -125,6 +125,10 @@ fn variance_closed<T: Real>(c: T, mode: Propagation) -> T {
         Propagation::Extrapolate => {
             T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos - T::of(2.0) * omc * (sin * inv + cos * inv * inv)
         }
+        // Reached through `std_unchecked`, which routes these to `scheme`.
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::integrals(mode, c).var
+        }
     };
     v.max(T::zero())
 }
@@ -134,7 +138,10 @@ fn variance_closed<T: Real>(c: T, mode: Propagation) -> T {
 fn reduced_series<T: Real>(delta: T, mode: Propagation) -> T {
     let table: &[f64] = match mode {
         Propagation::Interpolate => &SERIES_INTERPOLATE,
-        Propagation::Extrapolate => &SERIES_EXTRAPOLATE,
+        // The higher-order schemes never come here (`std_unchecked`, `incommensurate_variance`).
+        Propagation::Extrapolate | Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            &SERIES_EXTRAPOLATE
+        }
     };
     horner(table, delta * delta)
 }
@@ -142,6 +149,9 @@ fn reduced_series<T: Real>(delta: T, mode: Propagation) -> T {
 /// The incommensurate std without validation (`c` finite and > 0).
 #[inline]
 pub(crate) fn std_unchecked<T: Real>(c: T, mode: Propagation) -> T {
+    if !mode.is_linear() {
+        return super::scheme::std(mode, c);
+    }
     if c <= T::of(SERIES_SWITCH) {
         let delta = c * T::two_pi();
         // std = Δ²·√(var/Δ⁴), multiplied in this order so that it underflows only when the
@@ -212,6 +222,10 @@ pub fn incommensurate_std<T: Real>(cadence: T, mode: Propagation) -> Result<T, A
 /// ```
 pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
+    if !mode.is_linear() {
+        let i = super::scheme::integrals(mode, c);
+        return Ok(i.unscale(i.var, 2 * i.power));
+    }
     if c <= T::of(SERIES_SWITCH) {
         let delta = c * T::two_pi();
         let d2 = delta * delta;
@@ -248,14 +262,20 @@ pub fn incommensurate_variance<T: Real>(cadence: T, mode: Propagation) -> Result
 pub fn high_cadence_asymptote<T: Real>(cadence: T, mode: Propagation) -> Result<T, AnalyticError> {
     let c = error::positive("cadence", cadence)?;
     let delta = c * T::two_pi();
-    let k = T::of(match mode {
-        Propagation::Interpolate => 1.0 / 240.0,
-        Propagation::Extrapolate => 31.0 / 240.0,
-    });
-    let s = (delta * k.sqrt()) * delta;
+    let k = T::of(super::scheme::asymptote_coefficient(mode));
+    // √k·Δ^N, N the stencil length.
+    let n = mode.stencil_len() as i32;
+    let mut s = delta * k.sqrt();
+    for _ in 1..n {
+        s *= delta;
+    }
     if !s.finite() {
-        // Δ²√k beyond the float range: c above √(MAX/√k)/2π.
-        let max = T::max_finite().sqrt() / k.sqrt().sqrt() / T::two_pi();
+        // Δ^N√k beyond the float range: c above (MAX/√k)^{1/N}/2π.
+        let max = if n == 2 {
+            T::max_finite().sqrt() / k.sqrt().sqrt() / T::two_pi()
+        } else {
+            (T::max_finite() / k.sqrt()).powf(T::one() / T::of(n as f64)) / T::two_pi()
+        };
         return Err(Error::OutOfRange {
             parameter: "cadence",
             value: c.as_f64(),
@@ -297,6 +317,9 @@ pub fn low_cadence_limit<T: Real>(cadence: T, mode: Propagation) -> Result<T, An
     let v = match mode {
         Propagation::Interpolate => T::of(5.0 / 6.0) + cos / T::of(6.0),
         Propagation::Extrapolate => T::of(11.0 / 6.0) - T::of(5.0 / 6.0) * cos,
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            super::scheme::low_cadence_variance(mode, c).max(T::zero())
+        }
     };
     Ok(v.sqrt())
 }
@@ -394,6 +417,64 @@ pub fn pseudonoise<T: Real>(phase_older: T, u: T, cadence: T) -> Result<T, Analy
     Ok(phi_m.sin() * re + phi_m.cos() * im)
 }
 
+/// The pseudonoise of one measurement for any propagation scheme, unit amplitude:
+/// `p = Im(e^{iφ₀} g(u))`, `g(u) = e^{iuΔ} − Σ_j w_j(u) e^{ijΔ}` (`docs/theory.md` section 15),
+/// with `φ₀` the vibration phase of the *oldest* gyro sample of the scheme's stencil, `u` the
+/// measurement's position in gyro intervals from it and `w_j` the Lagrange weights of the stencil
+/// nodes `0 … N−1`. For the linear schemes this is [`pseudonoise`].
+///
+/// # Errors
+/// [`Error::NonFinite`] naming `phase_oldest` or `u`; [`Error::OutOfRange`] naming `u` outside
+/// `[a, a + 1]` (`a =` [`Propagation::position_offset`]; `[0, 2]` for the linear schemes, as
+/// [`pseudonoise`] takes them), or `cadence` beyond half the float range; [`Error::NonPositive`]
+/// naming `cadence` (all wrapped in [`AnalyticError::Model`]).
+///
+/// # Example
+/// ```
+/// use pseudonoise::{Propagation, analytic::scheme_pseudonoise};
+/// use std::f64::consts::TAU;
+/// // Cubic interpolation at cadence 0.2, oldest stencil sample at phase 0.4, measurement at u = 1.3:
+/// // the cubic through sin(0.4 + jΔ), j = 0 … 3, against the truth.
+/// let (phi, u, c) = (0.4_f64, 1.3, 0.2);
+/// let d = TAU * c;
+/// let w = |j: usize| (0..4).filter(|&l| l != j).map(|l| (u - l as f64) / (j as f64 - l as f64)).product::<f64>();
+/// let expected: f64 = (0..4).map(|j| w(j) * (phi + j as f64 * d).sin()).sum();
+/// let p = scheme_pseudonoise(Propagation::CubicInterpolate, phi, u, c)?;
+/// assert!((p - ((phi + u * d).sin() - expected)).abs() < 1e-15);
+/// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+/// ```
+pub fn scheme_pseudonoise<T: Real>(
+    mode: Propagation,
+    phase_oldest: T,
+    u: T,
+    cadence: T,
+) -> Result<T, AnalyticError> {
+    if mode.is_linear() {
+        return pseudonoise(phase_oldest, u, cadence);
+    }
+    let phi0 = error::finite("phase_oldest", phase_oldest)?;
+    let u = error::finite("u", u)?;
+    let a = mode.position_offset() as f64;
+    if !(u >= T::of(a) && u <= T::of(a + 1.0)) {
+        return Err(Error::OutOfRange { parameter: "u", value: u.as_f64(), min: a, max: a + 1.0 }.into());
+    }
+    let c = error::positive("cadence", cadence)?;
+    let max = T::max_finite() * T::of(0.25);
+    if c > max {
+        // j·c and u·c must stay representable for j, u ≤ 3.
+        return Err(Error::OutOfRange {
+            parameter: "cadence",
+            value: c.as_f64(),
+            min: 0.0,
+            max: max.as_f64(),
+        }
+        .into());
+    }
+    let phi_m = phi0 + reduced_angles(u, c).0;
+    let h = super::scheme::h_value(mode, u, c);
+    Ok(phi_m.sin() * h.re + phi_m.cos() * h.im)
+}
+
 /// `h(u)` (not scaled), `(Re, Im)`: through [`h_scaled`] for `c ≤ 2`, from reduced angles above.
 #[inline]
 pub(crate) fn h_full<T: Real>(u: T, c: T) -> (T, T) {
@@ -454,6 +535,11 @@ pub(crate) fn h_mean_complement<T: Real>(c: T, mode: Propagation) -> (T, T) {
     match mode {
         Propagation::Interpolate => (four * hi * hi, T::zero()),
         Propagation::Extrapolate => (four * hi * (h * sin + hi * cos), four * hi * (hi * sin - h * cos)),
+        Propagation::CubicInterpolate | Propagation::QuadraticExtrapolate => {
+            let i = super::scheme::integrals(mode, c);
+            let (re, im) = (i.unscale(i.h1.re, i.power), i.unscale(i.h1.im, i.power));
+            (T::one() - re, im)
+        }
     }
 }
 
