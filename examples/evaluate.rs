@@ -587,10 +587,7 @@ fn run(o: &Options) -> Result<Output, String> {
     Ok(Output {
         estimator: o.estimator,
         gyro: GyroEntry { interval_s: gyro_interval, samples: gyro.len() },
-        mode: match o.mode {
-            Propagation::Interpolate => "interpolate",
-            Propagation::Extrapolate => "extrapolate",
-        },
+        mode: o.mode.name(),
         trackers,
         vibration: entry,
     })

@@ -36,7 +36,9 @@
 //! relative) and its `effect` over the span (the amplitude times the span's Dirichlet kernel;
 //! over the unbounded span 0 unless exact). Without `--sensor-cadence` it is `none`; where the
 //! incommensurate std is below `analytic::JOINT_MIN_STD` (10⁻⁷ of the amplitude, rate cadences
-//! below about 10⁻⁴) it is not computed and reported `none`.
+//! below about 10⁻⁴) it is not computed and reported `none`; likewise for the higher-order
+//! schemes (`cubic-interpolate`, `quadratic-extrapolate`), whose joint terms the closed form of
+//! docs/theory.md §14 does not cover, and `--count` refuses them.
 //!
 //! - `std` is the long-run standard deviation (the limit of `simulate`'s std as the count grows),
 //!   `mean` the long-run mean; both include the delay (a phase shift of the measured term), the
@@ -296,7 +298,8 @@ fn run() -> Result<Output, String> {
         Some(s) => {
             let (v, gyro, sensor) = model(&inp, s, None)?;
             let p = predict_sensors(&v, &gyro, &sensor, inp.mode, Window::Unbounded);
-            // Not classified below JOINT_MIN_STD (reported `none`, as the module docs say).
+            // Not classified below JOINT_MIN_STD nor for the higher-order schemes (reported
+            // `none`, as the module docs say).
             let joint = joint_resonance(&v, &gyro, &sensor, inp.mode, None).ok();
             (p, joint)
         }

@@ -405,19 +405,14 @@ struct Setup<T> {
 
 impl<T: Real> Setup<T> {
     fn new(c: T, s: T, r: T, x0: T, phi0: T, alpha: T, mode: Propagation) -> Self {
-        let offset = match mode {
-            Propagation::Interpolate => T::zero(),
-            Propagation::Extrapolate => T::one(),
-        };
+        // `setup` admits the two straight-line schemes only.
+        let offset = if mode.interpolates() { T::zero() } else { T::one() };
         let chat = c.round();
         let nu = (c - chat) * T::two_pi();
         let e = Cx::cis(nu); // e^{iΔ}
         let one = Cx::real(T::one());
         // A = (1 − o)e^{−ioΔ} + o e^{i(1−o)Δ}, B = e^{i(1−o)Δ} − e^{−ioΔ}.
-        let (a, b) = match mode {
-            Propagation::Interpolate => (one, e.sub(one)),
-            Propagation::Extrapolate => (one, one.sub(e.conj())),
-        };
+        let (a, b) = if mode.interpolates() { (one, e.sub(one)) } else { (one, one.sub(e.conj())) };
         let beta = Cx::cis(-alpha);
         let ba = beta.mul(a);
         let bb = beta.mul(b);
@@ -509,6 +504,10 @@ fn setup<T: Real>(
     mode: Propagation,
     delays: (T, T),
 ) -> Result<Setup<T>, AnalyticError> {
+    if !mode.is_linear() {
+        // The Fourier series of docs/theory.md §14 are those of the straight-line kernels.
+        return Err(error::Error::UnsupportedPropagation { mode, context: "the joint-resonance closed form" }.into());
+    }
     if gyro.tag_resolution().is_some() || sensor.tag_resolution().is_some() {
         // Rounded tags break the arithmetic progression of the positions.
         return Err(AnalyticError::NeedsSensorSimulation {
@@ -526,11 +525,7 @@ fn setup<T: Real>(
             return Err(error::Error::OutOfRange { parameter, value: v, min: 0.0, max: 1e12 }.into());
         }
     }
-    let x0 = position(gyro, mode, sensor.tag(0))
-        - match mode {
-            Propagation::Interpolate => T::zero(),
-            Propagation::Extrapolate => T::one(),
-        };
+    let x0 = position(gyro, mode, sensor.tag(0)) - if mode.interpolates() { T::zero() } else { T::one() };
     let phi0 = tone.phase_at(sensor.tag(0).offset(-delays.1));
     let lag = (delays.0 - delays.1) * tone.frequency();
     let alpha = if lag == T::zero() || !lag.finite() { T::zero() } else { (lag - lag.round()) * T::two_pi() };

@@ -321,8 +321,9 @@ impl<T: Real> StreamingMekf<T> {
     /// frames with [`TrackerFrame::new`]`(alignment, tuning.noise())`).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] (in [`EstimationError::Model`]) naming `initial_bias` or
-    /// `gyro_epoch`; for the attitude as [`Mekf::run`].
+    /// [`Error::UnsupportedPropagation`] (in [`EstimationError::Model`]) for a mode other than
+    /// the two straight-line ones; [`Error::NonFinite`] naming `initial_bias` or `gyro_epoch`;
+    /// for the attitude as [`Mekf::run`].
     ///
     /// # Example
     /// ```
@@ -344,6 +345,9 @@ impl<T: Real> StreamingMekf<T> {
         initial_attitude: UnitQuaternion<T>,
         initial_bias: Vector3<T>,
     ) -> Result<Self, EstimationError> {
+        if !mode.is_linear() {
+            return Err(Error::UnsupportedPropagation { mode, context: "the streaming MEKF" }.into());
+        }
         let (attitude, bias) = Self::checked_start(initial_attitude, initial_bias)?;
         error::finite("gyro_epoch", gyro_epoch.value())?;
         Ok(Self {
@@ -487,22 +491,20 @@ impl<T: Real> StreamingMekf<T> {
             held: [a.time.value().as_f64(), b.time.value().as_f64()],
         };
         let u = t.since(a.time) / b.time.since(a.time);
-        match self.mode {
-            Propagation::Interpolate => {
-                if t.since(a.time) < T::zero() {
-                    return Err(passed);
-                }
-                if t.since(b.time) > T::zero() {
-                    return Err(missing);
-                }
+        // `new` admits the two straight-line schemes only.
+        if self.mode.interpolates() {
+            if t.since(a.time) < T::zero() {
+                return Err(passed);
             }
-            Propagation::Extrapolate => {
-                if t.since(b.time) < T::zero() {
-                    return Err(passed);
-                }
-                if u > T::of(2.0) {
-                    return Err(missing);
-                }
+            if t.since(b.time) > T::zero() {
+                return Err(missing);
+            }
+        } else {
+            if t.since(b.time) < T::zero() {
+                return Err(passed);
+            }
+            if u > T::of(2.0) {
+                return Err(missing);
             }
         }
         Ok((a, b, u))
