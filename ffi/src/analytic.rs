@@ -82,7 +82,7 @@ pub struct PnResonance {
     pub q: u64,
     /// Detuning c − p/q.
     pub detuning: f64,
-    /// Phase drift per sample, fraction of a cycle (q·|c − p/q|).
+    /// Drift of a sample's vibration phase per sample, rad: 2π(c − p/q).
     pub drift_per_sample: f64,
     /// Beat period, s; +infinity exactly at the resonance.
     pub beat_period_s: f64,

@@ -161,3 +161,51 @@ pub extern "C" fn pn_status_name(status: i32) -> *const c_char {
     };
     name.as_ptr()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn last_error() -> String {
+        let mut buf = [0 as c_char; 256];
+        // SAFETY: `buf` is valid for 256 bytes.
+        let n = unsafe { pn_last_error(buf.as_mut_ptr(), buf.len()) };
+        // SAFETY: `pn_last_error` NUL-terminates within the buffer.
+        let s = unsafe { std::ffi::CStr::from_ptr(buf.as_ptr()) }.to_str().expect("UTF-8").to_owned();
+        assert_eq!(n, s.len());
+        s
+    }
+
+    #[test]
+    fn a_panic_becomes_a_status_and_a_message() {
+        assert_eq!(guard(|| panic!("boom {}", 42)), PN_ERR_PANIC);
+        assert!(last_error().contains("boom 42"), "{}", last_error());
+        // A later success clears it.
+        assert_eq!(guard(|| Ok(())), PN_OK);
+        assert_eq!(last_error(), "");
+    }
+
+    #[test]
+    fn a_failure_keeps_its_code_and_message() {
+        assert_eq!(guard(|| Err(Failure::failed("no residual"))), PN_ERR_FAILED);
+        assert_eq!(last_error(), "no residual");
+    }
+
+    #[test]
+    fn truncation_stays_on_a_character_boundary() {
+        // "é" is two bytes: a 3-byte buffer holds "a" and the NUL, not half a character.
+        assert_eq!(guard(|| Err(Failure::invalid("aé"))), PN_ERR_INVALID);
+        let mut buf = [1 as c_char; 3];
+        // SAFETY: `buf` is valid for 3 bytes.
+        assert_eq!(unsafe { pn_last_error(buf.as_mut_ptr(), 3) }, 3);
+        assert_eq!(buf, [b'a' as c_char, 0, 1]);
+    }
+
+    #[test]
+    fn errors_are_per_thread() {
+        assert_eq!(guard(|| Err(Failure::invalid("here"))), PN_ERR_INVALID);
+        let other = std::thread::spawn(last_error).join().expect("thread");
+        assert_eq!(other, "");
+        assert_eq!(last_error(), "here");
+    }
+}
