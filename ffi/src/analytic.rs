@@ -162,7 +162,8 @@ pub(crate) fn tone(name: &str, t: PnTone) -> Result<Sinusoid<f64>, Failure> {
     let amplitude = finite(&format!("{name}.amplitude"), t.amplitude)?;
     let frequency = finite(&format!("{name}.frequency_hz"), t.frequency_hz)?;
     let phase = finite(&format!("{name}.phase_rad"), t.phase_rad)?;
-    Sinusoid::new(amplitude, frequency, phase).map_err(|e| Failure::invalid(format!("argument `{name}`: {e}")))
+    Sinusoid::new(amplitude, frequency, phase)
+        .map_err(|e| Failure::invalid(format!("argument `{name}`: {e}")))
 }
 
 pub(crate) fn schedule(name: &str, s: PnSchedule) -> Result<Schedule<f64>, Failure> {
@@ -264,7 +265,12 @@ pub unsafe extern "C" fn pn_predict_unsampled(
 /// # Safety
 /// `out` is null or a valid, aligned pointer.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn pn_classify(cadence: f64, interval_s: f64, window_s: f64, out: *mut PnResonance) -> i32 {
+pub unsafe extern "C" fn pn_classify(
+    cadence: f64,
+    interval_s: f64,
+    window_s: f64,
+    out: *mut PnResonance,
+) -> i32 {
     guard(|| {
         non_null("out", out)?;
         let c = finite("cadence", cadence)?;

@@ -87,7 +87,9 @@ const MAX_ESTIMATED_GYRO_SAMPLES: f64 = 5e6;
 fn exposures(end: f64, interval: f64) -> Result<u64, Failure> {
     let estimate = (end / interval).ceil();
     if estimate.is_nan() || estimate > MAX_EXPOSURES as f64 {
-        return Err(Failure::invalid(format!("{estimate} exposures requested, at most {MAX_EXPOSURES} supported")));
+        return Err(Failure::invalid(format!(
+            "{estimate} exposures requested, at most {MAX_EXPOSURES} supported"
+        )));
     }
     let below = |j: u64| Time::on_grid(0.0, interval, j as i64).value() < end;
     let mut n = estimate as u64;
@@ -145,9 +147,13 @@ pub(crate) fn run(cfg: &PnThreeAxisConfig) -> Result<PnThreeAxisSummary, Failure
     let gyro_interval = cadence * vibration.period();
     let gyro_samples = (end + t0) / gyro_interval;
     if gyro_samples.is_nan() || gyro_samples >= 2f64.powi(52) {
-        return Err(Failure::invalid(format!("rate cadence {cadence:?} is too small for a {hours:?} h span")));
+        return Err(Failure::invalid(format!(
+            "rate cadence {cadence:?} is too small for a {hours:?} h span"
+        )));
     }
-    let gyro = Gyro3::ideal(Schedule::new(t0, gyro_interval).map_err(Failure::invalid)?).with_reference(t0).map_err(e)?;
+    let gyro = Gyro3::ideal(Schedule::new(t0, gyro_interval).map_err(Failure::invalid)?)
+        .with_reference(t0)
+        .map_err(e)?;
     let stars = Schedule::new(0.0, interval).map_err(Failure::invalid)?;
     let trackers = paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(e)?;
     let stats: Vec<Stats> = if cfg.estimator == PN_ESTIMATOR_NONE {
@@ -159,7 +165,11 @@ pub(crate) fn run(cfg: &PnThreeAxisConfig) -> Result<PnThreeAxisSummary, Failure
                 return Err(Failure::failed(format!("tracker {} observed no star", t.id())));
             };
             out.push(Stats {
-                summary: PnTrackerSummary { std_arcsec: [x.std, y.std], mean_arcsec: [x.mean, y.mean], count: s.count() },
+                summary: PnTrackerSummary {
+                    std_arcsec: [x.std, y.std],
+                    mean_arcsec: [x.mean, y.mean],
+                    count: s.count(),
+                },
                 perturbed: perturbed_axis(t),
             });
         }
@@ -178,7 +188,11 @@ pub(crate) fn run(cfg: &PnThreeAxisConfig) -> Result<PnThreeAxisSummary, Failure
     for s in &stats {
         let (p, o) = (s.perturbed, 1 - s.perturbed);
         ratio_sum += s.summary.std_arcsec[p] / amplitude;
-        let q = if s.summary.std_arcsec[p] > 0.0 { s.summary.std_arcsec[o] / s.summary.std_arcsec[p] } else { 0.0 };
+        let q = if s.summary.std_arcsec[p] > 0.0 {
+            s.summary.std_arcsec[o] / s.summary.std_arcsec[p]
+        } else {
+            0.0
+        };
         offaxis = offaxis.max(q);
     }
     Ok(PnThreeAxisSummary {
@@ -199,7 +213,8 @@ fn estimated(
     let data = SimulatedData::from_gyro3(motion, gyro, trackers, Span::first(n)).map_err(Failure::invalid)?;
     let problem = data.problem(m).map_err(Failure::invalid)?;
     let t_first = trackers[0].schedule().tag(0);
-    let t_first = if trackers[1].schedule().tag(0).le(t_first) { trackers[1].schedule().tag(0) } else { t_first };
+    let t_first =
+        if trackers[1].schedule().tag(0).le(t_first) { trackers[1].schedule().tag(0) } else { t_first };
     let skew = Vector3::new(1.0, -2.0, 2.0) / 3.0;
     let start = UnitQuaternion::from_scaled_axis(skew * (START_ERROR_ARCSEC / ARCSEC_PER_RAD))
         * pseudonoise::three_axis::AttitudeMotion::attitude(motion, t_first);
@@ -212,7 +227,8 @@ fn estimated(
             .residuals
     } else {
         let f = Mekf::new(noise, ProcessNoise::default());
-        let out = f.run(&problem, start, Vector3::zeros()).map_err(|e| Failure::failed(format!("ekf: {e}")))?;
+        let out =
+            f.run(&problem, start, Vector3::zeros()).map_err(|e| Failure::failed(format!("ekf: {e}")))?;
         let from = problem.first_time().offset(f.convergence_window());
         out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect()
     };
@@ -226,7 +242,11 @@ fn estimated(
             )));
         };
         out.push(Stats {
-            summary: PnTrackerSummary { std_arcsec: [x.std, y.std], mean_arcsec: [x.mean, y.mean], count: x.count },
+            summary: PnTrackerSummary {
+                std_arcsec: [x.std, y.std],
+                mean_arcsec: [x.mean, y.mean],
+                count: x.count,
+            },
             perturbed: perturbed_axis(t),
         });
     }
@@ -240,7 +260,10 @@ fn estimated(
 /// # Safety
 /// `config` and `out` are null or valid, aligned pointers.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn pn_three_axis_run(config: *const PnThreeAxisConfig, out: *mut PnThreeAxisSummary) -> i32 {
+pub unsafe extern "C" fn pn_three_axis_run(
+    config: *const PnThreeAxisConfig,
+    out: *mut PnThreeAxisSummary,
+) -> i32 {
     guard(|| {
         non_null("out", out)?;
         // SAFETY: null or valid per the function's contract.

@@ -47,11 +47,7 @@ fn run_c_program() -> String {
     assert!(build.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&build.stderr));
     let run = Command::new(&exe).output().expect("the C program runs");
     let _ = std::fs::remove_dir_all(&out_dir);
-    assert!(
-        run.status.success(),
-        "the C program's checks failed:\n{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert!(run.status.success(), "the C program's checks failed:\n{}", String::from_utf8_lossy(&run.stderr));
     String::from_utf8(run.stdout).expect("ASCII output")
 }
 
@@ -107,8 +103,13 @@ fn c_program_sees_the_rust_values() {
     let (i, e) = (Propagation::Interpolate, Propagation::Extrapolate);
     let unit = Sinusoid::new(1.0, 1.0, 0.0).unwrap();
     let g03 = Schedule::new(0.0, 0.3).unwrap();
-    let predict = |g: &Schedule<f64>, s: Option<&Schedule<f64>>, m, w| analytic::predict(&unit, g, s, m, w).unwrap();
-    check_prediction(&values, "predict.resonant", predict(&Schedule::new(1.0 / 12.0, 1.0).unwrap(), None, i, Window::Unbounded));
+    let predict =
+        |g: &Schedule<f64>, s: Option<&Schedule<f64>>, m, w| analytic::predict(&unit, g, s, m, w).unwrap();
+    check_prediction(
+        &values,
+        "predict.resonant",
+        predict(&Schedule::new(1.0 / 12.0, 1.0).unwrap(), None, i, Window::Unbounded),
+    );
     check_prediction(&values, "predict.interpolate", predict(&g03, None, i, Window::Unbounded));
     check_prediction(&values, "predict.extrapolate", predict(&g03, None, e, Window::Unbounded));
     let sensor = Schedule::new(0.05, 0.1).unwrap();
@@ -123,13 +124,20 @@ fn c_program_sees_the_rust_values() {
     let classify = |w| resonance(Some(analytic::classify(1.5 + 1e-3, 1.0, w).unwrap()));
     assert_eq!(values["classify.near"], classify(Window::Unbounded));
     assert_eq!(values["classify.window"], classify(Window::Duration(4.0)));
-    assert_eq!(values["classify.none"], resonance(Some(analytic::classify(0.3, 1.0, Window::Unbounded).unwrap())));
+    assert_eq!(
+        values["classify.none"],
+        resonance(Some(analytic::classify(0.3, 1.0, Window::Unbounded).unwrap()))
+    );
 
     let arcsec = std::f64::consts::PI / 648_000.0;
     let tone = Sinusoid::new(10.0 * arcsec, std::f64::consts::PI / 3.0, 0.0).unwrap();
     let (gyro, tracker) = (Schedule::new(0.0, 0.512).unwrap(), Schedule::new(0.0, 0.1).unwrap());
     for (key, mode) in [("residuals.extrapolate", e), ("residuals.interpolate", i)] {
-        let s = residuals(&tone, &gyro, &tracker, mode, Span::first(36_000)).unwrap().summary().statistics().unwrap();
+        let s = residuals(&tone, &gyro, &tracker, mode, Span::first(36_000))
+            .unwrap()
+            .summary()
+            .statistics()
+            .unwrap();
         assert_eq!(values[key], vec![s.count as f64, s.mean, s.std, s.rms, s.min, s.max], "{key}");
     }
 
@@ -157,8 +165,47 @@ fn c_program_sees_the_rust_values() {
         let s = unsafe { s.assume_init() };
         let mut expected = vec![s.perturbed_std_over_amplitude, s.offaxis_ratio];
         for t in &s.trackers {
-            expected.extend([t.std_arcsec[0], t.std_arcsec[1], t.mean_arcsec[0], t.mean_arcsec[1], t.count as f64]);
+            expected.extend([
+                t.std_arcsec[0],
+                t.std_arcsec[1],
+                t.mean_arcsec[0],
+                t.mean_arcsec[1],
+                t.count as f64,
+            ]);
         }
         assert_eq!(values[key], expected, "{key}");
     }
+}
+
+/// The example of `docs/c-api.md` compiles against the header and prints what the page says.
+#[test]
+fn docs_example_compiles_and_prints_its_line() {
+    if std::env::var_os("PSEUDONOISE_SKIP_C_TEST").is_some() {
+        eprintln!("PSEUDONOISE_SKIP_C_TEST is set: the C example was not built");
+        return;
+    }
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(manifest.join("../docs/c-api.md")).expect("docs/c-api.md");
+    let (_, rest) = page.split_once("## Example").expect("an Example section");
+    let (_, code) = rest.split_once("```c\n").expect("a C block");
+    let (code, after) = code.split_once("```").expect("the block ends");
+    let (_, printed) = after.split_once("prints `").expect("the page states the output");
+    let (printed, _) = printed.split_once('`').expect("quoted output");
+    let dir = std::env::temp_dir().join(format!("pseudonoise-ffi-doc-example-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    std::fs::write(dir.join("example.c"), code).expect("writable");
+    let build = Command::new("gcc")
+        .args(["-std=c11", "-Wall", "-Wextra", "-Werror", "-I"])
+        .arg(manifest.join("include"))
+        .arg(dir.join("example.c"))
+        .arg(library_dir().join("libpseudonoise_ffi.a"))
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(dir.join("example"))
+        .output()
+        .expect("gcc runs");
+    assert!(build.status.success(), "gcc failed:\n{}", String::from_utf8_lossy(&build.stderr));
+    let run = Command::new(dir.join("example")).output().expect("the example runs");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(run.status.success());
+    assert_eq!(String::from_utf8_lossy(&run.stdout).trim_end(), printed);
 }

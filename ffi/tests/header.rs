@@ -84,7 +84,7 @@ fn rust_to_c(t: &str) -> String {
     if let Some(rest) = t.strip_prefix("*mut") {
         return format!("{}*", rust_to_c(rest));
     }
-    let base = match t {
+    match t {
         "f64" => "double".to_owned(),
         "i32" => "int32_t".to_owned(),
         "u32" => "uint32_t".to_owned(),
@@ -93,8 +93,7 @@ fn rust_to_c(t: &str) -> String {
         "c_char" => "char".to_owned(),
         _ if t.starts_with("Pn") => snake(t),
         _ => panic!("no C spelling for the Rust type `{t}`: extend tests/header.rs"),
-    };
-    base
+    }
 }
 
 /// Splits at top-level commas (none of our types nest commas, but arrays hold `;`).
@@ -112,8 +111,11 @@ struct Api {
 }
 
 fn parse_header(text: &str) -> Api {
-    let text: String =
-        strip_comments(text).lines().filter(|l| !l.trim_start().starts_with('#')).collect::<Vec<_>>().join("\n");
+    let text: String = strip_comments(text)
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .collect::<Vec<_>>()
+        .join("\n");
     let text = text.replace("extern \"C\" {", "").replace('}', " } ");
     let mut api = Api::default();
     // Statements end with `;`, but struct and enum bodies contain `;`/`,`: handle blocks first.
@@ -153,7 +155,9 @@ fn parse_header(text: &str) -> Api {
                     .map(|f| {
                         let f = f.trim();
                         let (decl, len) = match f.split_once('[') {
-                            Some((d, n)) => (d, Some(n.trim_end_matches(']').trim().parse().expect("a length"))),
+                            Some((d, n)) => {
+                                (d, Some(n.trim_end_matches(']').trim().parse().expect("a length")))
+                            }
                             None => (f, None),
                         };
                         let (t, name) = c_decl(decl);
@@ -185,7 +189,10 @@ fn parse_rust(text: &str) -> Api {
     for line in text.lines().map(str::trim) {
         if let Some(rest) = line.strip_prefix("pub const PN_") {
             let (name, value) = rest.split_once(": i32 =").expect("PN_ constants are i32");
-            api.constants.insert(format!("PN_{name}"), value.trim().trim_end_matches(';').parse().expect("an integer"));
+            api.constants.insert(
+                format!("PN_{name}"),
+                value.trim().trim_end_matches(';').parse().expect("an integer"),
+            );
         }
     }
     // Structs: `#[repr(C)]` … `pub struct PnX { pub a: T, … }`; opaque handles: `pub struct PnX {`
@@ -211,7 +218,11 @@ fn parse_rust(text: &str) -> Api {
                     match t.strip_prefix('[').and_then(|a| a.strip_suffix(']')) {
                         Some(array) => {
                             let (elem, n) = array.split_once(';').expect("an array type");
-                            (rust_to_c(elem), field.trim().to_owned(), Some(n.trim().parse().expect("a length")))
+                            (
+                                rust_to_c(elem),
+                                field.trim().to_owned(),
+                                Some(n.trim().parse().expect("a length")),
+                            )
                         }
                         None => (rust_to_c(t), field.trim().to_owned(), None),
                     }
@@ -252,7 +263,8 @@ fn parse_rust(text: &str) -> Api {
 
 fn rust_api() -> Api {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("src/").map(|e| e.expect("entry").path()).collect();
+    let mut files: Vec<_> =
+        std::fs::read_dir(&dir).expect("src/").map(|e| e.expect("entry").path()).collect();
     files.sort();
     let mut api = Api::default();
     for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "rs")) {

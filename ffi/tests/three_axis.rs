@@ -4,8 +4,8 @@
 //! rounding; q = 7.17e-4 to three digits; counts exact).
 
 use pseudonoise_ffi::{
-    PN_ERR_INVALID, PN_ESTIMATOR_BLS, PN_ESTIMATOR_EKF, PN_ESTIMATOR_NONE, PN_MODE_EXTRAPOLATE, PN_MODE_INTERPOLATE,
-    PN_OK, PnThreeAxisConfig, PnThreeAxisSummary, pn_three_axis_run,
+    PN_ERR_INVALID, PN_ESTIMATOR_BLS, PN_ESTIMATOR_EKF, PN_ESTIMATOR_NONE, PN_MODE_EXTRAPOLATE,
+    PN_MODE_INTERPOLATE, PN_OK, PnThreeAxisConfig, PnThreeAxisSummary, pn_three_axis_run,
 };
 
 fn run(rate_cadence: f64, mode: i32, estimator: i32) -> Result<PnThreeAxisSummary, i32> {
@@ -38,7 +38,11 @@ fn gyro_propagated_table_of_the_example() {
     ] {
         for (mode, r) in [(PN_MODE_INTERPOLATE, ri), (PN_MODE_EXTRAPOLATE, re)] {
             let s = run(c, mode, PN_ESTIMATOR_NONE).expect("runs");
-            assert!((s.perturbed_std_over_amplitude - r).abs() < 5e-6, "C = {c}: r = {}", s.perturbed_std_over_amplitude);
+            assert!(
+                (s.perturbed_std_over_amplitude - r).abs() < 5e-6,
+                "C = {c}: r = {}",
+                s.perturbed_std_over_amplitude
+            );
             assert!((s.offaxis_ratio - 7.17e-4).abs() < 5e-7, "q = {}", s.offaxis_ratio);
             assert_eq!([s.trackers[0].count, s.trackers[1].count], [27_000, 27_000]);
         }
@@ -50,10 +54,18 @@ fn estimators_of_the_example() {
     // r for `bls` equals `none` (0.30960, 0.79166, 0.88056), `ekf` 0.32975, 0.84254, 0.94008.
     for (c, bls, ekf) in [(0.37, 0.30960, 0.32975), (1.53, 0.79166, 0.84254), (3.3, 0.88056, 0.94008)] {
         let b = run(c, PN_MODE_INTERPOLATE, PN_ESTIMATOR_BLS).expect("bls runs");
-        assert!((b.perturbed_std_over_amplitude - bls).abs() < 5e-6, "bls C = {c}: {}", b.perturbed_std_over_amplitude);
+        assert!(
+            (b.perturbed_std_over_amplitude - bls).abs() < 5e-6,
+            "bls C = {c}: {}",
+            b.perturbed_std_over_amplitude
+        );
         assert_eq!(b.trackers[0].count, 27_000);
         let e = run(c, PN_MODE_INTERPOLATE, PN_ESTIMATOR_EKF).expect("ekf runs");
-        assert!((e.perturbed_std_over_amplitude - ekf).abs() < 5e-6, "ekf C = {c}: {}", e.perturbed_std_over_amplitude);
+        assert!(
+            (e.perturbed_std_over_amplitude - ekf).abs() < 5e-6,
+            "ekf C = {c}: {}",
+            e.perturbed_std_over_amplitude
+        );
         assert_eq!([e.trackers[0].count, e.trackers[1].count], [26_500, 26_500]);
         for s in [b, e] {
             assert!((s.offaxis_ratio - 7.17e-4).abs() < 5e-7, "q = {}", s.offaxis_ratio);
