@@ -63,7 +63,7 @@ typedef enum pn_estimator {
     PN_ESTIMATOR_EKF = 2   /* multiplicative EKF, pre-update residuals from t = 200 s */
 } pn_estimator;
 
-/* theta(t) = amplitude * sin(2 pi frequency_hz t + phase_rad). */
+/* theta(t) = amplitude * sin(2 pi frequency_hz t + phase_rad); amplitude >= 0 rad, frequency > 0. */
 typedef struct pn_tone {
     double amplitude;
     double frequency_hz;

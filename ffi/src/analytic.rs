@@ -35,7 +35,7 @@ pub const PN_METHOD_OTHER: i32 = 99;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PnTone {
-    /// Amplitude, rad (> 0).
+    /// Amplitude, rad (≥ 0).
     pub amplitude: f64,
     /// Frequency, Hz (> 0).
     pub frequency_hz: f64,
