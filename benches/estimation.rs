@@ -14,7 +14,9 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Matrix3, Vector3};
 use pseudonoise::Propagation;
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StreamingMekf, TrackerFrame};
+use pseudonoise::estimation::{
+    Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StreamingMekf, TrackerFrame,
+};
 use pseudonoise::three_axis::StarObservation;
 use std::hint::black_box;
 
@@ -69,8 +71,9 @@ fn bench(c: &mut Criterion) {
     let epoch = d.gyro[0].time;
     group.bench_function("stream", |b| {
         b.iter(|| {
-            let mut f = StreamingMekf::new(&ekf, Propagation::Interpolate, epoch, d.attitude, Vector3::zeros())
-                .expect("valid start");
+            let mut f =
+                StreamingMekf::new(&ekf, Propagation::Interpolate, epoch, d.attitude, Vector3::zeros())
+                    .expect("valid start");
             let (mut fed, mut acc) = (0, 0.0);
             for &(i, j) in &groups {
                 let t = obs[i].time;

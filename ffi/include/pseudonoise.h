@@ -143,6 +143,80 @@ typedef struct pn_three_axis_summary {
     double offaxis_ratio;
 } pn_three_axis_summary;
 
+/* Streaming MEKF ------------------------------------------------------------------------------ */
+
+/* A unit quaternion w + x i + y j + z k, scalar first (passive GCI -> body, docs/conventions.md).
+ * Inputs must have a norm within 1.5e-8 of 1 (sqrt of the double epsilon, the library's
+ * tolerance) and are used as given. */
+typedef struct pn_quaternion {
+    double w;
+    double x;
+    double y;
+    double z;
+} pn_quaternion;
+
+/* The MEKF's tuning (pn_mekf_default_tuning gives the library's): ARW rad/sqrt(s), RRW
+ * rad/s^1.5, initial sigmas rad and rad/s (all > 0), update passes per exposure (0 counts as 1). */
+typedef struct pn_mekf_tuning {
+    double angle_random_walk;
+    double rate_random_walk;
+    double initial_attitude_sigma_rad;
+    double initial_bias_sigma;
+    uint32_t update_iterations;
+} pn_mekf_tuning;
+
+/* A tracker: alignment body -> tracker, assumed noise on focal-plane angles x and y (arcsec). */
+typedef struct pn_tracker_frame {
+    pn_quaternion alignment;
+    double sigma_arcsec[2];
+} pn_tracker_frame;
+
+/* Starting estimates (at creation and reset), holding at the next update's time; covariance of
+ * (dtheta, dbias) row-major, used when use_covariance = 1 (0: the tuning's initial one). */
+typedef struct pn_mekf_start {
+    pn_quaternion attitude;
+    double bias[3];
+    int32_t use_covariance;
+    double covariance[36];
+} pn_mekf_start;
+
+/* An integrating-gyro sample: accumulated rotation body(t_ref) -> body(t_k). */
+typedef struct pn_gyro_sample {
+    int64_t index;
+    double time_s;
+    pn_quaternion rotation;
+} pn_gyro_sample;
+
+/* A star observation: measured direction in the tracker frame (unit to 1.5e-8, z > 0), reference
+ * direction in GCI (unit to 1.5e-8); tracker indexes the frames given at creation. */
+typedef struct pn_star_observation {
+    double time_s;
+    uint32_t tracker;
+    uint32_t star;
+    double measured[3];
+    double reference[3];
+} pn_star_observation;
+
+/* A residual: measured minus predicted focal-plane angles (arcsec), the predicted direction. */
+typedef struct pn_star_residual {
+    double residual_arcsec[2];
+    double predicted[3];
+} pn_star_residual;
+
+/* A filter state; has_time = 0 before the first update and after a reset (time_s is then 0 and
+ * the estimates are the starting ones). */
+typedef struct pn_mekf_state {
+    int32_t has_time;
+    double time_s;
+    pn_quaternion attitude;
+    double bias[3];
+    double covariance[36];
+    uint64_t updates;
+} pn_mekf_state;
+
+/* The filter: an opaque handle, created by pn_mekf_create, freed by pn_mekf_destroy. */
+typedef struct pn_mekf pn_mekf;
+
 /* Errors ------------------------------------------------------------------------------------ */
 
 /* Copies the calling thread's last error message (empty after a successful call) into buf,
@@ -176,6 +250,39 @@ int32_t pn_residual_statistics(const pn_tone *tone, const pn_schedule *gyro, con
 
 /* The paper's 3-axis two-tracker run, summarised as the three_axis example prints it. */
 int32_t pn_three_axis_run(const pn_three_axis_config *config, pn_three_axis_summary *out);
+
+/* Streaming MEKF (pseudonoise::estimation::StreamingMekf). A handle is used by one thread at a
+ * time. On failure a call leaves the filter unchanged. */
+
+/* The library's default tuning. */
+int32_t pn_mekf_default_tuning(pn_mekf_tuning *out);
+
+/* A new filter in *out (free with pn_mekf_destroy); trackers: tracker_count frames, copied. */
+int32_t pn_mekf_create(const pn_mekf_tuning *tuning, int32_t mode, double gyro_epoch_s,
+                       const pn_mekf_start *start, const pn_tracker_frame *trackers,
+                       size_t tracker_count, pn_mekf **out);
+
+/* Frees a filter; NULL is ignored. */
+void pn_mekf_destroy(pn_mekf *filter);
+
+/* Feeds the next gyro sample (time tags strictly increasing). */
+int32_t pn_mekf_propagate(pn_mekf *filter, const pn_gyro_sample *sample);
+
+/* Processes the count observations of one exposure: residuals before (pre) and after (post) the
+ * update into caller arrays of capacity elements (either may be NULL), the new state into
+ * *state (may be NULL). */
+int32_t pn_mekf_update(pn_mekf *filter, const pn_star_observation *observations, size_t count,
+                       pn_star_residual *pre, pn_star_residual *post, size_t capacity,
+                       pn_mekf_state *state);
+
+/* The state after the last update, or the starting estimates (has_time = 0). */
+int32_t pn_mekf_get_state(const pn_mekf *filter, pn_mekf_state *out);
+
+/* The estimate carried by the gyro to time_s (not before the last update); no change. */
+int32_t pn_mekf_predict(const pn_mekf *filter, double time_s, pn_mekf_state *out);
+
+/* Starts over from *start; the gyro samples held are kept. */
+int32_t pn_mekf_reset(pn_mekf *filter, const pn_mekf_start *start);
 
 #ifdef __cplusplus
 }

@@ -74,11 +74,12 @@ pub(crate) fn guard(f: impl FnOnce() -> Result<(), Failure>) -> i32 {
 
 /// `x` if finite, else `PN_ERR_NON_FINITE` naming it.
 pub(crate) fn finite(name: &str, x: f64) -> Result<f64, Failure> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Failure::new(PN_ERR_NON_FINITE, format!("argument `{name}` must be finite, got {x}")))
-    }
+    if x.is_finite() { Ok(x) } else { Err(non_finite(name, x)) }
+}
+
+/// The `PN_ERR_NON_FINITE` failure for argument `name` of value `x`.
+pub(crate) fn non_finite(name: &str, x: f64) -> Failure {
+    Failure::new(PN_ERR_NON_FINITE, format!("argument `{name}` must be finite, got {x}"))
 }
 
 /// Reads `*ptr`, refusing a null pointer with `PN_ERR_NULL` naming it.

@@ -16,6 +16,7 @@
 
 mod analytic;
 mod error;
+mod mekf;
 mod residual;
 mod three_axis;
 
@@ -28,6 +29,11 @@ pub use analytic::{
 pub use error::{
     PN_ERR_BUFFER, PN_ERR_FAILED, PN_ERR_INVALID, PN_ERR_NON_FINITE, PN_ERR_NULL, PN_ERR_PANIC, PN_OK,
     pn_last_error, pn_status_name,
+};
+pub use mekf::{
+    PnGyroSample, PnMekf, PnMekfStart, PnMekfState, PnMekfTuning, PnQuaternion, PnStarObservation,
+    PnStarResidual, PnTrackerFrame, pn_mekf_create, pn_mekf_default_tuning, pn_mekf_destroy,
+    pn_mekf_get_state, pn_mekf_predict, pn_mekf_propagate, pn_mekf_reset, pn_mekf_update,
 };
 pub use residual::{PN_MODE_EXTRAPOLATE, PN_MODE_INTERPOLATE, PnStatistics, pn_residual_statistics};
 pub use three_axis::{

@@ -141,6 +141,8 @@ fn c_program_sees_the_rust_values() {
         assert_eq!(values[key], vec![s.count as f64, s.mean, s.std, s.rms, s.min, s.max], "{key}");
     }
 
+    check_mekf(&values);
+
     // The 3-axis run: the C caller sees what a Rust caller of the same entry point sees.
     for (key, estimator) in [
         ("three_axis.none", pseudonoise_ffi::PN_ESTIMATOR_NONE),
@@ -208,4 +210,91 @@ fn docs_example_compiles_and_prints_its_line() {
     let _ = std::fs::remove_dir_all(&dir);
     assert!(run.status.success());
     assert_eq!(String::from_utf8_lossy(&run.stdout).trim_end(), printed);
+}
+
+/// The C program's MEKF scenario (`test_mekf`) through the Rust step API, with the same inputs
+/// built by the same floating-point operations.
+fn check_mekf(values: &BTreeMap<String, Vec<f64>>) {
+    use pseudonoise::Time;
+    use pseudonoise::estimation::{MeasurementNoise, Mekf, MekfState, StreamingMekf, TrackerFrame, Update};
+    use pseudonoise::nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+    use pseudonoise::three_axis::{GyroSample3, StarObservation};
+
+    let tuning = Mekf::<f64>::default();
+    let frames =
+        [TrackerFrame::with_axis_noise(UnitQuaternion::identity(), [MeasurementNoise::new(1.0).unwrap(); 2])
+            .unwrap()];
+    let start = UnitQuaternion::new_unchecked(Quaternion::new((1.0_f64 - 1e-8).sqrt(), 1e-4, 0.0, 0.0));
+    let mut filter =
+        StreamingMekf::new(&tuning, Propagation::Interpolate, Time::new(0.0), start, Vector3::zeros())
+            .and_then(|f| f.with_covariance(tuning.initial_covariance()))
+            .unwrap();
+    // unit3() of the C program: x / sqrt(x*x + y*y + z*z), component by component.
+    let unit3 = |x: f64, y: f64, z: f64| {
+        let n = (x * x + y * y + z * z).sqrt();
+        Unit::new_unchecked(Vector3::new(x / n, y / n, z / n))
+    };
+    let mut updates = 0;
+    let mut last: Option<MekfState<f64>> = None;
+    for k in 0..=10_i64 {
+        filter
+            .propagate(GyroSample3 {
+                index: k,
+                time: Time::new(k as f64),
+                rotation: UnitQuaternion::identity(),
+            })
+            .unwrap();
+        if k % 2 == 1 {
+            let obs: Vec<_> = [(0.0, 0.0, 1.0), (0.05, 0.0, 1.0), (0.0, 0.04, 1.0)]
+                .iter()
+                .enumerate()
+                .map(|(n, &(x, y, z))| {
+                    let d = unit3(x, y, z);
+                    StarObservation {
+                        time: Time::new((k - 1) as f64),
+                        tracker: 0,
+                        star: n,
+                        measured: d,
+                        reference: d,
+                    }
+                })
+                .collect();
+            let (mut pre, mut post) = (Vec::new(), Vec::new());
+            let state = filter
+                .update(&obs, &frames, |phase, r| {
+                    let v = [
+                        r.residual_arcsec.x,
+                        r.residual_arcsec.y,
+                        r.predicted.x,
+                        r.predicted.y,
+                        r.predicted.z,
+                    ];
+                    if phase == Update::Before { pre.push(v) } else { post.push(v) }
+                })
+                .unwrap();
+            updates += 1;
+            for i in 0..3 {
+                let expected: Vec<f64> = pre[i].iter().chain(&post[i]).copied().collect();
+                assert_eq!(
+                    values[&format!("mekf.residual.{updates}.{i}")],
+                    expected,
+                    "update {updates}, star {i}"
+                );
+            }
+            last = Some(state);
+        }
+    }
+    let flat = |s: &MekfState<f64>, updates: u64| {
+        let mut v = vec![1.0, s.time.value(), s.attitude.w, s.attitude.i, s.attitude.j, s.attitude.k];
+        v.extend(s.bias.iter());
+        v.push(updates as f64);
+        for r in 0..6 {
+            for c in 0..6 {
+                v.push(s.covariance[(r, c)]);
+            }
+        }
+        v
+    };
+    assert_eq!(values["mekf.state"], flat(&last.unwrap(), 5));
+    assert_eq!(values["mekf.predict"], flat(&filter.predict(Time::new(9.5)).unwrap(), 5));
 }

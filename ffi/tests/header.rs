@@ -88,6 +88,7 @@ fn rust_to_c(t: &str) -> String {
         "f64" => "double".to_owned(),
         "i32" => "int32_t".to_owned(),
         "u32" => "uint32_t".to_owned(),
+        "i64" => "int64_t".to_owned(),
         "u64" => "uint64_t".to_owned(),
         "usize" => "size_t".to_owned(),
         "c_char" => "char".to_owned(),
@@ -331,5 +332,14 @@ fn the_c_program_calls_every_function() {
     let program = strip_comments(&std::fs::read_to_string(path).expect("the C test program"));
     for name in header_api().functions.keys() {
         assert!(program.contains(&format!("{name}(")), "tests/c/test_pseudonoise.c never calls {name}");
+    }
+}
+
+#[test]
+fn no_function_shares_a_name_with_a_type() {
+    // C has one namespace for typedef names and functions.
+    let h = header_api();
+    for name in h.functions.keys() {
+        assert!(!h.structs.contains_key(name), "`{name}` is both a type and a function");
     }
 }

@@ -96,6 +96,9 @@ static void test_layout(void) {
     CHECK(sizeof(pn_three_axis_config) == 56, "%zu", sizeof(pn_three_axis_config));
     CHECK(sizeof(pn_tracker_summary) == 40, "%zu", sizeof(pn_tracker_summary));
     CHECK(sizeof(pn_three_axis_summary) == 96, "%zu", sizeof(pn_three_axis_summary));
+    CHECK(sizeof(pn_mekf_start) == 32 + 24 + 8 + 288, "%zu", sizeof(pn_mekf_start));
+    CHECK(sizeof(pn_mekf_state) == 8 + 8 + 32 + 24 + 288 + 8, "%zu", sizeof(pn_mekf_state));
+    CHECK(sizeof(pn_star_observation) == 8 + 4 + 4 + 48, "%zu", sizeof(pn_star_observation));
 }
 
 static void test_predict(void) {
@@ -209,6 +212,180 @@ static void test_three_axis(void) {
     print_summary("three_axis.ekf", &s);
 }
 
+
+/* The unit vector along (x, y, z). */
+static void unit3(double x, double y, double z, double out[3]) {
+    double n = sqrt(x * x + y * y + z * z);
+    out[0] = x / n;
+    out[1] = y / n;
+    out[2] = z / n;
+}
+
+static void print_mekf_state(const char *key, const pn_mekf_state *s) {
+    int i;
+    printf("%s %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %llu", key, s->has_time, s->time_s,
+           s->attitude.w, s->attitude.x, s->attitude.y, s->attitude.z, s->bias[0], s->bias[1], s->bias[2],
+           (unsigned long long)s->updates);
+    for (i = 0; i < 36; i++) printf(" %.17g", s->covariance[i]);
+    printf("\n");
+}
+
+/* Field-wise equality of two states (memcmp would also compare padding bytes). */
+static int same_state(const pn_mekf_state *a, const pn_mekf_state *b) {
+    int i;
+    if (a->has_time != b->has_time || a->time_s != b->time_s || a->updates != b->updates) return 0;
+    if (a->attitude.w != b->attitude.w || a->attitude.x != b->attitude.x || a->attitude.y != b->attitude.y ||
+        a->attitude.z != b->attitude.z)
+        return 0;
+    for (i = 0; i < 3; i++)
+        if (a->bias[i] != b->bias[i]) return 0;
+    for (i = 0; i < 36; i++)
+        if (a->covariance[i] != b->covariance[i]) return 0;
+    return 1;
+}
+
+/* Rotation angle of a unit quaternion, rad. */
+static double angle(const pn_quaternion *q) {
+    return 2.0 * atan2(sqrt(q->x * q->x + q->y * q->y + q->z * q->z), fabs(q->w));
+}
+
+static void test_mekf(void) {
+    /* A spacecraft at rest at the identity attitude; one body-aligned tracker (1 arcsec per axis)
+     * sees three stars 0, 0.05 and 0.04 rad off its boresight every 2 s from 0 to 8 s; gyro
+     * samples (identity rotations) every 1 s from 0 to 10 s; interpolation, so the exposure at
+     * t - 1 is processed once the sample at t is in. The filter starts 2e-4 rad (41 arcsec) off
+     * about body x: the first innovations show the error, the last ones are below 0.1 arcsec
+     * (the Rust documentation example of StreamingMekf, through C). */
+    const double arcsec = PI / 648000.0;
+    pn_mekf_tuning tuning;
+    pn_tracker_frame frame = {{1.0, 0.0, 0.0, 0.0}, {1.0, 1.0}};
+    pn_mekf_start start;
+    pn_mekf *filter = NULL;
+    pn_star_observation obs[3];
+    pn_star_residual pre[3], post[3];
+    pn_mekf_state state, predicted, before;
+    double first_innovation = 0.0, last_innovation = 0.0;
+    int k, i, n, updates = 0;
+    char key[64];
+
+    OK(pn_mekf_default_tuning(&tuning));
+    CHECK(tuning.angle_random_walk == 3e-7 && tuning.rate_random_walk == 3e-10, "default noise");
+    CHECK(tuning.initial_attitude_sigma_rad == 1e-3 && tuning.initial_bias_sigma == 1e-6, "sigmas");
+    CHECK(tuning.update_iterations == 1, "passes %u", tuning.update_iterations);
+
+    memset(&start, 0, sizeof start);
+    start.attitude.w = sqrt(1.0 - 1e-8); /* half-angle 1e-4: a 2e-4 rad rotation about x */
+    start.attitude.x = 1e-4;
+    start.use_covariance = 0;
+    OK(pn_mekf_create(&tuning, PN_MODE_INTERPOLATE, 0.0, &start, &frame, 1, &filter));
+    CHECK(filter != NULL, "a handle");
+    if (filter == NULL) return;
+    OK(pn_mekf_get_state(filter, &state));
+    CHECK(state.has_time == 0 && state.updates == 0, "no update yet");
+    CHECK(state.covariance[0] == tuning.initial_attitude_sigma_rad * tuning.initial_attitude_sigma_rad &&
+              state.covariance[35] == tuning.initial_bias_sigma * tuning.initial_bias_sigma &&
+              state.covariance[1] == 0.0,
+          "the tuning's initial covariance");
+
+    for (k = 0; k <= 10; k++) {
+        pn_gyro_sample g = {k, (double)k, {1.0, 0.0, 0.0, 0.0}};
+        OK(pn_mekf_propagate(filter, &g));
+        if (k % 2 == 1) {
+            double dirs[3][3] = {{0.0, 0.0, 1.0}, {0.05, 0.0, 1.0}, {0.0, 0.04, 1.0}};
+            for (i = 0; i < 3; i++) {
+                obs[i].time_s = (double)(k - 1);
+                obs[i].tracker = 0;
+                obs[i].star = (uint32_t)i;
+                unit3(dirs[i][0], dirs[i][1], dirs[i][2], obs[i].measured);
+                memcpy(obs[i].reference, obs[i].measured, sizeof obs[i].measured);
+            }
+            if (k == 5) {
+                /* Too small a residual array: refused, and the filter is unchanged. */
+                OK(pn_mekf_get_state(filter, &before));
+                CHECK(pn_mekf_update(filter, obs, 3, pre, post, 2, &state) == PN_ERR_BUFFER, "buffer");
+                OK(pn_mekf_get_state(filter, &state));
+                CHECK(same_state(&state, &before), "unchanged by a refused update");
+            }
+            OK(pn_mekf_update(filter, obs, 3, pre, post, 3, &state));
+            updates++;
+            for (i = 0; i < 3; i++) {
+                double norm = hypot(pre[i].residual_arcsec[0], pre[i].residual_arcsec[1]);
+                if (updates == 1 && i == 0) first_innovation = norm;
+                last_innovation = norm;
+                snprintf(key, sizeof key, "mekf.residual.%d.%d", updates, i);
+                printf("%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", key,
+                       pre[i].residual_arcsec[0], pre[i].residual_arcsec[1], pre[i].predicted[0],
+                       pre[i].predicted[1], pre[i].predicted[2], post[i].residual_arcsec[0],
+                       post[i].residual_arcsec[1], post[i].predicted[0], post[i].predicted[1],
+                       post[i].predicted[2]);
+            }
+        }
+    }
+    CHECK(updates == 5, "five exposures");
+    CHECK(first_innovation > 40.0, "first innovation %.6g arcsec", first_innovation);
+    CHECK(last_innovation < 0.1, "last innovation %.6g arcsec", last_innovation);
+    CHECK(state.has_time == 1 && state.time_s == 8.0 && state.updates == 5, "state at 8 s");
+    CHECK(angle(&state.attitude) / arcsec < 0.05, "attitude error %.6g arcsec", angle(&state.attitude) / arcsec);
+    for (i = 0; i < 6; i++) {
+        for (n = 0; n < 6; n++) {
+            CHECK(state.covariance[6 * i + n] == state.covariance[6 * n + i], "symmetric covariance");
+        }
+    }
+    print_mekf_state("mekf.state", &state);
+    {
+        pn_mekf_state again;
+        OK(pn_mekf_get_state(filter, &again));
+        CHECK(same_state(&again, &state), "pn_mekf_state = the update's state");
+    }
+    /* Between the samples held (9 s and 10 s) the estimate can be read at any time. */
+    OK(pn_mekf_predict(filter, 9.5, &predicted));
+    CHECK(predicted.has_time == 1 && predicted.time_s == 9.5, "predicted time");
+    CHECK(angle(&predicted.attitude) / arcsec < 0.05, "predicted error");
+    CHECK(predicted.covariance[0] > state.covariance[0], "the process noise grows the variance");
+    print_mekf_state("mekf.predict", &predicted);
+    CHECK(pn_mekf_predict(filter, 7.0, &predicted) == PN_ERR_INVALID, "before the last update");
+    CHECK(pn_mekf_predict(filter, NAN, &predicted) == PN_ERR_NON_FINITE, "nan time");
+
+    /* Refusals leave the filter unchanged. */
+    {
+        pn_gyro_sample late = {11, 10.0, {1.0, 0.0, 0.0, 0.0}};
+        pn_gyro_sample skew = {11, 11.0, {2.0, 0.0, 0.0, 0.0}};
+        pn_mekf_start bad = start;
+        CHECK(pn_mekf_propagate(filter, &late) == PN_ERR_INVALID, "not later");
+        CHECK(pn_mekf_propagate(filter, &skew) == PN_ERR_INVALID, "not a unit quaternion");
+        CHECK(pn_mekf_propagate(filter, NULL) == PN_ERR_NULL, "null sample");
+        CHECK(pn_mekf_propagate(NULL, &late) == PN_ERR_NULL, "null filter");
+        obs[0].time_s = 10.0; /* mixed times */
+        CHECK(pn_mekf_update(filter, obs, 3, NULL, NULL, 0, NULL) == PN_ERR_INVALID, "mixed times");
+        obs[0].measured[2] = NAN;
+        CHECK(pn_mekf_update(filter, obs, 1, NULL, NULL, 0, NULL) == PN_ERR_NON_FINITE, "nan direction");
+        CHECK(pn_mekf_update(filter, obs, 0, NULL, NULL, 0, NULL) == PN_ERR_INVALID, "no observation");
+        bad.use_covariance = 1; /* all zeros: not positive definite */
+        CHECK(pn_mekf_reset(filter, &bad) == PN_ERR_INVALID, "covariance");
+        OK(pn_mekf_get_state(filter, &before));
+        CHECK(same_state(&before, &state), "unchanged by refusals");
+    }
+    /* A reset starts over from the given estimates (keeping the update count). */
+    OK(pn_mekf_reset(filter, &start));
+    OK(pn_mekf_get_state(filter, &state));
+    CHECK(state.has_time == 0 && state.updates == 5, "reset");
+    CHECK(fabs(state.attitude.x - 1e-4) < 1e-18, "the starting attitude again");
+    pn_mekf_destroy(filter);
+    pn_mekf_destroy(NULL);
+
+    {
+        pn_mekf *none = NULL;
+        pn_tracker_frame noisy = {{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0}};
+        CHECK(pn_mekf_create(&tuning, PN_MODE_INTERPOLATE, 0.0, &start, &noisy, 1, &none) == PN_ERR_INVALID,
+              "sigma 0");
+        CHECK(pn_mekf_create(&tuning, PN_MODE_INTERPOLATE, 0.0, &start, &frame, 0, &none) == PN_ERR_INVALID,
+              "no tracker");
+        CHECK(pn_mekf_create(&tuning, 9, 0.0, &start, &frame, 1, &none) == PN_ERR_INVALID, "mode");
+        CHECK(pn_mekf_create(NULL, PN_MODE_INTERPOLATE, 0.0, &start, &frame, 1, &none) == PN_ERR_NULL, "tuning");
+        CHECK(none == NULL, "no handle on failure");
+    }
+}
+
 static void test_errors(void) {
     pn_tone unit = {1.0, 1.0, 0.0};
     pn_tone bad = {1.0, NAN, 0.0};
@@ -275,6 +452,7 @@ int main(void) {
     test_classify();
     test_residual_statistics();
     test_three_axis();
+    test_mekf();
     test_errors();
     if (failures > 0) {
         fprintf(stderr, "%d check(s) failed\n", failures);
