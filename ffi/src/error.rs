@@ -53,7 +53,8 @@ fn set_last_error(message: String) {
 pub(crate) fn guard(f: impl FnOnce() -> Result<(), Failure>) -> i32 {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(())) => {
-            set_last_error(String::new());
+            // `clear` keeps the buffer: a successful call neither allocates nor frees.
+            let _ = LAST_ERROR.try_with(|e| e.borrow_mut().clear());
             PN_OK
         }
         Ok(Err(failure)) => {

@@ -149,6 +149,13 @@ fn unit_tolerance() -> f64 {
     f64::EPSILON.sqrt()
 }
 
+/// `|‖·‖ − 1| ≤ tol` from the squared norm, without a square root on the accepting path:
+/// `‖·‖ = √n²` lies within `tol` of 1 exactly when `n²` lies within `[(1 − tol)², (1 + tol)²]`.
+fn is_unit(norm_squared: f64) -> bool {
+    let tol = unit_tolerance();
+    norm_squared >= (1.0 - tol) * (1.0 - tol) && norm_squared <= (1.0 + tol) * (1.0 + tol)
+}
+
 /// A quaternion checked as finite and unit (to [`unit_tolerance`]). `name` is only evaluated
 /// on failure, so a valid call allocates nothing.
 fn quaternion(name: impl Fn() -> String, q: PnQuaternion) -> Result<UnitQuaternion<f64>, Failure> {
@@ -158,8 +165,8 @@ fn quaternion(name: impl Fn() -> String, q: PnQuaternion) -> Result<UnitQuaterni
         }
     }
     let q = Quaternion::new(q.w, q.x, q.y, q.z);
-    let norm = q.norm();
-    if (norm - 1.0).abs() > unit_tolerance() {
+    if !is_unit(q.norm_squared()) {
+        let norm = q.norm();
         return Err(Failure::invalid(format!(
             "argument `{}` must be a unit quaternion (to 1.5e-8), its norm is {norm}",
             name()
@@ -176,8 +183,8 @@ fn direction(name: impl Fn() -> String, v: [f64; 3]) -> Result<Unit<Vector3<f64>
         }
     }
     let v = Vector3::from(v);
-    let norm = v.norm();
-    if (norm - 1.0).abs() > unit_tolerance() {
+    if !is_unit(v.norm_squared()) {
+        let norm = v.norm();
         return Err(Failure::invalid(format!(
             "argument `{}` must be a unit vector (to 1.5e-8), its norm is {norm}",
             name()
