@@ -174,8 +174,20 @@ fn config_csv_round_trips() {
     let mut out = Vec::new();
     write_config_csv(&mut out, &cfg).unwrap();
     let text = String::from_utf8(out).unwrap();
-    assert!(text.contains("\nseed,18446744073709551612,1\n"), "{text}");
+    // u64::MAX − 3 = 0xFFFF_FFFF · 2³² + 0xFFFF_FFFC, each half exact as an f64.
+    assert!(text.contains("\nseed_high,4294967295,"), "{text}");
+    assert!(text.contains("\nseed_low,4294967292,"), "{text}");
     assert_eq!(read_config_csv(text.as_bytes()).unwrap(), cfg);
+    // The 0.2.0 layout, one `seed` row, still reads.
+    let unit = "1 (seed = seed_high * 2^32 + seed_low)";
+    let old = text
+        .replace(&format!("seed_high,4294967295,{unit}\n"), "")
+        .replace(&format!("seed_low,4294967292,{unit}"), "seed,18446744073709551612,1");
+    assert!(!old.contains("seed_"), "{old}");
+    assert_eq!(read_config_csv(old.as_bytes()).unwrap(), cfg);
+    // A half of 2³² or more is refused.
+    let big = text.replace("\nseed_low,4294967292,", "\nseed_low,4294967296,");
+    assert!(matches!(read_config_csv(big.as_bytes()), Err(FormatError::BadNumber { .. })));
     // An edited derived row is caught.
     let line = text.lines().find(|l| l.starts_with("rate_cadence,")).unwrap();
     let edited = text.replace(line, "rate_cadence,0.5,1 (derived)");
@@ -198,10 +210,15 @@ fn config_csv_round_trips() {
 
 #[test]
 fn epochs_follow_the_civil_calendar() {
-    // J2000.0 = 2000-01-01T12:00:00 is Unix time 946 728 000 s (no leap seconds counted).
-    let unix = Epoch::new(1970, 1, 1, 0, 0, 0.0).unwrap();
+    // J2000.0 = 2000-01-01T12:00:00 is Unix time 946 728 000 s, and 1972-01-01 is day 730 of
+    // it: on the uniform TAI labels the span is 946 728 000 − 730·86 400 = 883 656 000 s. UTC
+    // counts the 22 leap seconds IERS Bulletin C inserted in between (TAI − UTC went from 10 s
+    // on 1972-01-01 to 32 s on 1999-01-01).
+    let tai = |y, mo, d, h| Epoch::new_in(TimeSystem::Tai, y, mo, d, h, 0, 0.0).unwrap();
+    assert_eq!(tai(2000, 1, 1, 12).seconds_since(&tai(1972, 1, 1, 0)), 883_656_000.0);
+    let start = Epoch::new(1972, 1, 1, 0, 0, 0.0).unwrap();
     let j2000 = Epoch::new(2000, 1, 1, 12, 0, 0.0).unwrap();
-    assert_eq!(j2000.seconds_since(&unix), 946_728_000.0);
+    assert_eq!(j2000.seconds_since(&start), 883_656_022.0);
     // Leap days: 2024 has Feb 29, 2023 and 1900 do not, 2000 does.
     assert!(Epoch::new(2024, 2, 29, 0, 0, 0.0).is_ok() && Epoch::new(2000, 2, 29, 0, 0, 0.0).is_ok());
     assert!(Epoch::new(2023, 2, 29, 0, 0, 0.0).is_err() && Epoch::new(1900, 2, 29, 0, 0, 0.0).is_err());

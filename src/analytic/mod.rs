@@ -14,6 +14,9 @@
 //! - [`PhaseLaw`]: the phase-dependent statistics at the resonances that matter (`c = p/q`,
 //!   `q ∈ {1, 2}`, rate or sensor; the paper's Figure 8 is [`PhaseLaw::rate`]`(1, 2, mode)`).
 //! - [`classify`]: nearest resonance, detuning, beat period and an exact/near/none verdict.
+//! - [`predict_count`]: the statistics of exactly the first `N` measurements, in closed form, and
+//!   [`joint_resonance`]: the relation `j·f + K·f_g ≈ m·f_s` between vibration, gyro and sensor
+//!   that changes them most over the span, with its beat and size.
 //! - [`transfer`] and [`psd_std`]: the single-tone response as a function of frequency and its
 //!   integral against a power spectral density.
 //! - [`sensor_noise`], [`ekf_measurement_noise`], [`longest_interval`]: sensor-evaluation helpers.
@@ -39,6 +42,7 @@
 mod closed_form;
 mod error;
 mod evaluation;
+mod joint;
 mod law;
 mod predict;
 mod resonance;
@@ -50,6 +54,10 @@ pub use closed_form::{
 };
 pub use error::AnalyticError;
 pub use evaluation::{MaxInterval, ekf_measurement_noise, longest_interval, sensor_noise};
+pub use joint::{
+    CountMethod, CountPrediction, FINITE_SPAN_MIN_STD, FOURIER_TERMS, JOINT_MIN_AMPLITUDE, JOINT_MIN_STD,
+    JointResonance, Relation, joint_resonance, predict_count,
+};
 pub use law::{LawKind, Moments, PhaseLaw};
 pub use predict::{
     ENUMERATION_MAX, Method, Prediction, predict, predict_sensors, predict_unsampled, predict_window,
