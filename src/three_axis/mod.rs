@@ -8,7 +8,8 @@
 //! `docs/conventions.md`, "3-axis frames and rotations".
 //!
 //! The pieces:
-//! - truth: [`AttitudeMotion`], with [`SingleAxisOscillation`] (eq. 9 on a base attitude);
+//! - truth: [`AttitudeMotion`], with [`SingleAxisOscillation`] (eq. 9 on a base attitude) and
+//!   [`MultiAxisOscillation`] (several vibrations, each about its own body axis);
 //! - sensors: [`Gyro3`] (a [`RateSensor`](crate::RateSensor) reporting [`GyroSample3`]s) and
 //!   [`StarTracker`] (an [`AttitudeSensor`](crate::AttitudeSensor) whose [`Exposure`]s yield
 //!   [`StarObservation`]s), with [`paper_trackers`] for the paper's layout;
@@ -16,7 +17,8 @@
 //!   such as [`GyroPropagated`]; [`ResidualSummary`] gathers their statistics;
 //! - prediction: [`predict_tracker`] / [`predict_star_tracker`] give what those statistics
 //!   should be per focal-plane axis, from the analytic 1-D prediction and each star's
-//!   [`focal_plane_gain`].
+//!   [`focal_plane_gain`]; [`predict_multi_axis_tracker`] / [`predict_multi_axis_star_tracker`]
+//!   for a [`MultiAxisOscillation`], with the cross-axis terms.
 //!
 //! # Example
 //! ```
@@ -55,9 +57,10 @@ pub use error::ThreeAxisError;
 #[cfg(feature = "serde")]
 pub(crate) use error::{check_unit_quaternion, check_unit_vector};
 pub use gyro::Gyro3;
-pub use motion::{AttitudeMotion, SingleAxisOscillation};
+pub use motion::{AttitudeMotion, AxisVibration, MultiAxisOscillation, SingleAxisOscillation};
 pub use predict::{
-    TrackerGeometry, TrackerPrediction, TrackerPredictionError, focal_plane_gain, predict_star_tracker,
+    MULTI_AXIS_MAX_FREQUENCIES, MultiAxisPrediction, TrackerGeometry, TrackerPrediction, TrackerPredictionError,
+    focal_plane_gain, predict_multi_axis_star_tracker, predict_multi_axis_tracker, predict_star_tracker,
     predict_tracker,
 };
 pub use propagation::propagate_rotation;

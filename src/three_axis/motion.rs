@@ -1,4 +1,5 @@
-//! True attitude motion: the [`AttitudeMotion`] trait and the paper's single-axis oscillation.
+//! True attitude motion: the [`AttitudeMotion`] trait, the paper's single-axis oscillation and
+//! vibrations about several axes ([`MultiAxisOscillation`]).
 
 use super::error::{self, ThreeAxisError};
 use crate::attitude::{Attitude, Motion};
@@ -6,6 +7,7 @@ use crate::real::Real;
 use crate::sensor::Token;
 use crate::time::Time;
 use crate::vibration::{Sinusoid, Vibration};
+use core::marker::PhantomData;
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
 /// `(sin x, cos x)`: Taylor series through `x⁷` and `x⁸` when `|x| ≤ 2⁻⁷` (the first omitted
@@ -267,6 +269,174 @@ impl<T: Real, V: Vibration<T>> AttitudeMotion<T> for SingleAxisOscillation<T, V>
             Some([tone]) => Some(SingleToneOscillation { base: self.base, axis: self.axis, tone: *tone }),
             _ => None,
         }
+    }
+}
+
+/// One component of a [`MultiAxisOscillation`]: a vibration `θᵢ(t)` (rad, any [`Vibration`]: a
+/// [`Sinusoid`], a `MultiTone`, a user's type) about a fixed body axis `aᵢ`.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use pseudonoise::three_axis::{AxisVibration, ThreeAxisError};
+/// use pseudonoise::Sinusoid;
+/// let c = AxisVibration::new(Vector3::new(0.0, 0.6, 0.8), Sinusoid::new(1e-5, 3.0, 0.0)?)?;
+/// assert_eq!(c.axis().into_inner(), Vector3::new(0.0, 0.6, 0.8));
+/// assert!(matches!(
+///     AxisVibration::new(Vector3::zeros(), Sinusoid::new(1e-5, 3.0, 0.0)?),
+///     Err(ThreeAxisError::ZeroVector { parameter: "axis", .. })
+/// ));
+/// # Ok::<(), ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct AxisVibration<T: Real, V> {
+    axis: Unit<Vector3<T>>,
+    vibration: V,
+}
+
+impl<T: Real, V: Vibration<T>> AxisVibration<T, V> {
+    /// The vibration `vibration` (rad) about the body axis `axis` (a unit vector, body
+    /// coordinates).
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis` when it is
+    /// not a finite unit vector (tolerance `√ε`; it is then renormalised).
+    pub fn new(axis: Vector3<T>, vibration: V) -> Result<Self, ThreeAxisError> {
+        let axis = error::unit_vector("axis", axis)?;
+        Ok(Self { axis, vibration })
+    }
+    /// The body axis `aᵢ`.
+    #[inline]
+    pub fn axis(&self) -> &Unit<Vector3<T>> {
+        &self.axis
+    }
+    /// The vibration `θᵢ(t)` about it, radians.
+    #[inline]
+    pub fn vibration(&self) -> &V {
+        &self.vibration
+    }
+}
+
+/// A constant base attitude with vibrations about several body axes: spacecraft jitter made of
+/// several tones (reaction wheels, cryocoolers, solar-array modes), each about its own axis.
+///
+/// **Composition.** With the components `(aᵢ, θᵢ)` the body's rotation vector away from the
+/// base attitude is `φ(t) = Σᵢ θᵢ(t) aᵢ` (body axes, rad), and
+///
+/// `M(t) = exp(−[φ(t)]ₓ) · M_base = UnitQuaternion::from_scaled_axis(−φ(t)) · M_base`,
+///
+/// the passive form of the body turning by `φ` (`docs/conventions.md`, "3-axis frames and
+/// rotations"). With one component this is [`SingleAxisOscillation`] (to rounding); components
+/// about the same axis add their angles. The rotations of different components are *summed in
+/// the rotation vector*, not composed one after the other: the result does not depend on their
+/// order.
+///
+/// **What the gyro measures.** The body rate of this motion is `ω = J(φ) φ̇` with `J` the
+/// Jacobian of the exponential map, `ω = φ̇ − ½ φ × φ̇ + O(|φ|² |φ̇|)`: not `Σ θ̇ᵢ aᵢ` when the
+/// axes differ, by a term of second order in the amplitudes (relative size `≈ A/2`, A in rad:
+/// 4e-5 at 15″). An ideal [`Gyro3`](super::Gyro3) reports the exact attitudes `M(t_k)`, so it
+/// integrates the exact `ω` including that term, and the residuals are those of this `M(t)`;
+/// the first-order prediction ([`predict_multi_axis_tracker`](super::predict_multi_axis_tracker))
+/// neglects it along with the other `O(A²)` terms (docs/theory.md, "Vibration on several axes").
+///
+/// **Storage.** `C` is any `AsRef<[AxisVibration<T, V>]>`: a fixed-size array
+/// (`[AxisVibration<T, V>; N]`, no allocation, `no_std` without `alloc`) or a `Vec` (built at run
+/// time) — one type for both, as [`StarTracker`](super::StarTracker)'s catalog. All components
+/// share the vibration type `V`; mix kinds through `MultiTone` (several tones about one axis)
+/// or an enum of your own.
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::three_axis::{AttitudeMotion, AxisVibration, MultiAxisOscillation};
+/// use pseudonoise::{Sinusoid, Time};
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// // 10″ at 1 Hz about body x, 5″ at 2.5 Hz about body y.
+/// let x = AxisVibration::new(Vector3::x(), Sinusoid::new(10.0 * arcsec, 1.0, 0.0)?)?;
+/// let y = AxisVibration::new(Vector3::y(), Sinusoid::new(5.0 * arcsec, 2.5, 0.0)?)?;
+/// let m = MultiAxisOscillation::new(UnitQuaternion::identity(), [x, y])?;
+/// let t = Time::new(0.1);
+/// let phi = m.rotation_vector(t);
+/// assert!((phi.x - 10.0 * arcsec * (0.2 * core::f64::consts::PI).sin()).abs() < 1e-18);
+/// assert!((phi.y - 5.0 * arcsec * (0.5 * core::f64::consts::PI).sin()).abs() < 1e-18);
+/// // M(t) is the base turned by φ: the rotation from the base is the passive −φ.
+/// assert!((m.attitude(t).scaled_axis() + phi).norm() < 1e-18);
+/// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct MultiAxisOscillation<T: Real, V, C> {
+    base: UnitQuaternion<T>,
+    components: C,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    vibration: PhantomData<fn() -> V>,
+}
+
+impl<T: Real, V: Vibration<T>, C: AsRef<[AxisVibration<T, V>]>> MultiAxisOscillation<T, V, C> {
+    /// The components `components` (each a vibration about its body axis) superposed on the
+    /// base attitude `base` (GCI → body, passive). No components is a constant attitude.
+    ///
+    /// # Errors
+    /// [`ThreeAxisError::NonUnitQuaternion`] naming `base` for a non-finite or non-unit base
+    /// (the axes were checked by [`AxisVibration::new`]).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AxisVibration, MultiAxisOscillation, ThreeAxisError};
+    /// use pseudonoise::Sinusoid;
+    /// let c = vec![AxisVibration::new(Vector3::z(), Sinusoid::new(1e-5, 0.7, 0.3)?)?];
+    /// let bad = UnitQuaternion::new_unchecked(Quaternion::new(2.0, 0.0, 0.0, 0.0));
+    /// assert!(matches!(
+    ///     MultiAxisOscillation::new(bad, c.clone()),
+    ///     Err(ThreeAxisError::NonUnitQuaternion { parameter: "base", .. })
+    /// ));
+    /// let m = MultiAxisOscillation::new(UnitQuaternion::identity(), c)?;
+    /// assert_eq!(m.components().len(), 1);
+    /// # Ok::<(), ThreeAxisError>(())
+    /// ```
+    pub fn new(base: UnitQuaternion<T>, components: C) -> Result<Self, ThreeAxisError> {
+        let base = error::unit_quaternion("base", base)?;
+        Ok(Self { base, components, vibration: PhantomData })
+    }
+
+    /// The base attitude `M_base` (GCI → body, passive).
+    #[inline]
+    pub fn base(&self) -> &UnitQuaternion<T> {
+        &self.base
+    }
+
+    /// The components, in the order given.
+    #[inline]
+    pub fn components(&self) -> &[AxisVibration<T, V>] {
+        self.components.as_ref()
+    }
+
+    /// `φ(t) = Σᵢ θᵢ(t) aᵢ`: the body's rotation vector away from the base attitude (rad, body
+    /// axes).
+    #[inline]
+    pub fn rotation_vector(&self, t: Time<T>) -> Vector3<T> {
+        self.components()
+            .iter()
+            .fold(Vector3::zeros(), |acc, c| acc + c.axis.as_ref() * c.vibration.displacement_at(t))
+    }
+}
+
+impl<T: Real, V: Vibration<T>, C: AsRef<[AxisVibration<T, V>]>> AttitudeMotion<T>
+    for MultiAxisOscillation<T, V, C>
+{
+    #[inline]
+    fn attitude(&self, t: Time<T>) -> UnitQuaternion<T> {
+        // exp(−φ) as a quaternion: (cos(|φ|/2), −sin(|φ|/2) φ/|φ|), with the half-angle's
+        // (sin, cos) by series for the small angles of a vibration (as `oscillated`).
+        let half = self.rotation_vector(t) * T::of(0.5);
+        let n = half.norm();
+        if n == T::zero() {
+            return self.base;
+        }
+        let (s, c) = small_sin_cos(n);
+        UnitQuaternion::new_unchecked(Quaternion::from_parts(c, half * (-s / n))) * self.base
     }
 }
 

@@ -34,13 +34,13 @@
 //! ```
 
 use super::error::{self, ThreeAxisError};
-use super::motion::SingleAxisOscillation;
+use super::motion::{AxisVibration, MultiAxisOscillation, SingleAxisOscillation};
 use super::tracker::{StarTracker, arcsec_per_rad};
-use crate::analytic::{AnalyticError, Prediction, Window, predict};
+use crate::analytic::{AnalyticError, Prediction, Resonance, Verdict, Window, predict};
 use crate::propagation::Propagation;
-use crate::real::Real;
+use crate::real::{Real, compact};
 use crate::sensor::Schedule;
-use crate::vibration::Vibration;
+use crate::vibration::{Sinusoid, Vibration};
 use nalgebra::{Unit, UnitQuaternion, Vector2, Vector3};
 
 /// What can go wrong in [`predict_tracker`]: bad geometry or a refused 1-D prediction.
@@ -75,6 +75,36 @@ pub enum TrackerPredictionError {
     /// The 1-D prediction ([`predict`]) was refused.
     #[error(transparent)]
     Analytic(#[from] AnalyticError),
+    /// A component of a multi-axis vibration has no tones ([`Vibration::tones`] is `None`): the
+    /// multi-axis prediction is built from tones; simulate with `star_residuals` instead.
+    #[error("component {component}'s vibration has no tones: the multi-axis prediction needs tones (simulate it)")]
+    Toneless {
+        /// Index of the component.
+        component: usize,
+    },
+    /// More distinct tone frequencies than [`MULTI_AXIS_MAX_FREQUENCIES`].
+    #[error("more than {max} distinct tone frequencies")]
+    TooManyFrequencies {
+        /// The limit.
+        max: usize,
+    },
+    /// Two distinct tone frequencies whose sum or difference is resonant with the exposures and
+    /// the gyro over the window: their cross-covariance does not average out and is not
+    /// predicted (docs/theory.md, "Vibration on several axes"); simulate with `star_residuals`.
+    #[error(
+        "tones at {} Hz and {} Hz: their {} frequency is resonant with the exposures and gyro harmonic {harmonic} over the window, so their cross-covariance does not average out (simulate it)",
+        compact(.first_hz), compact(.second_hz), if *.sum { "sum" } else { "difference" }
+    )]
+    CrossResonance {
+        /// The first frequency, Hz.
+        first_hz: f64,
+        /// The second frequency, Hz.
+        second_hz: f64,
+        /// The gyro harmonic `k` of the resonance `(f₁ ± f₂)·h_s + k·h_s/h_g ∈ ℤ`.
+        harmonic: i32,
+        /// Whether the sum (`true`) or the difference of the frequencies is resonant.
+        sum: bool,
+    },
 }
 
 /// First-order gain of the two focal-plane angles (`[atan2(x, z), atan2(y, z)]`, rad per rad) of
@@ -524,4 +554,341 @@ where
         window,
         &geometry,
     )
+}
+
+/// Most distinct tone frequencies [`predict_multi_axis_tracker`] accepts (tones of equal
+/// frequency count once): its per-frequency workspace lives on the stack, so the prediction
+/// needs no allocator.
+///
+/// # Example
+/// ```
+/// assert_eq!(pseudonoise::three_axis::MULTI_AXIS_MAX_FREQUENCIES, 32);
+/// ```
+pub const MULTI_AXIS_MAX_FREQUENCIES: usize = 32;
+
+/// Highest harmonic `|k|` of the gyro clock checked for a resonant sum or difference frequency of
+/// two distinct tones (docs/theory.md, "Vibration on several axes").
+const CROSS_HARMONICS: i32 = 16;
+
+/// The predicted statistics of one tracker's star residuals per focal-plane axis
+/// (`[atan2(x, z), atan2(y, z)]`) for a vibration on several axes, pooled over the catalog: what
+/// [`ResidualSummary::focal_plane`](super::ResidualSummary) should show for a
+/// [`MultiAxisOscillation`] (see [`predict_multi_axis_tracker`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct MultiAxisPrediction<T: Real> {
+    /// Predicted mean residual, arcsec: `⟨mᵢ⟩` over the stars.
+    pub mean_arcsec: Vector2<T>,
+    /// Predicted residual standard deviation, arcsec: `√(⟨σᵢ²⟩ + Var(mᵢ) + σ_t²)`.
+    pub std_arcsec: Vector2<T>,
+    /// The part of [`std_arcsec`](Self::std_arcsec) that pseudonoise causes (without the
+    /// tracker noise `σ_t`), arcsec.
+    pub pseudonoise_std_arcsec: Vector2<T>,
+    /// Number of tones over all components.
+    pub tones: usize,
+    /// Number of distinct tone frequencies (each predicted once, its tones combined per star).
+    pub frequencies: usize,
+    /// Classification of the rate cadence of the most affected frequency (as
+    /// [`Prediction::rate_resonance`] for several tones); `None` without tones.
+    pub rate_resonance: Option<Resonance<T>>,
+    /// Classification of the sensor cadence of the same frequency; `None` without tones or
+    /// without an exposure schedule.
+    pub sensor_resonance: Option<Resonance<T>>,
+}
+
+/// What the 1-D prediction says about a tone of one frequency and any complex amplitude
+/// `B = A e^{iφ}` (docs/theory.md, "Vibration on several axes"): the mean is `Im(B·m)` and the
+/// variance `|B|² a − Re(B² ℓ)`.
+#[derive(Clone, Copy)]
+struct Form<T> {
+    frequency: T,
+    m: (T, T),
+    a: T,
+    l: (T, T),
+}
+
+impl<T: Real> Form<T> {
+    fn zero() -> Self {
+        Self { frequency: T::zero(), m: (T::zero(), T::zero()), a: T::zero(), l: (T::zero(), T::zero()) }
+    }
+
+    /// The form from the 1-D predictions of the unit tone at the phases 0, π/2 and π/4, and the
+    /// phase-0 prediction (for its resonance classification).
+    fn of(
+        frequency: T,
+        gyro: &Schedule<T>,
+        exposures: Option<&Schedule<T>>,
+        mode: Propagation,
+        window: Window<T>,
+    ) -> Result<(Self, Prediction<T>), TrackerPredictionError> {
+        let at = |phase: T| -> Result<Prediction<T>, TrackerPredictionError> {
+            let tone = Sinusoid::new(T::one(), frequency, phase).map_err(AnalyticError::from)?;
+            Ok(predict(&tone, gyro, exposures, mode, window)?)
+        };
+        let pi = T::pi();
+        let (p0, p90, p45) = (at(T::zero())?, at(pi * T::of(0.5))?, at(pi * T::of(0.25))?);
+        let var = |p: &Prediction<T>| p.std * p.std;
+        let a = (var(&p0) + var(&p90)) * T::of(0.5);
+        let form = Self {
+            frequency,
+            // mean(φ) = Im(e^{iφ} m): Im m at φ = 0, Re m at φ = π/2.
+            m: (p90.mean, p0.mean),
+            a,
+            // var(φ) = a − Re(e^{2iφ} ℓ): a − Re ℓ at 0, a + Re ℓ at π/2, a + Im ℓ at π/4.
+            l: ((var(&p90) - var(&p0)) * T::of(0.5), var(&p45) - a),
+        };
+        Ok((form, p0))
+    }
+
+    /// Mean and variance of the tone of complex amplitude `(re, im)`.
+    #[inline]
+    fn moments(&self, (re, im): (T, T)) -> (T, T) {
+        let mean = re * self.m.1 + im * self.m.0;
+        let var = (re * re + im * im) * self.a - ((re * re - im * im) * self.l.0 - T::of(2.0) * re * im * self.l.1);
+        (mean, var.max(T::zero()))
+    }
+}
+
+/// A sum or difference frequency of the distinct tone frequencies `fa`, `fb` resonant with the
+/// exposures and the gyro over `window`: `(fa ± fb)·h_s + k·h_s/h_g` within the window's
+/// resolution of an integer for some `|k| ≤ CROSS_HARMONICS` (docs/theory.md). Returns `k` and
+/// whether it is the sum.
+fn cross_resonance<T: Real>(
+    fa: T,
+    fb: T,
+    gyro: &Schedule<T>,
+    exposures: &Schedule<T>,
+    window: Window<T>,
+) -> Option<(i32, bool)> {
+    let hs = exposures.interval();
+    let ratio = hs / gyro.interval();
+    for (sum, omega) in [(true, fa + fb), (false, (fa - fb).abs())] {
+        let base = omega * hs;
+        for k in -CROSS_HARMONICS..=CROSS_HARMONICS {
+            let step = T::of(f64::from(k)) * ratio;
+            let x = base + step;
+            let d = (x - x.round()).abs();
+            let resonant = match window {
+                // Exact to rounding: the terms' ulps, 64 of them.
+                Window::Unbounded => {
+                    d <= T::of(64.0) * T::epsilon() * base.abs().max(step.abs()).max(T::one())
+                }
+                // The phase moves by less than one cycle over the window's exposures.
+                Window::Duration(span) => d * (span / hs) < T::one(),
+            };
+            if resonant {
+                return Some((k, sum));
+            }
+        }
+    }
+    None
+}
+
+/// Predicts one tracker's residual statistics per focal-plane axis for vibrations about several
+/// body axes (the components of a [`MultiAxisOscillation`]): ideal gyro on `gyro`, exposures on
+/// `exposures` (`None`: incommensurate with every tone), propagation `mode`, over `window`,
+/// first order in the amplitudes (docs/theory.md, "Vibration on several axes").
+///
+/// To first order the attitude error is `e(t) = Σᵢ pᵢ(t) aᵢ`, `pᵢ` the 1-D pseudonoise of tone
+/// `i`, and a star's focal-plane residual is `Σᵢ gᵢ pᵢ`, `gᵢ` its gain ([`focal_plane_gain`]) for
+/// the axis `aᵢ`. Tones of equal frequency share the transfer of the gyro and tracker clocks, so
+/// per star and focal-plane axis they add as one tone of complex amplitude
+/// `B = Σᵢ gᵢ Aᵢ e^{iφᵢ}` — which carries their cross-axis covariance
+/// `Cov(pᵢ, pⱼ)`, e.g. `½ AᵢAⱼ H² cos(φᵢ − φⱼ)` away from resonances. Each distinct frequency
+/// is predicted by [`predict`] for three phases of a unit tone (every resonance, lock,
+/// enumeration and finite-window rule of the 1-D layer applies, at the tone's actual phase), and
+/// its mean and variance at any `B` follow exactly. Distinct frequencies add their variances (their
+/// cross-covariance averages out), which the function checks: it refuses a pair whose sum or
+/// difference frequency is resonant with the exposures and the gyro over the window. The
+/// statistics of the stars are then pooled as [`TrackerGeometry::project`] does, with the tracker
+/// noise in quadrature.
+///
+/// Cost: three 1-D predictions per distinct frequency, then `O(stars × components × tones)`. No
+/// allocation (up to [`MULTI_AXIS_MAX_FREQUENCIES`] distinct frequencies).
+///
+/// # Errors
+/// [`TrackerPredictionError::Toneless`] for a component whose vibration has no tones;
+/// [`TrackerPredictionError::TooManyFrequencies`];
+/// [`TrackerPredictionError::CrossResonance`] for two frequencies whose cross-covariance does not
+/// average out; [`TrackerPredictionError::Analytic`] for what [`predict`] refuses (e.g. a
+/// non-positive span).
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::{Window, incommensurate_std};
+/// use pseudonoise::three_axis::{AxisVibration, TrackerGeometry, predict_multi_axis_tracker};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// let q = UnitQuaternion::identity();
+/// let stars = [Vector3::z_axis()]; // one star on the boresight of a tracker aligned with the body
+/// let geometry = TrackerGeometry::new(&q, &q, &stars, 0.0)?;
+/// let gyro = Schedule::new(0.0, 0.37)?;
+/// let mode = Propagation::Interpolate;
+/// // 10″ about x and 10″ about y at the same frequency: the boresight star moves by
+/// // (−p_y, p_x), one axis each, whatever the phases.
+/// let tone = |phase| Sinusoid::new(10.0 * arcsec, 1.0, phase);
+/// let c = [AxisVibration::new(Vector3::x(), tone(0.0)?)?, AxisVibration::new(Vector3::y(), tone(1.0)?)?];
+/// let p = predict_multi_axis_tracker(&c, &gyro, None, mode, Window::Unbounded, &geometry)?;
+/// let sigma = 10.0 * incommensurate_std(0.37, mode)?;
+/// assert!((p.std_arcsec.x - sigma).abs() < 1e-9 && (p.std_arcsec.y - sigma).abs() < 1e-9);
+/// // About the diagonal (x + y)/√2 a tracker axis sees both: in phase they add coherently.
+/// let d = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), core::f64::consts::FRAC_PI_4);
+/// let g = TrackerGeometry::new(&d, &q, &[d.inverse() * Vector3::z_axis()], 0.0)?;
+/// let c = [AxisVibration::new(Vector3::x(), tone(0.0)?)?, AxisVibration::new(Vector3::y(), tone(0.0)?)?];
+/// let p = predict_multi_axis_tracker(&c, &gyro, None, mode, Window::Unbounded, &g)?;
+/// assert!((p.std_arcsec.y - 2f64.sqrt() * sigma).abs() < 1e-9 && p.std_arcsec.x < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn predict_multi_axis_tracker<T: Real, V: Vibration<T>>(
+    components: &[AxisVibration<T, V>],
+    gyro: &Schedule<T>,
+    exposures: Option<&Schedule<T>>,
+    mode: Propagation,
+    window: Window<T>,
+    geometry: &TrackerGeometry<'_, T>,
+) -> Result<MultiAxisPrediction<T>, TrackerPredictionError> {
+    // The distinct frequencies, each with its form, in order of first appearance.
+    let mut forms = [Form::zero(); MULTI_AXIS_MAX_FREQUENCIES];
+    let (mut count, mut tones) = (0, 0);
+    let mut worst: Option<(Verdict, T, Prediction<T>)> = None;
+    for (i, c) in components.iter().enumerate() {
+        let Some(component_tones) = c.vibration().tones() else {
+            return Err(TrackerPredictionError::Toneless { component: i });
+        };
+        for tone in component_tones {
+            tones += 1;
+            let f = tone.frequency();
+            if forms[..count].iter().any(|g| g.frequency == f) {
+                continue;
+            }
+            if count == MULTI_AXIS_MAX_FREQUENCIES {
+                return Err(TrackerPredictionError::TooManyFrequencies { max: MULTI_AXIS_MAX_FREQUENCIES });
+            }
+            let (form, p) = Form::of(f, gyro, exposures, mode, window)?;
+            forms[count] = form;
+            count += 1;
+            // The most affected frequency: the 1-D rule for several tones (resonance verdict,
+            // then the largest amplitude at that frequency).
+            let amplitude = components
+                .iter()
+                .filter_map(|c| c.vibration().tones())
+                .flatten()
+                .filter(|t| t.frequency() == f)
+                .fold(T::zero(), |m, t| m.max(t.amplitude()));
+            let rank = core::cmp::max(
+                p.rate_resonance.map_or(Verdict::None, |r| r.verdict()),
+                p.sensor_resonance.map_or(Verdict::None, |r| r.verdict()),
+            );
+            if worst.as_ref().is_none_or(|(v, a, _)| rank > *v || (rank == *v && amplitude > *a)) {
+                worst = Some((rank, amplitude, p));
+            }
+        }
+    }
+    let forms = &forms[..count];
+    if let Some(s) = exposures {
+        for (i, a) in forms.iter().enumerate() {
+            for b in &forms[i + 1..] {
+                if let Some((harmonic, sum)) = cross_resonance(a.frequency, b.frequency, gyro, s, window) {
+                    return Err(TrackerPredictionError::CrossResonance {
+                        first_hz: a.frequency.as_f64(),
+                        second_hz: b.frequency.as_f64(),
+                        harmonic,
+                        sum,
+                    });
+                }
+            }
+        }
+    }
+
+    // Per star: mean and variance per focal-plane axis, summed over the frequencies.
+    let star = |r: &Unit<Vector3<T>>| -> (Vector2<T>, Vector2<T>) {
+        let s = geometry.to_tracker * r.into_inner();
+        let (mut mean, mut var) = (Vector2::zeros(), Vector2::zeros());
+        for form in forms {
+            let (mut re, mut im) = (Vector2::zeros(), Vector2::zeros());
+            for c in components {
+                let g = gain(&s, &(geometry.alignment * c.axis().into_inner()));
+                for t in c.vibration().tones().into_iter().flatten().filter(|t| t.frequency() == form.frequency) {
+                    let (sin, cos) = t.phase().sin_cos();
+                    re += g * (t.amplitude() * cos);
+                    im += g * (t.amplitude() * sin);
+                }
+            }
+            for axis in 0..2 {
+                let (m, v) = form.moments((re[axis], im[axis]));
+                mean[axis] += m;
+                var[axis] += v;
+            }
+        }
+        (mean, var)
+    };
+    // Two passes over the catalog (no storage): the pooled mean, then the spread about it.
+    let n = T::of(geometry.catalog.len() as f64);
+    let mean = geometry.catalog.iter().fold(Vector2::zeros(), |acc, r| acc + star(r).0) / n;
+    let total = geometry.catalog.iter().fold(Vector2::zeros(), |acc, r| {
+        let (m, v) = star(r);
+        let d = m - mean;
+        acc + v + d.component_mul(&d)
+    }) / n;
+    let k = arcsec_per_rad::<T>();
+    let pseudonoise = total.map(|v| v.sqrt() * k);
+    let noise = geometry.noise * k;
+    let (rate_resonance, sensor_resonance) =
+        worst.map_or((None, None), |(_, _, p)| (p.rate_resonance, p.sensor_resonance));
+    Ok(MultiAxisPrediction {
+        mean_arcsec: mean * k,
+        std_arcsec: pseudonoise.map(|s| s.hypot(noise)),
+        pseudonoise_std_arcsec: pseudonoise,
+        tones,
+        frequencies: count,
+        rate_resonance,
+        sensor_resonance,
+    })
+}
+
+/// [`predict_multi_axis_tracker`] for a [`StarTracker`] observing `motion` (its components and
+/// base attitude) on its own schedule, with its noise.
+///
+/// # Errors
+/// As [`predict_multi_axis_tracker`] and [`TrackerGeometry::of_tracker`].
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::Window;
+/// use pseudonoise::three_axis::*;
+/// use pseudonoise::{Propagation, Schedule, Sinusoid, Span};
+/// let arcsec = core::f64::consts::PI / 648_000.0;
+/// let base = UnitQuaternion::identity();
+/// // 15″ at π/3 Hz about x and 8″ at 0.9 Hz about z; the paper's trackers (axis x).
+/// let x = AxisVibration::new(Vector3::x(), Sinusoid::new(15.0 * arcsec, core::f64::consts::PI / 3.0, 0.0)?)?;
+/// let z = AxisVibration::new(Vector3::z(), Sinusoid::new(8.0 * arcsec, 0.9, 0.4)?)?;
+/// let motion = MultiAxisOscillation::new(base, [x, z])?;
+/// let gyro = Gyro3::ideal(Schedule::new(0.0, 0.37)?).with_reference(0.0)?;
+/// let [t0, _] = paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0)?, 0.1, 0.05)?;
+/// let mode = Propagation::Interpolate;
+/// let p = predict_multi_axis_star_tracker(&motion, gyro.schedule(), mode, Window::Duration(4000.0), &t0)?;
+/// let s = star_residuals(&motion, &t0, GyroPropagated::exact(&motion, gyro, mode), Span::first(2000))?.summary();
+/// for axis in 0..2 {
+///     let std = s.focal_plane[axis].std().unwrap_or(0.0);
+///     assert!((std / p.std_arcsec[axis] - 1.0).abs() < 0.03, "{axis}: {std} vs {}", p.std_arcsec[axis]);
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn predict_multi_axis_star_tracker<T, V, C, S>(
+    motion: &MultiAxisOscillation<T, V, C>,
+    gyro: &Schedule<T>,
+    mode: Propagation,
+    window: Window<T>,
+    tracker: &StarTracker<T, S>,
+) -> Result<MultiAxisPrediction<T>, TrackerPredictionError>
+where
+    T: Real,
+    V: Vibration<T>,
+    C: AsRef<[AxisVibration<T, V>]>,
+    S: AsRef<[Unit<Vector3<T>>]>,
+{
+    let geometry = TrackerGeometry::of_tracker(tracker, motion.base())?;
+    predict_multi_axis_tracker(motion.components(), gyro, Some(tracker.schedule()), mode, window, &geometry)
 }
