@@ -220,6 +220,7 @@ fn two_axes_two_tones_away_from_resonance() {
     let dt = 0.37 / F1;
     let c = || vec![component(Vector3::x(), tone(15.0, F1, 0.3)), component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1))];
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+        println!("two axes, two tones, c = 0.37, {mode:?}");
         let (p, s, tol) = run(c(), &tracker(oblique(), 0.0), dt, mode, n);
         assert_eq!((p.tones, p.frequencies), (2, 2));
         // Distinct incommensurate frequencies: no cross term, the variances add.
@@ -239,6 +240,7 @@ fn two_axes_with_one_tone_at_an_exact_gyro_resonance() {
     let n = 20_000;
     let dt = 1.0 / F1;
     let c = vec![component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_6)), component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1))];
+    println!("two axes, two tones, first at c = 1 (phase π/6)");
     let (p, s, _) = run(c, &tracker(oblique(), 0.0), dt, Propagation::Interpolate, n);
     assert_eq!(p.rate_resonance.map(|r| r.verdict()), Some(pseudonoise::analytic::Verdict::Exact));
     for i in 0..2 {
@@ -249,6 +251,7 @@ fn two_axes_with_one_tone_at_an_exact_gyro_resonance() {
     let dt = 0.5 / F1;
     let c = vec![component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_3)), component(Vector3::z(), tone(8.0, F2, 0.2))];
     let t = tracker(oblique(), 2.0);
+    println!("two axes, two tones, first at c = 1/2 (phase π/3), 2″ noise");
     let (p, s, tol) = run(c.clone(), &t, dt, Propagation::Interpolate, n);
     assert_eq!(p.frequencies, 2);
     // The phase-averaged (incommensurate) statistics, from the same prediction over an unbounded
@@ -259,6 +262,7 @@ fn two_axes_with_one_tone_at_an_exact_gyro_resonance() {
     let averaged =
         predict_multi_axis_star_tracker(&motion, &detuned, Propagation::Interpolate, Window::Unbounded, &t).unwrap();
     for i in 0..2 {
+        println!("  phase-averaged: {:.6} (off by {:.1} tolerances)", averaged.std_arcsec[i], (s[i].std - averaged.std_arcsec[i]).abs() / tol[i]);
         assert!((s[i].std - averaged.std_arcsec[i]).abs() > 5.0 * tol[i], "axis {i}: {} vs {}", s[i].std, averaged.std_arcsec[i]);
     }
 }
@@ -280,10 +284,24 @@ fn same_frequency_in_phase_and_in_quadrature() {
         assert_eq!(p.frequencies, 1);
         let plain = without_cross_terms(&c(0.0), &t, dt, Propagation::Interpolate, n);
         for i in 0..2 {
+            println!("  without the cross term: {:.6} (off by {:.1} tolerances)", plain[i], (s[i].std - plain[i]).abs() / tol[i]);
             assert!((s[i].std - plain[i]).abs() > 5.0 * tol[i], "{what}, axis {i}: the cross term shows ({} vs {})", s[i].std, plain[i]);
         }
         println!("{what}, in quadrature");
-        run(c(std::f64::consts::FRAC_PI_2), &t, dt, Propagation::Interpolate, n);
+        let quadrature = c(std::f64::consts::FRAC_PI_2);
+        let (_, s, tol) = run(quadrature.clone(), &t, dt, Propagation::Interpolate, n);
+        let plain = without_cross_terms(&quadrature, &t, dt, Propagation::Interpolate, n);
+        for i in 0..2 {
+            let off = (s[i].std - plain[i]).abs();
+            println!("  without the cross term: {:.6} (off by {:.1} tolerances)", plain[i], off / tol[i]);
+            // In quadrature the a·cos(φₓ − φ_y) part vanishes; at c = 1/2 the phase-law part
+            // −Re(e^{i(φₓ+φ_y)} ℓ) remains (docs/theory.md), elsewhere ℓ = 0 and the variances add.
+            if what == "c = 1/2" {
+                assert!(off > 5.0 * tol[i], "{what}, axis {i}: {} vs {}", s[i].std, plain[i]);
+            } else {
+                assert!(off < tol[i], "{what}, axis {i}: {} vs {}", s[i].std, plain[i]);
+            }
+        }
     }
     // Away from resonance the in-phase std of a boresight star is exactly the coherent sum:
     // (12 ± 9)/√2 · σ(c) on the two angles (docs/theory.md §2 for σ(c)).
@@ -346,6 +364,7 @@ fn a_resonant_sum_frequency_is_refused_and_would_be_wrong() {
     println!("variance-add model off by {worst:.3} relative at the resonant sum frequency");
     assert!(worst > 0.05, "the cross term is large: {worst}");
     // Detuned so that the sum drifts through many cycles over the span: predicted again.
+    println!("0.2 Hz + 0.3137 Hz (sum detuned by 0.027 cycles per exposure)");
     let c = vec![component(Vector3::x(), tone(12.0, 0.2, 0.0)), component(Vector3::y(), tone(12.0, 0.3137, 0.0))];
     run(c, &t, dt, Propagation::Interpolate, n);
 }
