@@ -72,7 +72,13 @@ struct Pooled {
 
 /// Mean, std (n − 1) and kurtosis per focal-plane axis of the residuals (arcsec) over `n`
 /// exposures.
-fn simulate(motion: &MultiAxisOscillation<f64, Sinusoid<f64>, Components>, tracker: &Tracker, gyro: &Gyro3<f64>, mode: Propagation, n: u64) -> [Pooled; 2] {
+fn simulate(
+    motion: &MultiAxisOscillation<f64, Sinusoid<f64>, Components>,
+    tracker: &Tracker,
+    gyro: &Gyro3<f64>,
+    mode: Propagation,
+    n: u64,
+) -> [Pooled; 2] {
     let est = GyroPropagated::exact(motion, *gyro, mode);
     let r: Vec<Vector2<f64>> =
         star_residuals(motion, tracker, est, Span::first(n)).unwrap().map(|r| r.residual_arcsec).collect();
@@ -137,7 +143,13 @@ fn run(
 
 /// The statistics without cross terms between components: each component predicted alone, the
 /// pooled variances added (means zero in the cases that use it).
-fn without_cross_terms(components: &Components, tracker: &Tracker, dt: f64, mode: Propagation, n: u64) -> Vector2<f64> {
+fn without_cross_terms(
+    components: &Components,
+    tracker: &Tracker,
+    dt: f64,
+    mode: Propagation,
+    n: u64,
+) -> Vector2<f64> {
     let gyro = Schedule::new(0.0, dt).unwrap();
     let var = components.iter().fold(Vector2::zeros(), |acc, c| {
         let motion = MultiAxisOscillation::new(base(), vec![*c]).unwrap();
@@ -218,7 +230,12 @@ fn two_axes_two_tones_away_from_resonance() {
     // the first tone (0.262 of the second), interpolation and extrapolation.
     let n = 20_000;
     let dt = 0.37 / F1;
-    let c = || vec![component(Vector3::x(), tone(15.0, F1, 0.3)), component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1))];
+    let c = || {
+        vec![
+            component(Vector3::x(), tone(15.0, F1, 0.3)),
+            component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1)),
+        ]
+    };
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         println!("two axes, two tones, c = 0.37, {mode:?}");
         let (p, s, tol) = run(c(), &tracker(oblique(), 0.0), dt, mode, n);
@@ -239,17 +256,24 @@ fn two_axes_with_one_tone_at_an_exact_gyro_resonance() {
     // stars by their gains; the second tone (c = 0.68) adds its incommensurate variance.
     let n = 20_000;
     let dt = 1.0 / F1;
-    let c = vec![component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_6)), component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1))];
+    let c = vec![
+        component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_6)),
+        component(Vector3::new(0.0, 1.0, 1.0), tone(8.0, F2, 1.1)),
+    ];
     println!("two axes, two tones, first at c = 1 (phase π/6)");
     let (p, s, _) = run(c, &tracker(oblique(), 0.0), dt, Propagation::Interpolate, n);
     assert_eq!(p.rate_resonance.map(|r| r.verdict()), Some(pseudonoise::analytic::Verdict::Exact));
-    for i in 0..2 {
-        assert!(p.mean_arcsec[i].abs() > 0.1, "the resonant mean shows: {}", s[i].mean);
+    // The resonant means (checked against the simulation above) are far from zero.
+    for (sim, pred) in s.iter().zip(p.mean_arcsec.iter()) {
+        assert!(sim.mean.abs() > 0.1 && pred.abs() > 0.1, "the resonant mean shows: {}", sim.mean);
     }
     // At c = 1/2 with the first tone at phase π/3 (interpolation, docs/theory.md §3's law),
     // with tracker noise.
     let dt = 0.5 / F1;
-    let c = vec![component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_3)), component(Vector3::z(), tone(8.0, F2, 0.2))];
+    let c = vec![
+        component(Vector3::x(), tone(15.0, F1, std::f64::consts::FRAC_PI_3)),
+        component(Vector3::z(), tone(8.0, F2, 0.2)),
+    ];
     let t = tracker(oblique(), 2.0);
     println!("two axes, two tones, first at c = 1/2 (phase π/3), 2″ noise");
     let (p, s, tol) = run(c.clone(), &t, dt, Propagation::Interpolate, n);
@@ -260,10 +284,20 @@ fn two_axes_with_one_tone_at_an_exact_gyro_resonance() {
     let motion = MultiAxisOscillation::new(base(), c).unwrap();
     let detuned = Schedule::new(0.0, dt * (1.0 + 1e-3)).unwrap();
     let averaged =
-        predict_multi_axis_star_tracker(&motion, &detuned, Propagation::Interpolate, Window::Unbounded, &t).unwrap();
+        predict_multi_axis_star_tracker(&motion, &detuned, Propagation::Interpolate, Window::Unbounded, &t)
+            .unwrap();
     for i in 0..2 {
-        println!("  phase-averaged: {:.6} (off by {:.1} tolerances)", averaged.std_arcsec[i], (s[i].std - averaged.std_arcsec[i]).abs() / tol[i]);
-        assert!((s[i].std - averaged.std_arcsec[i]).abs() > 5.0 * tol[i], "axis {i}: {} vs {}", s[i].std, averaged.std_arcsec[i]);
+        println!(
+            "  phase-averaged: {:.6} (off by {:.1} tolerances)",
+            averaged.std_arcsec[i],
+            (s[i].std - averaged.std_arcsec[i]).abs() / tol[i]
+        );
+        assert!(
+            (s[i].std - averaged.std_arcsec[i]).abs() > 5.0 * tol[i],
+            "axis {i}: {} vs {}",
+            s[i].std,
+            averaged.std_arcsec[i]
+        );
     }
 }
 
@@ -277,15 +311,29 @@ fn same_frequency_in_phase_and_in_quadrature() {
     let n = 20_000;
     let turned = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_4);
     let t = tracker(turned, 0.0);
-    let c = |phase_y: f64| vec![component(Vector3::x(), tone(12.0, F1, 0.4)), component(Vector3::y(), tone(9.0, F1, 0.4 + phase_y))];
+    let c = |phase_y: f64| {
+        vec![
+            component(Vector3::x(), tone(12.0, F1, 0.4)),
+            component(Vector3::y(), tone(9.0, F1, 0.4 + phase_y)),
+        ]
+    };
     for (dt, what) in [(0.37 / F1, "incommensurate"), (0.5 / F1, "c = 1/2"), (1.0 / F1, "c = 1")] {
         println!("{what}, in phase");
         let (p, s, tol) = run(c(0.0), &t, dt, Propagation::Interpolate, n);
         assert_eq!(p.frequencies, 1);
         let plain = without_cross_terms(&c(0.0), &t, dt, Propagation::Interpolate, n);
         for i in 0..2 {
-            println!("  without the cross term: {:.6} (off by {:.1} tolerances)", plain[i], (s[i].std - plain[i]).abs() / tol[i]);
-            assert!((s[i].std - plain[i]).abs() > 5.0 * tol[i], "{what}, axis {i}: the cross term shows ({} vs {})", s[i].std, plain[i]);
+            println!(
+                "  without the cross term: {:.6} (off by {:.1} tolerances)",
+                plain[i],
+                (s[i].std - plain[i]).abs() / tol[i]
+            );
+            assert!(
+                (s[i].std - plain[i]).abs() > 5.0 * tol[i],
+                "{what}, axis {i}: the cross term shows ({} vs {})",
+                s[i].std,
+                plain[i]
+            );
         }
         println!("{what}, in quadrature");
         let quadrature = c(std::f64::consts::FRAC_PI_2);
@@ -309,12 +357,18 @@ fn same_frequency_in_phase_and_in_quadrature() {
     let boresight = [turned.inverse() * Vector3::z_axis()];
     let g = TrackerGeometry::new(&turned, &q, &boresight, 0.0).unwrap();
     let gyro = Schedule::new(0.0, 0.37 / F1).unwrap();
-    let c0: Components = vec![component(Vector3::x(), tone(12.0, F1, 0.4)), component(Vector3::y(), tone(9.0, F1, 0.4))];
-    let p = predict_multi_axis_tracker(&c0, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g).unwrap();
+    let c0: Components =
+        vec![component(Vector3::x(), tone(12.0, F1, 0.4)), component(Vector3::y(), tone(9.0, F1, 0.4))];
+    let p = predict_multi_axis_tracker(&c0, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)
+        .unwrap();
     let sigma = incommensurate_std(0.37, Propagation::Interpolate).unwrap();
     let mut got = [p.std_arcsec.x, p.std_arcsec.y];
     got.sort_by(f64::total_cmp);
-    assert!((got[0] - 3.0 / 2f64.sqrt() * sigma).abs() < 1e-9 && (got[1] - 21.0 / 2f64.sqrt() * sigma).abs() < 1e-9, "{got:?}");
+    assert!(
+        (got[0] - 3.0 / 2f64.sqrt() * sigma).abs() < 1e-9
+            && (got[1] - 21.0 / 2f64.sqrt() * sigma).abs() < 1e-9,
+        "{got:?}"
+    );
 }
 
 #[test]
@@ -329,7 +383,8 @@ fn several_tones_about_one_axis_through_a_multi_tone() {
     let motion = MultiAxisOscillation::new(base(), c).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, dt).unwrap()).with_reference(0.0).unwrap();
     let t = tracker(oblique(), 0.0);
-    let p = predict_multi_axis_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &t).unwrap();
+    let p = predict_multi_axis_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &t)
+        .unwrap();
     assert_eq!((p.tones, p.frequencies), (3, 3));
     let est = GyroPropagated::exact(&motion, gyro, Propagation::Interpolate);
     let s = star_residuals(&motion, &t, est, Span::first(n)).unwrap().summary();
@@ -347,12 +402,14 @@ fn a_resonant_sum_frequency_is_refused_and_would_be_wrong() {
     // prediction refuses; the simulation shows the variance-add value is indeed wrong there.
     let n = 20_000;
     let dt = 0.37 / F1;
-    let c = vec![component(Vector3::x(), tone(12.0, 0.2, 0.0)), component(Vector3::y(), tone(12.0, 0.3, 0.0))];
+    let c =
+        vec![component(Vector3::x(), tone(12.0, 0.2, 0.0)), component(Vector3::y(), tone(12.0, 0.3, 0.0))];
     let turned = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_4);
     let t = tracker(turned, 0.0);
     let motion = MultiAxisOscillation::new(base(), c.clone()).unwrap();
     let gyro = Gyro3::ideal(Schedule::new(0.0, dt).unwrap()).with_reference(0.0).unwrap();
-    let e = predict_multi_axis_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &t).unwrap_err();
+    let e = predict_multi_axis_star_tracker(&motion, gyro.schedule(), Propagation::Interpolate, span(n), &t)
+        .unwrap_err();
     assert!(
         matches!(e, TrackerPredictionError::CrossResonance { harmonic: 0, sum: true, first_hz, second_hz } if first_hz == 0.2 && second_hz == 0.3),
         "{e:?}"
@@ -365,7 +422,8 @@ fn a_resonant_sum_frequency_is_refused_and_would_be_wrong() {
     assert!(worst > 0.05, "the cross term is large: {worst}");
     // Detuned so that the sum drifts through many cycles over the span: predicted again.
     println!("0.2 Hz + 0.3137 Hz (sum detuned by 0.027 cycles per exposure)");
-    let c = vec![component(Vector3::x(), tone(12.0, 0.2, 0.0)), component(Vector3::y(), tone(12.0, 0.3137, 0.0))];
+    let c =
+        vec![component(Vector3::x(), tone(12.0, 0.2, 0.0)), component(Vector3::y(), tone(12.0, 0.3137, 0.0))];
     run(c, &t, dt, Propagation::Interpolate, n);
 }
 
@@ -382,27 +440,40 @@ fn bad_input_is_refused() {
     let g = TrackerGeometry::new(&q, &q, &stars, 0.0).unwrap();
     let gyro = Schedule::new(0.0, 0.3).unwrap();
     let c = [AxisVibration::new(Vector3::x(), Drift).unwrap()];
-    let e = predict_multi_axis_tracker(&c, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g).unwrap_err();
+    let e = predict_multi_axis_tracker(&c, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)
+        .unwrap_err();
     assert_eq!(e, TrackerPredictionError::Toneless { component: 0 });
     let many: Vec<_> = (0..=MULTI_AXIS_MAX_FREQUENCIES)
         .map(|k| component(Vector3::x(), tone(1.0, 1.0 + 0.01 * k as f64, 0.0)))
         .collect();
-    let e = predict_multi_axis_tracker(&many, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g).unwrap_err();
+    let e = predict_multi_axis_tracker(&many, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)
+        .unwrap_err();
     assert_eq!(e, TrackerPredictionError::TooManyFrequencies { max: MULTI_AXIS_MAX_FREQUENCIES });
     // Equal frequencies count once: 40 tones at two frequencies are fine.
-    let equal: Vec<_> = (0..40).map(|k| component(Vector3::y(), tone(1.0, 1.0 + (k % 2) as f64, 0.1 * k as f64))).collect();
-    let p = predict_multi_axis_tracker(&equal, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g).unwrap();
+    let equal: Vec<_> =
+        (0..40).map(|k| component(Vector3::y(), tone(1.0, 1.0 + (k % 2) as f64, 0.1 * k as f64))).collect();
+    let p = predict_multi_axis_tracker(&equal, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)
+        .unwrap();
     assert_eq!((p.tones, p.frequencies), (40, 2));
     // A non-positive span is the 1-D layer's refusal.
-    let e = predict_multi_axis_tracker(&equal, &gyro, None, Propagation::Interpolate, Window::Duration(0.0), &g).unwrap_err();
+    let e =
+        predict_multi_axis_tracker(&equal, &gyro, None, Propagation::Interpolate, Window::Duration(0.0), &g)
+            .unwrap_err();
     assert!(matches!(e, TrackerPredictionError::Analytic(_)), "{e:?}");
     // Axes are checked.
-    assert!(matches!(AxisVibration::new(Vector3::new(1.0, 1.0, 0.0), Drift), Err(ThreeAxisError::NonUnitVector { parameter: "axis", .. })));
-    assert!(matches!(AxisVibration::new(Vector3::new(f64::NAN, 0.0, 0.0), Drift), Err(ThreeAxisError::ZeroVector { parameter: "axis", .. })));
+    assert!(matches!(
+        AxisVibration::new(Vector3::new(1.0, 1.0, 0.0), Drift),
+        Err(ThreeAxisError::NonUnitVector { parameter: "axis", .. })
+    ));
+    assert!(matches!(
+        AxisVibration::new(Vector3::new(f64::NAN, 0.0, 0.0), Drift),
+        Err(ThreeAxisError::ZeroVector { parameter: "axis", .. })
+    ));
     // No components: no pseudonoise, the tracker noise alone.
     let g = TrackerGeometry::new(&q, &q, &stars, 3.0).unwrap();
     let none: [AxisVibration<f64, Sinusoid<f64>>; 0] = [];
-    let p = predict_multi_axis_tracker(&none, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g).unwrap();
+    let p = predict_multi_axis_tracker(&none, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)
+        .unwrap();
     assert_eq!(p.pseudonoise_std_arcsec, Vector2::zeros());
     assert!((p.std_arcsec - Vector2::new(3.0, 3.0)).norm() < 1e-12 && p.rate_resonance.is_none());
 }

@@ -59,9 +59,9 @@ pub(crate) use error::{check_unit_quaternion, check_unit_vector};
 pub use gyro::Gyro3;
 pub use motion::{AttitudeMotion, AxisVibration, MultiAxisOscillation, SingleAxisOscillation};
 pub use predict::{
-    MULTI_AXIS_MAX_FREQUENCIES, MultiAxisPrediction, TrackerGeometry, TrackerPrediction, TrackerPredictionError,
-    focal_plane_gain, predict_multi_axis_star_tracker, predict_multi_axis_tracker, predict_star_tracker,
-    predict_tracker,
+    MULTI_AXIS_MAX_FREQUENCIES, MultiAxisPrediction, TrackerGeometry, TrackerPrediction,
+    TrackerPredictionError, focal_plane_gain, predict_multi_axis_star_tracker, predict_multi_axis_tracker,
+    predict_star_tracker, predict_tracker,
 };
 pub use propagation::propagate_rotation;
 pub(crate) use residual::small_atan2;

@@ -77,7 +77,9 @@ pub enum TrackerPredictionError {
     Analytic(#[from] AnalyticError),
     /// A component of a multi-axis vibration has no tones ([`Vibration::tones`] is `None`): the
     /// multi-axis prediction is built from tones; simulate with `star_residuals` instead.
-    #[error("component {component}'s vibration has no tones: the multi-axis prediction needs tones (simulate it)")]
+    #[error(
+        "component {component}'s vibration has no tones: the multi-axis prediction needs tones (simulate it)"
+    )]
     Toneless {
         /// Index of the component.
         component: usize,
@@ -644,7 +646,8 @@ impl<T: Real> Form<T> {
     #[inline]
     fn moments(&self, (re, im): (T, T)) -> (T, T) {
         let mean = re * self.m.1 + im * self.m.0;
-        let var = (re * re + im * im) * self.a - ((re * re - im * im) * self.l.0 - T::of(2.0) * re * im * self.l.1);
+        let var =
+            (re * re + im * im) * self.a - ((re * re - im * im) * self.l.0 - T::of(2.0) * re * im * self.l.1);
         (mean, var.max(T::zero()))
     }
 }
@@ -734,10 +737,13 @@ fn cross_resonance<T: Real>(
 /// assert!((p.std_arcsec.x - sigma).abs() < 1e-9 && (p.std_arcsec.y - sigma).abs() < 1e-9);
 /// // About the diagonal (x + y)/√2 a tracker axis sees both: in phase they add coherently.
 /// let d = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), core::f64::consts::FRAC_PI_4);
-/// let g = TrackerGeometry::new(&d, &q, &[d.inverse() * Vector3::z_axis()], 0.0)?;
+/// let boresight = [d.inverse() * Vector3::z_axis()];
+/// let g = TrackerGeometry::new(&d, &q, &boresight, 0.0)?;
 /// let c = [AxisVibration::new(Vector3::x(), tone(0.0)?)?, AxisVibration::new(Vector3::y(), tone(0.0)?)?];
 /// let p = predict_multi_axis_tracker(&c, &gyro, None, mode, Window::Unbounded, &g)?;
-/// assert!((p.std_arcsec.y - 2f64.sqrt() * sigma).abs() < 1e-9 && p.std_arcsec.x < 1e-9);
+/// // The tracker turned 45° about the boresight: angle x sees −(p_x + p_y)/√2, angle y
+/// // (p_x − p_y)/√2, which cancels exactly.
+/// assert!((p.std_arcsec.x - 2f64.sqrt() * sigma).abs() < 1e-9 && p.std_arcsec.y < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn predict_multi_axis_tracker<T: Real, V: Vibration<T>>(
@@ -809,7 +815,9 @@ pub fn predict_multi_axis_tracker<T: Real, V: Vibration<T>>(
             let (mut re, mut im) = (Vector2::zeros(), Vector2::zeros());
             for c in components {
                 let g = gain(&s, &(geometry.alignment * c.axis().into_inner()));
-                for t in c.vibration().tones().into_iter().flatten().filter(|t| t.frequency() == form.frequency) {
+                for t in
+                    c.vibration().tones().into_iter().flatten().filter(|t| t.frequency() == form.frequency)
+                {
                     let (sin, cos) = t.phase().sin_cos();
                     re += g * (t.amplitude() * cos);
                     im += g * (t.amplitude() * sin);
