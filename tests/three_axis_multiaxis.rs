@@ -477,3 +477,70 @@ fn bad_input_is_refused() {
     assert_eq!(p.pseudonoise_std_arcsec, Vector2::zeros());
     assert!((p.std_arcsec - Vector2::new(3.0, 3.0)).norm() < 1e-12 && p.rate_resonance.is_none());
 }
+
+mod robust_support;
+
+use proptest::prelude::*;
+use robust_support::{any_f64, config, positive_f64};
+
+/// A window: unbounded, or a span of any float (the 1-D layer refuses the non-positive and
+/// non-finite ones).
+fn any_window() -> impl Strategy<Value = Window<f64>> {
+    prop_oneof![Just(Window::Unbounded), any_f64().prop_map(Window::Duration)]
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Bad input at the new entry points (issue 13's rule: no public entry point panics): any
+    /// axis, tone, gyro and exposure intervals and window give `Ok` with finite, non-negative
+    /// statistics at least the tracker noise (for amplitudes up to 1 rad: beyond ~1e150 rad the
+    /// squares overflow, documented), or a typed error naming what was refused.
+    #[test]
+    fn multi_axis_entry_points_never_panic(
+        axis in (any_f64(), any_f64(), any_f64()),
+        amplitude in positive_f64(),
+        frequency in positive_f64(),
+        second in positive_f64(),
+        phase in any_f64(),
+        dt in positive_f64(),
+        hs in positive_f64(),
+        window in any_window(),
+        extrapolate in any::<bool>(),
+    ) {
+        let axis = Vector3::new(axis.0, axis.1, axis.2);
+        let component = match (AxisVibration::new(axis, Sinusoid::unit(0.0).unwrap()), Sinusoid::new(amplitude, frequency, phase)) {
+            (Err(e), _) => {
+                prop_assert!(matches!(e, ThreeAxisError::ZeroVector { parameter: "axis", .. } | ThreeAxisError::NonUnitVector { parameter: "axis", .. }), "{e:?}");
+                return Ok(());
+            }
+            (_, Err(_)) => return Ok(()), // the 1-D layer's refusal, tested in robust_1d
+            (Ok(_), Ok(v)) => AxisVibration::new(axis, v).unwrap(),
+        };
+        let Ok(other) = Sinusoid::new(amplitude.min(1e-3), second, 0.3) else { return Ok(()) };
+        let components = [component, AxisVibration::new(Vector3::y(), other).unwrap()];
+        let (Ok(gyro), Ok(exposures)) = (Schedule::new(0.0, dt), Schedule::new(0.0, hs)) else { return Ok(()) };
+        let q = UnitQuaternion::identity();
+        let stars = [Vector3::z_axis(), Unit::new_normalize(Vector3::new(0.05, -0.02, 1.0))];
+        let g = TrackerGeometry::new(&q, &q, &stars, 1.5).unwrap();
+        let mode = if extrapolate { Propagation::Extrapolate } else { Propagation::Interpolate };
+        for sensor in [None, Some(&exposures)] {
+            match predict_multi_axis_tracker(&components, &gyro, sensor, mode, window, &g) {
+                Ok(p) => {
+                    prop_assert!(p.std_arcsec.iter().all(|&s| s.is_nan() || s >= 1.5 - 1e-12), "{p:?}");
+                    if amplitude <= 1.0 {
+                        let all = p.std_arcsec.iter().chain(p.mean_arcsec.iter()).chain(p.pseudonoise_std_arcsec.iter());
+                        prop_assert!(all.clone().all(|x| x.is_finite()), "{p:?}");
+                    }
+                    prop_assert_eq!((p.tones, p.frequencies), (2, if second == frequency { 1 } else { 2 }));
+                }
+                Err(TrackerPredictionError::Analytic(_)) => {}
+                Err(TrackerPredictionError::CrossResonance { .. }) => prop_assert!(sensor.is_some()),
+                Err(e) => prop_assert!(false, "undocumented {e:?}"),
+            }
+        }
+        let motion = MultiAxisOscillation::new(q, components).unwrap();
+        let t = motion.attitude(Time::new(phase));
+        prop_assert!(t.quaternion().coords.iter().all(|x| x.is_finite()) || !phase.is_finite() || amplitude > 1.0);
+    }
+}
