@@ -302,6 +302,23 @@ impl<T: Real, V: Vibration<T>> AxisVibration<T, V> {
     /// # Errors
     /// [`ThreeAxisError::ZeroVector`] / [`ThreeAxisError::NonUnitVector`] naming `axis` when it is
     /// not a finite unit vector (tolerance `√ε`; it is then renormalised).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use pseudonoise::three_axis::{AxisVibration, ThreeAxisError};
+    /// use pseudonoise::Sinusoid;
+    /// let v = Sinusoid::new(1e-5, 3.0, 0.0)?;
+    /// // An axis typed to eight digits is accepted and renormalised ...
+    /// let c = AxisVibration::new(Vector3::new(0.57735027, 0.57735027, 0.57735027), v)?;
+    /// assert!((c.axis().norm() - 1.0).abs() < 1e-15);
+    /// // ... a direction that is not a unit vector is refused, not silently normalised.
+    /// assert!(matches!(
+    ///     AxisVibration::new(Vector3::new(1.0, 1.0, 1.0), v),
+    ///     Err(ThreeAxisError::NonUnitVector { parameter: "axis", .. })
+    /// ));
+    /// # Ok::<(), ThreeAxisError>(())
+    /// ```
     pub fn new(axis: Vector3<T>, vibration: V) -> Result<Self, ThreeAxisError> {
         let axis = error::unit_vector("axis", axis)?;
         Ok(Self { axis, vibration })
@@ -415,6 +432,26 @@ impl<T: Real, V: Vibration<T>, C: AsRef<[AxisVibration<T, V>]>> MultiAxisOscilla
 
     /// `φ(t) = Σᵢ θᵢ(t) aᵢ`: the body's rotation vector away from the base attitude (rad, body
     /// axes).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use pseudonoise::three_axis::{AxisVibration, MultiAxisOscillation};
+    /// use pseudonoise::{Sinusoid, Time, Vibration};
+    /// // Two components about the same axis add their angles; a third, about x, is orthogonal.
+    /// let (a, b) = (Sinusoid::new(2e-5, 1.0, 0.0)?, Sinusoid::new(1e-5, 3.0, 0.5)?);
+    /// let c = Sinusoid::new(4e-5, 0.2, 1.0)?;
+    /// let m = MultiAxisOscillation::new(UnitQuaternion::identity(), [
+    ///     AxisVibration::new(Vector3::z(), a)?,
+    ///     AxisVibration::new(Vector3::z(), b)?,
+    ///     AxisVibration::new(Vector3::x(), c)?,
+    /// ])?;
+    /// let t = Time::new(0.3);
+    /// let phi = m.rotation_vector(t);
+    /// assert!((phi.z - (a.displacement_at(t) + b.displacement_at(t))).abs() < 1e-20);
+    /// assert!((phi.x - c.displacement_at(t)).abs() < 1e-20 && phi.y == 0.0);
+    /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
+    /// ```
     #[inline]
     pub fn rotation_vector(&self, t: Time<T>) -> Vector3<T> {
         self.components()

@@ -576,12 +576,35 @@ const CROSS_HARMONICS: i32 = 16;
 /// (`[atan2(x, z), atan2(y, z)]`) for a vibration on several axes, pooled over the catalog: what
 /// [`ResidualSummary::focal_plane`](super::ResidualSummary) should show for a
 /// [`MultiAxisOscillation`] (see [`predict_multi_axis_tracker`]).
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use pseudonoise::analytic::Window;
+/// use pseudonoise::three_axis::{AxisVibration, TrackerGeometry, predict_multi_axis_tracker};
+/// use pseudonoise::{Propagation, Schedule, Sinusoid};
+/// let q = UnitQuaternion::identity();
+/// let stars = [Vector3::z_axis()];
+/// // A tracker with 2″ of noise; 1e-4 rad about body x at 1 Hz, gyro at 0.3 s.
+/// let g = TrackerGeometry::new(&q, &q, &stars, 2.0)?;
+/// let c = [AxisVibration::new(Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?];
+/// let gyro = Schedule::new(0.0, 0.3)?;
+/// let p = predict_multi_axis_tracker(&c, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)?;
+/// // Rotation about tracker x moves the boresight star on its y angle only; the total std is
+/// // the pseudonoise and the noise in quadrature.
+/// let (pn, total) = (p.pseudonoise_std_arcsec, p.std_arcsec);
+/// assert!(pn.x.abs() < 1e-12 && (total.x - 2.0).abs() < 1e-12);
+/// assert!(pn.y > 1.0 && (total.y * total.y - (pn.y * pn.y + 4.0)).abs() < 1e-9);
+/// assert_eq!((p.tones, p.frequencies), (1, 1));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MultiAxisPrediction<T: Real> {
-    /// Predicted mean residual, arcsec: `⟨mᵢ⟩` over the stars.
+    /// Predicted mean residual, arcsec: `⟨μ_s⟩`, the average over the stars of each star's mean.
     pub mean_arcsec: Vector2<T>,
-    /// Predicted residual standard deviation, arcsec: `√(⟨σᵢ²⟩ + Var(mᵢ) + σ_t²)`.
+    /// Predicted residual standard deviation, arcsec: `√(⟨v_s⟩ + Var(μ_s) + σ_t²)`, `v_s` each
+    /// star's variance (docs/theory.md §14).
     pub std_arcsec: Vector2<T>,
     /// The part of [`std_arcsec`](Self::std_arcsec) that pseudonoise causes (without the
     /// tracker noise `σ_t`), arcsec.
