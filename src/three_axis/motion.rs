@@ -308,7 +308,7 @@ impl<T: Real, V: Vibration<T>> AxisVibration<T, V> {
     /// use nalgebra::Vector3;
     /// use pseudonoise::three_axis::{AxisVibration, ThreeAxisError};
     /// use pseudonoise::Sinusoid;
-    /// let v = Sinusoid::new(1e-5, 3.0, 0.0)?;
+    /// let v = Sinusoid::new(1e-5_f64, 3.0, 0.0)?;
     /// // An axis typed to eight digits is accepted and renormalised ...
     /// let c = AxisVibration::new(Vector3::new(0.57735027, 0.57735027, 0.57735027), v)?;
     /// assert!((c.axis().norm() - 1.0).abs() < 1e-15);
@@ -439,8 +439,8 @@ impl<T: Real, V: Vibration<T>, C: AsRef<[AxisVibration<T, V>]>> MultiAxisOscilla
     /// use pseudonoise::three_axis::{AxisVibration, MultiAxisOscillation};
     /// use pseudonoise::{Sinusoid, Time, Vibration};
     /// // Two components about the same axis add their angles; a third, about x, is orthogonal.
-    /// let (a, b) = (Sinusoid::new(2e-5, 1.0, 0.0)?, Sinusoid::new(1e-5, 3.0, 0.5)?);
-    /// let c = Sinusoid::new(4e-5, 0.2, 1.0)?;
+    /// let (a, b) = (Sinusoid::new(2e-5_f64, 1.0, 0.0)?, Sinusoid::new(1e-5, 3.0, 0.5)?);
+    /// let c = Sinusoid::new(4e-5_f64, 0.2, 1.0)?;
     /// let m = MultiAxisOscillation::new(UnitQuaternion::identity(), [
     ///     AxisVibration::new(Vector3::z(), a)?,
     ///     AxisVibration::new(Vector3::z(), b)?,

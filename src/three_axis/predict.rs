@@ -586,7 +586,7 @@ const CROSS_HARMONICS: i32 = 16;
 /// let q = UnitQuaternion::identity();
 /// let stars = [Vector3::z_axis()];
 /// // A tracker with 2″ of noise; 1e-4 rad about body x at 1 Hz, gyro at 0.3 s.
-/// let g = TrackerGeometry::new(&q, &q, &stars, 2.0)?;
+/// let g = TrackerGeometry::new(&q, &q, &stars, 2.0_f64)?;
 /// let c = [AxisVibration::new(Vector3::x(), Sinusoid::new(1e-4, 1.0, 0.0)?)?];
 /// let gyro = Schedule::new(0.0, 0.3)?;
 /// let p = predict_multi_axis_tracker(&c, &gyro, None, Propagation::Interpolate, Window::Unbounded, &g)?;
