@@ -460,7 +460,8 @@ impl<T: Real> Summary<T> {
         (self.count > 0).then(|| self.reported(self.max))
     }
 
-    /// All statistics at once, `None` when empty (the std of a single sample is reported as 0).
+    /// All statistics at once, `None` when empty (the std of a single sample is reported as 0, or
+    /// NaN when that sample is not finite).
     ///
     /// # Example
     /// ```
@@ -475,7 +476,9 @@ impl<T: Real> Summary<T> {
         Some(Statistics {
             count: self.count,
             mean: self.mean()?,
-            std: self.std().unwrap_or_else(T::zero),
+            // One sample has no spread (0), unless it is non-finite: then the std is NaN like
+            // every other statistic.
+            std: self.std().unwrap_or_else(|| if self.non_finite() > 0 { T::of(f64::NAN) } else { T::zero() }),
             rms: self.rms()?,
             min: self.min()?,
             max: self.max()?,
