@@ -18,9 +18,9 @@
 //! - `none` (default): the gyro-propagated attitude from the exact attitude at t₀, as above;
 //! - `bls`: the batch least-squares solution (attitude at t = 0 and a constant gyro bias) over the
 //!   whole span; the statistics are those of its post-fit residuals;
-//! - `ekf`: the multiplicative EKF (library default tuning, `docs/estimation.md`); the statistics
-//!   are those of its pre-update residuals from t = 200 s on (the paper's convergence window), so
-//!   `count` excludes the first 100 exposures.
+//! - `ekf`: the multiplicative EKF (library default tuning, `docs/estimation.md`, unless the
+//!   `--ekf-*` flags below change it); the statistics are those of its pre-update residuals from
+//!   t = 200 s on (the paper's convergence window), so `count` excludes the first 100 exposures.
 //!
 //! Both estimators propagate with the rates of `--mode` (the paper's Figures 9 and 10 use
 //! `--mode interpolate`) and start from the true attitude at t = 0 turned by 100 arcsec about
@@ -28,6 +28,27 @@
 //! `--star-noise-arcsec` when it is positive, otherwise the library default of 1 arcsec. The
 //! shared code is `examples/common/estimate3.rs`. They hold all data in memory, so runs are
 //! limited to 500 000 exposures and 5·10⁶ gyro samples.
+//!
+//! The EKF's tuning (`docs/estimation.md`, "Pseudonoise-aware tuning"); each flag needs
+//! `--estimator ekf` (given without it, the run is refused), and a flag not given keeps its
+//! default:
+//! - `--ekf-sigma-arcsec S|auto`: measurement σ per focal-plane angle, arcsec (> 0). Default:
+//!   `--star-noise-arcsec` when it is positive, otherwise 1. `auto`: per tracker axis
+//!   √(σ_sensor² + σ_pseudonoise²), σ_sensor that default and σ_pseudonoise the predicted
+//!   pseudonoise std of that axis (`three_axis::predict_star_tracker` for this vibration, gyro,
+//!   tracker and `--mode` over the whole span, then `estimation::axis_noise`);
+//! - `--ekf-arw V`: angle random walk, rad/√s (≥ 0; default 3e-7);
+//! - `--ekf-rrw U`: rate random walk, rad/s^{3/2} (≥ 0; default 3e-10);
+//! - `--ekf-initial-sigma-arcsec S`: initial attitude σ per axis, arcsec (> 0; default 1e-3 rad
+//!   = 206.26…″);
+//! - `--ekf-initial-bias-sigma B`: initial bias σ per axis, rad/s (> 0; default 1e-6);
+//! - `--ekf-window-s W`: seconds after the first exposure left out of the statistics (≥ 0;
+//!   default 200).
+//!
+//! With any of them the JSON gains one key, `ekf_tuning`: `{"arw": V, "initial_bias_sigma": B,
+//! "initial_sigma_arcsec": S, "rrw": U, "sigma_arcsec": [[σx, σy], …], "window_s": W}`, the
+//! values used (σ per tracker and focal-plane axis, arcsec). Without them the output is what it
+//! was before these flags existed, bit for bit.
 //!
 //! Measured with the defaults and `--mode interpolate` (release build, 0.03–0.06 s per run):
 //! `r` = 0.30960, 0.79166, 0.88056 at C = 0.37, 1.53, 3.3 for both `none` and `bls` (the BLS
@@ -43,7 +64,7 @@
 //! the realised zero-weight statistics and the printed object). Formats: `docs/formats.md`;
 //! code: `examples/common/export3.rs`. The JSON is printed as without `--export`.
 //!
-//! Output: `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
+//! Output (without `--ekf-*` flags): `{"trackers": [{"std_arcsec": [sx, sy], "mean_arcsec": [mx, my], "count": n}, …],
 //! "perturbed_std_over_amplitude": r, "offaxis_ratio": q}` — per tracker the statistics of the
 //! two focal-plane residual angles (arcsec; std about the mean with n − 1) and the number of star
 //! residuals; `r` the mean over trackers of the perturbed axis's std divided by A; `q` the largest
@@ -89,6 +110,8 @@ Usage: three_axis --rate-cadence C --mode interpolate|extrapolate [--hours H]
                   [--star-interval SECONDS] [--amplitude-arcsec A] [--frequency-hz F]
                   [--rate-phase DEG] [--seed N] [--star-noise-arcsec S]
                   [--estimator none|bls|ekf] [--export DIR] [--epoch YYYY-MM-DDThh:mm:ss]
+                  [--ekf-sigma-arcsec S|auto] [--ekf-arw V] [--ekf-rrw U]
+                  [--ekf-initial-sigma-arcsec S] [--ekf-initial-bias-sigma B] [--ekf-window-s W]
 
 The paper's 3-axis simulation: a vibration A sin(wt) about body x, an exact 3-axis gyro and two
 star trackers (boresights along body y and z); prints the statistics of the star-tracker
@@ -118,7 +141,22 @@ Options:
   --epoch YYYY-MM-DDThh:mm:ss[.f]
                         UTC epoch of t = 0 in the exported AEMs (needs --export;
                         default 2000-01-01T12:00:00)
+  --ekf-sigma-arcsec S|auto
+                        EKF measurement sigma per focal-plane angle, arcsec (> 0), or auto: per
+                        tracker axis sqrt(sensor^2 + predicted pseudonoise^2) (default: the
+                        --star-noise-arcsec when > 0, else 1)
+  --ekf-arw V           EKF angle random walk, rad/sqrt(s) (>= 0; default 3e-7)
+  --ekf-rrw U           EKF rate random walk, rad/s^1.5 (>= 0; default 3e-10)
+  --ekf-initial-sigma-arcsec S
+                        EKF initial attitude sigma per axis, arcsec (> 0; default 1e-3 rad =
+                        206.265)
+  --ekf-initial-bias-sigma B
+                        EKF initial bias sigma per axis, rad/s (> 0; default 1e-6)
+  --ekf-window-s W      EKF seconds left out of the statistics (>= 0; default 200)
   -h, --help            print this help on stdout and exit
+
+The --ekf-* flags need --estimator ekf; with any of them the JSON also has the key
+\"ekf_tuning\" (the values used).
 
 Bad arguments: one line on stderr, exit status 2, nothing on stdout.
 ";
@@ -150,7 +188,59 @@ struct Config {
     estimator: Option<estimate3::Kind>,
     /// `--export DIR` and the AEM epoch of t = 0.
     export: Option<(std::path::PathBuf, pseudonoise::io::Epoch)>,
+    /// The `--ekf-*` flags (all `None`/default when none is given).
+    tuning: estimate3::EkfTuning,
 }
+
+/// `--name` as a finite float ≥ 0, if given.
+fn non_negative(a: &args::Args, name: &str) -> Result<Option<f64>, String> {
+    match a.f64(name)? {
+        Some(x) if x < 0.0 => Err(format!("argument `--{name}` must not be negative, got {x}")),
+        other => Ok(other),
+    }
+}
+
+/// The `--ekf-*` flags, validated; refused unless the estimator is the EKF.
+fn ekf_tuning(a: &args::Args, estimator: Option<estimate3::Kind>) -> Result<estimate3::EkfTuning, String> {
+    let sigma = match a.raw("ekf-sigma-arcsec") {
+        None => estimate3::Sigma::Default,
+        Some("auto") => estimate3::Sigma::Auto,
+        Some(s) => match a.positive_f64("ekf-sigma-arcsec") {
+            Ok(Some(x)) => estimate3::Sigma::Fixed(x),
+            _ => {
+                return Err(format!(
+                    "argument `--ekf-sigma-arcsec` must be a positive number of arcsec or `auto`, got `{}`",
+                    args::shown(s)
+                ));
+            }
+        },
+    };
+    let tuning = estimate3::EkfTuning {
+        sigma,
+        arw: non_negative(a, "ekf-arw")?,
+        rrw: non_negative(a, "ekf-rrw")?,
+        initial_sigma_arcsec: a.positive_f64("ekf-initial-sigma-arcsec")?,
+        initial_bias_sigma: a.positive_f64("ekf-initial-bias-sigma")?,
+        window_s: non_negative(a, "ekf-window-s")?,
+    };
+    if estimator != Some(estimate3::Kind::Ekf) {
+        let given = EKF_FLAGS.iter().find(|f| a.raw(f).is_some());
+        if let Some(flag) = given {
+            return Err(format!("argument `--{flag}` needs `--estimator ekf`"));
+        }
+    }
+    Ok(tuning)
+}
+
+/// The flags of the EKF tuning.
+const EKF_FLAGS: [&str; 6] = [
+    "ekf-sigma-arcsec",
+    "ekf-arw",
+    "ekf-rrw",
+    "ekf-initial-sigma-arcsec",
+    "ekf-initial-bias-sigma",
+    "ekf-window-s",
+];
 
 impl Config {
     fn parse() -> Result<Self, String> {
@@ -196,7 +286,9 @@ impl Config {
             None if a.raw("epoch").is_some() => return Err("argument `--epoch` needs `--export`".into()),
             None => None,
         };
+        let tuning = ekf_tuning(&a, estimator)?;
         Ok(Self {
+            tuning,
             export,
             estimator,
             rate_cadence: a.required_positive_f64("rate-cadence")?,
@@ -234,9 +326,24 @@ impl Config {
 /// them).
 #[derive(Serialize)]
 struct Printed {
+    /// Only with an `--ekf-*` flag.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ekf_tuning: Option<PrintedTuning>,
     offaxis_ratio: f64,
     perturbed_std_over_amplitude: f64,
     trackers: Vec<PrintedTracker>,
+}
+
+/// The EKF tuning used, [`Printed::ekf_tuning`] (keys in alphabetical order).
+#[derive(Serialize)]
+struct PrintedTuning {
+    arw: f64,
+    initial_bias_sigma: f64,
+    initial_sigma_arcsec: f64,
+    rrw: f64,
+    /// Per tracker, `[σx, σy]`, arcsec.
+    sigma_arcsec: Vec<[f64; 2]>,
+    window_s: f64,
 }
 
 /// One entry of [`Printed::trackers`].
@@ -314,6 +421,7 @@ fn run(cfg: &Config) -> Result<Printed, String> {
     for tracker in paper_trackers(&base, &axis.into_inner(), stars, HALF_FOV, SPREAD).map_err(err)? {
         trackers.push(tracker.with_noise_arcsec(cfg.star_noise_arcsec, cfg.seed).map_err(err)?);
     }
+    let mut tuning_used = None;
     let stats = match cfg.estimator {
         // The paper's "perfect filter with zero sensor weight": no estimator.
         None => trackers
@@ -331,7 +439,20 @@ fn run(cfg: &Config) -> Result<Printed, String> {
                     kind.name()
                 ));
             }
-            estimated_statistics(kind, cfg, &motion, &gyro, &trackers, exposures, &axis)?
+            let noise = estimate3::measurement_noise(cfg.star_noise_arcsec)?;
+            let ekf = match kind {
+                estimate3::Kind::Bls => None,
+                estimate3::Kind::Ekf => {
+                    let filter = cfg.tuning.filter(noise)?;
+                    let span = cfg.hours * 3600.0;
+                    let noises = cfg.tuning.axis_noise(noise, &motion, &gyro, &trackers, cfg.mode, span)?;
+                    if cfg.tuning != estimate3::EkfTuning::default() {
+                        tuning_used = Some(printed_tuning(&filter, &noises));
+                    }
+                    Some((filter, noises))
+                }
+            };
+            estimated_statistics(kind, cfg, &motion, &gyro, &trackers, exposures, &axis, ekf.as_ref())?
         }
     };
     let mut out = Vec::new();
@@ -345,7 +466,8 @@ fn run(cfg: &Config) -> Result<Printed, String> {
         out.push(PrintedTracker { count: s.count, mean_arcsec: s.mean, std_arcsec: s.std });
     }
     let r = ratio_sum / out.len() as f64;
-    let value = Printed { offaxis_ratio: offaxis, perturbed_std_over_amplitude: r, trackers: out };
+    let value =
+        Printed { ekf_tuning: tuning_used, offaxis_ratio: offaxis, perturbed_std_over_amplitude: r, trackers: out };
     if let Some((dir, epoch)) = &cfg.export {
         export(cfg, dir, *epoch, &motion, &gyro, &trackers, exposures, &value)?;
     }
@@ -380,7 +502,26 @@ fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
     export3::export(dir, &run)
 }
 
-/// Residual statistics per tracker against an estimator's attitude (see the module docs).
+/// The EKF tuning as printed: the filter's settings and the σ per tracker axis.
+fn printed_tuning(
+    filter: &pseudonoise::estimation::Mekf<f64>,
+    noises: &[[pseudonoise::estimation::MeasurementNoise<f64>; 2]],
+) -> PrintedTuning {
+    let q = filter.process_noise();
+    let (a, b) = filter.initial_sigmas();
+    PrintedTuning {
+        arw: q.angle_random_walk(),
+        initial_bias_sigma: b,
+        initial_sigma_arcsec: a * pseudonoise::three_axis::ARCSEC_PER_RAD,
+        rrw: q.rate_random_walk(),
+        sigma_arcsec: noises.iter().map(|n| n.map(|n| n.sigma_arcsec())).collect(),
+        window_s: filter.convergence_window(),
+    }
+}
+
+/// Residual statistics per tracker against an estimator's attitude (see the module docs); `ekf`
+/// is the EKF's filter and measurement noise per tracker axis (`None` for the BLS).
+#[allow(clippy::too_many_arguments)]
 fn estimated_statistics<M, C>(
     kind: estimate3::Kind,
     cfg: &Config,
@@ -389,21 +530,28 @@ fn estimated_statistics<M, C>(
     trackers: &[StarTracker<f64, C>],
     exposures: u64,
     axis: &Unit<Vector3<f64>>,
+    ekf: Option<&(pseudonoise::estimation::Mekf<f64>, Vec<[pseudonoise::estimation::MeasurementNoise<f64>; 2]>)>,
 ) -> Result<Vec<TrackerStats>, String>
 where
     M: AttitudeMotion<f64>,
     C: AsRef<[Unit<Vector3<f64>>]>,
 {
     let data = estimate3::collect(motion, gyro, trackers, exposures)?;
-    let noise = estimate3::measurement_noise(cfg.star_noise_arcsec)?;
-    let residuals = estimate3::residuals(kind, &data, cfg.mode, noise)?;
+    let residuals = match ekf {
+        Some((filter, noises)) => estimate3::ekf_residuals(&data, cfg.mode, filter, noises)?.0,
+        None => {
+            let noise = estimate3::measurement_noise(cfg.star_noise_arcsec)?;
+            estimate3::residuals(kind, &data, cfg.mode, noise)?
+        }
+    };
+    let window = ekf.map_or(200.0, |(f, _)| f.convergence_window());
     let summaries = summarize(&residuals, trackers.len(), None);
     let mut out = Vec::new();
     for (tracker, s) in trackers.iter().zip(&summaries) {
         let (Some(x), Some(y)) = (s.focal_plane[0].statistics(), s.focal_plane[1].statistics()) else {
             return Err(match kind {
                 estimate3::Kind::Ekf => format!(
-                    "--estimator ekf: tracker {} has no residual after the 200 s convergence window \
+                    "--estimator ekf: tracker {} has no residual after the {window} s convergence window \
                      (--hours {:?} is too short)",
                     tracker.id(),
                     cfg.hours

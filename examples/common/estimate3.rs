@@ -10,9 +10,13 @@
 #![allow(dead_code)] // each example uses part of it
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData};
-use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion, Gyro3, StarResidual, StarSensor, StarTracker};
-use pseudonoise::{Propagation, Span, Time};
+use pseudonoise::analytic::Window;
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, axis_noise};
+use pseudonoise::three_axis::{
+    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, SingleAxisOscillation, StarResidual, StarSensor, StarTracker,
+    predict_star_tracker,
+};
+use pseudonoise::{Propagation, Span, Time, Vibration};
 
 /// Size of the initial attitude error given to both estimators, arcseconds.
 pub const START_ERROR_ARCSEC: f64 = 100.0;
@@ -103,6 +107,126 @@ pub fn bls(noise: MeasurementNoise<f64>) -> Bls<f64> {
 /// initial σ 1e-3 rad and 1e-6 rad/s, 200 s convergence window, one update pass).
 pub fn ekf(noise: MeasurementNoise<f64>) -> Mekf<f64> {
     Mekf::new(noise, ProcessNoise::default())
+}
+
+/// The measurement σ of an EKF tuning (`three_axis --ekf-sigma-arcsec`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Sigma {
+    /// The noise both estimators assume ([`measurement_noise`]): the star noise, else 1″.
+    Default,
+    /// This σ per focal-plane angle, arcsec, on every tracker axis.
+    Fixed(f64),
+    /// Per tracker axis `√(σ_sensor² + σ_pseudonoise²)`, σ_pseudonoise from the 3-axis
+    /// prediction (`predict_star_tracker`, then `estimation::axis_noise`).
+    Auto,
+}
+
+/// The MEKF tuning: `None` (and [`Sigma::Default`]) keep the library default of that setting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EkfTuning {
+    /// Measurement σ.
+    pub sigma: Sigma,
+    /// Angle random walk, rad/√s.
+    pub arw: Option<f64>,
+    /// Rate random walk, rad/s^{3/2}.
+    pub rrw: Option<f64>,
+    /// Initial attitude σ per axis, arcsec.
+    pub initial_sigma_arcsec: Option<f64>,
+    /// Initial bias σ per axis, rad/s.
+    pub initial_bias_sigma: Option<f64>,
+    /// Seconds after the first observation left out of the statistics.
+    pub window_s: Option<f64>,
+}
+
+impl Default for EkfTuning {
+    /// The library default in every setting: [`ekf`] with [`measurement_noise`].
+    fn default() -> Self {
+        Self {
+            sigma: Sigma::Default,
+            arw: None,
+            rrw: None,
+            initial_sigma_arcsec: None,
+            initial_bias_sigma: None,
+            window_s: None,
+        }
+    }
+}
+
+impl EkfTuning {
+    /// The filter these settings give on top of [`ekf`]`(noise)`: only the settings given are
+    /// changed, so the default tuning is [`ekf`] itself, bit for bit.
+    pub fn filter(&self, noise: MeasurementNoise<f64>) -> Result<Mekf<f64>, String> {
+        let mut f = ekf(noise);
+        if self.arw.is_some() || self.rrw.is_some() {
+            let d = ProcessNoise::<f64>::default();
+            let q = ProcessNoise::new(
+                self.arw.unwrap_or(d.angle_random_walk()),
+                self.rrw.unwrap_or(d.rate_random_walk()),
+            )
+            .map_err(|e| e.to_string())?;
+            f = Mekf::new(noise, q);
+        }
+        if self.initial_sigma_arcsec.is_some() || self.initial_bias_sigma.is_some() {
+            let (a, b) = f.initial_sigmas();
+            let a = self.initial_sigma_arcsec.map_or(a, |s| s / ARCSEC_PER_RAD);
+            f = f.with_initial_sigmas(a, self.initial_bias_sigma.unwrap_or(b)).map_err(|e| e.to_string())?;
+        }
+        if let Some(w) = self.window_s {
+            f = f.with_convergence_window(w).map_err(|e| e.to_string())?;
+        }
+        Ok(f)
+    }
+
+    /// The measurement noise per tracker and focal-plane axis `[x, y]` for `trackers` observing
+    /// `motion` through `gyro` with `mode` over `span` seconds; `noise` is what
+    /// [`Sigma::Default`] uses and the sensor part of [`Sigma::Auto`].
+    pub fn axis_noise<V, C>(
+        &self,
+        noise: MeasurementNoise<f64>,
+        motion: &SingleAxisOscillation<f64, V>,
+        gyro: &Gyro3<f64>,
+        trackers: &[StarTracker<f64, C>],
+        mode: Propagation,
+        span: f64,
+    ) -> Result<Vec<[MeasurementNoise<f64>; 2]>, String>
+    where
+        V: Vibration<f64>,
+        C: AsRef<[Unit<Vector3<f64>>]>,
+    {
+        match self.sigma {
+            Sigma::Default => Ok(vec![[noise; 2]; trackers.len()]),
+            Sigma::Fixed(s) => {
+                let n = MeasurementNoise::new(s).map_err(|e| format!("--ekf-sigma-arcsec: {e}"))?;
+                Ok(vec![[n; 2]; trackers.len()])
+            }
+            Sigma::Auto => trackers
+                .iter()
+                .map(|t| {
+                    let p = predict_star_tracker(motion, gyro.schedule(), mode, Window::Duration(span), t)
+                        .map_err(|e| format!("--ekf-sigma-arcsec auto: prediction for tracker {}: {e}", t.id()))?;
+                    axis_noise(noise, &p).map_err(|e| format!("--ekf-sigma-arcsec auto: tracker {}: {e}", t.id()))
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The EKF's residuals the statistics use: `filter` run with measurement noise `noise` per
+/// tracker and axis (`Mekf::run_with_axis_noise`), pre-update residuals at or after its
+/// convergence window, in time order per tracker. Also returns the final attitude variance about
+/// body x (rad²).
+pub fn ekf_residuals(
+    data: &Data,
+    mode: Propagation,
+    filter: &Mekf<f64>,
+    noise: &[[MeasurementNoise<f64>; 2]],
+) -> Result<(Vec<StarResidual<f64>>, f64), String> {
+    let problem = data.simulated.problem(mode).map_err(|e| format!("estimation problem: {e}"))?;
+    let start = perturbed_start(&data.truth_at_start);
+    let out = filter.run_with_axis_noise(&problem, noise, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
+    let p_xx = out.last().covariance[(0, 0)];
+    let from = problem.first_time().offset(filter.convergence_window());
+    Ok((out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect(), p_xx))
 }
 
 /// One estimator run: the residuals its statistics are computed from (post-fit for the BLS,
