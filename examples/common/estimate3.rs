@@ -11,7 +11,7 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::Window;
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, axis_noise};
+use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, MekfState, ProcessNoise, SimulatedData, axis_noise};
 use pseudonoise::three_axis::{
     ARCSEC_PER_RAD, AttitudeMotion, Gyro3, SingleAxisOscillation, StarResidual, StarSensor, StarTracker,
     predict_star_tracker,
@@ -213,20 +213,20 @@ impl EkfTuning {
 
 /// The EKF's residuals the statistics use: `filter` run with measurement noise `noise` per
 /// tracker and axis (`Mekf::run_with_axis_noise`), pre-update residuals at or after its
-/// convergence window, in time order per tracker. Also returns the final attitude variance about
-/// body x (rad²).
+/// convergence window, in time order per tracker; and the post-update state at every
+/// observation time.
 pub fn ekf_residuals(
     data: &Data,
     mode: Propagation,
     filter: &Mekf<f64>,
     noise: &[[MeasurementNoise<f64>; 2]],
-) -> Result<(Vec<StarResidual<f64>>, f64), String> {
+) -> Result<(Vec<StarResidual<f64>>, Vec<MekfState<f64>>), String> {
     let problem = data.simulated.problem(mode).map_err(|e| format!("estimation problem: {e}"))?;
     let start = perturbed_start(&data.truth_at_start);
-    let out = filter.run_with_axis_noise(&problem, noise, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
-    let p_xx = out.last().covariance[(0, 0)];
+    let out =
+        filter.run_with_axis_noise(&problem, noise, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
     let from = problem.first_time().offset(filter.convergence_window());
-    Ok((out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect(), p_xx))
+    Ok((out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect(), out.states))
 }
 
 /// One estimator run: the residuals its statistics are computed from (post-fit for the BLS,

@@ -24,7 +24,7 @@
 //! sees a resonance.
 
 #[path = "../common/estimate3.rs"]
-mod estimate3;
+pub mod estimate3;
 
 use crate::{Options, plot};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
@@ -98,6 +98,8 @@ pub struct Point {
     pub ekf: Result1,
     /// Gyro-propagated attitude from the exact start (no estimator).
     pub none: Result1,
+    /// The EKF under the tunings of `figure10_tuning` (only where it [`applies`](crate::figure10_tuning::applies)).
+    pub tuned: Option<[crate::figure10_tuning::Tuned; crate::figure10_tuning::TUNINGS]>,
 }
 
 /// The 1-D closed form of the pseudonoise std for interpolated rates and incommensurate
@@ -142,17 +144,22 @@ fn beat(vibration: &Sinusoid<f64>, schedule: &Schedule<f64>) -> Result<Beat, Str
     })
 }
 
-/// The paper's configuration with the gyro of `case`.
-struct Setup {
-    motion: SingleAxisOscillation<f64, Sinusoid<f64>>,
-    gyro: Gyro3<f64>,
-    trackers: [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2],
+/// The paper's configuration with the gyro of a [`Case`] ([`setup`]).
+pub struct Setup {
+    /// The vibration about body x.
+    pub motion: SingleAxisOscillation<f64, Sinusoid<f64>>,
+    /// The ideal gyro.
+    pub gyro: Gyro3<f64>,
+    /// The two trackers (exact).
+    pub trackers: [StarTracker<f64, [Unit<Vector3<f64>>; 5]>; 2],
     /// Index of each tracker's perturbed focal-plane axis.
-    perturbed: [usize; 2],
-    exposures: u64,
+    pub perturbed: [usize; 2],
+    /// Exposures over the span.
+    pub exposures: u64,
 }
 
-fn setup(case: &Case) -> Result<Setup, String> {
+/// The paper's configuration with the gyro of `case`.
+pub fn setup(case: &Case) -> Result<Setup, String> {
     let e = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
     let vibration = Sinusoid::new(AMPLITUDE_ARCSEC * ARCSEC, std::f64::consts::PI / 3.0, 0.0)
         .map_err(|e| e.to_string())?;
@@ -177,7 +184,7 @@ fn setup(case: &Case) -> Result<Setup, String> {
 }
 
 /// Perturbed-axis and off-axis statistics from per-tracker `[x, y]` summaries.
-fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Result1, String> {
+pub fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Result1, String> {
     let mut r = Result1::default();
     for (s, &p) in summaries.iter().zip(perturbed) {
         let on = s[p].std().ok_or("no residual")?;
@@ -189,7 +196,7 @@ fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result<Res
     Ok(r)
 }
 
-fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
+pub fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
     let mut out = [[Summary::new(); 2]; 2];
     for r in residuals {
         if let Some(s) = out.get_mut(r.observation.tracker) {
@@ -235,11 +242,16 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         .solve(&problem, start, Vector3::zeros())
         .map_err(|e| format!("bls: {e}"))?
         .residuals;
+    // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
     let f = estimate3::ekf(noise);
-    let out = f.run(&problem, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
-    let tau = ekf_time_constant(&f, out.last().covariance[(0, 0)]);
-    let from = problem.first_time().offset(f.convergence_window());
-    let ekf: Vec<_> = out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect();
+    let (ekf, states) = estimate3::ekf_residuals(&data, Propagation::Interpolate, &f, &[[noise; 2]; 2])?;
+    let tau = ekf_time_constant(&f, states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
+    let tuned = if crate::figure10_tuning::applies(case) {
+        let default = (ekf.as_slice(), states.as_slice());
+        Some(crate::figure10_tuning::evaluate(&s, &data, 0.0, Some(default))?)
+    } else {
+        None
+    };
     let mut none = [[Summary::new(); 2]; 2];
     for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
         let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);
@@ -261,6 +273,7 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         bls: result(&summaries(&bls), &s.perturbed)?,
         ekf: result(&summaries(&ekf), &s.perturbed)?,
         none: result(&none, &s.perturbed)?,
+        tuned,
     };
     Ok((point, keep.then_some(Kept { bls, ekf, tau })))
 }
@@ -457,6 +470,7 @@ pub fn run(options: &Options) -> Result<(), String> {
 
     print_tables(&points);
     windowed(options, &kept)?;
+    crate::figure10_tuning::write(options, &points)?;
     println!(
         "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv, figure10_windows_c1.svg, \
          figure10_windows_c05.svg in {}",

@@ -21,6 +21,7 @@ mod figure4;
 mod figure5;
 mod figure8;
 mod figure9_10;
+mod figure10_tuning;
 
 use std::path::PathBuf;
 use std::time::Instant;
