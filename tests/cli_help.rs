@@ -21,7 +21,7 @@ mod example_bin;
 
 /// The examples and their flags (the contract, as the examples accepted them before issue 13,
 /// plus the sensor-error flags of issue 12: `--gyro-delay`, `--sensor-bias`, `--sensor-noise`,
-/// and `simulate`'s `--seed`).
+/// and `simulate`'s `--seed`, and `three_axis`'s EKF tuning of issue 14: `--ekf-*`).
 const EXAMPLES: &[(&str, &[&str])] = &[
     (
         "simulate",
@@ -66,6 +66,12 @@ const EXAMPLES: &[(&str, &[&str])] = &[
             "estimator",
             "export",
             "epoch",
+            "ekf-sigma-arcsec",
+            "ekf-arw",
+            "ekf-rrw",
+            "ekf-initial-sigma-arcsec",
+            "ekf-initial-bias-sigma",
+            "ekf-window-s",
         ],
     ),
     ("reproduce", &["out", "cycles", "points"]),

@@ -221,6 +221,10 @@ fn three_axis_refusals() {
         (with(b, &["--star-noise-arcsec", "inf"]), "--star-noise-arcsec"),
         (with(b, &["--estimator", ""]), "--estimator"),
         (with(b, &["--estimator", "EKF"]), "--estimator"),
+        // The EKF tuning (issue 14): a misspelt `auto`, a negative value, a flag without the EKF.
+        (with(b, &["--estimator", "ekf", "--ekf-sigma-arcsec", "Auto"]), "--ekf-sigma-arcsec"),
+        (with(b, &["--estimator", "ekf", "--ekf-rrw", "-1"]), "--ekf-rrw"),
+        (with(b, &["--estimator", "bls", "--ekf-arw", "1e-7"]), "--ekf-arw"),
         (with(b, &["--export", ""]), "--export"),
         (with(b, &["--export"]), "--export"),
         // Conflicting: an AEM epoch without an export; an epoch that is not one.
