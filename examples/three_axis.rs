@@ -466,8 +466,12 @@ fn run(cfg: &Config) -> Result<Printed, String> {
         out.push(PrintedTracker { count: s.count, mean_arcsec: s.mean, std_arcsec: s.std });
     }
     let r = ratio_sum / out.len() as f64;
-    let value =
-        Printed { ekf_tuning: tuning_used, offaxis_ratio: offaxis, perturbed_std_over_amplitude: r, trackers: out };
+    let value = Printed {
+        ekf_tuning: tuning_used,
+        offaxis_ratio: offaxis,
+        perturbed_std_over_amplitude: r,
+        trackers: out,
+    };
     if let Some((dir, epoch)) = &cfg.export {
         export(cfg, dir, *epoch, &motion, &gyro, &trackers, exposures, &value)?;
     }
@@ -502,6 +506,10 @@ fn export<C: AsRef<[Unit<Vector3<f64>>]>>(
     export3::export(dir, &run)
 }
 
+/// The EKF's filter and its measurement noise per tracker axis `[x, y]`.
+type EkfSetup =
+    (pseudonoise::estimation::Mekf<f64>, Vec<[pseudonoise::estimation::MeasurementNoise<f64>; 2]>);
+
 /// The EKF tuning as printed: the filter's settings and the σ per tracker axis.
 fn printed_tuning(
     filter: &pseudonoise::estimation::Mekf<f64>,
@@ -530,7 +538,7 @@ fn estimated_statistics<M, C>(
     trackers: &[StarTracker<f64, C>],
     exposures: u64,
     axis: &Unit<Vector3<f64>>,
-    ekf: Option<&(pseudonoise::estimation::Mekf<f64>, Vec<[pseudonoise::estimation::MeasurementNoise<f64>; 2]>)>,
+    ekf: Option<&EkfSetup>,
 ) -> Result<Vec<TrackerStats>, String>
 where
     M: AttitudeMotion<f64>,
@@ -538,7 +546,7 @@ where
 {
     let data = estimate3::collect(motion, gyro, trackers, exposures)?;
     let residuals = match ekf {
-        Some((filter, noises)) => estimate3::ekf_residuals(&data, cfg.mode, filter, noises)?.0,
+        Some((filter, noises)) => estimate3::ekf_residuals(&data, cfg.mode, filter, noises)?.residuals,
         None => {
             let noise = estimate3::measurement_noise(cfg.star_noise_arcsec)?;
             estimate3::residuals(kind, &data, cfg.mode, noise)?

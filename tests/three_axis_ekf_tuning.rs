@@ -8,8 +8,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use pseudonoise::analytic::Window;
 use pseudonoise::estimation::{MeasurementNoise, Mekf, MekfOutput, Problem, ProcessNoise, axis_noise};
 use pseudonoise::three_axis::{
-    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, ResidualSummary, SingleAxisOscillation, StarSensor, paper_trackers,
-    predict_star_tracker,
+    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, ResidualSummary, SingleAxisOscillation, StarSensor,
+    paper_trackers, predict_star_tracker,
 };
 use pseudonoise::{Propagation, Schedule, Sinusoid, Time};
 use serde_json::Value;
@@ -107,7 +107,8 @@ impl Library {
         let schedule = Schedule::new(0.0, cadence * vibration.period()).unwrap();
         let gyro = Gyro3::ideal(schedule).with_reference(0.0).unwrap();
         let trackers =
-            paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG).unwrap();
+            paper_trackers(&base, &Vector3::x(), Schedule::new(0.0, 2.0).unwrap(), 8.0 * DEG, 3.0 * DEG)
+                .unwrap();
         let end = 2.0 * (EXPOSURES - 1) as f64;
         let last = (end / schedule.interval()).ceil() as i64 + 1;
         let samples = (-1..=last).map(|k| gyro.relative_sample(&motion, k)).collect();
@@ -127,7 +128,8 @@ impl Library {
             .with_gyro_epoch(Time::new(0.0))
             .unwrap();
         let axis = Vector3::new(1.0, -2.0, 2.0) / 3.0;
-        let start = UnitQuaternion::from_scaled_axis(axis * 100.0 * ARCSEC) * self.motion.attitude(Time::new(0.0));
+        let start =
+            UnitQuaternion::from_scaled_axis(axis * 100.0 * ARCSEC) * self.motion.attitude(Time::new(0.0));
         filter.run_with_axis_noise(&problem, noise, start, Vector3::zeros()).unwrap()
     }
 }
@@ -144,9 +146,9 @@ fn assert_matches(out: &Value, lib: &[ResidualSummary<f64>]) {
     for (j, (t, s)) in out["trackers"].as_array().unwrap().iter().zip(lib).enumerate() {
         let std = pair(&t["std_arcsec"]);
         assert_eq!(t["count"].as_u64().unwrap(), s.focal_plane[0].count(), "tracker {j} count");
-        for i in 0..2 {
-            let want = s.focal_plane[i].std().unwrap();
-            assert!((std[i] - want).abs() <= 1e-9 * want, "tracker {j} axis {i}: {} vs {want}", std[i]);
+        for (i, (got, axis)) in std.iter().zip(&s.focal_plane).enumerate() {
+            let want = axis.std().unwrap();
+            assert!((got - want).abs() <= 1e-9 * want, "tracker {j} axis {i}: {got} vs {want}");
         }
     }
 }
@@ -167,8 +169,14 @@ fn auto_sigma_is_the_prediction_per_tracker_axis() {
         .trackers
         .iter()
         .map(|t| {
-            let p = predict_star_tracker(&lib.motion, &lib.gyro, Propagation::Interpolate, Window::Duration(1800.0), t)
-                .unwrap();
+            let p = predict_star_tracker(
+                &lib.motion,
+                &lib.gyro,
+                Propagation::Interpolate,
+                Window::Duration(1800.0),
+                t,
+            )
+            .unwrap();
             axis_noise(MeasurementNoise::default(), &p).unwrap()
         })
         .collect();
@@ -325,10 +333,20 @@ fn bad_values_are_refused() {
     }
     // Meaningful only with the EKF: refused with another estimator or none.
     for estimator in [&[][..], &["--estimator", "none"], &["--estimator", "bls"]] {
-        for flag in ["--ekf-sigma-arcsec", "--ekf-arw", "--ekf-rrw", "--ekf-initial-sigma-arcsec", "--ekf-initial-bias-sigma", "--ekf-window-s"]
-        {
+        for flag in [
+            "--ekf-sigma-arcsec",
+            "--ekf-arw",
+            "--ekf-rrw",
+            "--ekf-initial-sigma-arcsec",
+            "--ekf-initial-bias-sigma",
+            "--ekf-window-s",
+        ] {
             let args = [&b[..6], estimator, &[flag, "1"]].concat();
-            example_bin::assert_refused(&run(&args), &args, &format!("argument `{flag}` needs `--estimator ekf`"));
+            example_bin::assert_refused(
+                &run(&args),
+                &args,
+                &format!("argument `{flag}` needs `--estimator ekf`"),
+            );
         }
     }
 }

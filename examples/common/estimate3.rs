@@ -11,7 +11,9 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::Window;
-use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, MekfState, ProcessNoise, SimulatedData, axis_noise};
+use pseudonoise::estimation::{
+    Bls, MeasurementNoise, Mekf, MekfState, ProcessNoise, SimulatedData, axis_noise,
+};
 use pseudonoise::three_axis::{
     ARCSEC_PER_RAD, AttitudeMotion, Gyro3, SingleAxisOscillation, StarResidual, StarSensor, StarTracker,
     predict_star_tracker,
@@ -203,30 +205,41 @@ impl EkfTuning {
                 .iter()
                 .map(|t| {
                     let p = predict_star_tracker(motion, gyro.schedule(), mode, Window::Duration(span), t)
-                        .map_err(|e| format!("--ekf-sigma-arcsec auto: prediction for tracker {}: {e}", t.id()))?;
-                    axis_noise(noise, &p).map_err(|e| format!("--ekf-sigma-arcsec auto: tracker {}: {e}", t.id()))
+                        .map_err(|e| {
+                            format!("--ekf-sigma-arcsec auto: prediction for tracker {}: {e}", t.id())
+                        })?;
+                    axis_noise(noise, &p)
+                        .map_err(|e| format!("--ekf-sigma-arcsec auto: tracker {}: {e}", t.id()))
                 })
                 .collect(),
         }
     }
 }
 
+/// What [`ekf_residuals`] returns.
+pub struct EkfRun {
+    /// Pre-update residuals at or after the convergence window, in time order per tracker.
+    pub residuals: Vec<StarResidual<f64>>,
+    /// The post-update state at every observation time.
+    pub states: Vec<MekfState<f64>>,
+}
+
 /// The EKF's residuals the statistics use: `filter` run with measurement noise `noise` per
-/// tracker and axis (`Mekf::run_with_axis_noise`), pre-update residuals at or after its
-/// convergence window, in time order per tracker; and the post-update state at every
-/// observation time.
+/// tracker and axis (`Mekf::run_with_axis_noise`), and its states ([`EkfRun`]).
 pub fn ekf_residuals(
     data: &Data,
     mode: Propagation,
     filter: &Mekf<f64>,
     noise: &[[MeasurementNoise<f64>; 2]],
-) -> Result<(Vec<StarResidual<f64>>, Vec<MekfState<f64>>), String> {
+) -> Result<EkfRun, String> {
     let problem = data.simulated.problem(mode).map_err(|e| format!("estimation problem: {e}"))?;
     let start = perturbed_start(&data.truth_at_start);
-    let out =
-        filter.run_with_axis_noise(&problem, noise, start, Vector3::zeros()).map_err(|e| format!("ekf: {e}"))?;
+    let out = filter
+        .run_with_axis_noise(&problem, noise, start, Vector3::zeros())
+        .map_err(|e| format!("ekf: {e}"))?;
     let from = problem.first_time().offset(filter.convergence_window());
-    Ok((out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect(), out.states))
+    let residuals = out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect();
+    Ok(EkfRun { residuals, states: out.states })
 }
 
 /// One estimator run: the residuals its statistics are computed from (post-fit for the BLS,

@@ -22,14 +22,14 @@
 //! of the pseudonoise the filter leaves in its residuals; the error tells how well it knows the
 //! attitude, which is what a user tunes for.
 
-use crate::figure9_10::estimate3::{self, EkfTuning, Sigma};
+use crate::figure9_10::estimate3::{self, EkfRun, EkfTuning, Sigma};
 use crate::figure9_10::{
     AMPLITUDE_ARCSEC, Case, Point, SPAN, STAR_INTERVAL, Setup, Timing, analytic_std, result, setup, summaries,
 };
 use crate::{Options, plot};
-use pseudonoise::estimation::{MeasurementNoise, MekfState, ProcessNoise};
 use pseudonoise::Propagation;
-use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion, StarResidual};
+use pseudonoise::estimation::{MeasurementNoise, ProcessNoise};
+use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion};
 
 /// Number of tunings compared.
 pub const TUNINGS: usize = 4;
@@ -89,7 +89,7 @@ pub fn evaluate(
     setup: &Setup,
     data: &estimate3::Data,
     star_noise_arcsec: f64,
-    default: Option<(&[StarResidual<f64>], &[MekfState<f64>])>,
+    default: Option<&EkfRun>,
 ) -> Result<[Tuned; TUNINGS], String> {
     let Setup { motion, gyro, trackers, perturbed, .. } = setup;
     let noise = estimate3::measurement_noise(star_noise_arcsec)?;
@@ -104,13 +104,15 @@ pub fn evaluate(
     for (slot, tuning) in out.iter_mut().zip(tunings(pn)) {
         let filter = tuning.filter(noise)?;
         let noises = tuning.axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?;
-        let run;
-        let (residuals, states) = if let (true, Some(default)) = (tuning == EkfTuning::default(), default) {
-            default
-        } else {
-            run = estimate3::ekf_residuals(data, Propagation::Interpolate, &filter, &noises)?;
-            (run.0.as_slice(), run.1.as_slice())
+        let own;
+        let run = match default {
+            Some(run) if tuning == EkfTuning::default() => run,
+            _ => {
+                own = estimate3::ekf_residuals(data, Propagation::Interpolate, &filter, &noises)?;
+                &own
+            }
         };
+        let (residuals, states) = (&run.residuals, &run.states);
         let start = states.first().map(|s| s.time).ok_or("the EKF made no update")?;
         let after = start.offset(filter.convergence_window());
         let (mut sum, mut claimed) = (0.0, 0.0);
@@ -118,7 +120,8 @@ pub fn evaluate(
         for s in states.iter().filter(|s| after.le(s.time)) {
             let e = (s.attitude * motion.attitude(s.time).inverse()).angle() * ARCSEC_PER_RAD;
             sum += e * e;
-            claimed += (s.covariance[(0, 0)] + s.covariance[(1, 1)] + s.covariance[(2, 2)]) * ARCSEC_PER_RAD.powi(2);
+            claimed +=
+                (s.covariance[(0, 0)] + s.covariance[(1, 1)] + s.covariance[(2, 2)]) * ARCSEC_PER_RAD.powi(2);
             n += 1;
         }
         *slot = Tuned {
@@ -144,7 +147,7 @@ fn noisy() -> Result<Vec<(f64, [Tuned; TUNINGS])>, String> {
         .map(|&c| {
             let mut s = setup(&Case { set: "noisy", nominal: c, timing: Timing::Exact })?;
             for t in s.trackers.iter_mut() {
-                *t = t.clone().with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
+                *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
             }
             let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
             Ok((c, evaluate(&s, &data, NOISY_ARCSEC, None)?))
@@ -169,11 +172,17 @@ fn median_max(mut values: Vec<f64>) -> (f64, f64) {
 pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
     let tuned: Vec<(&Point, &[Tuned; TUNINGS])> =
         points.iter().filter_map(|p| p.tuned.as_ref().map(|t| (p, t))).collect();
-    let mut header = vec!["set", "rate_cadence", "detuning", "beat_period_s", "analytic_std", "bls_std", "none_std"];
+    let mut header =
+        vec!["set", "rate_cadence", "detuning", "beat_period_s", "analytic_std", "bls_std", "none_std"];
     let columns: Vec<String> = NAMES
         .iter()
         .flat_map(|n| {
-            [format!("{n}_std"), format!("{n}_error_rms"), format!("{n}_claimed_rms"), format!("{n}_sigma_arcsec")]
+            [
+                format!("{n}_std"),
+                format!("{n}_error_rms"),
+                format!("{n}_claimed_rms"),
+                format!("{n}_sigma_arcsec"),
+            ]
         })
         .collect();
     header.extend(columns.iter().map(String::as_str));
@@ -189,7 +198,12 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
             plot::num(p.none.perturbed),
         ];
         for x in t.iter() {
-            row.extend([plot::num(x.perturbed), plot::num(x.error), plot::num(x.claimed), plot::num(x.sigma_arcsec)]);
+            row.extend([
+                plot::num(x.perturbed),
+                plot::num(x.error),
+                plot::num(x.claimed),
+                plot::num(x.sigma_arcsec),
+            ]);
         }
         table.push(row)?;
     }
@@ -225,7 +239,10 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
     .log_x()
     .x_range(5e-6, 2e-2)
     .y_range(0.6, 1.1)
-    .series(plot::Series::line("BLS (post-fit)", scan.iter().map(|(p, _)| (p.beat.detuning, p.bls.perturbed)).collect()));
+    .series(plot::Series::line(
+        "BLS (post-fit)",
+        scan.iter().map(|(p, _)| (p.beat.detuning, p.bls.perturbed)).collect(),
+    ));
     for (i, name) in NAMES.iter().enumerate() {
         let pts = scan.iter().map(|(p, t)| (p.beat.detuning, t[i].perturbed)).collect();
         fig = fig.series(plot::Series::line(format!("EKF, {name} tuning"), pts));
@@ -239,7 +256,9 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
         set1.len()
     );
     for (i, name) in NAMES.iter().enumerate() {
-        let (dm, dx) = median_max(set1.iter().map(|(p, t)| (t[i].perturbed / analytic_std(p.cadence) - 1.0).abs()).collect());
+        let (dm, dx) = median_max(
+            set1.iter().map(|(p, t)| (t[i].perturbed / analytic_std(p.cadence) - 1.0).abs()).collect(),
+        );
         let (em, ex) = median_max(set1.iter().map(|(_, t)| t[i].error).collect());
         let (cm, _) = median_max(set1.iter().map(|(_, t)| t[i].error / t[i].claimed).collect());
         let (nm, _) = median_max(
@@ -254,13 +273,7 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
         );
     }
     println!("  detuning scan next to c = 1: residual std / A (attitude error RMS / A)");
-    println!(
-        "  {:>8} {:>8} {:>7} {}",
-        "δ",
-        "beat_s",
-        "BLS",
-        NAMES.map(|n| format!("{n:>17}")).join("")
-    );
+    println!("  {:>8} {:>8} {:>7} {}", "δ", "beat_s", "BLS", NAMES.map(|n| format!("{n:>17}")).join(""));
     for (p, t) in &scan {
         let cells: String = t.iter().map(|x| format!("{:>8.4} ({:.4})", x.perturbed, x.error)).collect();
         println!("  {:>8.0e} {:>8.0} {:>7.4} {cells}", p.beat.detuning, p.beat.beat_period, p.bls.perturbed);
@@ -270,8 +283,10 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
     );
     let noisy = noisy()?;
     for (c, t) in &noisy {
-        let cells: String =
-            t.iter().map(|x| format!("{:>8.4} ({:.4}, {:.2})", x.perturbed, x.error, x.error / x.claimed)).collect();
+        let cells: String = t
+            .iter()
+            .map(|x| format!("{:>8.4} ({:.4}, {:.2})", x.perturbed, x.error, x.error / x.claimed))
+            .collect();
         println!("  c = {c:<5} {cells}");
         let mut row = vec![
             "noisy-5arcsec".to_string(),
@@ -283,7 +298,12 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
             String::new(),
         ];
         for x in t.iter() {
-            row.extend([plot::num(x.perturbed), plot::num(x.error), plot::num(x.claimed), plot::num(x.sigma_arcsec)]);
+            row.extend([
+                plot::num(x.perturbed),
+                plot::num(x.error),
+                plot::num(x.claimed),
+                plot::num(x.sigma_arcsec),
+            ]);
         }
         table.push(row)?;
     }

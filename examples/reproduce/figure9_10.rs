@@ -244,14 +244,14 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         .residuals;
     // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
     let f = estimate3::ekf(noise);
-    let (ekf, states) = estimate3::ekf_residuals(&data, Propagation::Interpolate, &f, &[[noise; 2]; 2])?;
-    let tau = ekf_time_constant(&f, states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
+    let run = estimate3::ekf_residuals(&data, Propagation::Interpolate, &f, &[[noise; 2]; 2])?;
+    let tau = ekf_time_constant(&f, run.states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
     let tuned = if crate::figure10_tuning::applies(case) {
-        let default = (ekf.as_slice(), states.as_slice());
-        Some(crate::figure10_tuning::evaluate(&s, &data, 0.0, Some(default))?)
+        Some(crate::figure10_tuning::evaluate(&s, &data, 0.0, Some(&run))?)
     } else {
         None
     };
+    let ekf = run.residuals;
     let mut none = [[Summary::new(); 2]; 2];
     for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
         let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);

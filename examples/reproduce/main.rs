@@ -17,11 +17,11 @@ mod args;
 #[path = "../common/plot.rs"]
 mod plot;
 
+mod figure10_tuning;
 mod figure4;
 mod figure5;
 mod figure8;
 mod figure9_10;
-mod figure10_tuning;
 
 use std::path::PathBuf;
 use std::time::Instant;
