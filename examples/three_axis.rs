@@ -48,7 +48,11 @@
 //! With any of them the JSON gains one key, `ekf_tuning`: `{"arw": V, "initial_bias_sigma": B,
 //! "initial_sigma_arcsec": S, "rrw": U, "sigma_arcsec": [[σx, σy], …], "window_s": W}`, the
 //! values used (σ per tracker and focal-plane axis, arcsec). Without them the output is what it
-//! was before these flags existed, bit for bit.
+//! was before these flags existed, bit for bit. Measured at C = 0.37, `--mode interpolate`, 3 h:
+//! `r` = 0.32975 (default), 0.31789 (`--ekf-sigma-arcsec auto`: σ 4.75″ on the perturbed axes),
+//! 0.31285 (the σ = 15″, ARW √10·10⁻⁷, RRW √10·10⁻¹⁰, initial 30″ and 10⁻⁷ rad/s)
+//! against 0.30962 for the 1-D closed form; which tuning to choose is measured in
+//! `docs/estimation.md`, "Pseudonoise-aware tuning".
 //!
 //! Measured with the defaults and `--mode interpolate` (release build, 0.03–0.06 s per run):
 //! `r` = 0.30960, 0.79166, 0.88056 at C = 0.37, 1.53, 3.3 for both `none` and `bls` (the BLS

@@ -238,7 +238,7 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
     )
     .log_x()
     .x_range(5e-6, 2e-2)
-    .y_range(0.6, 1.1)
+    .y_range(0.3, 1.1)
     .series(plot::Series::line(
         "BLS (post-fit)",
         scan.iter().map(|(p, _)| (p.beat.detuning, p.bls.perturbed)).collect(),

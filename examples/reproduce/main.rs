@@ -6,7 +6,8 @@
 //! Each figure is a module with a `run(&Options)` function that writes its CSV and SVG files into
 //! `--out` (default `figures/`, created if missing) and prints a short table; `main` runs them in
 //! turn and prints the total wall time. See `docs/reproduction.md` for what each figure shows and
-//! how it compares with the paper.
+//! how it compares with the paper. Figure 10 under other EKF tunings (`figure10_tuning`) is made
+//! from the Figure 9 and 10 sweep (`docs/estimation.md`, "Pseudonoise-aware tuning").
 //!
 //! Bad input (anything [`args`] refuses, `--cycles` above 10⁶, `--points` outside 4 … 10⁵, an
 //! empty `--out`, or a directory that cannot be created or written) prints one line on stderr and
