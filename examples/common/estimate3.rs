@@ -12,7 +12,7 @@
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::Window;
 use pseudonoise::estimation::{
-    Bls, MeasurementNoise, Mekf, MekfState, ProcessNoise, SimulatedData, axis_noise,
+    Bls, MeasurementNoise, Mekf, MekfState, Problem, ProcessNoise, SimulatedData, axis_noise,
 };
 use pseudonoise::three_axis::{
     ARCSEC_PER_RAD, AttitudeMotion, Gyro3, SingleAxisOscillation, StarResidual, StarSensor, StarTracker,
@@ -233,9 +233,18 @@ pub fn ekf_residuals(
     noise: &[[MeasurementNoise<f64>; 2]],
 ) -> Result<EkfRun, String> {
     let problem = data.simulated.problem(mode).map_err(|e| format!("estimation problem: {e}"))?;
-    let start = perturbed_start(&data.truth_at_start);
+    ekf_run(&problem, perturbed_start(&data.truth_at_start), filter, noise)
+}
+
+/// [`ekf_residuals`] on a problem already built, from the attitude `start` and a zero bias.
+pub fn ekf_run(
+    problem: &Problem<'_, f64>,
+    start: UnitQuaternion<f64>,
+    filter: &Mekf<f64>,
+    noise: &[[MeasurementNoise<f64>; 2]],
+) -> Result<EkfRun, String> {
     let out = filter
-        .run_with_axis_noise(&problem, noise, start, Vector3::zeros())
+        .run_with_axis_noise(problem, noise, start, Vector3::zeros())
         .map_err(|e| format!("ekf: {e}"))?;
     let from = problem.first_time().offset(filter.convergence_window());
     let residuals = out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect();

@@ -1,5 +1,5 @@
 //! Figure 10 under four EKF tunings (issue 14, `docs/estimation.md` "Pseudonoise-aware tuning"):
-//! the perturbed-axis residual std of the set-1 cadences against the 1-D closed form, and the
+//! the perturbed-axis residual std of set-1 cadences ([`applies`]) against the 1-D closed form, and the
 //! near-resonance band of the paper's third observation (the detuning scan next to c = 1).
 //!
 //! The points are those of `figure9_10` (the same simulated data, start and convergence window):
@@ -63,10 +63,13 @@ pub fn auto_arw(pseudonoise_rad: f64) -> f64 {
     (d * d + pseudonoise_rad * pseudonoise_rad / STAR_INTERVAL).sqrt()
 }
 
-/// `true` for the cases compared here: set 1 (the log-spaced Figure 10 cadences) and the
-/// detuning scan next to c = 1.
+/// `true` for the cases compared here: every other cadence of set 1 (the log-spaced Figure 10
+/// cadences, log10 c = −1, −0.9, …, 1: 21 of 41, c = 0.1, 1 and 10 among them, which keeps the
+/// extra runs to about a second of CPU time) and the detuning scan next to c = 1.
 pub fn applies(case: &Case) -> bool {
-    case.set == "set1" || (case.set == "detuning-scan" && case.nominal > 0.75)
+    let step = ((case.nominal.log10() + 1.0) * 20.0).round();
+    (case.set == "set1" && step.rem_euclid(2.0) == 0.0)
+        || (case.set == "detuning-scan" && case.nominal > 0.75)
 }
 
 /// One tuning at one cadence.
@@ -94,21 +97,25 @@ pub fn evaluate(
     let Setup { motion, gyro, trackers, perturbed, .. } = setup;
     let noise = estimate3::measurement_noise(star_noise_arcsec)?;
     let mut out = [Tuned::default(); TUNINGS];
+    // The prediction, once per case: the `auto` σ and the `auto-arw` ARW both come from it.
     let auto = EkfTuning { sigma: Sigma::Auto, ..EkfTuning::default() };
-    let pn = auto
-        .axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?
-        .iter()
-        .flatten()
-        .map(MeasurementNoise::pseudonoise_rad)
-        .fold(0.0, f64::max);
+    let auto_noises = auto.axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?;
+    let pn = auto_noises.iter().flatten().map(MeasurementNoise::pseudonoise_rad).fold(0.0, f64::max);
+    // One problem for the runs (the same data).
+    let problem =
+        data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
+    let start = estimate3::perturbed_start(&data.truth_at_start);
     for (slot, tuning) in out.iter_mut().zip(tunings(pn)) {
         let filter = tuning.filter(noise)?;
-        let noises = tuning.axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?;
+        let noises = match tuning.sigma {
+            Sigma::Auto => auto_noises.clone(),
+            _ => tuning.axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?,
+        };
         let own;
         let run = match default {
             Some(run) if tuning == EkfTuning::default() => run,
             _ => {
-                own = estimate3::ekf_residuals(data, Propagation::Interpolate, &filter, &noises)?;
+                own = estimate3::ekf_run(&problem, start, &filter, &noises)?;
                 &own
             }
         };
@@ -142,17 +149,22 @@ pub const NOISY_CADENCES: [f64; 3] = [0.37, 1.53, 3.3];
 /// The tunings at [`NOISY_CADENCES`] with trackers of [`NOISY_ARCSEC`] noise (seed 1): the
 /// default then assumes σ = 5″ (the star noise, as `three_axis` does), `auto` √(5² + σ_pn²).
 fn noisy() -> Result<Vec<(f64, [Tuned; TUNINGS])>, String> {
-    NOISY_CADENCES
-        .iter()
-        .map(|&c| {
-            let mut s = setup(&Case { set: "noisy", nominal: c, timing: Timing::Exact })?;
-            for t in s.trackers.iter_mut() {
-                *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
-            }
-            let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
-            Ok((c, evaluate(&s, &data, NOISY_ARCSEC, None)?))
-        })
-        .collect()
+    let one = |c: f64| -> Result<(f64, [Tuned; TUNINGS]), String> {
+        let mut s = setup(&Case { set: "noisy", nominal: c, timing: Timing::Exact })?;
+        for t in s.trackers.iter_mut() {
+            *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
+        }
+        let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+        Ok((c, evaluate(&s, &data, NOISY_ARCSEC, None)?))
+    };
+    // One thread per cadence; the results in the order of the cadences.
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = NOISY_CADENCES.iter().map(|&c| scope.spawn(move || one(c))).collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().map_err(|_| "a simulation thread panicked".to_string())?)
+            .collect()
+    })
 }
 
 /// Mean over trackers of the σ (arcsec) on each tracker's perturbed axis.
