@@ -478,7 +478,9 @@ impl<T: Real> Summary<T> {
             mean: self.mean()?,
             // One sample has no spread (0), unless it is non-finite: then the std is NaN like
             // every other statistic.
-            std: self.std().unwrap_or_else(|| if self.non_finite() > 0 { T::of(f64::NAN) } else { T::zero() }),
+            std: self
+                .std()
+                .unwrap_or_else(|| if self.non_finite() > 0 { T::of(f64::NAN) } else { T::zero() }),
             rms: self.rms()?,
             min: self.min()?,
             max: self.max()?,

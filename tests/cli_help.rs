@@ -21,7 +21,8 @@ mod example_bin;
 
 /// The examples and their flags (the contract, as the examples accepted them before issue 13,
 /// plus the sensor-error flags of issue 12: `--gyro-delay`, `--sensor-bias`, `--sensor-noise`,
-/// and `simulate`'s `--seed`; issue 17: `predict`'s `--count` and `--seed`, `simulate`'s flags).
+/// and `simulate`'s `--seed`; issue 17: `predict`'s `--count` and `--seed`, `simulate`'s flags;
+/// issue 16: `three_axis`'s `--time-system`, `--aem-version`, `--object-id`; issue 14: its `--ekf-*`).
 const EXAMPLES: &[(&str, &[&str])] = &[
     (
         "simulate",
@@ -71,6 +72,12 @@ const EXAMPLES: &[(&str, &[&str])] = &[
             "time-system",
             "aem-version",
             "object-id",
+            "ekf-sigma-arcsec",
+            "ekf-arw",
+            "ekf-rrw",
+            "ekf-initial-sigma-arcsec",
+            "ekf-initial-bias-sigma",
+            "ekf-window-s",
         ],
     ),
     ("reproduce", &["out", "cycles", "points"]),

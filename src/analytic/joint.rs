@@ -506,7 +506,11 @@ fn setup<T: Real>(
 ) -> Result<Setup<T>, AnalyticError> {
     if !mode.is_linear() {
         // The Fourier series of docs/theory.md §14 are those of the straight-line kernels.
-        return Err(error::Error::UnsupportedPropagation { mode, context: "the joint-resonance closed form" }.into());
+        return Err(error::Error::UnsupportedPropagation {
+            mode,
+            context: "the joint-resonance closed form",
+        }
+        .into());
     }
     if gyro.tag_resolution().is_some() || sensor.tag_resolution().is_some() {
         // Rounded tags break the arithmetic progression of the positions.
