@@ -24,6 +24,7 @@ __all__ = [
     "sensor_noise",
     "ekf_measurement_noise",
     "longest_interval",
+    "simulate",
 ]
 
 #: The propagation modes: the paper's two, then the higher-order schemes.
@@ -98,6 +99,38 @@ def predict(
         "sensor_kind": names(_KIND_NAMES, skind),
         "method": names(_METHOD_NAMES, method),
     }
+
+
+def simulate(
+    rate_cadence: float,
+    *,
+    sensor_cadence: float,
+    count: int,
+    mode: str,
+    rate_phase_deg: float = 0.0,
+    sensor_phase_deg: float = 0.0,
+    residuals: bool = False,
+) -> dict:
+    """The 1-D time-domain simulation: statistics of the first ``count`` residuals (and, with
+    ``residuals=True``, the arrays ``time``, ``pseudonoise``, ``measured``)."""
+    if isinstance(count, (bool, np.bool_)) or not isinstance(count, (int, np.integer)):
+        raise PseudonoiseError(f"argument `count` must be an integer, got {type(count).__name__}")
+    if count < 1:
+        raise PseudonoiseError(f"argument `count` must be at least 1, got {count}")
+    stats, cols = _native.simulate_raw(
+        _scalar_float("rate_cadence", rate_cadence),
+        _scalar_float("sensor_cadence", sensor_cadence),
+        int(count),
+        _mode(mode),
+        _scalar_float("rate_phase_deg", rate_phase_deg),
+        _scalar_float("sensor_phase_deg", sensor_phase_deg),
+        bool(residuals),
+    )
+    out = dict(zip(("count", "mean", "std", "rms", "min", "max"), stats))
+    if cols is not None:
+        for key, b in zip(("time", "pseudonoise", "measured"), cols):
+            out[key] = np.frombuffer(b, dtype=np.float64)
+    return out
 
 
 def classify(cadence: float, interval: float = 1.0, *, duration: float | None = None) -> dict:

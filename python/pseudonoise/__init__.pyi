@@ -80,6 +80,54 @@ def predict(
     The loop runs in Rust without the GIL, split across the machine's cores for long arrays.
     """
 
+class Simulation(TypedDict, total=False):
+    count: int
+    """Number of measurements simulated."""
+    mean: float
+    """Mean of the residuals, amplitudes."""
+    std: float
+    """Standard deviation about the mean (n − 1), amplitudes (NaN for one measurement)."""
+    rms: float
+    """Root mean square about zero, amplitudes."""
+    min: float
+    max: float
+    time: npt.NDArray[np.float64]
+    """Measurement times, vibration periods (only with residuals=True)."""
+    pseudonoise: npt.NDArray[np.float64]
+    """Residuals p = θ_measured − θ_expected (the paper's eq. 2), amplitudes (only with
+    residuals=True)."""
+    measured: npt.NDArray[np.float64]
+    """The measured angle θ at each measurement, amplitudes (only with residuals=True)."""
+
+def simulate(
+    rate_cadence: float,
+    *,
+    sensor_cadence: float,
+    count: int,
+    mode: Mode,
+    rate_phase_deg: float = 0.0,
+    sensor_phase_deg: float = 0.0,
+    residuals: bool = False,
+) -> Simulation:
+    """The 1-D time-domain simulation (``pseudonoise::residuals(...).summary()``): the unit
+    vibration θ = sin φ, an ideal gyro every ``rate_cadence`` and an exact sensor every
+    ``sensor_cadence`` vibration periods, the attitude propagated by ``mode``; the statistics of
+    the first ``count`` measurements. Time is in vibration periods as plain floats (the
+    ``simulate`` example uses exact integer time units for short decimals, so its numbers may
+    differ in the last digits).
+
+    Args:
+        rate_cadence: gyro sample interval, vibration periods (> 0).
+        sensor_cadence: measurement interval, vibration periods (> 0).
+        count: number of measurements (≥ 1; at most 10⁸ with residuals=True).
+        mode: the propagation mode, as for :func:`predict`.
+        rate_phase_deg: vibration phase at gyro sample 0, degrees.
+        sensor_phase_deg: vibration phase at measurement 0, degrees.
+        residuals: also return the arrays ``time``, ``pseudonoise`` and ``measured``.
+
+    Runs without the GIL.
+    """
+
 class Classification(TypedDict):
     kind: Kind
     p: int

@@ -319,11 +319,82 @@ fn longest_interval(amplitude: f64, frequency_hz: f64, budget: f64, mode_name: &
     .map_err(raise)
 }
 
+/// Above this many measurements `simulate` refuses to return the residual arrays (3 × 8 bytes
+/// each: 2.4 GB at the limit); the statistics alone stream in constant memory.
+const ARRAY_MAX: u64 = 100_000_000;
+
+/// The 1-D simulation (`pseudonoise::residuals` over the first `count` measurements; time in
+/// vibration periods, unit amplitude): the statistics `(count, mean, std, rms, min, max)` and,
+/// with `arrays`, the times, residuals and measured angles as float64 bytearrays.
+#[pyfunction]
+#[pyo3(signature = (rate_cadence, sensor_cadence, count, mode_name, rate_phase_deg, sensor_phase_deg, arrays))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn simulate_raw<'py>(
+    py: Python<'py>,
+    rate_cadence: f64,
+    sensor_cadence: f64,
+    count: u64,
+    mode_name: &str,
+    rate_phase_deg: f64,
+    sensor_phase_deg: f64,
+    arrays: bool,
+) -> PyResult<((u64, f64, f64, f64, f64, f64), Option<[Bound<'py, PyByteArray>; 3]>)> {
+    let m = mode(mode_name).map_err(raise)?;
+    if arrays && count > ARRAY_MAX {
+        return Err(raise(format!(
+            "argument `count`: at most {ARRAY_MAX} measurements with `residuals=True`, got {count} \
+             (the statistics alone take any count)"
+        )));
+    }
+    let run = || {
+        guarded(|| {
+            let v = Sinusoid::unit(0.0).map_err(|e| format!("vibration: {e}"))?;
+            let g = Schedule::new(rate_phase_deg / 360.0, rate_cadence)
+                .map_err(|e| format!("argument `rate_cadence` or `rate_phase_deg`: {e}"))?;
+            let s = Schedule::new(sensor_phase_deg / 360.0, sensor_cadence)
+                .map_err(|e| format!("argument `sensor_cadence` or `sensor_phase_deg`: {e}"))?;
+            let gyro = Gyro::ideal(g);
+            let sensor = DisplacementSensor::exact(s);
+            let stream = pseudonoise::residuals(&v, &gyro, &sensor, m, pseudonoise::Span::first(count))
+                .map_err(|e| format!("argument `count`: {e}"))?;
+            if !arrays {
+                return Ok((stream.summary(), None));
+            }
+            let n = usize::try_from(count).map_err(|e| format!("argument `count`: {e}"))?;
+            let (mut t, mut p, mut meas) =
+                (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+            for r in stream {
+                t.push(r.time.value());
+                p.push(r.pseudonoise);
+                meas.push(r.measured);
+            }
+            let summary: pseudonoise::Summary<f64> = p.iter().copied().collect();
+            Ok((summary, Some((t, p, meas))))
+        })
+    };
+    let (summary, cols) = py.detach(run).map_err(raise)?;
+    let nan = f64::NAN;
+    let stats = (
+        summary.count(),
+        summary.mean().unwrap_or(nan),
+        summary.std().unwrap_or(nan),
+        summary.rms().unwrap_or(nan),
+        summary.min().unwrap_or(nan),
+        summary.max().unwrap_or(nan),
+    );
+    let cols = match cols {
+        None => None,
+        Some((t, p, meas)) => Some([float_array(py, &t)?, float_array(py, &p)?, float_array(py, &meas)?]),
+    };
+    Ok((stats, cols))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PseudonoiseError", m.py().get_type::<PseudonoiseError>())?;
     m.add_function(wrap_pyfunction!(predict_raw, m)?)?;
     m.add_function(wrap_pyfunction!(classify_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sensor_noise, m)?)?;
     m.add_function(wrap_pyfunction!(ekf_measurement_noise, m)?)?;
     m.add_function(wrap_pyfunction!(longest_interval, m)?)?;
