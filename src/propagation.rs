@@ -222,32 +222,59 @@ pub(crate) fn lagrange_weights<T: Real>(n: usize, u: T) -> [T; 4] {
 /// assert!((propagate_stencil(&s, Time::new(2.5)) - 6.25).abs() < 1e-14);
 /// ```
 pub fn propagate_stencil<T: Real>(stencil: &[GyroSample<T>], t: Time<T>) -> T {
-    let Some(first) = stencil.first() else {
+    let time = |s: &GyroSample<T>| s.time;
+    let Some(near) = nearest_in_stencil(stencil, time, t) else {
         return T::zero();
     };
-    // The sample nearest t: the polynomial is formed on offsets from it.
-    let near = stencil
-        .iter()
-        .min_by(|a, b| {
-            let (da, db) = (t.since(a.time).abs(), t.since(b.time).abs());
-            da.partial_cmp(&db).unwrap_or(core::cmp::Ordering::Equal)
-        })
-        .unwrap_or(first);
     let mut value = T::zero();
     for (j, sj) in stencil.iter().enumerate() {
-        let mut weight = T::one();
-        for (l, sl) in stencil.iter().enumerate() {
-            if l != j {
-                let den = sj.time.since(sl.time);
-                if !(den != T::zero()) {
-                    return near.angle;
-                }
-                weight *= t.since(sl.time) / den;
-            }
-        }
+        let Some(weight) = lagrange_weight(stencil, time, j, t) else {
+            return near.angle;
+        };
         value += weight * (sj.angle - near.angle);
     }
     near.angle + value
+}
+
+/// The stencil sample nearest `t` (the first of equally near ones); `None` for an empty stencil.
+/// The polynomial through a stencil is formed on offsets from it.
+pub(crate) fn nearest_in_stencil<S, T: Real>(
+    stencil: &[S],
+    time: impl Fn(&S) -> Time<T>,
+    t: Time<T>,
+) -> Option<&S> {
+    let first = stencil.first()?;
+    Some(
+        stencil
+            .iter()
+            .min_by(|a, b| {
+                let (da, db) = (t.since(time(a)).abs(), t.since(time(b)).abs());
+                da.partial_cmp(&db).unwrap_or(core::cmp::Ordering::Equal)
+            })
+            .unwrap_or(first),
+    )
+}
+
+/// The Lagrange weight of stencil sample `j` at `t`, `Π_{l≠j} (t − t_l)/(t_j − t_l)`; `None` when
+/// two time tags are equal (no polynomial through them).
+pub(crate) fn lagrange_weight<S, T: Real>(
+    stencil: &[S],
+    time: impl Fn(&S) -> Time<T>,
+    j: usize,
+    t: Time<T>,
+) -> Option<T> {
+    let tj = time(stencil.get(j)?);
+    let mut weight = T::one();
+    for (l, sl) in stencil.iter().enumerate() {
+        if l != j {
+            let den = tj.since(time(sl));
+            if !(den != T::zero()) {
+                return None;
+            }
+            weight *= t.since(time(sl)) / den;
+        }
+    }
+    Some(weight)
 }
 
 /// The angle at time `t` on the straight line through two gyro samples (the paper's eq. 4):

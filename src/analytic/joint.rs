@@ -12,6 +12,7 @@
 //! is close to an integer `m` are the joint resonances `j·f + K·f_g ≈ m·f_s`.
 
 use super::closed_form::shifted_variance;
+use super::complex::Cx;
 use super::error::AnalyticError;
 use super::predict::position;
 use super::resonance::{EXACT_DRIFT, NEAR_DRIFT_PER_SAMPLE, Verdict, rational};
@@ -271,58 +272,6 @@ pub struct CountPrediction<T> {
     pub joint: JointResonance<T>,
     /// How the sums were formed.
     pub method: CountMethod,
-}
-
-/// Minimal complex arithmetic on the crate's float type.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Cx<T> {
-    re: T,
-    im: T,
-}
-
-impl<T: Real> Cx<T> {
-    fn new(re: T, im: T) -> Self {
-        Self { re, im }
-    }
-    fn zero() -> Self {
-        Self::new(T::zero(), T::zero())
-    }
-    fn real(re: T) -> Self {
-        Self::new(re, T::zero())
-    }
-    /// `e^{iθ}`.
-    fn cis(theta: T) -> Self {
-        Self::new(theta.cos(), theta.sin())
-    }
-    /// `e^{2πi·x}` with `x` reduced to `[−½, ½]` first.
-    fn turn(x: T) -> Self {
-        Self::cis((x - x.round()) * T::two_pi())
-    }
-    fn add(self, o: Self) -> Self {
-        Self::new(self.re + o.re, self.im + o.im)
-    }
-    fn sub(self, o: Self) -> Self {
-        Self::new(self.re - o.re, self.im - o.im)
-    }
-    fn mul(self, o: Self) -> Self {
-        Self::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
-    }
-    fn scale(self, k: T) -> Self {
-        Self::new(self.re * k, self.im * k)
-    }
-    fn conj(self) -> Self {
-        Self::new(self.re, -self.im)
-    }
-    fn norm2(self) -> T {
-        self.re * self.re + self.im * self.im
-    }
-    fn abs(self) -> T {
-        self.re.hypot(self.im)
-    }
-    /// `self / (iλ)`.
-    fn div_i(self, lambda: T) -> Self {
-        Self::new(self.im / lambda, -self.re / lambda)
-    }
 }
 
 /// `x·y` reduced modulo 1 (to `[−½, ½]`), from the error-free product.

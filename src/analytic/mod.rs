@@ -40,6 +40,7 @@
 //! ```
 
 mod closed_form;
+mod complex;
 mod error;
 mod evaluation;
 mod joint;

@@ -22,45 +22,10 @@
 //! check this general route against.
 
 use super::closed_form::SERIES_SWITCH;
+use super::complex::Cx;
 use super::law::{GL_NODES, GL_WEIGHTS};
 use crate::propagation::{Propagation, lagrange_weights};
 use crate::real::Real;
-
-/// A complex number `(re, im)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Cx<T> {
-    pub re: T,
-    pub im: T,
-}
-
-impl<T: Real> Cx<T> {
-    pub(crate) fn new(re: T, im: T) -> Self {
-        Self { re, im }
-    }
-    fn zero() -> Self {
-        Self::new(T::zero(), T::zero())
-    }
-    fn add(self, o: Self) -> Self {
-        Self::new(self.re + o.re, self.im + o.im)
-    }
-    fn sub(self, o: Self) -> Self {
-        Self::new(self.re - o.re, self.im - o.im)
-    }
-    fn mul(self, o: Self) -> Self {
-        Self::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
-    }
-    fn scale(self, s: T) -> Self {
-        Self::new(self.re * s, self.im * s)
-    }
-    fn norm2(self) -> T {
-        self.re * self.re + self.im * self.im
-    }
-    /// `e^{iθ}`.
-    fn cis(theta: T) -> Self {
-        let (s, c) = theta.sin_cos();
-        Self::new(c, s)
-    }
-}
 
 /// Polynomial coefficients, ascending powers, degree ≤ 6.
 type Poly<T> = [T; 7];
@@ -287,7 +252,7 @@ pub(crate) fn integrals<T: Real>(mode: Propagation, c: T) -> Integrals<T> {
     let mut s1 = Cx::zero(); // Σ_j e^{ijΔ} ∫w_j e^{−iuΔ}
     let mut s2 = Cx::zero(); // Σ_{jl} e^{i(j+l)Δ} ∫w_j w_l e^{−2iuΔ}
     for j in 0..n {
-        let conj = Cx::new(e[j].re, -e[j].im);
+        let conj = e[j].conj();
         cross += conj.mul(poly_exp_integral(&w[j], a, 1, c)).re;
         s1 = s1.add(e[j].mul(poly_exp_integral(&w[j], a, -1, c)));
         for l in 0..n {

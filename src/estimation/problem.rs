@@ -13,9 +13,7 @@ use crate::three_axis::{GyroSample3, ResidualSummary, StarObservation, StarResid
 use crate::time::Time;
 use alloc::vec::Vec;
 use core::cmp::Ordering;
-use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector2, Vector3};
-
-use crate::three_axis::ARCSEC_PER_RAD;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Summarises an estimator's residuals per tracker, keeping only those at or after `from` (all
 /// when `None`): one [`ResidualSummary`] per tracker (index = tracker, `trackers` entries in
@@ -499,14 +497,7 @@ impl<'a, T: Real> Problem<'a, T> {
     /// The residual record of observation `i` from residuals in radians and the predicted
     /// tracker-frame direction `v` (not necessarily of unit norm).
     pub(crate) fn record(&self, i: usize, r: [T; 2], v: &Vector3<T>) -> StarResidual<T> {
-        let k = T::of(ARCSEC_PER_RAD);
-        StarResidual {
-            observation: self.observations[i],
-            exposure: None,
-            predicted: Unit::new_normalize(*v),
-            residual_arcsec: Vector2::new(r[0] * k, r[1] * k),
-            attitude_error_arcsec: None,
-        }
+        super::stream::record(&self.observations[i], r, v)
     }
 }
 

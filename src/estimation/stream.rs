@@ -794,7 +794,7 @@ impl<T: Real> StreamingMekf<T> {
 /// The residual record of an observation from residuals in radians and the predicted
 /// tracker-frame direction `v` (not necessarily of unit norm).
 #[inline]
-fn record<T: Real>(o: &StarObservation<T>, r: [T; 2], v: &Vector3<T>) -> StarResidual<T> {
+pub(crate) fn record<T: Real>(o: &StarObservation<T>, r: [T; 2], v: &Vector3<T>) -> StarResidual<T> {
     let k = T::of(ARCSEC_PER_RAD);
     StarResidual {
         observation: *o,

@@ -1,6 +1,7 @@
 //! Gyro propagation on the rotation group.
 
 use super::data::GyroSample3;
+use crate::propagation::{lagrange_weight, nearest_in_stencil};
 use crate::real::Real;
 use crate::time::Time;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -114,29 +115,16 @@ pub fn propagate_rotation<T: Real>(
 /// assert!((r.angle() - 0.625).abs() < 1e-14);
 /// ```
 pub fn propagate_rotation_stencil<T: Real>(stencil: &[GyroSample3<T>], t: Time<T>) -> UnitQuaternion<T> {
-    let Some(first) = stencil.first() else {
+    let time = |s: &GyroSample3<T>| s.time;
+    let Some(near) = nearest_in_stencil(stencil, time, t) else {
         return UnitQuaternion::identity();
     };
-    let near = stencil
-        .iter()
-        .min_by(|a, b| {
-            let (da, db) = (t.since(a.time).abs(), t.since(b.time).abs());
-            da.partial_cmp(&db).unwrap_or(core::cmp::Ordering::Equal)
-        })
-        .unwrap_or(first);
     let inverse = near.rotation.inverse();
     let mut phi = Vector3::zeros();
     for (j, sj) in stencil.iter().enumerate() {
-        let mut weight = T::one();
-        for (l, sl) in stencil.iter().enumerate() {
-            if l != j {
-                let den = sj.time.since(sl.time);
-                if !(den != T::zero()) {
-                    return near.rotation;
-                }
-                weight *= t.since(sl.time) / den;
-            }
-        }
+        let Some(weight) = lagrange_weight(stencil, time, j, t) else {
+            return near.rotation;
+        };
         if sj.index != near.index {
             phi += small_scaled_axis(&(sj.rotation * inverse)) * weight;
         }
