@@ -272,3 +272,63 @@ fn version_1_body_frame_first_is_read_as_body_to_inertial() {
         assert!(close(m, &want[k].inverse()), "record {k}: {m:?}");
     }
 }
+
+/// The data lines of `text` with every quaternion component rounded to `decimals` places.
+fn rounded_data_lines(text: &str, decimals: usize) -> String {
+    let mut in_data = false;
+    let mut out = String::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if t == "DATA_STOP" {
+            in_data = false;
+        }
+        if in_data && !t.is_empty() && !t.starts_with("COMMENT") {
+            let f: Vec<&str> = t.split_whitespace().collect();
+            out.push_str(f[0]);
+            for x in &f[1..] {
+                let v: f64 = x.parse().expect("a number");
+                out.push_str(&format!(" {v:.decimals$}"));
+            }
+        } else {
+            out.push_str(line);
+        }
+        out.push('\n');
+        if t == "DATA_START" {
+            in_data = true;
+        }
+    }
+    out
+}
+
+#[test]
+fn quaternions_printed_to_five_decimals_are_read_and_renormalised() {
+    // Files of other tools are often printed to five decimal places, as the standard's own
+    // examples are: rounding a component moves it by ≤ 5e-6, so the norm of the four by ≤ 2e-5
+    // (inside the reader's 1e-4), and the renormalised rotation is within 2·|δq| ≤ 2·2·5e-6 =
+    // 2e-5 rad of the 17-digit attitude.
+    let text = rounded_data_lines(&data("b2_two_segments.aem"), 5);
+    assert!(text.contains(" 0.99619\n"), "the components were rounded:\n{text}");
+    let segments = read_aem(text.as_bytes()).expect("five-decimal quaternions are accepted");
+    let want = expected();
+    for s in &segments {
+        for (i, (_, m)) in s.records.iter().enumerate() {
+            assert!((m.quaternion().norm() - 1.0).abs() < 4.0 * f64::EPSILON, "renormalised");
+            let err = m.angle_to(&want[i]);
+            assert!(err < 2e-5, "record {i}: {err} rad from the exact attitude");
+        }
+    }
+    // A component wrong by 10⁻³ (a typo, not rounding) is still refused at its line.
+    let first = "0.00000 0.00000 0.08716 0.99619";
+    assert!(text.contains(first));
+    let bad = text.replacen(first, "0.00000 0.00000 0.08716 0.99719", 1);
+    match read_aem(bad.as_bytes()) {
+        Err(FormatError::NonUnitQuaternion { at, norm, .. }) => {
+            assert_eq!(
+                at,
+                Position::Line(1 + bad.lines().position(|l| l.ends_with("0.99719")).expect("line"))
+            );
+            assert!((norm - 1.0).abs() > 1e-4);
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+}

@@ -563,6 +563,10 @@ struct Settings {
 /// spacecraft-body frame name (`SC_BODY_1`, `STARTRACKER_1`, …) and B is not; the records are
 /// converted to the attitude inertial → body either way.
 ///
+/// Quaternions need unit norm within 10⁻⁴ (files printed to five decimal places, as the
+/// standard's own examples are, pass) and are renormalised; the crate's own files are unit to
+/// rounding and read back bit for bit.
+///
 /// # Errors
 /// The first problem with its [`Position::Line`]: [`FormatError::Syntax`],
 /// [`FormatError::MissingKeyword`], [`FormatError::Duplicate`] (a keyword repeated),
@@ -856,7 +860,7 @@ fn data_line(
     // External → body: the components are those of `ccsds_components(M)`; otherwise of M⁻¹.
     let m = from_ccsds(q);
     let m = if s.external_to_body { m } else { m.conjugate() };
-    let m = text::unit_quaternion(m, names[0], at)?;
+    let m = text::unit_quaternion_within(m, names[0], at, text::AEM_UNIT_TOLERANCE)?;
     if let Some((p, _)) = previous
         && epoch.seconds_since(p) < 0.0
     {

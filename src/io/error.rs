@@ -121,7 +121,8 @@ pub enum FormatError {
         /// Its Euclidean norm.
         norm: f64,
     },
-    /// A quaternion that is not of unit norm to within `√ε` (1.5·10⁻⁸).
+    /// A quaternion that is not of unit norm to within `√ε` (1.5·10⁻⁸; 10⁻⁴ in an AEM data line,
+    /// see [`read_aem`](super::read_aem)).
     #[error("{at}, field `{field}`: must be a unit quaternion, norm {}", compact(.norm))]
     NonUnitQuaternion {
         /// Where.

@@ -8,6 +8,14 @@ use std::io::BufRead;
 /// the 3-axis model's constructors.
 pub(crate) const UNIT_TOLERANCE: f64 = 1.490_116_119_384_765_6e-8;
 
+/// The tolerance on the norm of an AEM data line's quaternion: AEMs are commonly printed to five
+/// or six decimal places (the examples of CCSDS 504.0-B-1/-B-2 are), and rounding each of four
+/// components to half a unit of the fifth decimal moves the norm by up to 4 × 5·10⁻⁶ = 2·10⁻⁵;
+/// 10⁻⁴ admits that with a margin of five and still refuses a quaternion with a wrong component
+/// (a typo changes the norm by far more). Such a quaternion is renormalised; the attitude it
+/// names is then only as accurate as the file's digits (≈ 10⁻⁵ rad, 2″, for five decimals).
+pub(crate) const AEM_UNIT_TOLERANCE: f64 = 1e-4;
+
 /// Norm deviations up to this (a few ulps of 1) are rounding of an already normalised value:
 /// such vectors are kept bit for bit instead of being renormalised, so round trips are exact.
 const ROUNDING: f64 = 4.0 * f64::EPSILON;
@@ -98,11 +106,22 @@ pub(crate) fn unit_quaternion(
     field: &'static str,
     at: Position,
 ) -> Result<UnitQuaternion<f64>, FormatError> {
+    unit_quaternion_within(q, field, at, UNIT_TOLERANCE)
+}
+
+/// A quaternion of norm within `tolerance` of 1: kept bit for bit when unit to rounding,
+/// renormalised otherwise.
+pub(crate) fn unit_quaternion_within(
+    q: Quaternion<f64>,
+    field: &'static str,
+    at: Position,
+    tolerance: f64,
+) -> Result<UnitQuaternion<f64>, FormatError> {
     for &x in q.coords.iter() {
         check_finite(x, field, at)?;
     }
     let norm = q.norm();
-    if (norm - 1.0).abs() > UNIT_TOLERANCE {
+    if (norm - 1.0).abs() > tolerance {
         return Err(FormatError::NonUnitQuaternion { at, field, norm });
     }
     Ok(if (norm - 1.0).abs() <= ROUNDING {
