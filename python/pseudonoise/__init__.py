@@ -25,10 +25,14 @@ __all__ = [
     "ekf_measurement_noise",
     "longest_interval",
     "simulate",
+    "three_axis",
+    "ESTIMATORS",
 ]
 
 #: The propagation modes: the paper's two, then the higher-order schemes.
 MODES = ("interpolate", "extrapolate", "cubic-interpolate", "quadratic-extrapolate")
+#: The attitude the 3-axis residuals are taken against: gyro-only, batch least squares, the MEKF.
+ESTIMATORS = ("none", "bls", "ekf")
 #: Resonance verdicts, in the order of the native codes.
 KINDS = ("none", "exact", "near")
 #: How a prediction was obtained, in the order of the native codes.
@@ -162,3 +166,88 @@ def longest_interval(amplitude: float, frequency_hz: float, budget: float, *, mo
         _scalar_float("budget", budget),
         _mode(mode),
     )
+
+
+def _f64(b, shape=(-1,)):
+    """A float64 array over a native bytearray (no copy, writable)."""
+    return np.frombuffer(b, dtype=np.float64).reshape(shape)
+
+
+def _i64(b):
+    return np.frombuffer(b, dtype=np.int64)
+
+
+def _count(name: str, value) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise PseudonoiseError(f"argument `{name}` must be an integer, got {type(value).__name__}")
+    if value < 0:
+        raise PseudonoiseError(f"argument `{name}` must not be negative, got {value}")
+    return int(value)
+
+
+def _residual_arrays(raw: dict, out: dict, prefix: str = "") -> None:
+    for key in ("time", "tracker", "star", "residual_arcsec"):
+        k = prefix + key
+        if k in raw:
+            b = raw[k]
+            out[k] = _i64(b) if key in ("tracker", "star") else _f64(b, (-1, 2) if key == "residual_arcsec" else (-1,))
+
+
+def three_axis(
+    rate_cadence: float,
+    *,
+    mode: str,
+    estimator: str = "none",
+    hours: float = 3.0,
+    star_interval_s: float = 2.0,
+    amplitude_arcsec: float = 15.0,
+    frequency_hz: float = np.pi / 3,
+    rate_phase_deg: float = 0.0,
+    star_noise_arcsec: float = 0.0,
+    seed: int = 0,
+    residuals: bool = False,
+    data: bool = False,
+) -> dict:
+    """The paper's 3-axis two-tracker run, as ``cargo run --example three_axis``; see
+    ``__init__.pyi`` for the arguments, their units and the keys of the returned dict."""
+    if not isinstance(estimator, str):
+        raise PseudonoiseError(f"argument `estimator` must be a string, got {type(estimator).__name__}")
+    raw = _native.three_axis_raw(
+        _scalar_float("rate_cadence", rate_cadence),
+        _mode(mode),
+        estimator,
+        _scalar_float("hours", hours),
+        _scalar_float("star_interval_s", star_interval_s),
+        _scalar_float("amplitude_arcsec", amplitude_arcsec),
+        _scalar_float("frequency_hz", frequency_hz),
+        _scalar_float("rate_phase_deg", rate_phase_deg),
+        _scalar_float("star_noise_arcsec", star_noise_arcsec),
+        _count("seed", seed),
+        bool(residuals),
+        bool(data),
+    )
+    out = {}
+    for key in ("std_arcsec", "mean_arcsec", "rms_arcsec", "predicted_std_arcsec", "predicted_mean_arcsec"):
+        out[key] = np.array(raw[key], dtype=np.float64)
+    out["count"] = np.array(raw["count"], dtype=np.int64)
+    out["perturbed_axis"] = np.array(raw["perturbed_axis"], dtype=np.int64)
+    for key in ("rotation_std_arcsec", "rotation_mean_arcsec", "rate_kind", "perturbed_std_over_amplitude", "offaxis_ratio"):
+        out[key] = raw[key]
+    _residual_arrays(raw, out)
+    if "data" in raw:
+        d = raw["data"]
+        out["data"] = {
+            "gyro_index": _i64(d["gyro_index"]),
+            "gyro_time": _f64(d["gyro_time"]),
+            "gyro_rotation": _f64(d["gyro_rotation"], (-1, 4)),
+            "gyro_epoch": d["gyro_epoch"],
+            "star_time": _f64(d["star_time"]),
+            "tracker": _i64(d["tracker"]),
+            "star": _i64(d["star"]),
+            "measured": _f64(d["measured"], (-1, 3)),
+            "reference": _f64(d["reference"], (-1, 3)),
+            "alignments": _f64(d["alignments"], (-1, 4)),
+            "truth_time": _f64(d["truth_time"]),
+            "truth_attitude": _f64(d["truth_attitude"], (-1, 4)),
+        }
+    return out

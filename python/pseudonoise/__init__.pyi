@@ -20,7 +20,10 @@ Mode = Literal[
 ]
 Kind = Literal["none", "exact", "near"]
 
+Estimator = Literal["none", "bls", "ekf"]
+
 MODES: Final[tuple[str, str, str, str]]
+ESTIMATORS: Final[tuple[str, str, str]]
 KINDS: Final[tuple[str, str, str]]
 METHODS: Final[tuple[str, str, str]]
 
@@ -176,4 +179,121 @@ def longest_interval(amplitude: float, frequency_hz: float, budget: float, *, mo
         frequency_hz: vibration frequency, Hz (> 0).
         budget: the largest acceptable pseudonoise std, rad (> 0).
         mode: the propagation mode, as for :func:`predict`.
+    """
+
+class SimulatedData(TypedDict):
+    """The estimator inputs of a 3-axis run, as a user with telemetry holds them (the keyword
+    arguments of :func:`bls` and :func:`mekf` of the same names), and the truth."""
+    gyro_index: npt.NDArray[np.int64]
+    """Gyro sample index k in the gyro schedule, (G,)."""
+    gyro_time: npt.NDArray[np.float64]
+    """Gyro time tags, s, (G,): from two samples before the first exposure to two after the last."""
+    gyro_rotation: npt.NDArray[np.float64]
+    """Accumulated rotation R_k, body(t_ref) → body(t_k), quaternions (w, x, y, z), (G, 4)."""
+    gyro_epoch: float
+    """t_ref, s: the instant the rotations accumulate from (the first gyro sample at or after 0
+    whose vibration phase is rate_phase_deg)."""
+    star_time: npt.NDArray[np.float64]
+    """Exposure time tags, s, (N,)."""
+    tracker: npt.NDArray[np.int64]
+    """Tracker id (0: boresight body y, 1: body z), (N,)."""
+    star: npt.NDArray[np.int64]
+    """Star id within the tracker's catalogue (0 … 4), (N,)."""
+    measured: npt.NDArray[np.float64]
+    """Measured unit vectors in the tracker frame (boresight +z), (N, 3)."""
+    reference: npt.NDArray[np.float64]
+    """Catalogue unit vectors in GCI, (N, 3)."""
+    alignments: npt.NDArray[np.float64]
+    """Body → tracker rotations (v_tracker = S · v_body), quaternions (w, x, y, z), (2, 4)."""
+    truth_time: npt.NDArray[np.float64]
+    """Exposure times, s, (E,)."""
+    truth_attitude: npt.NDArray[np.float64]
+    """True attitude M(t) (GCI → body) at each exposure, quaternions (w, x, y, z), (E, 4)."""
+
+class ThreeAxisRun(TypedDict, total=False):
+    std_arcsec: npt.NDArray[np.float64]
+    """Residual std about the mean (n − 1), arcsec, (tracker, focal-plane axis) = (2, 2); the
+    axes are the focal-plane angles atan2(x, z) and atan2(y, z)."""
+    mean_arcsec: npt.NDArray[np.float64]
+    """Residual mean, arcsec, (2, 2)."""
+    rms_arcsec: npt.NDArray[np.float64]
+    """Residual root mean square about zero, arcsec, (2, 2)."""
+    count: npt.NDArray[np.int64]
+    """Number of star residuals per tracker, (2,) (for "ekf" those from t = 200 s on)."""
+    perturbed_axis: npt.NDArray[np.int64]
+    """Per tracker, the focal-plane axis (0 = x, 1 = y) the vibration about body x moves."""
+    predicted_std_arcsec: npt.NDArray[np.float64]
+    """Analytic prediction of the gyro-only residual std per tracker and axis, arcsec, (2, 2)
+    (``three_axis::predict_star_tracker`` over the run's span; the star noise included)."""
+    predicted_mean_arcsec: npt.NDArray[np.float64]
+    """Analytic prediction of the residual mean, arcsec, (2, 2)."""
+    rotation_std_arcsec: float
+    """The 1-D prediction of the rotation angle's pseudonoise std, arcsec (the closed form of
+    docs/theory.md times the amplitude away from resonances)."""
+    rotation_mean_arcsec: float
+    """The 1-D prediction of its mean, arcsec."""
+    rate_kind: Kind
+    """Resonance verdict of the rate cadence over the run's span."""
+    perturbed_std_over_amplitude: float
+    """r: the mean over trackers of the perturbed axis's std divided by the amplitude."""
+    offaxis_ratio: float
+    """q: the largest ratio over trackers of the other axis's std to the perturbed one's."""
+    time: npt.NDArray[np.float64]
+    """Residual time tags, s, (N,) (only with residuals=True)."""
+    tracker: npt.NDArray[np.int64]
+    """Residual tracker ids, (N,) (only with residuals=True)."""
+    star: npt.NDArray[np.int64]
+    """Residual star ids, (N,) (only with residuals=True)."""
+    residual_arcsec: npt.NDArray[np.float64]
+    """Measured minus predicted focal-plane angles (x, y), arcsec, (N, 2) (only with
+    residuals=True)."""
+    data: SimulatedData
+    """The estimator inputs and the truth (only with data=True)."""
+
+def three_axis(
+    rate_cadence: float,
+    *,
+    mode: Literal["interpolate", "extrapolate"],
+    estimator: Estimator = "none",
+    hours: float = 3.0,
+    star_interval_s: float = 2.0,
+    amplitude_arcsec: float = 15.0,
+    frequency_hz: float = ...,
+    rate_phase_deg: float = 0.0,
+    star_noise_arcsec: float = 0.0,
+    seed: int = 0,
+    residuals: bool = False,
+    data: bool = False,
+) -> ThreeAxisRun:
+    """The paper's 3-axis two-tracker simulation ("Simulations", Figures 9 and 10), the numbers
+    of ``cargo run --release --example three_axis -- --rate-cadence C --mode MODE --estimator E
+    ...``: θ(t) = A sin(2πFt) about body x, an exact 3-axis gyro and two star trackers
+    (boresights body y and z, five stars within 3° each) exposing every ``star_interval_s``.
+
+    Args:
+        rate_cadence: gyro sample interval, vibration periods (> 0).
+        mode: "interpolate" or "extrapolate" (the paper's linear schemes).
+        estimator: the attitude the residuals are taken against: "none" (the gyro-propagated
+            attitude from the truth at the first gyro sample), "bls" (batch least squares for
+            the attitude and a constant gyro bias: post-fit residuals) or "ekf" (the
+            multiplicative EKF, library default tuning: pre-update residuals from t = 200 s on).
+            Both estimators start 100 arcsec off the truth with a zero bias; their measurement
+            noise is star_noise_arcsec when positive, else 1 arcsec.
+        hours: length of the run, hours (> 0); exposures at t = 0, Δ, 2Δ, … below it.
+        star_interval_s: exposure interval Δ, s (> 0).
+        amplitude_arcsec: vibration amplitude A, arcsec (≥ 1e-6, < 324000).
+        frequency_hz: vibration frequency F, Hz (> 0; default π/3).
+        rate_phase_deg: vibration phase at the first gyro sample, degrees.
+        star_noise_arcsec: white tracker noise per focal-plane axis, 1σ, arcsec (≥ 0).
+        seed: seed of the tracker noise (an integer ≥ 0).
+        residuals: also return the residual arrays time, tracker, star, residual_arcsec (at most
+            10⁶ exposures).
+        data: also return the simulated estimator inputs and the truth (key "data").
+
+    Runs with an estimator, or with data=True, hold their data in memory: at most 500 000
+    exposures and 5·10⁶ gyro samples. Runs without the GIL.
+
+    Raises:
+        PseudonoiseError: a non-finite or out-of-range argument, an unknown mode or estimator,
+            a run too long for the estimators, an EKF run shorter than its 200 s window.
     """

@@ -9,6 +9,9 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+mod arrays;
+mod three_axis;
+
 use pseudonoise::analytic::{
     self, MaxInterval, Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled,
 };
@@ -398,5 +401,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sensor_noise, m)?)?;
     m.add_function(wrap_pyfunction!(ekf_measurement_noise, m)?)?;
     m.add_function(wrap_pyfunction!(longest_interval, m)?)?;
+    m.add_function(wrap_pyfunction!(three_axis::three_axis_raw, m)?)?;
     Ok(())
 }
