@@ -27,6 +27,8 @@ __all__ = [
     "simulate",
     "three_axis",
     "ESTIMATORS",
+    "bls",
+    "mekf",
 ]
 
 #: The propagation modes: the paper's two, then the higher-order schemes.
@@ -250,4 +252,165 @@ def three_axis(
             "truth_time": _f64(d["truth_time"]),
             "truth_attitude": _f64(d["truth_attitude"], (-1, 4)),
         }
+    return out
+
+
+def _array(name: str, value, dtype, columns=None):
+    """A C-contiguous 1-D (or N×columns) array of `dtype` from array-like `value`, or
+    PseudonoiseError naming the argument."""
+    try:
+        a = np.asarray(value)
+    except Exception as e:
+        raise PseudonoiseError(f"argument `{name}`: {e}") from None
+    kinds = "iu" if dtype == np.int64 else "iuf"
+    if a.dtype == np.bool_ or a.dtype.kind not in kinds:
+        what = "integers" if dtype == np.int64 else "real numbers"
+        raise PseudonoiseError(f"argument `{name}` must be an array of {what}, got dtype {a.dtype}")
+    want = (-1,) if columns is None else (-1, columns)
+    if a.ndim != len(want) or (columns is not None and a.shape[1] != columns):
+        shape = "N" if columns is None else f"N×{columns}"
+        raise PseudonoiseError(f"argument `{name}` must have shape {shape}, got {a.shape}")
+    return np.ascontiguousarray(a, dtype=dtype)
+
+
+def _vector(name: str, value, n: int) -> list:
+    a = _array(name, value, np.float64)
+    if a.shape != (n,):
+        raise PseudonoiseError(f"argument `{name}` must have {n} components, got shape {a.shape}")
+    return [float(x) for x in a]
+
+
+def _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker, star,
+                     measured, reference, alignments) -> dict:
+    raw = {
+        "gyro_time": _array("gyro_time", gyro_time, np.float64).tobytes(),
+        "gyro_index": None if gyro_index is None else _array("gyro_index", gyro_index, np.int64).tobytes(),
+        "gyro_rotation": None if gyro_rotation is None else _array("gyro_rotation", gyro_rotation, np.float64, 4).tobytes(),
+        "gyro_increment": None
+        if gyro_increment is None
+        else _array("gyro_increment", gyro_increment, np.float64, 3).tobytes(),
+        "gyro_epoch": None if gyro_epoch is None else _scalar_float("gyro_epoch", gyro_epoch),
+        "star_time": _array("star_time", star_time, np.float64).tobytes(),
+        "tracker": _array("tracker", tracker, np.int64).tobytes(),
+        "star": _array("star", star, np.int64).tobytes(),
+        "measured": _array("measured", measured, np.float64, 3).tobytes(),
+        "reference": _array("reference", reference, np.float64, 3).tobytes(),
+        "alignments": _array("alignments", alignments, np.float64, 4).tobytes(),
+    }
+    return raw
+
+
+def _statistics(raw: dict, out: dict, prefix: str = "") -> None:
+    for key in ("std_arcsec", "mean_arcsec", "rms_arcsec"):
+        out[prefix + key] = np.array(raw[prefix + key], dtype=np.float64).reshape(-1, 2)
+    out[prefix + "count"] = np.array(raw[prefix + "count"], dtype=np.int64)
+
+
+def bls(
+    *,
+    gyro_time,
+    star_time,
+    tracker,
+    star,
+    measured,
+    reference,
+    alignments,
+    mode: str,
+    initial_attitude,
+    gyro_rotation=None,
+    gyro_increment=None,
+    gyro_index=None,
+    gyro_epoch: float | None = None,
+    initial_bias=(0.0, 0.0, 0.0),
+    noise_arcsec: float = 1.0,
+    estimate_bias: bool = True,
+    epoch: float | None = None,
+    max_iterations: int | None = None,
+) -> dict:
+    """Batch least squares for the attitude (and a constant gyro bias) on the user's arrays;
+    see ``__init__.pyi`` for the arguments, their units and the keys of the returned dict."""
+    raw = _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker,
+                           star, measured, reference, alignments)
+    r = _native.bls_raw(
+        raw,
+        _mode(mode),
+        _vector("initial_attitude", initial_attitude, 4),
+        _vector("initial_bias", initial_bias, 3),
+        _scalar_float("noise_arcsec", noise_arcsec),
+        bool(estimate_bias),
+        None if epoch is None else _scalar_float("epoch", epoch),
+        None if max_iterations is None else _count("max_iterations", max_iterations),
+    )
+    out = {
+        "epoch": r["epoch"],
+        "attitude": np.array(r["attitude"], dtype=np.float64),
+        "bias": np.array(r["bias"], dtype=np.float64),
+        "covariance": _f64(r["covariance"], (6, 6)),
+        "iterations": r["iterations"],
+        "condition": r["condition"],
+        "parameters": r["parameters"],
+    }
+    _residual_arrays(r, out)
+    _statistics(r, out)
+    return out
+
+
+def _optional(name: str, value):
+    return None if value is None else _scalar_float(name, value)
+
+
+def mekf(
+    *,
+    gyro_time,
+    star_time,
+    tracker,
+    star,
+    measured,
+    reference,
+    alignments,
+    mode: str,
+    initial_attitude,
+    gyro_rotation=None,
+    gyro_increment=None,
+    gyro_index=None,
+    gyro_epoch: float | None = None,
+    initial_bias=(0.0, 0.0, 0.0),
+    noise_arcsec=1.0,
+    arw: float | None = None,
+    rrw: float | None = None,
+    initial_sigma_arcsec: float | None = None,
+    initial_bias_sigma: float | None = None,
+    window_s: float | None = None,
+    update_iterations: int | None = None,
+) -> dict:
+    """The multiplicative EKF on the user's arrays; see ``__init__.pyi`` for the arguments,
+    their units and the keys of the returned dict."""
+    raw = _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker,
+                           star, measured, reference, alignments)
+    sig = _array("noise_arcsec", np.atleast_1d(noise_arcsec) if np.ndim(noise_arcsec) < 2 else noise_arcsec,
+                 np.float64, None if np.ndim(noise_arcsec) < 2 else 2).reshape(-1)
+    r = _native.mekf_raw(
+        raw,
+        _mode(mode),
+        _vector("initial_attitude", initial_attitude, 4),
+        _vector("initial_bias", initial_bias, 3),
+        [float(x) for x in sig],
+        _optional("arw", arw),
+        _optional("rrw", rrw),
+        _optional("initial_sigma_arcsec", initial_sigma_arcsec),
+        _optional("initial_bias_sigma", initial_bias_sigma),
+        _optional("window_s", window_s),
+        None if update_iterations is None else _count("update_iterations", update_iterations),
+    )
+    out = {
+        "time": _f64(r["time"]),
+        "attitude": _f64(r["attitude"], (-1, 4)),
+        "bias": _f64(r["bias"], (-1, 3)),
+        "covariance": _f64(r["covariance"], (-1, 6, 6)),
+        "window_start": r["window_start"],
+    }
+    _residual_arrays(r, out, "pre_")
+    _residual_arrays(r, out, "post_")
+    _statistics(r, out, "pre_")
+    _statistics(r, out, "post_")
     return out

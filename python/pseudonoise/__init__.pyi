@@ -297,3 +297,174 @@ def three_axis(
         PseudonoiseError: a non-finite or out-of-range argument, an unknown mode or estimator,
             a run too long for the estimators, an EKF run shorter than its 200 s window.
     """
+
+class BlsSolution(TypedDict):
+    epoch: float
+    """The epoch t_e of the attitude, s (the first observation unless ``epoch`` was given)."""
+    attitude: npt.NDArray[np.float64]
+    """Attitude at the epoch, GCI → body (v_body = A · v_gci), quaternion (w, x, y, z), (4,)."""
+    bias: npt.NDArray[np.float64]
+    """Gyro bias estimate, rad/s, body axes, (3,) (the initial value when not estimated)."""
+    covariance: npt.NDArray[np.float64]
+    """Covariance of (φ, b), (6, 6): rad², rad²/s, rad²/s², for the stated measurement noise;
+    φ is the body-frame error angle at the epoch (A_true = exp(φ) · A)."""
+    iterations: int
+    """Gauss–Newton iterations performed."""
+    condition: float
+    """Condition number of the Jacobi-scaled normal matrix at the last iteration."""
+    parameters: int
+    """Parameters estimated: 3 (attitude) or 6 (and the bias)."""
+    time: npt.NDArray[np.float64]
+    """Post-fit residual time tags, s, (N,), in time order."""
+    tracker: npt.NDArray[np.int64]
+    star: npt.NDArray[np.int64]
+    residual_arcsec: npt.NDArray[np.float64]
+    """Measured minus predicted focal-plane angles (atan2(x, z), atan2(y, z)), arcsec, (N, 2)."""
+    std_arcsec: npt.NDArray[np.float64]
+    """Per tracker and focal-plane axis, (K, 2): std about the mean (n − 1), arcsec (NaN for a
+    tracker without residual)."""
+    mean_arcsec: npt.NDArray[np.float64]
+    rms_arcsec: npt.NDArray[np.float64]
+    count: npt.NDArray[np.int64]
+    """Residuals per tracker, (K,)."""
+
+def bls(
+    *,
+    gyro_time: npt.ArrayLike,
+    star_time: npt.ArrayLike,
+    tracker: npt.ArrayLike,
+    star: npt.ArrayLike,
+    measured: npt.ArrayLike,
+    reference: npt.ArrayLike,
+    alignments: npt.ArrayLike,
+    mode: Literal["interpolate", "extrapolate"],
+    initial_attitude: npt.ArrayLike,
+    gyro_rotation: Union[npt.ArrayLike, None] = None,
+    gyro_increment: Union[npt.ArrayLike, None] = None,
+    gyro_index: Union[npt.ArrayLike, None] = None,
+    gyro_epoch: Union[float, None] = None,
+    initial_bias: npt.ArrayLike = (0.0, 0.0, 0.0),
+    noise_arcsec: float = 1.0,
+    estimate_bias: bool = True,
+    epoch: Union[float, None] = None,
+    max_iterations: Union[int, None] = None,
+) -> BlsSolution:
+    """Batch least squares (``estimation::Bls``) for the attitude at one epoch and a constant gyro
+    bias, on the user's gyro samples and star observations (the sensor-evaluation case). The
+    keyword names are those of :class:`SimulatedData`, so a 3-axis run's ``data`` (without the
+    ``truth_*`` keys) can be passed as ``**data``.
+
+    Gyro samples (G of them, strictly increasing in time), as in the gyro CSV (docs/formats.md):
+        gyro_time: time tags, s, (G,).
+        gyro_rotation: accumulated rotation R_k, body(t_ref) → body(t_k), quaternions
+            (w, x, y, z) of unit norm (to 1.5e-8, then renormalised), (G, 4); or
+        gyro_increment: the body rotation vector since the previous sample, rad, (G, 3)
+            (R_0 = I, R_k = exp(−φ_k) · R_{k−1}; the first row is not used). Exactly one of the two.
+        gyro_index: sample indices, strictly increasing integers, (G,) (default 0 … G − 1).
+        gyro_epoch: t_ref, s: the instant the rotations accumulate from, used by the bias model
+            (default the first sample's time).
+    Star observations (N, time tags non-decreasing):
+        star_time: time tags, s, (N,).
+        tracker: tracker ids, integers in 0 … K − 1, (N,).
+        star: star ids (any integers ≥ 0; one star per tracker and time at most once), (N,).
+        measured: measured unit vectors in the tracker frame (boresight +z, z > 0), (N, 3).
+        reference: catalogue unit vectors in GCI, (N, 3).
+    alignments: body → tracker rotations (v_tracker = S_j · v_body), quaternions (w, x, y, z) of
+        unit norm (to 1e-6), (K, 4).
+    mode: how the attitude between gyro samples is formed.
+    initial_attitude: starting attitude GCI → body at the epoch, quaternion (w, x, y, z), (4,).
+    initial_bias: starting gyro bias, rad/s, (3,).
+    noise_arcsec: measurement noise σ per focal-plane angle, arcsec (> 0).
+    estimate_bias: estimate the bias (6 parameters) or hold it at initial_bias (3).
+    epoch: the epoch of the attitude, s (default the first observation's time).
+    max_iterations: limit of Gauss–Newton iterations (≥ 1; default the library's).
+
+    Raises:
+        PseudonoiseError: an array of the wrong shape or dtype; data failing the telemetry
+            checks ("gyro samples: record 3, field `time_s`: must be finite", "star
+            observations: record 5, field `u_x`: must be a unit vector, ..." — the fields are
+            named as the CSV columns: u_* measured, ref_* reference, q_* rotation); observations
+            the gyro does not cover ("estimation problem: ..."); a solution that does not
+            converge ("bls: ...").
+
+    Runs without the GIL.
+    """
+
+class MekfRun(TypedDict):
+    time: npt.NDArray[np.float64]
+    """Time of each epoch (distinct observation time), s, (E,)."""
+    attitude: npt.NDArray[np.float64]
+    """Post-update attitude GCI → body at each epoch, quaternions (w, x, y, z), (E, 4)."""
+    bias: npt.NDArray[np.float64]
+    """Post-update bias estimate, rad/s, (E, 3)."""
+    covariance: npt.NDArray[np.float64]
+    """Post-update covariance of (δθ, δb), (E, 6, 6): rad², rad²/s, rad²/s²."""
+    window_start: float
+    """First observation time plus the convergence window, s: the statistics start here."""
+    pre_time: npt.NDArray[np.float64]
+    """Pre-update (innovation) residuals, all of them: time s, (N,)."""
+    pre_tracker: npt.NDArray[np.int64]
+    pre_star: npt.NDArray[np.int64]
+    pre_residual_arcsec: npt.NDArray[np.float64]
+    """Measured minus predicted focal-plane angles before each update, arcsec, (N, 2)."""
+    post_time: npt.NDArray[np.float64]
+    post_tracker: npt.NDArray[np.int64]
+    post_star: npt.NDArray[np.int64]
+    post_residual_arcsec: npt.NDArray[np.float64]
+    """The same after each update, arcsec, (N, 2)."""
+    pre_std_arcsec: npt.NDArray[np.float64]
+    """Statistics of the pre-update residuals from window_start on, per tracker and axis, (K, 2),
+    arcsec (std about the mean with n − 1)."""
+    pre_mean_arcsec: npt.NDArray[np.float64]
+    pre_rms_arcsec: npt.NDArray[np.float64]
+    pre_count: npt.NDArray[np.int64]
+    post_std_arcsec: npt.NDArray[np.float64]
+    post_mean_arcsec: npt.NDArray[np.float64]
+    post_rms_arcsec: npt.NDArray[np.float64]
+    post_count: npt.NDArray[np.int64]
+
+def mekf(
+    *,
+    gyro_time: npt.ArrayLike,
+    star_time: npt.ArrayLike,
+    tracker: npt.ArrayLike,
+    star: npt.ArrayLike,
+    measured: npt.ArrayLike,
+    reference: npt.ArrayLike,
+    alignments: npt.ArrayLike,
+    mode: Literal["interpolate", "extrapolate"],
+    initial_attitude: npt.ArrayLike,
+    gyro_rotation: Union[npt.ArrayLike, None] = None,
+    gyro_increment: Union[npt.ArrayLike, None] = None,
+    gyro_index: Union[npt.ArrayLike, None] = None,
+    gyro_epoch: Union[float, None] = None,
+    initial_bias: npt.ArrayLike = (0.0, 0.0, 0.0),
+    noise_arcsec: Union[float, npt.ArrayLike] = 1.0,
+    arw: Union[float, None] = None,
+    rrw: Union[float, None] = None,
+    initial_sigma_arcsec: Union[float, None] = None,
+    initial_bias_sigma: Union[float, None] = None,
+    window_s: Union[float, None] = None,
+    update_iterations: Union[int, None] = None,
+) -> MekfRun:
+    """The multiplicative EKF (``estimation::Mekf::run_with_axis_noise``) on the user's arrays:
+    the data arguments, mode, initial_attitude (at the first observation) and initial_bias as
+    for :func:`bls`. With interpolation each observation is processed once the gyro sample after
+    it has arrived.
+
+    Args:
+        noise_arcsec: measurement σ per focal-plane angle, arcsec (> 0): one number, or a (K, 2)
+            table per tracker and axis (x, y) (docs/estimation.md, "Pseudonoise-aware tuning").
+        arw: angle random walk, rad/√s (≥ 0; default 3e-7).
+        rrw: rate random walk, rad/s^1.5 (≥ 0; default 3e-10).
+        initial_sigma_arcsec: initial attitude σ per axis, arcsec (> 0; default 1e-3 rad).
+        initial_bias_sigma: initial bias σ per axis, rad/s (> 0; default 1e-6).
+        window_s: seconds after the first observation left out of the pre/post statistics
+            (≥ 0; default 200).
+        update_iterations: measurement-update passes per epoch (≥ 1; default 1).
+
+    Raises:
+        PseudonoiseError: as for :func:`bls` ("ekf: ..." for a failure of the filter).
+
+    Runs without the GIL.
+    """

@@ -10,6 +10,7 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod arrays;
+mod estimation;
 mod three_axis;
 
 use pseudonoise::analytic::{
@@ -402,5 +403,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ekf_measurement_noise, m)?)?;
     m.add_function(wrap_pyfunction!(longest_interval, m)?)?;
     m.add_function(wrap_pyfunction!(three_axis::three_axis_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(estimation::bls_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(estimation::mekf_raw, m)?)?;
     Ok(())
 }
