@@ -9,6 +9,8 @@ bad input. See ``__init__.pyi`` for the signatures and units.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from . import _native
@@ -29,6 +31,14 @@ __all__ = [
     "ESTIMATORS",
     "bls",
     "mekf",
+    "read_gyro_csv",
+    "write_gyro_csv",
+    "read_stars_csv",
+    "write_stars_csv",
+    "read_attitude_csv",
+    "write_attitude_csv",
+    "read_aem",
+    "write_aem",
 ]
 
 #: The propagation modes: the paper's two, then the higher-order schemes.
@@ -280,10 +290,16 @@ def _vector(name: str, value, n: int) -> list:
     return [float(x) for x in a]
 
 
+def _optional_array(name: str, value, dtype, columns=None):
+    return None if value is None else _array(name, value, dtype, columns).tobytes()
+
+
 def _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker, star,
-                     measured, reference, alignments) -> dict:
+                     measured, reference, alignments, gyro_time_lo=None, star_time_lo=None) -> dict:
     raw = {
         "gyro_time": _array("gyro_time", gyro_time, np.float64).tobytes(),
+        "gyro_time_lo": _optional_array("gyro_time_lo", gyro_time_lo, np.float64),
+        "star_time_lo": _optional_array("star_time_lo", star_time_lo, np.float64),
         "gyro_index": None if gyro_index is None else _array("gyro_index", gyro_index, np.int64).tobytes(),
         "gyro_rotation": None if gyro_rotation is None else _array("gyro_rotation", gyro_rotation, np.float64, 4).tobytes(),
         "gyro_increment": None
@@ -321,6 +337,8 @@ def bls(
     gyro_increment=None,
     gyro_index=None,
     gyro_epoch: float | None = None,
+    gyro_time_lo=None,
+    star_time_lo=None,
     initial_bias=(0.0, 0.0, 0.0),
     noise_arcsec: float = 1.0,
     estimate_bias: bool = True,
@@ -330,7 +348,7 @@ def bls(
     """Batch least squares for the attitude (and a constant gyro bias) on the user's arrays;
     see ``__init__.pyi`` for the arguments, their units and the keys of the returned dict."""
     raw = _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker,
-                           star, measured, reference, alignments)
+                           star, measured, reference, alignments, gyro_time_lo, star_time_lo)
     r = _native.bls_raw(
         raw,
         _mode(mode),
@@ -374,6 +392,8 @@ def mekf(
     gyro_increment=None,
     gyro_index=None,
     gyro_epoch: float | None = None,
+    gyro_time_lo=None,
+    star_time_lo=None,
     initial_bias=(0.0, 0.0, 0.0),
     noise_arcsec=1.0,
     arw: float | None = None,
@@ -386,7 +406,7 @@ def mekf(
     """The multiplicative EKF on the user's arrays; see ``__init__.pyi`` for the arguments,
     their units and the keys of the returned dict."""
     raw = _estimation_data(gyro_time, gyro_rotation, gyro_increment, gyro_index, gyro_epoch, star_time, tracker,
-                           star, measured, reference, alignments)
+                           star, measured, reference, alignments, gyro_time_lo, star_time_lo)
     sig = _array("noise_arcsec", np.atleast_1d(noise_arcsec) if np.ndim(noise_arcsec) < 2 else noise_arcsec,
                  np.float64, None if np.ndim(noise_arcsec) < 2 else 2).reshape(-1)
     r = _native.mekf_raw(
@@ -414,3 +434,153 @@ def mekf(
     _statistics(r, out, "pre_")
     _statistics(r, out, "post_")
     return out
+
+
+def _path(path) -> str:
+    try:
+        return os.fspath(path)
+    except TypeError:
+        raise PseudonoiseError(f"argument `path` must be a str or os.PathLike, got {type(path).__name__}") from None
+
+
+def read_gyro_csv(path) -> dict:
+    """Gyro samples from a gyro CSV (``io::read_gyro_csv``, docs/formats.md "gyro.csv"); see
+    ``__init__.pyi`` for the keys."""
+    r = _native.read_gyro_csv_raw(_path(path))
+    return {
+        "gyro_index": _i64(r["gyro_index"]),
+        "gyro_time": _f64(r["gyro_time"]),
+        "gyro_time_lo": _f64(r["gyro_time_lo"]),
+        "gyro_rotation": _f64(r["gyro_rotation"], (-1, 4)),
+        "gyro_increment": _f64(r["gyro_increment"], (-1, 3)),
+    }
+
+
+def write_gyro_csv(path, *, gyro_time, gyro_rotation=None, gyro_increment=None, gyro_index=None, gyro_time_lo=None) -> None:
+    """Writes gyro samples as a gyro CSV (``io::write_gyro_csv``); the arrays as for :func:`bls`."""
+    _native.write_gyro_csv_raw(
+        _path(path),
+        _array("gyro_time", gyro_time, np.float64).tobytes(),
+        _optional_array("gyro_time_lo", gyro_time_lo, np.float64),
+        _optional_array("gyro_index", gyro_index, np.int64),
+        _optional_array("gyro_rotation", gyro_rotation, np.float64, 4),
+        _optional_array("gyro_increment", gyro_increment, np.float64, 3),
+    )
+
+
+def read_stars_csv(path, *, trackers: int) -> dict:
+    """Star observations from a star CSV (``io::read_stars_csv``) for ``trackers`` trackers; see
+    ``__init__.pyi`` for the keys."""
+    r = _native.read_stars_csv_raw(_path(path), _count("trackers", trackers))
+    return {
+        "star_time": _f64(r["star_time"]),
+        "star_time_lo": _f64(r["star_time_lo"]),
+        "tracker": _i64(r["tracker"]),
+        "star": _i64(r["star"]),
+        "measured": _f64(r["measured"], (-1, 3)),
+        "reference": _f64(r["reference"], (-1, 3)),
+    }
+
+
+def write_stars_csv(path, *, trackers: int, star_time, tracker, star, measured, reference, star_time_lo=None) -> None:
+    """Writes star observations as a star CSV (``io::write_stars_csv``)."""
+    _native.write_stars_csv_raw(
+        _path(path),
+        _count("trackers", trackers),
+        _array("star_time", star_time, np.float64).tobytes(),
+        _optional_array("star_time_lo", star_time_lo, np.float64),
+        _array("tracker", tracker, np.int64).tobytes(),
+        _array("star", star, np.int64).tobytes(),
+        _array("measured", measured, np.float64, 3).tobytes(),
+        _array("reference", reference, np.float64, 3).tobytes(),
+    )
+
+
+def read_attitude_csv(path) -> dict:
+    """An attitude history from an attitude CSV (``io::read_attitude_csv``): ``time``,
+    ``time_lo`` (s) and ``attitude`` (N×4, GCI → body, w x y z)."""
+    r = _native.read_attitude_csv_raw(_path(path))
+    return {"time": _f64(r["time"]), "time_lo": _f64(r["time_lo"]), "attitude": _f64(r["attitude"], (-1, 4))}
+
+
+def write_attitude_csv(path, *, time, attitude, time_lo=None) -> None:
+    """Writes an attitude history as an attitude CSV (``io::write_attitude_csv``)."""
+    _native.write_attitude_csv_raw(
+        _path(path),
+        _array("time", time, np.float64).tobytes(),
+        _optional_array("time_lo", time_lo, np.float64),
+        _array("attitude", attitude, np.float64, 4).tobytes(),
+    )
+
+
+def read_aem(path, *, zero: str | None = None) -> list:
+    """The segments of a CCSDS AEM, version 1.0 or 2.0 (``io::read_aem``); see ``__init__.pyi``."""
+    if zero is not None and not isinstance(zero, str):
+        raise PseudonoiseError(f"argument `zero` must be an epoch string, got {type(zero).__name__}")
+    out = []
+    for s in _native.read_aem_raw(_path(path), zero):
+        out.append(
+            {
+                "version": s["version"],
+                "metadata": s["metadata"],
+                "comments": s["comments"],
+                "zero": s["zero"],
+                "epoch": np.array(s["epoch"], dtype=np.str_),
+                "time": _f64(s["time"]),
+                "time_lo": _f64(s["time_lo"]),
+                "attitude": _f64(s["attitude"], (-1, 4)),
+            }
+        )
+    return out
+
+
+def _text(name: str, value) -> str:
+    if not isinstance(value, str):
+        raise PseudonoiseError(f"argument `{name}` must be a string, got {type(value).__name__}")
+    return value
+
+
+def write_aem(
+    path,
+    *,
+    time,
+    attitude,
+    time_lo=None,
+    epoch: str = "2000-01-01T12:00:00",
+    time_system: str = "UTC",
+    version: int = 1,
+    object_name: str = "SPACECRAFT",
+    object_id: str = "0000-000A",
+    creation_date: str | None = None,
+    originator: str = "PSEUDONOISE",
+    center_name: str = "EARTH",
+    ref_frame_a: str = "EME2000",
+    ref_frame_b: str = "SC_BODY_1",
+    quaternion_type: str = "last",
+    comments=(),
+) -> None:
+    """Writes an attitude history as a one-segment CCSDS AEM (``io::write_aem``); see
+    ``__init__.pyi`` for the arguments."""
+    if isinstance(comments, str):
+        raise PseudonoiseError("argument `comments` must be a sequence of strings, not one string")
+    settings = {
+        "epoch": _text("epoch", epoch),
+        "time_system": _text("time_system", time_system),
+        "version": _count("version", version),
+        "object_name": _text("object_name", object_name),
+        "object_id": _text("object_id", object_id),
+        "creation_date": None if creation_date is None else _text("creation_date", creation_date),
+        "originator": _text("originator", originator),
+        "center_name": _text("center_name", center_name),
+        "ref_frame_a": _text("ref_frame_a", ref_frame_a),
+        "ref_frame_b": _text("ref_frame_b", ref_frame_b),
+        "quaternion_type": _text("quaternion_type", quaternion_type),
+        "comments": [_text("comments", c) for c in comments],
+    }
+    _native.write_aem_raw(
+        _path(path),
+        _array("time", time, np.float64).tobytes(),
+        _optional_array("time_lo", time_lo, np.float64),
+        _array("attitude", attitude, np.float64, 4).tobytes(),
+        settings,
+    )

@@ -5,6 +5,7 @@ vibration frequency, dimensionless); phases in degrees; statistics in units of t
 amplitude unless a function says otherwise.
 """
 
+import os
 from typing import Final, Literal, TypedDict, Union
 
 import numpy as np
@@ -343,6 +344,8 @@ def bls(
     gyro_increment: Union[npt.ArrayLike, None] = None,
     gyro_index: Union[npt.ArrayLike, None] = None,
     gyro_epoch: Union[float, None] = None,
+    gyro_time_lo: Union[npt.ArrayLike, None] = None,
+    star_time_lo: Union[npt.ArrayLike, None] = None,
     initial_bias: npt.ArrayLike = (0.0, 0.0, 0.0),
     noise_arcsec: float = 1.0,
     estimate_bias: bool = True,
@@ -363,6 +366,8 @@ def bls(
         gyro_index: sample indices, strictly increasing integers, (G,) (default 0 … G − 1).
         gyro_epoch: t_ref, s: the instant the rotations accumulate from, used by the bias model
             (default the first sample's time).
+        gyro_time_lo, star_time_lo: remainders of compensated time tags, s (default 0; what
+            the CSV readers return, so their dicts can be passed as ``**kwargs``).
     Star observations (N, time tags non-decreasing):
         star_time: time tags, s, (N,).
         tracker: tracker ids, integers in 0 … K − 1, (N,).
@@ -438,6 +443,8 @@ def mekf(
     gyro_increment: Union[npt.ArrayLike, None] = None,
     gyro_index: Union[npt.ArrayLike, None] = None,
     gyro_epoch: Union[float, None] = None,
+    gyro_time_lo: Union[npt.ArrayLike, None] = None,
+    star_time_lo: Union[npt.ArrayLike, None] = None,
     initial_bias: npt.ArrayLike = (0.0, 0.0, 0.0),
     noise_arcsec: Union[float, npt.ArrayLike] = 1.0,
     arw: Union[float, None] = None,
@@ -467,4 +474,161 @@ def mekf(
         PseudonoiseError: as for :func:`bls` ("ekf: ..." for a failure of the filter).
 
     Runs without the GIL.
+    """
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+class GyroFile(TypedDict):
+    gyro_index: npt.NDArray[np.int64]
+    """Sample indices, (G,)."""
+    gyro_time: npt.NDArray[np.float64]
+    """Time tags, s, (G,): the nearest float64 of each compensated tag (column time_s)."""
+    gyro_time_lo: npt.NDArray[np.float64]
+    """The tags' remainders, s, (G,) (column time_lo_s; 0 for plain tags)."""
+    gyro_rotation: npt.NDArray[np.float64]
+    """Accumulated rotation R_k, body(t_ref) → body(t_k), quaternions (w, x, y, z), (G, 4)."""
+    gyro_increment: npt.NDArray[np.float64]
+    """Body rotation vector since the previous sample, rad, (G, 3): φ with R_k = exp(−φ) R_{k−1},
+    computed from the quaternions; NaN on the first row. (Drop this key before passing the
+    dict to :func:`bls` or :func:`mekf` as ``**kwargs``: they take one of the two.)"""
+
+def read_gyro_csv(path: PathLike) -> GyroFile:
+    """Reads a gyro CSV (``io::read_gyro_csv``; docs/formats.md, "gyro.csv"): every row checked
+    (ten fields, finite numbers, unit quaternions, strictly increasing index and time, increment
+    columns consistent with the quaternions to 1e-10 rad).
+
+    Raises:
+        PseudonoiseError: the file cannot be opened, or the first problem found, with its line
+            and column ("`gyro.csv`: line 7, field `q_w`: must be a unit quaternion, ...").
+    """
+
+def write_gyro_csv(
+    path: PathLike,
+    *,
+    gyro_time: npt.ArrayLike,
+    gyro_rotation: Union[npt.ArrayLike, None] = None,
+    gyro_increment: Union[npt.ArrayLike, None] = None,
+    gyro_index: Union[npt.ArrayLike, None] = None,
+    gyro_time_lo: Union[npt.ArrayLike, None] = None,
+) -> None:
+    """Writes gyro samples as a gyro CSV (``io::write_gyro_csv``), in shortest round-trip form:
+    :func:`read_gyro_csv` returns the same float64s. The arrays as for :func:`bls` (exactly one
+    of gyro_rotation, gyro_increment); gyro_time_lo: the time tags' remainders, s (default 0).
+    The file is written only once every sample has passed the checks."""
+
+class StarFile(TypedDict):
+    star_time: npt.NDArray[np.float64]
+    """Time tags, s, (N,)."""
+    star_time_lo: npt.NDArray[np.float64]
+    """Their remainders, s, (N,)."""
+    tracker: npt.NDArray[np.int64]
+    star: npt.NDArray[np.int64]
+    measured: npt.NDArray[np.float64]
+    """Measured unit vectors, tracker frame, (N, 3) (from the focal-plane angles when the file
+    gives only those)."""
+    reference: npt.NDArray[np.float64]
+    """Catalogue unit vectors, GCI, (N, 3)."""
+
+def read_stars_csv(path: PathLike, *, trackers: int) -> StarFile:
+    """Reads a star-observation CSV (``io::read_stars_csv``; docs/formats.md, "stars.csv") for
+    ``trackers`` trackers (ids 0 … trackers − 1).
+
+    Raises:
+        PseudonoiseError: as for :func:`read_gyro_csv` (unknown tracker, non-unit vector, a
+            direction behind the tracker, times out of order, a duplicate star, ...).
+    """
+
+def write_stars_csv(
+    path: PathLike,
+    *,
+    trackers: int,
+    star_time: npt.ArrayLike,
+    tracker: npt.ArrayLike,
+    star: npt.ArrayLike,
+    measured: npt.ArrayLike,
+    reference: npt.ArrayLike,
+    star_time_lo: Union[npt.ArrayLike, None] = None,
+) -> None:
+    """Writes star observations as a star CSV (``io::write_stars_csv``), with the focal-plane
+    angle columns atan2(u_x, u_z), atan2(u_y, u_z) (rad); the arrays as for :func:`bls`."""
+
+class AttitudeFile(TypedDict):
+    time: npt.NDArray[np.float64]
+    """Time tags, s, (N,)."""
+    time_lo: npt.NDArray[np.float64]
+    """Their remainders, s, (N,)."""
+    attitude: npt.NDArray[np.float64]
+    """Attitude M(t), GCI → body, quaternions (w, x, y, z), (N, 4)."""
+
+def read_attitude_csv(path: PathLike) -> AttitudeFile:
+    """Reads an attitude CSV (``io::read_attitude_csv``; docs/formats.md, "Attitude CSV")."""
+
+def write_attitude_csv(
+    path: PathLike,
+    *,
+    time: npt.ArrayLike,
+    attitude: npt.ArrayLike,
+    time_lo: Union[npt.ArrayLike, None] = None,
+) -> None:
+    """Writes an attitude history (time tags s, non-decreasing; attitudes GCI → body, unit
+    quaternions (w, x, y, z), (N, 4)) as an attitude CSV (``io::write_attitude_csv``)."""
+
+class AemSegment(TypedDict):
+    version: Literal[1, 2]
+    """The file's CCSDS_AEM_VERS (1: 504.0-B-1, 2: 504.0-B-2)."""
+    metadata: dict[str, str]
+    """Every metadata keyword of the segment and its value."""
+    comments: list[str]
+    """The segment's COMMENT lines (metadata and data sections)."""
+    zero: str
+    """The epoch the times count from, in the segment's TIME_SYSTEM."""
+    epoch: npt.NDArray[np.str_]
+    """Each record's epoch as written by the crate (nanoseconds), in the segment's TIME_SYSTEM."""
+    time: npt.NDArray[np.float64]
+    """Seconds since zero (UTC leap seconds counted), (N,)."""
+    time_lo: npt.NDArray[np.float64]
+    """Their remainders, s, (N,)."""
+    attitude: npt.NDArray[np.float64]
+    """Attitude GCI → body, quaternions (w, x, y, z) in the crate's convention, (N, 4),
+    converted from the file's ATTITUDE_DIR and QUATERNION_TYPE."""
+
+def read_aem(path: PathLike, *, zero: Union[str, None] = None) -> list[AemSegment]:
+    """Reads every segment of a CCSDS AEM, version 1.0 or 2.0 (``io::read_aem``).
+
+    Args:
+        zero: the epoch times count from, YYYY-MM-DDThh:mm:ss[.f] or YYYY-DDDThh:mm:ss[.f] in
+            each segment's TIME_SYSTEM (default: the segment's first record).
+    """
+
+def write_aem(
+    path: PathLike,
+    *,
+    time: npt.ArrayLike,
+    attitude: npt.ArrayLike,
+    time_lo: Union[npt.ArrayLike, None] = None,
+    epoch: str = "2000-01-01T12:00:00",
+    time_system: Literal["UTC", "TAI", "TT", "GPS", "TDB"] = "UTC",
+    version: Literal[1, 2] = 1,
+    object_name: str = "SPACECRAFT",
+    object_id: str = "0000-000A",
+    creation_date: Union[str, None] = None,
+    originator: str = "PSEUDONOISE",
+    center_name: str = "EARTH",
+    ref_frame_a: str = "EME2000",
+    ref_frame_b: str = "SC_BODY_1",
+    quaternion_type: Literal["last", "first"] = "last",
+    comments: "list[str] | tuple[str, ...]" = (),
+) -> None:
+    """Writes a one-segment CCSDS AEM (``io::write_aem``): the attitudes (GCI → body, unit
+    quaternions (w, x, y, z), (N, 4)) at epochs ``epoch`` + ``time`` (s, non-decreasing).
+
+    Args:
+        epoch: the instant of t = 0, in ``time_system`` (UTC: leap seconds counted).
+        time_system: TIME_SYSTEM of the epochs.
+        version: CCSDS_AEM_VERS 1 (504.0-B-1, with ATTITUDE_DIR = A2B) or 2 (504.0-B-2).
+        creation_date: CREATION_DATE, UTC (default: ``epoch``, so the file is reproducible).
+        quaternion_type: "last" (Q1 Q2 Q3 QC) or "first" (version 1 only).
+        comments: COMMENT lines after CCSDS_AEM_VERS (printable ASCII).
+
+    The file is written only once every record has passed the checks.
     """

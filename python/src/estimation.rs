@@ -8,7 +8,7 @@
 
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, Problem, ProcessNoise};
 use pseudonoise::io::{gyro_from_samples, observations_from};
-use pseudonoise::nalgebra::{Matrix6, Unit, UnitQuaternion};
+use pseudonoise::nalgebra::{Matrix6, Quaternion, Unit, UnitQuaternion, Vector3};
 use pseudonoise::three_axis::{ARCSEC_PER_RAD, GyroSample3, ResidualSummary, StarObservation};
 use pseudonoise::{Propagation, Time};
 use pyo3::prelude::*;
@@ -43,10 +43,12 @@ impl Data {
 pub(crate) struct Raw<'py> {
     gyro_index: Option<Bound<'py, PyBytes>>,
     gyro_time: Bound<'py, PyBytes>,
+    gyro_time_lo: Option<Bound<'py, PyBytes>>,
     gyro_rotation: Option<Bound<'py, PyBytes>>,
     gyro_increment: Option<Bound<'py, PyBytes>>,
     gyro_epoch: Option<f64>,
     star_time: Bound<'py, PyBytes>,
+    star_time_lo: Option<Bound<'py, PyBytes>>,
     tracker: Bound<'py, PyBytes>,
     star: Bound<'py, PyBytes>,
     measured: Bound<'py, PyBytes>,
@@ -61,77 +63,127 @@ fn same_length(name: &str, n: usize, expected: usize, of: &str) -> Result<(), Fa
     Ok(())
 }
 
+/// Time tags from their float64 seconds and optional trailing parts (`Time::new(hi).offset(lo)`,
+/// exact for the parts the CSV writers write).
+fn times(name: &str, hi: &[u8], lo: Option<&[u8]>) -> Result<Vec<Time<f64>>, Failure> {
+    let hi = floats(name, hi)?;
+    match lo {
+        None => Ok(hi.into_iter().map(Time::new).collect()),
+        Some(lo) => {
+            let lo_name = format!("{name}_lo");
+            let lo = floats(&lo_name, lo)?;
+            same_length(&lo_name, lo.len(), hi.len(), name)?;
+            Ok(hi.into_iter().zip(lo).map(|(h, l)| Time::new(h).offset(l)).collect())
+        }
+    }
+}
+
+/// Gyro samples from arrays (`gyro_*` arguments), checked by `io::gyro_from_samples`.
+pub(crate) fn gyro_samples(
+    index: Option<&[u8]>,
+    time: &[u8],
+    time_lo: Option<&[u8]>,
+    rotation: Option<&[u8]>,
+    increment: Option<&[u8]>,
+) -> Result<Vec<GyroSample3<f64>>, Failure> {
+    let time = times("gyro_time", time, time_lo)?;
+    let n = time.len();
+    let index = match index {
+        Some(b) => {
+            let i = ints("gyro_index", b)?;
+            same_length("gyro_index", i.len(), n, "gyro_time")?;
+            i
+        }
+        None => (0..n as i64).collect(),
+    };
+    let rotations: Vec<UnitQuaternion<f64>> = match (rotation, increment) {
+        (Some(r), None) => {
+            let r = rows::<4>("gyro_rotation", r)?;
+            same_length("gyro_rotation", r.len(), n, "gyro_time")?;
+            // Unchecked here: `gyro_from_samples` checks the norm of each (to √ε) below.
+            r.iter().map(|q| Unit::new_unchecked(Quaternion::new(q[0], q[1], q[2], q[3]))).collect()
+        }
+        (None, Some(d)) => {
+            let d = rows::<3>("gyro_increment", d)?;
+            same_length("gyro_increment", d.len(), n, "gyro_time")?;
+            // R_0 = I, R_k = exp(−φ_k) · R_{k−1} (`io::rotation_increment`: a body turning
+            // by φ has the passive increment exp(−φ)); the first row is not used.
+            let mut r = UnitQuaternion::identity();
+            let mut out = Vec::with_capacity(n);
+            for (k, phi) in d.iter().enumerate() {
+                if k > 0 {
+                    let v = vector3(&format!("argument `gyro_increment[{k}]`"), *phi)?;
+                    r = UnitQuaternion::from_scaled_axis(-v) * r;
+                }
+                out.push(r);
+            }
+            out
+        }
+        _ => return Err("give exactly one of the arguments `gyro_rotation` and `gyro_increment`".into()),
+    };
+    let samples = index
+        .iter()
+        .zip(time)
+        .zip(rotations)
+        .map(|((&index, time), rotation)| GyroSample3 { index, time, rotation });
+    gyro_from_samples(samples).map_err(|e| format!("gyro samples: {e}"))
+}
+
+/// The star-observation arrays (`star_time`, `star_time_lo`, `tracker`, `star`, `measured`,
+/// `reference`).
+pub(crate) struct StarArrays<'a> {
+    pub time: &'a [u8],
+    pub time_lo: Option<&'a [u8]>,
+    pub tracker: &'a [u8],
+    pub star: &'a [u8],
+    pub measured: &'a [u8],
+    pub reference: &'a [u8],
+}
+
+/// Star observations from arrays, checked by `io::observations_from` for `trackers` trackers.
+pub(crate) fn star_observations(a: &StarArrays<'_>, trackers: usize) -> Result<Vec<StarObservation<f64>>, Failure> {
+    let star_time = times("star_time", a.time, a.time_lo)?;
+    let m_obs = star_time.len();
+    let tracker = ids("tracker", a.tracker)?;
+    let star = ids("star", a.star)?;
+    let measured = rows::<3>("measured", a.measured)?;
+    let reference = rows::<3>("reference", a.reference)?;
+    same_length("tracker", tracker.len(), m_obs, "star_time")?;
+    same_length("star", star.len(), m_obs, "star_time")?;
+    same_length("measured", measured.len(), m_obs, "star_time")?;
+    same_length("reference", reference.len(), m_obs, "star_time")?;
+    let v = |x: &[f64; 3]| Unit::new_unchecked(Vector3::new(x[0], x[1], x[2]));
+    let obs = (0..m_obs).map(|i| StarObservation {
+        time: star_time[i],
+        tracker: tracker[i],
+        star: star[i],
+        // Unchecked here: `observations_from` checks the norms (to √ε) and renormalises.
+        measured: v(&measured[i]),
+        reference: v(&reference[i]),
+    });
+    observations_from(obs, trackers).map_err(|e| format!("star observations: {e}"))
+}
+
 impl Raw<'_> {
     fn data(&self, m: Propagation) -> Result<Data, Failure> {
-        let time = floats("gyro_time", self.gyro_time.as_bytes())?;
-        let n = time.len();
-        let index = match &self.gyro_index {
-            Some(b) => {
-                let i = ints("gyro_index", b.as_bytes())?;
-                same_length("gyro_index", i.len(), n, "gyro_time")?;
-                i
-            }
-            None => (0..n as i64).collect(),
-        };
-        let rotations: Vec<UnitQuaternion<f64>> = match (&self.gyro_rotation, &self.gyro_increment) {
-            (Some(r), None) => {
-                let r = rows::<4>("gyro_rotation", r.as_bytes())?;
-                same_length("gyro_rotation", r.len(), n, "gyro_time")?;
-                // Unchecked here: `gyro_from_samples` checks the norm of each (to √ε) below.
-                r.iter()
-                    .map(|q| Unit::new_unchecked(pseudonoise::nalgebra::Quaternion::new(q[0], q[1], q[2], q[3])))
-                    .collect()
-            }
-            (None, Some(d)) => {
-                let d = rows::<3>("gyro_increment", d.as_bytes())?;
-                same_length("gyro_increment", d.len(), n, "gyro_time")?;
-                // R_0 = I, R_k = exp(−φ_k) · R_{k−1} (`io::rotation_increment`: a body turning
-                // by φ has the passive increment exp(−φ)); the first row is not used.
-                let mut r = UnitQuaternion::identity();
-                let mut out = Vec::with_capacity(n);
-                for (k, phi) in d.iter().enumerate() {
-                    if k > 0 {
-                        let v = vector3(&format!("argument `gyro_increment[{k}]`"), *phi)?;
-                        r = UnitQuaternion::from_scaled_axis(-v) * r;
-                    }
-                    out.push(r);
-                }
-                out
-            }
-            _ => return Err("give exactly one of the arguments `gyro_rotation` and `gyro_increment`".into()),
-        };
-        let samples = index
-            .iter()
-            .zip(&time)
-            .zip(rotations)
-            .map(|((&index, &t), rotation)| GyroSample3 { index, time: Time::new(t), rotation });
-        let gyro = gyro_from_samples(samples).map_err(|e| format!("gyro samples: {e}"))?;
+        let b = |x: &Option<Bound<'_, PyBytes>>| x.as_ref().map(|x| x.as_bytes().to_vec());
+        let (index, lo, rot, inc) = (b(&self.gyro_index), b(&self.gyro_time_lo), b(&self.gyro_rotation), b(&self.gyro_increment));
+        let gyro = gyro_samples(index.as_deref(), self.gyro_time.as_bytes(), lo.as_deref(), rot.as_deref(), inc.as_deref())?;
         let alignments = rows::<4>("alignments", self.alignments.as_bytes())?
             .into_iter()
             .enumerate()
             .map(|(j, q)| unit_quaternion(&format!("argument `alignments[{j}]`"), q))
             .collect::<Result<Vec<_>, _>>()?;
-        let star_time = floats("star_time", self.star_time.as_bytes())?;
-        let m_obs = star_time.len();
-        let tracker = ids("tracker", self.tracker.as_bytes())?;
-        let star = ids("star", self.star.as_bytes())?;
-        let measured = rows::<3>("measured", self.measured.as_bytes())?;
-        let reference = rows::<3>("reference", self.reference.as_bytes())?;
-        same_length("tracker", tracker.len(), m_obs, "star_time")?;
-        same_length("star", star.len(), m_obs, "star_time")?;
-        same_length("measured", measured.len(), m_obs, "star_time")?;
-        same_length("reference", reference.len(), m_obs, "star_time")?;
-        let v = |x: &[f64; 3]| Unit::new_unchecked(pseudonoise::nalgebra::Vector3::new(x[0], x[1], x[2]));
-        let obs = (0..m_obs).map(|i| StarObservation {
-            time: Time::new(star_time[i]),
-            tracker: tracker[i],
-            star: star[i],
-            // Unchecked here: `observations_from` checks the norms (to √ε) and renormalises.
-            measured: v(&measured[i]),
-            reference: v(&reference[i]),
-        });
-        let observations =
-            observations_from(obs, alignments.len()).map_err(|e| format!("star observations: {e}"))?;
+        let star_lo = b(&self.star_time_lo);
+        let arrays = StarArrays {
+            time: self.star_time.as_bytes(),
+            time_lo: star_lo.as_deref(),
+            tracker: self.tracker.as_bytes(),
+            star: self.star.as_bytes(),
+            measured: self.measured.as_bytes(),
+            reference: self.reference.as_bytes(),
+        };
+        let observations = star_observations(&arrays, alignments.len())?;
         if let Some(t) = self.gyro_epoch
             && !t.is_finite()
         {
@@ -142,7 +194,7 @@ impl Raw<'_> {
 }
 
 /// The initial attitude and bias of either estimator.
-fn start(attitude: [f64; 4], bias: [f64; 3]) -> Result<(UnitQuaternion<f64>, pseudonoise::nalgebra::Vector3<f64>), Failure> {
+fn start(attitude: [f64; 4], bias: [f64; 3]) -> Result<(UnitQuaternion<f64>, Vector3<f64>), Failure> {
     Ok((unit_quaternion("argument `initial_attitude`", attitude)?, vector3("argument `initial_bias`", bias)?))
 }
 

@@ -11,6 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod arrays;
 mod estimation;
+mod files;
 mod three_axis;
 
 use pseudonoise::analytic::{
@@ -405,5 +406,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(three_axis::three_axis_raw, m)?)?;
     m.add_function(wrap_pyfunction!(estimation::bls_raw, m)?)?;
     m.add_function(wrap_pyfunction!(estimation::mekf_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_gyro_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_gyro_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_stars_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_stars_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_attitude_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_attitude_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_aem_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_aem_raw, m)?)?;
     Ok(())
 }
