@@ -45,12 +45,17 @@ pub(crate) fn ids(name: &str, bytes: &[u8]) -> Result<Vec<usize>, Failure> {
     ints(name, bytes)?
         .into_iter()
         .enumerate()
-        .map(|(i, v)| usize::try_from(v).map_err(|_| format!("argument `{name}[{i}]` must not be negative, got {v}")))
+        .map(|(i, v)| {
+            usize::try_from(v).map_err(|_| format!("argument `{name}[{i}]` must not be negative, got {v}"))
+        })
         .collect()
 }
 
 /// A bytearray of native-endian int64s.
-pub(crate) fn int_array<'py>(py: Python<'py>, values: impl ExactSizeIterator<Item = i64>) -> PyResult<Bound<'py, PyByteArray>> {
+pub(crate) fn int_array<'py>(
+    py: Python<'py>,
+    values: impl ExactSizeIterator<Item = i64>,
+) -> PyResult<Bound<'py, PyByteArray>> {
     let n = values.len();
     PyByteArray::new_with(py, n * 8, |buf| {
         for (b, v) in buf.chunks_exact_mut(8).zip(values) {
@@ -61,7 +66,10 @@ pub(crate) fn int_array<'py>(py: Python<'py>, values: impl ExactSizeIterator<Ite
 }
 
 /// A bytearray of the rows, flattened (an N×K float64 array in C order).
-pub(crate) fn row_array<'py, const K: usize>(py: Python<'py>, rows: &[[f64; K]]) -> PyResult<Bound<'py, PyByteArray>> {
+pub(crate) fn row_array<'py, const K: usize>(
+    py: Python<'py>,
+    rows: &[[f64; K]],
+) -> PyResult<Bound<'py, PyByteArray>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     float_array(py, &flat)
 }
@@ -112,7 +120,10 @@ pub(crate) fn put_residuals<'py>(
         format!("{prefix}tracker"),
         int_array(py, residuals.iter().map(|r| r.observation.tracker as i64))?,
     )?;
-    out.set_item(format!("{prefix}star"), int_array(py, residuals.iter().map(|r| r.observation.star as i64))?)?;
+    out.set_item(
+        format!("{prefix}star"),
+        int_array(py, residuals.iter().map(|r| r.observation.star as i64))?,
+    )?;
     let res: Vec<[f64; 2]> = residuals.iter().map(|r| [r.residual_arcsec.x, r.residual_arcsec.y]).collect();
     out.set_item(format!("{prefix}residual_arcsec"), row_array(py, &res)?)?;
     Ok(())

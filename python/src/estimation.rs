@@ -121,11 +121,11 @@ pub(crate) fn gyro_samples(
         }
         _ => return Err("give exactly one of the arguments `gyro_rotation` and `gyro_increment`".into()),
     };
-    let samples = index
-        .iter()
-        .zip(time)
-        .zip(rotations)
-        .map(|((&index, time), rotation)| GyroSample3 { index, time, rotation });
+    let samples = index.iter().zip(time).zip(rotations).map(|((&index, time), rotation)| GyroSample3 {
+        index,
+        time,
+        rotation,
+    });
     gyro_from_samples(samples).map_err(|e| format!("gyro samples: {e}"))
 }
 
@@ -141,7 +141,10 @@ pub(crate) struct StarArrays<'a> {
 }
 
 /// Star observations from arrays, checked by `io::observations_from` for `trackers` trackers.
-pub(crate) fn star_observations(a: &StarArrays<'_>, trackers: usize) -> Result<Vec<StarObservation<f64>>, Failure> {
+pub(crate) fn star_observations(
+    a: &StarArrays<'_>,
+    trackers: usize,
+) -> Result<Vec<StarObservation<f64>>, Failure> {
     let star_time = times("star_time", a.time, a.time_lo)?;
     let m_obs = star_time.len();
     let tracker = ids("tracker", a.tracker)?;
@@ -167,8 +170,15 @@ pub(crate) fn star_observations(a: &StarArrays<'_>, trackers: usize) -> Result<V
 impl Raw<'_> {
     fn data(&self, m: Propagation) -> Result<Data, Failure> {
         let b = |x: &Option<Bound<'_, PyBytes>>| x.as_ref().map(|x| x.as_bytes().to_vec());
-        let (index, lo, rot, inc) = (b(&self.gyro_index), b(&self.gyro_time_lo), b(&self.gyro_rotation), b(&self.gyro_increment));
-        let gyro = gyro_samples(index.as_deref(), self.gyro_time.as_bytes(), lo.as_deref(), rot.as_deref(), inc.as_deref())?;
+        let (index, lo, rot, inc) =
+            (b(&self.gyro_index), b(&self.gyro_time_lo), b(&self.gyro_rotation), b(&self.gyro_increment));
+        let gyro = gyro_samples(
+            index.as_deref(),
+            self.gyro_time.as_bytes(),
+            lo.as_deref(),
+            rot.as_deref(),
+            inc.as_deref(),
+        )?;
         let alignments = rows::<4>("alignments", self.alignments.as_bytes())?
             .into_iter()
             .enumerate()
@@ -201,7 +211,9 @@ fn start(attitude: [f64; 4], bias: [f64; 3]) -> Result<(UnitQuaternion<f64>, Vec
 fn linear_mode(name: &str) -> Result<Propagation, Failure> {
     let m = mode(name)?;
     if !m.is_linear() {
-        return Err(format!("argument `mode` must be `interpolate` or `extrapolate` for the estimators, got `{name}`"));
+        return Err(format!(
+            "argument `mode` must be `interpolate` or `extrapolate` for the estimators, got `{name}`"
+        ));
     }
     Ok(m)
 }
@@ -251,8 +263,8 @@ pub(crate) fn bls_raw<'py>(
             guarded(|| {
                 let problem = data.problem()?;
                 let (q0, b0) = start(initial_attitude, initial_bias)?;
-                let noise =
-                    MeasurementNoise::new(noise_arcsec).map_err(|e| format!("argument `noise_arcsec`: {e}"))?;
+                let noise = MeasurementNoise::new(noise_arcsec)
+                    .map_err(|e| format!("argument `noise_arcsec`: {e}"))?;
                 let mut bls = Bls::new(noise).with_bias(estimate_bias);
                 if let Some(t) = epoch {
                     if !t.is_finite() {
@@ -355,8 +367,14 @@ pub(crate) fn mekf_raw<'py>(
     let s = &out.states;
     d.set_item("time", float_array(py, &s.iter().map(|x| x.time.value()).collect::<Vec<_>>())?)?;
     d.set_item("attitude", row_array(py, &s.iter().map(|x| wxyz(&x.attitude)).collect::<Vec<_>>())?)?;
-    d.set_item("bias", row_array(py, &s.iter().map(|x| [x.bias.x, x.bias.y, x.bias.z]).collect::<Vec<_>>())?)?;
-    d.set_item("covariance", float_array(py, &s.iter().flat_map(|x| matrix(&x.covariance)).collect::<Vec<_>>())?)?;
+    d.set_item(
+        "bias",
+        row_array(py, &s.iter().map(|x| [x.bias.x, x.bias.y, x.bias.z]).collect::<Vec<_>>())?,
+    )?;
+    d.set_item(
+        "covariance",
+        float_array(py, &s.iter().flat_map(|x| matrix(&x.covariance)).collect::<Vec<_>>())?,
+    )?;
     d.set_item("window_start", window.value())?;
     put_residuals(py, &d, "pre_", &out.pre_update)?;
     put_residuals(py, &d, "post_", &out.post_update)?;

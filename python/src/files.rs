@@ -10,7 +10,7 @@ use std::io::BufReader;
 use pseudonoise::Time;
 use pseudonoise::io::{
     AemHeader, AemVersion, AttitudeRecord, Epoch, QuaternionType, TimeSystem, read_aem, read_attitude_csv,
-    read_gyro_csv, read_stars_csv, rotation_increment, write_attitude_csv, write_aem, write_gyro_csv,
+    read_gyro_csv, read_stars_csv, rotation_increment, write_aem, write_attitude_csv, write_gyro_csv,
     write_stars_csv,
 };
 use pseudonoise::nalgebra::{Quaternion, Unit, Vector3};
@@ -72,8 +72,13 @@ pub(crate) fn write_gyro_csv_raw(
     gyro_rotation: Option<Bound<'_, PyBytes>>,
     gyro_increment: Option<Bound<'_, PyBytes>>,
 ) -> PyResult<()> {
-    let (t, lo, i, r, inc) =
-        (gyro_time.as_bytes().to_vec(), opt(&gyro_time_lo), opt(&gyro_index), opt(&gyro_rotation), opt(&gyro_increment));
+    let (t, lo, i, r, inc) = (
+        gyro_time.as_bytes().to_vec(),
+        opt(&gyro_time_lo),
+        opt(&gyro_index),
+        opt(&gyro_rotation),
+        opt(&gyro_increment),
+    );
     py.detach(|| {
         guarded(|| {
             let g = gyro_samples(i.as_deref(), &t, lo.as_deref(), r.as_deref(), inc.as_deref())?;
@@ -88,7 +93,11 @@ pub(crate) fn write_gyro_csv_raw(
 /// `io::read_stars_csv` for `trackers` trackers: `star_time`, `star_time_lo`, `tracker`, `star`,
 /// `measured` (N×3), `reference` (N×3).
 #[pyfunction]
-pub(crate) fn read_stars_csv_raw<'py>(py: Python<'py>, path: &str, trackers: usize) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn read_stars_csv_raw<'py>(
+    py: Python<'py>,
+    path: &str,
+    trackers: usize,
+) -> PyResult<Bound<'py, PyDict>> {
     let o = py
         .detach(|| guarded(|| read_stars_csv(open(path)?, trackers).map_err(|e| format!("`{path}`: {e}"))))
         .map_err(raise)?;
@@ -158,7 +167,9 @@ fn records(time: &[u8], time_lo: Option<&[u8]>, attitude: &[u8]) -> Result<Vec<A
         .iter()
         .zip(&lo)
         .zip(&q)
-        .map(|((&h, &l), q)| (Time::new(h).offset(l), Unit::new_unchecked(Quaternion::new(q[0], q[1], q[2], q[3]))))
+        .map(|((&h, &l), q)| {
+            (Time::new(h).offset(l), Unit::new_unchecked(Quaternion::new(q[0], q[1], q[2], q[3])))
+        })
         .collect())
 }
 
@@ -206,7 +217,11 @@ fn system(name: &str) -> Result<TimeSystem, Failure> {
 /// segment's time system (default: its first record).
 #[pyfunction]
 #[pyo3(signature = (path, zero))]
-pub(crate) fn read_aem_raw<'py>(py: Python<'py>, path: &str, zero: Option<&str>) -> PyResult<Bound<'py, PyList>> {
+pub(crate) fn read_aem_raw<'py>(
+    py: Python<'py>,
+    path: &str,
+    zero: Option<&str>,
+) -> PyResult<Bound<'py, PyList>> {
     let segments = py
         .detach(|| guarded(|| read_aem(open(path)?).map_err(|e| format!("`{path}`: {e}"))))
         .map_err(raise)?;
@@ -220,11 +235,16 @@ pub(crate) fn read_aem_raw<'py>(py: Python<'py>, path: &str, zero: Option<&str>)
         }
         d.set_item("metadata", meta)?;
         d.set_item("comments", s.comments.clone())?;
-        let first = s.records.first().map(|r| r.0).ok_or_else(|| raise(format!("`{path}`: a segment without data")))?;
+        let first = s
+            .records
+            .first()
+            .map(|r| r.0)
+            .ok_or_else(|| raise(format!("`{path}`: a segment without data")))?;
         let zero = match zero {
             None => first,
-            Some(text) => Epoch::parse_in(text, first.system())
-                .map_err(|e| raise(format!("argument `zero`: {e}")))?,
+            Some(text) => {
+                Epoch::parse_in(text, first.system()).map_err(|e| raise(format!("argument `zero`: {e}")))?
+            }
         };
         d.set_item("zero", zero.to_string())?;
         d.set_item("epoch", s.records.iter().map(|r| r.0.to_string()).collect::<Vec<_>>())?;
@@ -259,7 +279,9 @@ fn header(s: &AemSettings) -> Result<AemHeader, Failure> {
     let epoch = Epoch::parse_in(&s.epoch, sys).map_err(|e| format!("argument `epoch`: {e}"))?;
     let created = match &s.creation_date {
         // CREATION_DATE is written in UTC.
-        Some(c) => Epoch::parse_in(c, TimeSystem::Utc).map_err(|e| format!("argument `creation_date`: {e}"))?,
+        Some(c) => {
+            Epoch::parse_in(c, TimeSystem::Utc).map_err(|e| format!("argument `creation_date`: {e}"))?
+        }
         None => epoch,
     };
     let mut h = AemHeader::new(&s.object_name, &s.object_id, created, epoch);

@@ -12,6 +12,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 mod arrays;
 mod estimation;
 mod files;
+mod test_hook;
 mod three_axis;
 
 use pseudonoise::analytic::{
@@ -414,5 +415,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(files::write_attitude_csv_raw, m)?)?;
     m.add_function(wrap_pyfunction!(files::read_aem_raw, m)?)?;
     m.add_function(wrap_pyfunction!(files::write_aem_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(test_hook::panic_for_test, m)?)?;
     Ok(())
 }

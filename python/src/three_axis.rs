@@ -15,8 +15,8 @@ use pseudonoise::analytic::{Verdict, Window};
 use pseudonoise::estimation::{Bls, MeasurementNoise, Mekf, ProcessNoise, SimulatedData, summarize};
 use pseudonoise::nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::three_axis::{
-    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, GyroPropagated, ResidualSummary, SingleAxisOscillation, StarResidual,
-    StarTracker, paper_trackers, predict_star_tracker, star_residuals,
+    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, GyroPropagated, ResidualSummary, SingleAxisOscillation,
+    StarResidual, StarTracker, paper_trackers, predict_star_tracker, star_residuals,
 };
 use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Time};
 use pyo3::prelude::*;
@@ -62,6 +62,8 @@ pub(crate) enum Estimator {
 
 type Tracker = StarTracker<f64, [Unit<Vector3<f64>>; 5]>;
 type Motion = SingleAxisOscillation<f64, Sinusoid<f64>>;
+/// The true attitude at each exposure.
+type Truth = Vec<(Time<f64>, UnitQuaternion<f64>)>;
 
 /// Number of exposures t = jΔ strictly below `end` (as the example counts them).
 fn exposures(end: f64, interval: f64) -> Result<u64, Failure> {
@@ -94,7 +96,7 @@ pub(crate) struct Outcome {
     /// The 1-D prediction of the rotation angle about body x: std, mean (arcsec), rate verdict.
     pub rotation: (f64, f64, Verdict),
     pub residuals: Option<Vec<StarResidual<f64>>>,
-    pub data: Option<(SimulatedData<f64>, Vec<(Time<f64>, UnitQuaternion<f64>)>)>,
+    pub data: Option<(SimulatedData<f64>, Truth)>,
 }
 
 fn check(cfg: &Config) -> Result<(), Failure> {
@@ -130,7 +132,10 @@ fn check(cfg: &Config) -> Result<(), Failure> {
         ));
     }
     if cfg.star_noise_arcsec < 0.0 {
-        return Err(format!("argument `star_noise_arcsec` must not be negative, got {}", cfg.star_noise_arcsec));
+        return Err(format!(
+            "argument `star_noise_arcsec` must not be negative, got {}",
+            cfg.star_noise_arcsec
+        ));
     }
     Ok(())
 }
@@ -138,8 +143,8 @@ fn check(cfg: &Config) -> Result<(), Failure> {
 pub(crate) fn run(cfg: &Config) -> Result<Outcome, Failure> {
     check(cfg)?;
     let e = |e: pseudonoise::three_axis::ThreeAxisError| e.to_string();
-    let vibration =
-        Sinusoid::new(cfg.amplitude_arcsec / ARCSEC_PER_RAD, cfg.frequency_hz, 0.0).map_err(|e| e.to_string())?;
+    let vibration = Sinusoid::new(cfg.amplitude_arcsec / ARCSEC_PER_RAD, cfg.frequency_hz, 0.0)
+        .map_err(|e| e.to_string())?;
     let base = UnitQuaternion::identity();
     let axis = Vector3::x_axis();
     let motion = SingleAxisOscillation::new(base, axis.into_inner(), vibration).map_err(e)?;
@@ -188,7 +193,7 @@ pub(crate) fn run(cfg: &Config) -> Result<Outcome, Failure> {
     let data = if in_memory {
         let d = SimulatedData::from_gyro3(&motion, &gyro, &trackers, Span::first(n))
             .map_err(|e| format!("estimation data: {e}"))?;
-        let truth: Vec<_> = (0..n)
+        let truth: Truth = (0..n)
             .map(|j| {
                 let t = Time::on_grid(0.0, cfg.star_interval_s, j as i64);
                 (t, motion.attitude(t))
