@@ -1,10 +1,12 @@
 """Predict attitude-sensor pseudonoise from Python (bindings of the Rust crate ``pseudonoise``).
 
 Pseudonoise is the apparent star-tracker error caused by sampled, interpolated or extrapolated
-gyro data on a vibrating spacecraft. Cadences are in vibration periods (gyro interval times the
-vibration frequency), phases in degrees, statistics in units of the vibration amplitude. Every
-function raises :class:`PseudonoiseError` (a ``ValueError``) with the Rust library's message on
-bad input. See ``__init__.pyi`` for the signatures and units.
+gyro data on a vibrating spacecraft. In the 1-D functions cadences are in vibration periods (gyro
+interval times the vibration frequency), phases in degrees, statistics in units of the vibration
+amplitude; the 3-axis run, the estimators and the file functions use seconds, radians and
+arcseconds as their arguments say, and quaternions as (w, x, y, z). Every function raises
+:class:`PseudonoiseError` (a ``ValueError``) with the Rust library's message on bad input. See
+``__init__.pyi`` for the signatures and units.
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
 """Type stubs of ``pseudonoise`` (Python bindings of the Rust crate).
 
-Units throughout: cadences are gyro (or sensor) sample intervals in vibration periods (interval ×
-vibration frequency, dimensionless); phases in degrees; statistics in units of the vibration
-amplitude unless a function says otherwise.
+Units in the 1-D functions: cadences are gyro (or sensor) sample intervals in vibration periods
+(interval × vibration frequency, dimensionless); phases in degrees; statistics in units of the
+vibration amplitude unless a function says otherwise. The 3-axis run, the estimators and the file
+functions: times in seconds, angles in radians or arcseconds as each argument says, quaternions
+as (w, x, y, z) (scalar first, nalgebra's convention), attitudes GCI → body (v_body = A · v_gci).
 """
 
 import os
