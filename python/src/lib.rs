@@ -9,6 +9,12 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+mod arrays;
+mod estimation;
+mod files;
+mod test_hook;
+mod three_axis;
+
 use pseudonoise::analytic::{
     self, MaxInterval, Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled,
 };
@@ -398,5 +404,17 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sensor_noise, m)?)?;
     m.add_function(wrap_pyfunction!(ekf_measurement_noise, m)?)?;
     m.add_function(wrap_pyfunction!(longest_interval, m)?)?;
+    m.add_function(wrap_pyfunction!(three_axis::three_axis_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(estimation::bls_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(estimation::mekf_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_gyro_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_gyro_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_stars_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_stars_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_attitude_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_attitude_csv_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_aem_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_aem_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(test_hook::panic_for_test, m)?)?;
     Ok(())
 }
