@@ -818,6 +818,11 @@ where
                 // into this loop, halved its speed (measured in `benches/residuals.rs`).
                 let exact =
                     (first.unsigned_abs().max(self.last.unsigned_abs()) as f64) < 2.0 / T::epsilon().as_f64();
+                // Plain grid sums finite at both ends of the span are finite in between (the
+                // sum is monotone in the index): no overflow branch per residual either, so a
+                // consumer that ignores the time does not pay for it.
+                let plain = |j: i64| (ss.start() + ss.interval() * T::of(j as f64)).finite();
+                let in_range = exact && plain(first) && plain(self.last);
                 let taken;
                 // One loop per grid formula, so that the choice is not made per residual.
                 macro_rules! run_with {
@@ -839,8 +844,13 @@ where
                         })
                     };
                 }
-                (acc, taken) =
-                    if exact { run_with!(Time::on_grid_exact_index) } else { run_with!(Time::on_grid) };
+                (acc, taken) = if in_range {
+                    run_with!(Time::on_grid_in_range)
+                } else if exact {
+                    run_with!(Time::on_grid_exact_index)
+                } else {
+                    run_with!(Time::on_grid)
+                };
                 // `taken ≤ run ≤ left`.
                 fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
                 self.fast = Some(fast);

@@ -152,6 +152,18 @@ impl<T: Real> Time<T> {
         Self::normalized(s, es + ep)
     }
 
+    /// [`Time::on_grid_exact_index`] for an index whose plain sum `start + index·interval` is
+    /// known to be finite (a run of the residual streams checks both ends once: the sum is
+    /// monotone in the index). Straight-line arithmetic without the overflow branch, so that a
+    /// loop whose consumer ignores the time drops its computation entirely.
+    #[inline(always)]
+    pub(crate) fn on_grid_in_range(start: T, interval: T, index: i64) -> Self {
+        let k = T::of(index as f64);
+        let (p, ep) = two_prod(interval, k);
+        let (s, es) = two_sum(start, p);
+        Self::normalized(s, es + ep)
+    }
+
     /// `start + k·interval` evaluated at half scale and doubled, for a product `k·interval` that
     /// overflows while the sum may not (a start near `−MAX` and a product just beyond `MAX`).
     /// Halving is exact here: the overflowing interval is far from the subnormals, and a start
