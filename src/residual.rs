@@ -443,66 +443,83 @@ impl<T: Real> Fast<T> {
     /// Up to `run` incremental steps, feeding `f(acc, i, measured, expected)` for the `i`-th
     /// (from 0); returns the accumulator and the number of steps taken (fewer than `run` when
     /// a measurement needs the exact path). Computes exactly what `run` calls of
-    /// [`Fast::step_unbudgeted`] compute, with the state in locals and the loop unrolled by the
-    /// rotor's two interleaved recurrences, so that no value moves between registers to shift
-    /// the rotor.
-    #[inline(always)]
+    /// [`Fast::step_unbudgeted`] compute (the same operations in the same order, so the same
+    /// bits), with the whole state in locals and the loop unrolled by pairs of measurements: the
+    /// rotor's two interleaved recurrences are then two lanes of one rotation, `[s₀, s₁]` and
+    /// `[c₀, c₁]`, which LLVM evaluates as packed operations without shuffles.
+    ///
+    /// Out of line: the caller's own state (a consumer's accumulators, a bench harness) cannot
+    /// push this loop's state out of registers, and the loop is entered once per run of up to
+    /// [`REANCHOR`] steps.
+    #[inline(never)]
     fn run<B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
     where
         F: FnMut(B, u64, T, T) -> B,
     {
         let (s2, c2) = (self.sensor.s2, self.sensor.c2);
-        let (ds, below) = (self.ds, self.below);
-        let (mut sa, mut ca, mut sb, mut cb) =
-            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1);
+        let (ds, below, above, next, dt, inv_dt) =
+            (self.ds, self.below, self.above, self.next, self.dt, self.inv_dt);
+        let (gs_step, gc_step) = self.gyro_step;
+        let mut s = [self.sensor.s0, self.sensor.s1];
+        let mut c = [self.sensor.c0, self.sensor.c1];
+        let (mut gs, mut gc) = (self.gyro.s, self.gyro.c);
         let amp = self.amp;
         let (mut a, mut g0, mut slope) = (self.a, self.g0, self.slope);
         let mut taken = 0_u64;
-        // `true` when the second recurrence (sb, cb) holds the next measurement.
-        let mut odd = false;
-        // One step on the recurrence (s, c); `break`s out of the loop, leaving the state as it
-        // was, when the exact path must decide.
+        // One step on lane `$l`; leaves the loop with the number of lanes of the current pair
+        // already consumed when the exact path must decide (the state as it was before it).
         macro_rules! step {
-            ($s:ident, $c:ident) => {{
+            ($l:expr) => {{
                 let next_a = a + ds;
                 if next_a >= below {
-                    if next_a > self.above && next_a < self.next {
-                        let s0 = self.gyro.s;
-                        self.gyro.rotate(self.gyro_step);
-                        self.a = next_a - self.dt;
-                        self.load_gyro(s0);
-                        (a, g0, slope) = (self.a, self.g0, self.slope);
+                    if next_a > above && next_a < next {
+                        // As `Phasor::rotate` and `Fast::load_gyro`.
+                        let s_old = gs;
+                        let s_new = gs * gc_step + gc * gs_step;
+                        gc = gc * gc_step - gs * gs_step;
+                        gs = s_new;
+                        a = next_a - dt;
+                        g0 = amp * s_old;
+                        let g1 = amp * gs;
+                        slope = (g1 - g0) * inv_dt;
                     } else {
-                        break;
+                        break $l;
                     }
                 } else {
                     a = next_a;
                 }
-                let measured = amp * $s;
+                let measured = amp * s[$l];
                 let expected = g0 + slope * a;
-                let s = $s * c2 + $c * s2;
-                $c = $c * c2 - $s * s2;
-                $s = s;
-                acc = f(acc, taken, measured, expected);
-                taken += 1;
+                acc = f(acc, taken + $l, measured, expected);
             }};
         }
-        loop {
-            if taken >= run {
-                break;
+        // Lanes of the current pair consumed when the loop ends (0 or 1).
+        let consumed: usize = loop {
+            if run - taken < 2 {
+                if run > taken {
+                    step!(0);
+                    break 1;
+                }
+                break 0;
             }
-            odd = false;
-            step!(sa, ca);
-            odd = true;
-            if taken >= run {
-                break;
-            }
-            step!(sb, cb);
+            step!(0);
+            step!(1);
+            // Both lanes used: advance each by the double step, as `Rotor::advance` does.
+            let ns = [s[0] * c2 + c[0] * s2, s[1] * c2 + c[1] * s2];
+            c = [c[0] * c2 - s[0] * s2, c[1] * c2 - s[1] * s2];
+            s = ns;
+            taken += 2;
+        };
+        if consumed == 1 {
+            // Lane 0 was used: it moves on to the measurement after lane 1's.
+            let s0 = s[0] * c2 + c[0] * s2;
+            let c0 = c[0] * c2 - s[0] * s2;
+            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1) = (s[1], c[1], s0, c0);
+            taken += 1;
+        } else {
+            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1) = (s[0], c[0], s[1], c[1]);
         }
-        self.sensor.s0 = if odd { sb } else { sa };
-        self.sensor.c0 = if odd { cb } else { ca };
-        self.sensor.s1 = if odd { sa } else { sb };
-        self.sensor.c1 = if odd { ca } else { cb };
+        self.gyro = Phasor { s: gs, c: gc };
         (self.a, self.g0, self.slope) = (a, g0, slope);
         (acc, taken)
     }
