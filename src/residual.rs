@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::propagation::{Propagation, propagate, propagate_stencil};
 use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
-use crate::stats::Summary;
+use crate::stats::{Block, Summary};
 use crate::time::Time;
 use crate::vibration::{Sinusoid, Vibration};
 use core::marker::PhantomData;
@@ -452,7 +452,31 @@ impl<T: Real> Fast<T> {
     /// push this loop's state out of registers, and the loop is entered once per run of up to
     /// [`REANCHOR`] steps.
     #[inline(never)]
-    fn run<B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
+    fn run<B, F>(&mut self, run: u64, acc: B, f: F) -> (B, u64)
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        self.kernel(run, acc, f)
+    }
+
+    /// [`Fast::run`] for an accumulator that is `Copy` and too large to return in registers
+    /// (the block sums of [`Residuals::summary`]): the loop works on a local copy, written back
+    /// once. (Returned by value, such an accumulator goes through the caller's return slot in
+    /// memory, and LLVM then stores it on every step: 59.6 instead of 43 instructions per
+    /// residual in `1d/summary/*`.)
+    #[inline(never)]
+    fn run_copy<B: Copy, F>(&mut self, run: u64, acc: &mut B, f: F) -> u64
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        let (out, taken) = self.kernel(run, *acc, f);
+        *acc = out;
+        taken
+    }
+
+    /// The loop of [`Fast::run`] and [`Fast::run_copy`].
+    #[inline(always)]
+    fn kernel<B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
     where
         F: FnMut(B, u64, T, T) -> B,
     {
@@ -722,8 +746,64 @@ where
     /// assert!((s.std().unwrap_or(0.0) / predicted - 1.0).abs() < 1e-3);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn summary(self) -> Summary<T> {
-        Summary::of(self.map(|r| r.pseudonoise))
+    pub fn summary(mut self) -> Summary<T> {
+        if self.fast.is_none() {
+            return Summary::of(self.map(|r| r.pseudonoise));
+        }
+        // The block path of `Summary::of` fused into the incremental runs: the same blocks (every
+        // `len` values from the first) and the same operations on them, so the same bits as
+        // `Summary::of` over the values, but each block's sums are the run's accumulator, in
+        // registers, and a run never crosses a block's end (no per-value block test).
+        let len = crate::stats::block_len::<T>();
+        let mut summary = Summary::new();
+        let mut block = Block::empty();
+        while !self.done {
+            if block.n == len {
+                summary = summary.with_block(block);
+                block = Block::empty();
+            }
+            if block.n > 0
+                && let Some(mut fast) = self.fast.take()
+            {
+                let first = self.next;
+                let remaining = self.last.abs_diff(first).saturating_add(1);
+                let run = remaining.min(u64::from(fast.left)).min(u64::from(len - block.n));
+                let (fast_before, block_before) = (fast, block);
+                let mut taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                    b.push_uncounted(measured - expected);
+                    b
+                });
+                if !block.sum_is_finite() {
+                    // A non-finite value, or an overflow, in this run (or before it): the same
+                    // steps again from the same state, counting the non-finite values.
+                    (fast, block) = (fast_before, block_before);
+                    taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                        b.push(measured - expected);
+                        b
+                    });
+                }
+                // `taken ≤ run ≤ left`.
+                fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
+                self.fast = Some(fast);
+                if taken == remaining {
+                    self.done = true;
+                    break;
+                }
+                self.next = first.wrapping_add(taken as i64);
+                if block.n == len {
+                    continue;
+                }
+            }
+            // A block's first value, or one the exact path must compute.
+            if let Some(r) = self.next() {
+                if block.n == 0 {
+                    block = Block::start(r.pseudonoise);
+                } else {
+                    block.push(r.pseudonoise);
+                }
+            }
+        }
+        summary.with_block(block)
     }
 
     /// Residual `j` by the direct formulas (one truth evaluation per sensor and gyro sample);
@@ -1069,6 +1149,37 @@ mod tests {
                     let head: Vec<_> = it.by_ref().take(n as usize / 3).collect();
                     let tail: Vec<_> = it.collect();
                     assert_eq!([head, tail].concat(), by_next);
+                }
+            }
+        }
+    }
+
+    /// `Residuals::summary` fuses the block statistics into the incremental runs; it must give
+    /// exactly what `Summary::of` gives over the same values taken one by one with `next` (a
+    /// different route: the values through memory, the generic block loop with its own block
+    /// test). Cases: measurements landing on gyro tags (the exact path inside a block), spans
+    /// around the block length and the re-anchoring run, a partly consumed stream, both modes.
+    #[test]
+    fn summary_equals_summary_of_the_values() {
+        let v = Sinusoid::new(1.5_f64, 0.9, 0.2).unwrap();
+        for (gi, si) in [(0.37, 0.0731), (0.2, 0.05), (3.7, 0.0011)] {
+            let g = Gyro::ideal(Schedule::new(0.01, gi).unwrap());
+            let s = DisplacementSensor::exact(Schedule::new(0.8, si).unwrap());
+            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+                for (n, skip) in [(1, 0), (2, 0), (255, 0), (256, 0), (257, 0), (513, 0), (20_000, 0), (20_000, 77)]
+                {
+                    let stream = || residuals(&v, &g, &s, mode, Span::first(n)).unwrap();
+                    let mut values = Vec::new();
+                    for r in stream().skip(skip) {
+                        values.push(r.pseudonoise);
+                    }
+                    let reference = Summary::of(values.iter().copied());
+                    let mut it = stream();
+                    for _ in 0..skip {
+                        it.next();
+                    }
+                    assert!(it.fast.is_some());
+                    assert_eq!(it.summary(), reference, "{gi} {si} {mode:?} {n} {skip}");
                 }
             }
         }

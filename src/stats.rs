@@ -84,15 +84,15 @@ pub struct Statistics<T> {
 
 /// Values per block of the block path: the plain sums of a block carry a relative error of up to
 /// about the block length times the unit roundoff, kept near 3e-14 in `f64` and 1e-6 in `f32`.
-fn block_len<T: Real>() -> u32 {
+pub(crate) fn block_len<T: Real>() -> u32 {
     if T::epsilon().as_f64() <= 2.3e-16 { 256 } else { 16 }
 }
 
 /// Plain sums of one block of values, shifted by the block's first value.
 #[derive(Clone, Copy, Debug)]
-struct Block<T> {
+pub(crate) struct Block<T> {
     /// Number of values (0 for an empty block).
-    n: u32,
+    pub(crate) n: u32,
     /// How many of them are NaN or infinite.
     bad: u32,
     /// The first value, `x₀`.
@@ -106,15 +106,22 @@ struct Block<T> {
 }
 
 impl<T: Real> Block<T> {
+    /// A block holding no value.
+    #[inline]
+    pub(crate) fn empty() -> Self {
+        let zero = T::zero();
+        Self { n: 0, bad: 0, shift: zero, s1: zero, s2: zero, min: zero, max: zero }
+    }
+
     /// A block holding `x` alone.
     #[inline]
-    fn start(x: T) -> Self {
+    pub(crate) fn start(x: T) -> Self {
         Self { n: 1, bad: u32::from(!x.finite()), shift: x, s1: T::zero(), s2: T::zero(), min: x, max: x }
     }
 
     /// Adds a value to a non-empty block.
     #[inline(always)]
-    fn push(&mut self, x: T) {
+    pub(crate) fn push(&mut self, x: T) {
         let d = x - self.shift;
         self.s1 += d;
         self.s2 += d * d;
@@ -129,6 +136,31 @@ impl<T: Real> Block<T> {
         // chains (a float flag such as `Σ(x − x)` would lengthen one; a call would spill the
         // block to memory).
         self.bad += u32::from(!x.finite());
+    }
+
+    /// [`Block::push`] without the count of non-finite values, for a caller that counts them
+    /// another way: a non-finite value makes `s1` non-finite (the shift is finite in a block
+    /// whose first value is, and `±∞` or NaN stays so under additions), so a block whose `s1`
+    /// is finite after the pushes held none; otherwise the caller recounts.
+    #[inline(always)]
+    pub(crate) fn push_uncounted(&mut self, x: T) {
+        let d = x - self.shift;
+        self.s1 += d;
+        self.s2 += d * d;
+        if x < self.min {
+            self.min = x;
+        }
+        if x > self.max {
+            self.max = x;
+        }
+        self.n += 1;
+    }
+
+    /// The running `Σ (x − x₀)`: non-finite once a non-finite value was added (or the sum
+    /// overflowed).
+    #[inline]
+    pub(crate) fn sum_is_finite(&self) -> bool {
+        self.s1.finite()
     }
 }
 
@@ -238,7 +270,7 @@ impl<T: Real> Summary<T> {
     /// first, and both running sums Neumaier-compensated as in [`Summary::push`]. By value, out
     /// of line: the caller's state stays in registers (a `&mut` to it would keep it in memory).
     #[inline(never)]
-    fn with_block(mut self, b: Block<T>) -> Self {
+    pub(crate) fn with_block(mut self, b: Block<T>) -> Self {
         if b.n == 0 {
             return self;
         }
@@ -491,15 +523,7 @@ impl<T: Real> Summary<T> {
 /// By the block path (see [`Summary`]), driving the iterator with `fold`.
 impl<T: Real> Extend<T> for Summary<T> {
     fn extend<I: IntoIterator<Item = T>>(&mut self, iter: I) {
-        let empty = Block {
-            n: 0,
-            bad: 0,
-            shift: T::zero(),
-            s1: T::zero(),
-            s2: T::zero(),
-            min: T::zero(),
-            max: T::zero(),
-        };
+        let empty = Block::empty();
         let len = block_len::<T>();
         // Only the block is the fold's state (it stays in registers); the summary is touched once
         // per block.
