@@ -1183,6 +1183,26 @@ mod tests {
                 }
             }
         }
+        // Amplitude 8·10³⁰⁷, gyro every 1.37 s (the fast path's own limit, 2A/Δt finite, holds):
+        // extrapolating to `a` up to 2Δt past the older sample, eq. 4's line reaches up to
+        // θ₀ + 2(θ₁ − θ₀), beyond the float range for gyro pairs far apart in angle, so some
+        // residuals are ±∞ or NaN. The fused path counts them without a per-value test (a run
+        // whose running sum turns non-finite is summed again, counting); the count must be the
+        // one of the values themselves, and neither 0 nor all.
+        let huge = Sinusoid::new(8e307_f64, 0.9, 0.2).unwrap();
+        let g = Gyro::ideal(Schedule::new(0.01, 1.37).unwrap());
+        let s = DisplacementSensor::exact(Schedule::new(3.0, 0.0731).unwrap());
+        let mode = Propagation::Extrapolate;
+        let stream = || residuals(&huge, &g, &s, mode, Span::first(5000)).unwrap();
+        let mut values = Vec::new();
+        for r in stream() {
+            values.push(r.pseudonoise);
+        }
+        let bad = values.iter().filter(|x| !x.is_finite()).count() as u64;
+        assert!(bad > 0 && bad < 5000, "{bad}");
+        assert!(stream().fast.is_some());
+        let (fused, reference) = (stream().summary(), Summary::of(values.iter().copied()));
+        assert_eq!((fused.count(), fused.non_finite()), (reference.count(), bad));
     }
 
     #[test]
