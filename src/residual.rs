@@ -322,6 +322,11 @@ struct Fast<T> {
     slope: T,
     /// Steps left before the next exact re-anchoring; 0 forces one.
     left: u32,
+    /// The older gyro sample in use (its index), so that a re-anchoring away from gyro tags
+    /// needs no search.
+    k0: i64,
+    /// Whether `k0` is known (the state was anchored once by the exact path).
+    anchored: bool,
 }
 
 impl<T: Real> Fast<T> {
@@ -375,6 +380,8 @@ impl<T: Real> Fast<T> {
             g0: zero,
             slope: zero,
             left: 0,
+            k0: 0,
+            anchored: false,
         })
     }
 
@@ -387,19 +394,50 @@ impl<T: Real> Fast<T> {
         self.slope = (g1 - self.g0) * self.inv_dt;
     }
 
-    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`.
+    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`;
+    /// returns the unit-amplitude sine of the sensor phase at `j`.
     #[inline]
-    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) {
+    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) -> T {
         let ((s1, c1), step2) = self.sensor_steps;
         // The state after measurement j: x_{j+1}, x_{j+2}.
         self.sensor = Rotor::anchored(&self.tone, ss, j, (s1, c1), step2);
+        let sj = self.sensor.s0;
         self.sensor.advance();
+        self.k0 = k0;
+        self.anchored = true;
         let (s0, c0) = sin_cos_cycles(self.tone.phase_cycles_at(gs.time(k0)));
         self.gyro = Phasor { s: s0, c: c0 };
         self.gyro.rotate(self.gyro_step);
         self.a = t.since(gs.tag(k0));
         self.load_gyro(s0);
         self.left = REANCHOR;
+        sj
+    }
+
+    /// Measurement `j` (time `t`) when the re-anchoring budget is spent: the state rebuilt from
+    /// the exact phases at `j` and at the gyro pair the incremental steps have tracked, and the
+    /// value computed from it, without the direct path's gyro search and sample evaluations.
+    /// `None` (state untouched) when `j` lies within the guard band of a gyro tag, where the
+    /// direct path must decide the pair.
+    #[inline(never)]
+    fn reanchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64) -> Option<(T, T)> {
+        if !self.anchored {
+            return None;
+        }
+        let t = ss.tag(j);
+        let mut k0 = self.k0;
+        let mut a = t.since(gs.tag(k0));
+        if a >= self.below {
+            // Measurement j crosses one more tag than measurement j − 1's pair.
+            k0 = k0.checked_add(1)?;
+            a = t.since(gs.tag(k0));
+        }
+        // Both tags of the choice at least `guard` away, as after an incremental crossing.
+        if !(a > self.above - self.dt && a < self.below) {
+            return None;
+        }
+        let sj = self.anchor(ss, gs, j, t, k0);
+        Some((self.amp * sj, self.g0 + self.slope * self.a))
     }
 
     /// Measured and expected displacement of the next measurement, or `None` when it must be
@@ -425,6 +463,7 @@ impl<T: Real> Fast<T> {
             if a > self.above && a < self.next {
                 let s0 = self.gyro.s;
                 self.gyro.rotate(self.gyro_step);
+                self.k0 += 1;
                 self.a = a - self.dt;
                 self.load_gyro(s0);
             } else {
@@ -487,6 +526,7 @@ impl<T: Real> Fast<T> {
         let mut s = [self.sensor.s0, self.sensor.s1];
         let mut c = [self.sensor.c0, self.sensor.c1];
         let (mut gs, mut gc) = (self.gyro.s, self.gyro.c);
+        let mut k0 = self.k0;
         let amp = self.amp;
         let (mut a, mut g0, mut slope) = (self.a, self.g0, self.slope);
         let mut taken = 0_u64;
@@ -502,6 +542,7 @@ impl<T: Real> Fast<T> {
                         let s_new = gs * gc_step + gc * gs_step;
                         gc = gc * gc_step - gs * gs_step;
                         gs = s_new;
+                        k0 += 1;
                         a = next_a - dt;
                         g0 = amp * s_old;
                         let g1 = amp * gs;
@@ -544,6 +585,7 @@ impl<T: Real> Fast<T> {
             (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1) = (s[0], c[0], s[1], c[1]);
         }
         self.gyro = Phasor { s: gs, c: gc };
+        self.k0 = k0;
         (self.a, self.g0, self.slope) = (a, g0, slope);
         (acc, taken)
     }
@@ -884,7 +926,10 @@ where
             self.next += 1;
         }
         if let Some(fast) = self.fast.as_mut()
-            && let Some((measured, expected)) = fast.step()
+            && let Some((measured, expected)) = match fast.step() {
+                None if fast.left == 0 => fast.reanchor(self.sensor.schedule(), self.gyro.schedule(), j),
+                value => value,
+            }
         {
             // Exact tags: the tag is the grid time.
             let ss = self.sensor.schedule();
