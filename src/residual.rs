@@ -848,6 +848,87 @@ where
         summary.with_block(block)
     }
 
+    /// Consumes the stream into a [`Summary`] computed chunk by chunk: the measurements left in
+    /// the stream are cut into consecutive chunks of `chunk` measurements (the last one
+    /// shorter; `chunk = 0` means one chunk), each chunk is summarised as its own stream by
+    /// [`Residuals::summary`], and the chunk summaries are merged in chunk order with
+    /// [`Summary::merge`]. With the `rayon` feature the chunks run on rayon's current thread
+    /// pool (both cores of a two-core machine for one long run); without it, one after the other
+    /// on the calling thread.
+    ///
+    /// The chunk boundaries depend on `chunk` only, never on the scheduler, so the result is the
+    /// same, bit for bit, for any number of threads (and without `rayon`): it is exactly
+    /// [`sweep::summary_by_chunks`](crate::sweep::summary_by_chunks) over streams built by
+    /// [`residuals`] for each chunk's [`Span::Indices`]. It differs from [`Residuals::summary`]
+    /// of the whole stream at the rounding level: each chunk starts its incremental evaluation
+    /// afresh from the exact phase (see [`Residuals`]), and the merge of chunk statistics rounds
+    /// differently from the block sums. Chunks of 10⁴–10⁶ measurements keep the per-chunk set-up
+    /// (one exact evaluation, a few thousand instructions) negligible.
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::*;
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.57)?);
+    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0731)?);
+    /// let stream = || residuals(&v, &gyro, &sensor, Propagation::Extrapolate, Span::first(300_000));
+    /// let chunked = stream()?.summary_by_chunks(65_536);
+    /// let whole = stream()?.summary();
+    /// assert_eq!((chunked.count(), chunked.non_finite()), (300_000, 0));
+    /// // The same statistics to rounding (std ≈ 1.8 here).
+    /// assert!((chunked.std().unwrap_or(0.0) - whole.std().unwrap_or(1.0)).abs() < 1e-12);
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    #[cfg(feature = "alloc")]
+    pub fn summary_by_chunks(self, chunk: u64) -> Summary<T>
+    where
+        T: Send,
+        V: Sync,
+        G: Sync,
+        S: Sync,
+    {
+        if self.done {
+            return Summary::new();
+        }
+        let (first, last) = (self.next, self.last);
+        let Some(count) = last.abs_diff(first).checked_add(1) else {
+            // All 2⁶⁴ indices: not a count of `u64`; one sequential pass.
+            return self.summary();
+        };
+        let chunk = if chunk == 0 { count } else { chunk.min(count) };
+        let Ok(chunks) = usize::try_from(count.div_ceil(chunk)) else {
+            // More chunks than addressable memory: one sequential pass.
+            return self.summary();
+        };
+        let (vibration, gyro, sensor, mode) = (&self.vibration, &self.gyro, &self.sensor, self.mode);
+        let parts = crate::sweep::map_indexed(chunks, |i| {
+            let offset = i as u64 * chunk;
+            let len = chunk.min(count - offset);
+            // Both ends lie within the validated span, so no check can fail and the coverage
+            // of the whole span covers the chunk (the schedules are monotone).
+            let start = first.wrapping_add(offset as i64);
+            Residuals {
+                mode,
+                next: start,
+                last: start.wrapping_add((len - 1) as i64),
+                done: false,
+                cache: None,
+                wide: [None; 4],
+                fast: Fast::new(vibration, gyro, sensor, mode),
+                vibration,
+                gyro,
+                sensor,
+                _t: PhantomData,
+            }
+            .summary()
+        });
+        let mut total = Summary::new();
+        for part in &parts {
+            total.merge(part);
+        }
+        total
+    }
+
     /// Residual `j` by the direct formulas (one truth evaluation per sensor and gyro sample);
     /// re-anchors the incremental state when there is one. Kept out of line so that the
     /// incremental step inlines into the caller's loop.

@@ -90,6 +90,67 @@ fn chunked_summary_covers_the_span_once() {
     assert_eq!(chunked(0, 10).count(), 0);
 }
 
+/// The long run of `Residuals::summary_by_chunks`: gyro at cadence 0.57 (extrapolation), sensor
+/// every 0.0311 periods, `count` measurements from index `first`.
+fn long_run(first: i64, count: u64) -> pseudonoise::Residuals<f64, Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>> {
+    let v = Sinusoid::unit(0.1).expect("valid tone");
+    let gyro = Gyro::ideal(Schedule::new(0.0, 0.57).expect("valid schedule"));
+    let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0311).expect("valid schedule"));
+    residuals(v, gyro, sensor, Propagation::Extrapolate, Span::Indices { first, count }).expect("valid span")
+}
+
+/// `Residuals::summary_by_chunks` is, bit for bit, the chunked sweep over streams built for each
+/// chunk through the public API (`sweep::summary_by_chunks` with `residuals(…, Span::Indices)`),
+/// for chunk sizes that divide the span, do not, exceed it, and 0 (one chunk), from index 0 and
+/// from a later index, and for a stream partly consumed by `next` (the chunks cover the rest).
+#[test]
+fn chunked_stream_summary_is_the_chunked_sweep() {
+    for (first, count) in [(0_i64, 100_000_u64), (12_345, 54_321)] {
+        for chunk in [0, 1_000, 7_777, 50_000, 1_000_000] {
+            let by_sweep = sweep::summary_by_chunks(count, chunk, |offset, len| {
+                long_run(first + offset, len).summary()
+            });
+            assert_eq!(long_run(first, count).summary_by_chunks(chunk), by_sweep, "{first} {count} {chunk}");
+        }
+    }
+    let mut stream = long_run(0, 30_000);
+    for _ in 0..1_234 {
+        stream.next();
+    }
+    let rest = sweep::summary_by_chunks(30_000 - 1_234, 4_096, |offset, len| long_run(1_234 + offset, len).summary());
+    assert_eq!(stream.summary_by_chunks(4_096), rest);
+    let mut done = long_run(0, 1);
+    done.next();
+    assert_eq!(done.summary_by_chunks(10), Summary::new());
+}
+
+/// Against the one-pass summary of the same run: the chunks re-anchor the incremental evaluation
+/// at their first measurements, so single values differ by rounding, at most 1e-12 of the
+/// amplitude (the bound of residual.rs's long-span test); the std moves by at most the largest
+/// change of one value times √(n/(n−1)) (it is Lipschitz in the values with that constant),
+/// the mean by at most that change; the merges add rounding of order 1e-15 on values ≤ 2. Bound
+/// asserted: 1.01e-12 + 1e-14.
+#[test]
+fn chunked_stream_summary_matches_one_pass() {
+    for chunk in [1_000, 65_536] {
+        let (whole, parts) = (long_run(0, 300_000).summary(), long_run(0, 300_000).summary_by_chunks(chunk));
+        assert_eq!((parts.count(), parts.non_finite()), (300_000, 0));
+        let bound = 1.01e-12 + 1e-14;
+        for (a, b) in [
+            (whole.mean(), parts.mean()),
+            (whole.std(), parts.std()),
+            (whole.min(), parts.min()),
+            (whole.max(), parts.max()),
+        ] {
+            let (a, b) = (a.expect("non-empty"), b.expect("non-empty"));
+            assert!((a - b).abs() <= bound, "chunk {chunk}: {a} vs {b}");
+        }
+        // The statistic itself: the extrapolation closed form at cadence 0.57 (tests/common).
+        let closed = r::variance_extrapolate(0.57).sqrt();
+        assert!((parts.std().expect("non-empty") / closed - 1.0).abs() < 1e-3);
+    }
+}
+
 #[cfg(feature = "rayon")]
 #[test]
 fn identical_for_any_thread_count() {
@@ -100,7 +161,8 @@ fn identical_for_any_thread_count() {
             let stds = sweep::map(&cs, |&c| simulated_std(c));
             let idx = sweep::map_indexed(cs.len(), |i| simulated_std(cs[i]).to_bits());
             let s = chunked(200_000, 9_999);
-            (stds, idx, s)
+            let long = long_run(17, 400_003).summary_by_chunks(65_536);
+            (stds, idx, s, long)
         })
     };
     let one = run(1);
@@ -110,5 +172,6 @@ fn identical_for_any_thread_count() {
         assert_eq!(bits(&one.0), bits(&many.0), "{threads} threads");
         assert_eq!(one.1, many.1, "{threads} threads");
         assert_eq!(one.2, many.2, "{threads} threads");
+        assert_eq!(one.3, many.3, "{threads} threads");
     }
 }
