@@ -6,6 +6,12 @@
 //! the cost for general vibrations and sensors. `summary_of/*` times the statistics alone on a
 //! precomputed slice: `push` (Welford, one call per value) against `block` ([`Summary::of`]'s
 //! block path, which `Residuals::summary` uses).
+//!
+//! `parallel/*` is one long run of `N_LONG` residuals into `Summary`: `one_pass` by
+//! `Residuals::summary` on one core, `chunks` by `Residuals::summary_by_chunks` (chunks of
+//! `CHUNK`), which runs on rayon's global pool (both cores) when the bench is built with
+//! `--features rayon` and sequentially otherwise: `cargo bench --features rayon --bench residuals
+//! -- parallel`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pseudonoise::attitude::Motion;
@@ -16,6 +22,9 @@ use pseudonoise::{
 use std::hint::black_box;
 
 const N: u64 = 100_000;
+/// Residuals of the long run of `parallel/*`, and its chunk length.
+const N_LONG: u64 = 4_000_000;
+const CHUNK: u64 = 1 << 16;
 
 /// The exact sensor without its exactness promise: forces the direct path.
 struct Direct(DisplacementSensor<f64>);
@@ -69,6 +78,21 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
+
+    let mut group = c.benchmark_group("residuals_1d/parallel");
+    group.throughput(Throughput::Elements(N_LONG));
+    group.sample_size(20);
+    let mode = Propagation::Extrapolate;
+    group.bench_function("one_pass", |b| {
+        b.iter(|| residuals(&v, &gyro, &sensor, mode, Span::first(N_LONG)).expect("valid span").summary())
+    });
+    let chunks = if cfg!(feature = "rayon") { "chunks" } else { "chunks_sequential" };
+    group.bench_function(chunks, |b| {
+        b.iter(|| {
+            residuals(&v, &gyro, &sensor, mode, Span::first(N_LONG)).expect("valid span").summary_by_chunks(CHUNK)
+        })
+    });
     group.finish();
 
     let values: Vec<f64> = residuals(&v, &gyro, &sensor, Propagation::Interpolate, Span::first(N))
