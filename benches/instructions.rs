@@ -29,18 +29,25 @@ mod star_data;
 
 /// 1-D residuals per repeat (`benches/residuals.rs` uses the same configuration).
 const N_1D: u64 = 100_000;
+/// Residuals of the long run per repeat and its chunk length (`residuals_1d/parallel/*` of
+/// `benches/residuals.rs`). This program is built without the `rayon` feature, so `chunks`
+/// runs its chunks one after the other: its count is the work the two cores share.
+const N_LONG: u64 = 4_000_000;
+const CHUNK: u64 = 1 << 16;
 /// 3-axis exposures per repeat (one tracker of five stars every 2 s; `benches/three_axis.rs`).
 const EXPOSURES: u64 = 5400;
 /// Predictions per repeat.
 const PREDICTIONS: u64 = 10_000;
 
 /// The hot paths, with the unit their count is divided by.
-const PATHS: [(&str, &str); 12] = [
+const PATHS: [(&str, &str); 14] = [
     ("1d/stream/interpolate", "residual"),
     ("1d/stream/extrapolate", "residual"),
     ("1d/summary/interpolate", "residual"),
     ("1d/summary/extrapolate", "residual"),
     ("summary_of/block", "value"),
+    ("1d/long/one_pass", "residual"),
+    ("1d/long/chunks", "residual"),
     ("3axis/stream/interpolate", "star"),
     ("3axis/stream/extrapolate", "star"),
     ("3axis/general/interpolate", "star"),
@@ -69,6 +76,20 @@ fn one_d(mode: Propagation, summary: bool, repeats: u64) -> (u64, f64) {
         acc += if summary { r.summary().std().unwrap_or(0.0) } else { r.map(|r| r.pseudonoise).sum::<f64>() };
     }
     (N_1D * repeats, acc)
+}
+
+fn long_run(chunks: bool, repeats: u64) -> (u64, f64) {
+    let v = Sinusoid::unit(0.3_f64).expect("valid tone");
+    let gyro = Gyro::ideal(Schedule::new(0.0, 0.37).expect("valid schedule"));
+    let sensor = DisplacementSensor::exact(Schedule::new(0.01, 0.0731).expect("valid schedule"));
+    let mut acc = 0.0;
+    for _ in 0..repeats {
+        let r = residuals(black_box(&v), &gyro, &sensor, Propagation::Extrapolate, Span::first(N_LONG))
+            .expect("valid span");
+        let s = if chunks { r.summary_by_chunks(CHUNK) } else { r.summary() };
+        acc += s.std().unwrap_or(0.0);
+    }
+    (N_LONG * repeats, acc)
 }
 
 fn summary_of(repeats: u64) -> (u64, f64) {
@@ -216,6 +237,8 @@ fn main() {
         "1d/summary/interpolate" => one_d(Propagation::Interpolate, true, repeats),
         "1d/summary/extrapolate" => one_d(Propagation::Extrapolate, true, repeats),
         "summary_of/block" => summary_of(repeats),
+        "1d/long/one_pass" => long_run(false, repeats),
+        "1d/long/chunks" => long_run(true, repeats),
         "3axis/stream/interpolate" => three_axis(Propagation::Interpolate, false, repeats),
         "3axis/stream/extrapolate" => three_axis(Propagation::Extrapolate, false, repeats),
         "3axis/general/interpolate" => three_axis(Propagation::Interpolate, true, repeats),
