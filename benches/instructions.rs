@@ -23,8 +23,8 @@ use pseudonoise::{
 };
 use std::hint::black_box;
 
+// The file allows its own dead code (each target uses part of it).
 #[path = "../tests/common/star_data.rs"]
-#[allow(dead_code)]
 mod star_data;
 
 /// 1-D residuals per repeat (`benches/residuals.rs` uses the same configuration).

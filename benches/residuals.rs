@@ -90,7 +90,9 @@ fn bench(c: &mut Criterion) {
     let chunks = if cfg!(feature = "rayon") { "chunks" } else { "chunks_sequential" };
     group.bench_function(chunks, |b| {
         b.iter(|| {
-            residuals(&v, &gyro, &sensor, mode, Span::first(N_LONG)).expect("valid span").summary_by_chunks(CHUNK)
+            residuals(&v, &gyro, &sensor, mode, Span::first(N_LONG))
+                .expect("valid span")
+                .summary_by_chunks(CHUNK)
         })
     });
     group.finish();

@@ -771,8 +771,12 @@ where
         self.mode
     }
 
-    /// Consumes the stream into a [`Summary`] of the pseudonoise values (by [`Summary::of`]'s
-    /// block path, which drives the stream's `fold`).
+    /// Consumes the stream into a [`Summary`] of the pseudonoise values: exactly
+    /// `Summary::of(stream.map(|r| r.pseudonoise))` (the same blocks, the same operations, the
+    /// same bits), but on the incremental path the block sums are accumulated inside the
+    /// incremental runs themselves, several times faster than through `fold`
+    /// (`docs/performance.md`). For one long run on several cores see
+    /// [`Residuals::summary_by_chunks`].
     ///
     /// # Example
     /// ```
@@ -1292,7 +1296,8 @@ mod tests {
             let g = Gyro::ideal(Schedule::new(0.01, gi).unwrap());
             let s = DisplacementSensor::exact(Schedule::new(0.8, si).unwrap());
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-                for (n, skip) in [(1, 0), (2, 0), (255, 0), (256, 0), (257, 0), (513, 0), (20_000, 0), (20_000, 77)]
+                for (n, skip) in
+                    [(1, 0), (2, 0), (255, 0), (256, 0), (257, 0), (513, 0), (20_000, 0), (20_000, 77)]
                 {
                     let stream = || residuals(&v, &g, &s, mode, Span::first(n)).unwrap();
                     let mut values = Vec::new();

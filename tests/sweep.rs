@@ -92,7 +92,10 @@ fn chunked_summary_covers_the_span_once() {
 
 /// The long run of `Residuals::summary_by_chunks`: gyro at cadence 0.57 (extrapolation), sensor
 /// every 0.0311 periods, `count` measurements from index `first`.
-fn long_run(first: i64, count: u64) -> pseudonoise::Residuals<f64, Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>> {
+fn long_run(
+    first: i64,
+    count: u64,
+) -> pseudonoise::Residuals<f64, Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>> {
     let v = Sinusoid::unit(0.1).expect("valid tone");
     let gyro = Gyro::ideal(Schedule::new(0.0, 0.57).expect("valid schedule"));
     let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0311).expect("valid schedule"));
@@ -107,9 +110,8 @@ fn long_run(first: i64, count: u64) -> pseudonoise::Residuals<f64, Sinusoid<f64>
 fn chunked_stream_summary_is_the_chunked_sweep() {
     for (first, count) in [(0_i64, 100_000_u64), (12_345, 54_321)] {
         for chunk in [0, 1_000, 7_777, 50_000, 1_000_000] {
-            let by_sweep = sweep::summary_by_chunks(count, chunk, |offset, len| {
-                long_run(first + offset, len).summary()
-            });
+            let by_sweep =
+                sweep::summary_by_chunks(count, chunk, |offset, len| long_run(first + offset, len).summary());
             assert_eq!(long_run(first, count).summary_by_chunks(chunk), by_sweep, "{first} {count} {chunk}");
         }
     }
@@ -117,7 +119,9 @@ fn chunked_stream_summary_is_the_chunked_sweep() {
     for _ in 0..1_234 {
         stream.next();
     }
-    let rest = sweep::summary_by_chunks(30_000 - 1_234, 4_096, |offset, len| long_run(1_234 + offset, len).summary());
+    let rest = sweep::summary_by_chunks(30_000 - 1_234, 4_096, |offset, len| {
+        long_run(1_234 + offset, len).summary()
+    });
     assert_eq!(stream.summary_by_chunks(4_096), rest);
     let mut done = long_run(0, 1);
     done.next();
