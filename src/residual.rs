@@ -867,7 +867,8 @@ where
     /// of the whole stream at the rounding level: each chunk starts its incremental evaluation
     /// afresh from the exact phase (see [`Residuals`]), and the merge of chunk statistics rounds
     /// differently from the block sums. Chunks of 10⁴–10⁶ measurements keep the per-chunk set-up
-    /// (one exact evaluation, a few thousand instructions) negligible.
+    /// (one exact evaluation, a few thousand instructions) negligible. Allocates one vector of
+    /// the chunk summaries (needs the `alloc` feature).
     ///
     /// # Example
     /// ```
