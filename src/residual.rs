@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::propagation::{Propagation, propagate, propagate_stencil};
 use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
-use crate::stats::Summary;
+use crate::stats::{Block, Summary};
 use crate::time::Time;
 use crate::vibration::{Sinusoid, Vibration};
 use core::marker::PhantomData;
@@ -322,6 +322,11 @@ struct Fast<T> {
     slope: T,
     /// Steps left before the next exact re-anchoring; 0 forces one.
     left: u32,
+    /// The older gyro sample in use (its index), so that a re-anchoring away from gyro tags
+    /// needs no search.
+    k0: i64,
+    /// Whether `k0` is known (the state was anchored once by the exact path).
+    anchored: bool,
 }
 
 impl<T: Real> Fast<T> {
@@ -375,6 +380,8 @@ impl<T: Real> Fast<T> {
             g0: zero,
             slope: zero,
             left: 0,
+            k0: 0,
+            anchored: false,
         })
     }
 
@@ -387,19 +394,50 @@ impl<T: Real> Fast<T> {
         self.slope = (g1 - self.g0) * self.inv_dt;
     }
 
-    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`.
+    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`;
+    /// returns the unit-amplitude sine of the sensor phase at `j`.
     #[inline]
-    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) {
+    fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) -> T {
         let ((s1, c1), step2) = self.sensor_steps;
         // The state after measurement j: x_{j+1}, x_{j+2}.
         self.sensor = Rotor::anchored(&self.tone, ss, j, (s1, c1), step2);
+        let sj = self.sensor.s0;
         self.sensor.advance();
+        self.k0 = k0;
+        self.anchored = true;
         let (s0, c0) = sin_cos_cycles(self.tone.phase_cycles_at(gs.time(k0)));
         self.gyro = Phasor { s: s0, c: c0 };
         self.gyro.rotate(self.gyro_step);
         self.a = t.since(gs.tag(k0));
         self.load_gyro(s0);
         self.left = REANCHOR;
+        sj
+    }
+
+    /// Measurement `j` (time `t`) when the re-anchoring budget is spent: the state rebuilt from
+    /// the exact phases at `j` and at the gyro pair the incremental steps have tracked, and the
+    /// value computed from it, without the direct path's gyro search and sample evaluations.
+    /// `None` (state untouched) when `j` lies within the guard band of a gyro tag, where the
+    /// direct path must decide the pair.
+    #[inline(never)]
+    fn reanchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64) -> Option<(T, T)> {
+        if !self.anchored {
+            return None;
+        }
+        let t = ss.tag(j);
+        let mut k0 = self.k0;
+        let mut a = t.since(gs.tag(k0));
+        if a >= self.below {
+            // Measurement j crosses one more tag than measurement j − 1's pair.
+            k0 = k0.checked_add(1)?;
+            a = t.since(gs.tag(k0));
+        }
+        // Both tags of the choice at least `guard` away, as after an incremental crossing.
+        if !(a > self.above - self.dt && a < self.below) {
+            return None;
+        }
+        let sj = self.anchor(ss, gs, j, t, k0);
+        Some((self.amp * sj, self.g0 + self.slope * self.a))
     }
 
     /// Measured and expected displacement of the next measurement, or `None` when it must be
@@ -425,6 +463,7 @@ impl<T: Real> Fast<T> {
             if a > self.above && a < self.next {
                 let s0 = self.gyro.s;
                 self.gyro.rotate(self.gyro_step);
+                self.k0 += 1;
                 self.a = a - self.dt;
                 self.load_gyro(s0);
             } else {
@@ -443,66 +482,110 @@ impl<T: Real> Fast<T> {
     /// Up to `run` incremental steps, feeding `f(acc, i, measured, expected)` for the `i`-th
     /// (from 0); returns the accumulator and the number of steps taken (fewer than `run` when
     /// a measurement needs the exact path). Computes exactly what `run` calls of
-    /// [`Fast::step_unbudgeted`] compute, with the state in locals and the loop unrolled by the
-    /// rotor's two interleaved recurrences, so that no value moves between registers to shift
-    /// the rotor.
+    /// [`Fast::step_unbudgeted`] compute (the same operations in the same order, so the same
+    /// bits), with the whole state in locals and the loop unrolled by pairs of measurements: the
+    /// rotor's two interleaved recurrences are then two lanes of one rotation, `[s₀, s₁]` and
+    /// `[c₀, c₁]`, which LLVM evaluates as packed operations without shuffles.
+    ///
+    /// Out of line: the caller's own state (a consumer's accumulators, a bench harness) cannot
+    /// push this loop's state out of registers, and the loop is entered once per run of up to
+    /// [`REANCHOR`] steps.
+    #[inline(never)]
+    fn run<B, F>(&mut self, run: u64, acc: B, f: F) -> (B, u64)
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        self.kernel(run, acc, f)
+    }
+
+    /// [`Fast::run`] for an accumulator that is `Copy` and too large to return in registers
+    /// (the block sums of [`Residuals::summary`]): the loop works on a local copy, written back
+    /// once. (Returned by value, such an accumulator goes through the caller's return slot in
+    /// memory, and LLVM then stores it on every step: 59.6 instead of 43 instructions per
+    /// residual in `1d/summary/*`.)
+    #[inline(never)]
+    fn run_copy<B: Copy, F>(&mut self, run: u64, acc: &mut B, f: F) -> u64
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        let (out, taken) = self.kernel(run, *acc, f);
+        *acc = out;
+        taken
+    }
+
+    /// The loop of [`Fast::run`] and [`Fast::run_copy`].
     #[inline(always)]
-    fn run<B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
+    fn kernel<B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
     where
         F: FnMut(B, u64, T, T) -> B,
     {
         let (s2, c2) = (self.sensor.s2, self.sensor.c2);
-        let (ds, below) = (self.ds, self.below);
-        let (mut sa, mut ca, mut sb, mut cb) =
-            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1);
+        let (ds, below, above, next, dt, inv_dt) =
+            (self.ds, self.below, self.above, self.next, self.dt, self.inv_dt);
+        let (gs_step, gc_step) = self.gyro_step;
+        let mut s = [self.sensor.s0, self.sensor.s1];
+        let mut c = [self.sensor.c0, self.sensor.c1];
+        let (mut gs, mut gc) = (self.gyro.s, self.gyro.c);
+        let mut k0 = self.k0;
         let amp = self.amp;
         let (mut a, mut g0, mut slope) = (self.a, self.g0, self.slope);
         let mut taken = 0_u64;
-        // `true` when the second recurrence (sb, cb) holds the next measurement.
-        let mut odd = false;
-        // One step on the recurrence (s, c); `break`s out of the loop, leaving the state as it
-        // was, when the exact path must decide.
+        // One step on lane `$l`; leaves the loop with the number of lanes of the current pair
+        // already consumed when the exact path must decide (the state as it was before it).
         macro_rules! step {
-            ($s:ident, $c:ident) => {{
+            ($l:expr) => {{
                 let next_a = a + ds;
                 if next_a >= below {
-                    if next_a > self.above && next_a < self.next {
-                        let s0 = self.gyro.s;
-                        self.gyro.rotate(self.gyro_step);
-                        self.a = next_a - self.dt;
-                        self.load_gyro(s0);
-                        (a, g0, slope) = (self.a, self.g0, self.slope);
+                    if next_a > above && next_a < next {
+                        // As `Phasor::rotate` and `Fast::load_gyro`.
+                        let s_old = gs;
+                        let s_new = gs * gc_step + gc * gs_step;
+                        gc = gc * gc_step - gs * gs_step;
+                        gs = s_new;
+                        k0 += 1;
+                        a = next_a - dt;
+                        g0 = amp * s_old;
+                        let g1 = amp * gs;
+                        slope = (g1 - g0) * inv_dt;
                     } else {
-                        break;
+                        break $l;
                     }
                 } else {
                     a = next_a;
                 }
-                let measured = amp * $s;
+                let measured = amp * s[$l];
                 let expected = g0 + slope * a;
-                let s = $s * c2 + $c * s2;
-                $c = $c * c2 - $s * s2;
-                $s = s;
-                acc = f(acc, taken, measured, expected);
-                taken += 1;
+                acc = f(acc, taken + $l, measured, expected);
             }};
         }
-        loop {
-            if taken >= run {
-                break;
+        // Lanes of the current pair consumed when the loop ends (0 or 1).
+        let consumed: usize = loop {
+            if run - taken < 2 {
+                if run > taken {
+                    step!(0);
+                    break 1;
+                }
+                break 0;
             }
-            odd = false;
-            step!(sa, ca);
-            odd = true;
-            if taken >= run {
-                break;
-            }
-            step!(sb, cb);
+            step!(0);
+            step!(1);
+            // Both lanes used: advance each by the double step, as `Rotor::advance` does.
+            let ns = [s[0] * c2 + c[0] * s2, s[1] * c2 + c[1] * s2];
+            c = [c[0] * c2 - s[0] * s2, c[1] * c2 - s[1] * s2];
+            s = ns;
+            taken += 2;
+        };
+        if consumed == 1 {
+            // Lane 0 was used: it moves on to the measurement after lane 1's.
+            let s0 = s[0] * c2 + c[0] * s2;
+            let c0 = c[0] * c2 - s[0] * s2;
+            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1) = (s[1], c[1], s0, c0);
+            taken += 1;
+        } else {
+            (self.sensor.s0, self.sensor.c0, self.sensor.s1, self.sensor.c1) = (s[0], c[0], s[1], c[1]);
         }
-        self.sensor.s0 = if odd { sb } else { sa };
-        self.sensor.c0 = if odd { cb } else { ca };
-        self.sensor.s1 = if odd { sa } else { sb };
-        self.sensor.c1 = if odd { ca } else { cb };
+        self.gyro = Phasor { s: gs, c: gc };
+        self.k0 = k0;
         (self.a, self.g0, self.slope) = (a, g0, slope);
         (acc, taken)
     }
@@ -688,8 +771,12 @@ where
         self.mode
     }
 
-    /// Consumes the stream into a [`Summary`] of the pseudonoise values (by [`Summary::of`]'s
-    /// block path, which drives the stream's `fold`).
+    /// Consumes the stream into a [`Summary`] of the pseudonoise values: exactly
+    /// `Summary::of(stream.map(|r| r.pseudonoise))` (the same blocks, the same operations, the
+    /// same bits), but on the incremental path the block sums are accumulated inside the
+    /// incremental runs themselves, several times faster than through `fold`
+    /// (`docs/performance.md`). For one long run on several cores see
+    /// [`Residuals::summary_by_chunks`].
     ///
     /// # Example
     /// ```
@@ -705,8 +792,146 @@ where
     /// assert!((s.std().unwrap_or(0.0) / predicted - 1.0).abs() < 1e-3);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn summary(self) -> Summary<T> {
-        Summary::of(self.map(|r| r.pseudonoise))
+    pub fn summary(mut self) -> Summary<T> {
+        if self.fast.is_none() {
+            return Summary::of(self.map(|r| r.pseudonoise));
+        }
+        // The block path of `Summary::of` fused into the incremental runs: the same blocks (every
+        // `len` values from the first) and the same operations on them, so the same bits as
+        // `Summary::of` over the values, but each block's sums are the run's accumulator, in
+        // registers, and a run never crosses a block's end (no per-value block test).
+        let len = crate::stats::block_len::<T>();
+        let mut summary = Summary::new();
+        let mut block = Block::empty();
+        while !self.done {
+            if block.n == len {
+                summary = summary.with_block(block);
+                block = Block::empty();
+            }
+            if block.n > 0
+                && let Some(mut fast) = self.fast.take()
+            {
+                let first = self.next;
+                let remaining = self.last.abs_diff(first).saturating_add(1);
+                let run = remaining.min(u64::from(fast.left)).min(u64::from(len - block.n));
+                let (fast_before, block_before) = (fast, block);
+                let mut taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                    b.push_uncounted(measured - expected);
+                    b
+                });
+                if !block.sum_is_finite() {
+                    // A non-finite value, or an overflow, in this run (or before it): the same
+                    // steps again from the same state, counting the non-finite values.
+                    (fast, block) = (fast_before, block_before);
+                    taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                        b.push(measured - expected);
+                        b
+                    });
+                }
+                // `taken ≤ run ≤ left`.
+                fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
+                self.fast = Some(fast);
+                if taken == remaining {
+                    self.done = true;
+                    break;
+                }
+                self.next = first.wrapping_add(taken as i64);
+                if block.n == len {
+                    continue;
+                }
+            }
+            // A block's first value, or one the exact path must compute.
+            if let Some(r) = self.next() {
+                if block.n == 0 {
+                    block = Block::start(r.pseudonoise);
+                } else {
+                    block.push(r.pseudonoise);
+                }
+            }
+        }
+        summary.with_block(block)
+    }
+
+    /// Consumes the stream into a [`Summary`] computed chunk by chunk: the measurements left in
+    /// the stream are cut into consecutive chunks of `chunk` measurements (the last one
+    /// shorter; `chunk = 0` means one chunk), each chunk is summarised as its own stream by
+    /// [`Residuals::summary`], and the chunk summaries are merged in chunk order with
+    /// [`Summary::merge`]. With the `rayon` feature the chunks run on rayon's current thread
+    /// pool (both cores of a two-core machine for one long run); without it, one after the other
+    /// on the calling thread.
+    ///
+    /// The chunk boundaries depend on `chunk` only, never on the scheduler, so the result is the
+    /// same, bit for bit, for any number of threads (and without `rayon`): it is exactly
+    /// [`sweep::summary_by_chunks`](crate::sweep::summary_by_chunks) over streams built by
+    /// [`residuals`] for each chunk's [`Span::Indices`]. It differs from [`Residuals::summary`]
+    /// of the whole stream at the rounding level: each chunk starts its incremental evaluation
+    /// afresh from the exact phase (see [`Residuals`]), and the merge of chunk statistics rounds
+    /// differently from the block sums. Chunks of 10⁴–10⁶ measurements keep the per-chunk set-up
+    /// (one exact evaluation, a few thousand instructions) negligible. Allocates one vector of
+    /// the chunk summaries (needs the `alloc` feature).
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::*;
+    /// let v = Sinusoid::unit(0.0_f64)?;
+    /// let gyro = Gyro::ideal(Schedule::new(0.0, 0.57)?);
+    /// let sensor = DisplacementSensor::exact(Schedule::new(0.0, 0.0731)?);
+    /// let stream = || residuals(&v, &gyro, &sensor, Propagation::Extrapolate, Span::first(300_000));
+    /// let chunked = stream()?.summary_by_chunks(65_536);
+    /// let whole = stream()?.summary();
+    /// assert_eq!((chunked.count(), chunked.non_finite()), (300_000, 0));
+    /// // The same statistics to rounding (std ≈ 1.8 here).
+    /// assert!((chunked.std().unwrap_or(0.0) - whole.std().unwrap_or(1.0)).abs() < 1e-12);
+    /// # Ok::<(), pseudonoise::Error>(())
+    /// ```
+    #[cfg(feature = "alloc")]
+    pub fn summary_by_chunks(self, chunk: u64) -> Summary<T>
+    where
+        T: Send,
+        V: Sync,
+        G: Sync,
+        S: Sync,
+    {
+        if self.done {
+            return Summary::new();
+        }
+        let (first, last) = (self.next, self.last);
+        let Some(count) = last.abs_diff(first).checked_add(1) else {
+            // All 2⁶⁴ indices: not a count of `u64`; one sequential pass.
+            return self.summary();
+        };
+        let chunk = if chunk == 0 { count } else { chunk.min(count) };
+        let Ok(chunks) = usize::try_from(count.div_ceil(chunk)) else {
+            // More chunks than addressable memory: one sequential pass.
+            return self.summary();
+        };
+        let (vibration, gyro, sensor, mode) = (&self.vibration, &self.gyro, &self.sensor, self.mode);
+        let parts = crate::sweep::map_indexed(chunks, |i| {
+            let offset = i as u64 * chunk;
+            let len = chunk.min(count - offset);
+            // Both ends lie within the validated span, so no check can fail and the coverage
+            // of the whole span covers the chunk (the schedules are monotone).
+            let start = first.wrapping_add(offset as i64);
+            Residuals {
+                mode,
+                next: start,
+                last: start.wrapping_add((len - 1) as i64),
+                done: false,
+                cache: None,
+                wide: [None; 4],
+                fast: Fast::new(vibration, gyro, sensor, mode),
+                vibration,
+                gyro,
+                sensor,
+                _t: PhantomData,
+            }
+            .summary()
+        });
+        let mut total = Summary::new();
+        for part in &parts {
+            total.merge(part);
+        }
+        total
     }
 
     /// Residual `j` by the direct formulas (one truth evaluation per sensor and gyro sample);
@@ -787,7 +1012,10 @@ where
             self.next += 1;
         }
         if let Some(fast) = self.fast.as_mut()
-            && let Some((measured, expected)) = fast.step()
+            && let Some((measured, expected)) = match fast.step() {
+                None if fast.left == 0 => fast.reanchor(self.sensor.schedule(), self.gyro.schedule(), j),
+                value => value,
+            }
         {
             // Exact tags: the tag is the grid time.
             let ss = self.sensor.schedule();
@@ -818,6 +1046,11 @@ where
                 // into this loop, halved its speed (measured in `benches/residuals.rs`).
                 let exact =
                     (first.unsigned_abs().max(self.last.unsigned_abs()) as f64) < 2.0 / T::epsilon().as_f64();
+                // Plain grid sums finite at both ends of the span are finite in between (the
+                // sum is monotone in the index): no overflow branch per residual either, so a
+                // consumer that ignores the time does not pay for it.
+                let plain = |j: i64| (ss.start() + ss.interval() * T::of(j as f64)).finite();
+                let in_range = exact && plain(first) && plain(self.last);
                 let taken;
                 // One loop per grid formula, so that the choice is not made per residual.
                 macro_rules! run_with {
@@ -839,8 +1072,13 @@ where
                         })
                     };
                 }
-                (acc, taken) =
-                    if exact { run_with!(Time::on_grid_exact_index) } else { run_with!(Time::on_grid) };
+                (acc, taken) = if in_range {
+                    run_with!(Time::on_grid_in_range)
+                } else if exact {
+                    run_with!(Time::on_grid_exact_index)
+                } else {
+                    run_with!(Time::on_grid)
+                };
                 // `taken ≤ run ≤ left`.
                 fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
                 self.fast = Some(fast);
@@ -1045,6 +1283,58 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// `Residuals::summary` fuses the block statistics into the incremental runs; it must give
+    /// exactly what `Summary::of` gives over the same values taken one by one with `next` (a
+    /// different route: the values through memory, the generic block loop with its own block
+    /// test). Cases: measurements landing on gyro tags (the exact path inside a block), spans
+    /// around the block length and the re-anchoring run, a partly consumed stream, both modes.
+    #[test]
+    fn summary_equals_summary_of_the_values() {
+        let v = Sinusoid::new(1.5_f64, 0.9, 0.2).unwrap();
+        for (gi, si) in [(0.37, 0.0731), (0.2, 0.05), (3.7, 0.0011)] {
+            let g = Gyro::ideal(Schedule::new(0.01, gi).unwrap());
+            let s = DisplacementSensor::exact(Schedule::new(0.8, si).unwrap());
+            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+                for (n, skip) in
+                    [(1, 0), (2, 0), (255, 0), (256, 0), (257, 0), (513, 0), (20_000, 0), (20_000, 77)]
+                {
+                    let stream = || residuals(&v, &g, &s, mode, Span::first(n)).unwrap();
+                    let mut values = Vec::new();
+                    for r in stream().skip(skip) {
+                        values.push(r.pseudonoise);
+                    }
+                    let reference = Summary::of(values.iter().copied());
+                    let mut it = stream();
+                    for _ in 0..skip {
+                        it.next();
+                    }
+                    assert!(it.fast.is_some());
+                    assert_eq!(it.summary(), reference, "{gi} {si} {mode:?} {n} {skip}");
+                }
+            }
+        }
+        // Amplitude 8·10³⁰⁷, gyro every 1.37 s (the fast path's own limit, 2A/Δt finite, holds):
+        // extrapolating to `a` up to 2Δt past the older sample, eq. 4's line reaches up to
+        // θ₀ + 2(θ₁ − θ₀), beyond the float range for gyro pairs far apart in angle, so some
+        // residuals are ±∞ or NaN. The fused path counts them without a per-value test (a run
+        // whose running sum turns non-finite is summed again, counting); the count must be the
+        // one of the values themselves, and neither 0 nor all.
+        let huge = Sinusoid::new(8e307_f64, 0.9, 0.2).unwrap();
+        let g = Gyro::ideal(Schedule::new(0.01, 1.37).unwrap());
+        let s = DisplacementSensor::exact(Schedule::new(3.0, 0.0731).unwrap());
+        let mode = Propagation::Extrapolate;
+        let stream = || residuals(&huge, &g, &s, mode, Span::first(5000)).unwrap();
+        let mut values = Vec::new();
+        for r in stream() {
+            values.push(r.pseudonoise);
+        }
+        let bad = values.iter().filter(|x| !x.is_finite()).count() as u64;
+        assert!(bad > 0 && bad < 5000, "{bad}");
+        assert!(stream().fast.is_some());
+        let (fused, reference) = (stream().summary(), Summary::of(values.iter().copied()));
+        assert_eq!((fused.count(), fused.non_finite()), (reference.count(), bad));
     }
 
     #[test]
