@@ -15,8 +15,8 @@ use pseudonoise::estimation::{
     Bls, MeasurementNoise, Mekf, MekfState, Problem, ProcessNoise, SimulatedData, axis_noise,
 };
 use pseudonoise::three_axis::{
-    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, SingleAxisOscillation, StarResidual, StarSensor, StarTracker,
-    predict_star_tracker,
+    ARCSEC_PER_RAD, AttitudeMotion, Gyro3, ResidualSummary, SingleAxisOscillation, StarResidual, StarSensor,
+    StarTracker, predict_star_tracker,
 };
 use pseudonoise::{Propagation, Span, Time, Vibration};
 
@@ -220,6 +220,8 @@ impl EkfTuning {
 pub struct EkfRun {
     /// Pre-update residuals at or after the convergence window, in time order per tracker.
     pub residuals: Vec<StarResidual<f64>>,
+    /// Their statistics per tracker (`MekfOutput::pre_update_statistics`: the same residuals).
+    pub statistics: Vec<ResidualSummary<f64>>,
     /// The post-update state at every observation time.
     pub states: Vec<MekfState<f64>>,
 }
@@ -248,7 +250,7 @@ pub fn ekf_run(
         .map_err(|e| format!("ekf: {e}"))?;
     let from = problem.first_time().offset(filter.convergence_window());
     let residuals = out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect();
-    Ok(EkfRun { residuals, states: out.states })
+    Ok(EkfRun { residuals, statistics: out.pre_update_statistics, states: out.states })
 }
 
 /// One estimator run: the residuals its statistics are computed from (post-fit for the BLS,

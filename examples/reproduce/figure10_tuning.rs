@@ -24,11 +24,13 @@
 
 use crate::figure9_10::estimate3::{self, EkfRun, EkfTuning, Sigma};
 use crate::figure9_10::{
-    AMPLITUDE_ARCSEC, Case, Point, SPAN, STAR_INTERVAL, Setup, Timing, analytic_std, result, setup, summaries,
+    AMPLITUDE_ARCSEC, Case, NoisyPoint, Point, SPAN, STAR_INTERVAL, Setup, Timing, analytic_std, focal_plane,
+    result, setup,
 };
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use pseudonoise::Propagation;
-use pseudonoise::estimation::{MeasurementNoise, ProcessNoise};
+use nalgebra::UnitQuaternion;
+use pseudonoise::estimation::{MeasurementNoise, Problem, ProcessNoise};
 use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion};
 
 /// Number of tunings compared.
@@ -85,12 +87,14 @@ pub struct Tuned {
     pub sigma_arcsec: f64,
 }
 
-/// Runs the tunings on one case's data, simulated with trackers of `star_noise_arcsec` white
-/// noise; `default`, when given, is the default tuning's run (pre-update residuals after the
-/// window, and states) from `figure9_10`, which is then not run again.
+/// Runs the tunings on one case's estimation problem from the attitude `initial`, the data
+/// simulated with trackers of `star_noise_arcsec` white noise; `default`, when given, is the
+/// default tuning's run (statistics of the pre-update residuals after the window, and states)
+/// from `figure9_10`, which is then not run again.
 pub fn evaluate(
     setup: &Setup,
-    data: &estimate3::Data,
+    problem: &Problem<'_, f64>,
+    initial: UnitQuaternion<f64>,
     star_noise_arcsec: f64,
     default: Option<&EkfRun>,
 ) -> Result<[Tuned; TUNINGS], String> {
@@ -101,10 +105,6 @@ pub fn evaluate(
     let auto = EkfTuning { sigma: Sigma::Auto, ..EkfTuning::default() };
     let auto_noises = auto.axis_noise(noise, motion, gyro, trackers, Propagation::Interpolate, SPAN)?;
     let pn = auto_noises.iter().flatten().map(MeasurementNoise::pseudonoise_rad).fold(0.0, f64::max);
-    // One problem for the runs (the same data).
-    let problem =
-        data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
-    let start = estimate3::perturbed_start(&data.truth_at_start);
     for (slot, tuning) in out.iter_mut().zip(tunings(pn)) {
         let filter = tuning.filter(noise)?;
         let noises = match tuning.sigma {
@@ -115,11 +115,11 @@ pub fn evaluate(
         let run = match default {
             Some(run) if tuning == EkfTuning::default() => run,
             _ => {
-                own = estimate3::ekf_run(&problem, start, &filter, &noises)?;
+                own = estimate3::ekf_run(problem, initial, &filter, &noises)?;
                 &own
             }
         };
-        let (residuals, states) = (&run.residuals, &run.states);
+        let states = &run.states;
         let start = states.first().map(|s| s.time).ok_or("the EKF made no update")?;
         let after = start.offset(filter.convergence_window());
         let (mut sum, mut claimed) = (0.0, 0.0);
@@ -132,7 +132,7 @@ pub fn evaluate(
             n += 1;
         }
         *slot = Tuned {
-            perturbed: result(&summaries(residuals), perturbed)?.perturbed,
+            perturbed: result(&focal_plane(&run.statistics), perturbed)?.perturbed,
             error: (sum / n.max(1) as f64).sqrt() / AMPLITUDE_ARCSEC,
             claimed: (claimed / n.max(1) as f64).sqrt() / AMPLITUDE_ARCSEC,
             sigma_arcsec: sigma_on(&noises, perturbed),
@@ -146,25 +146,18 @@ pub const NOISY_ARCSEC: f64 = 5.0;
 /// Its cadences (interval c·P exactly, non-resonant).
 pub const NOISY_CADENCES: [f64; 3] = [0.37, 1.53, 3.3];
 
-/// The tunings at [`NOISY_CADENCES`] with trackers of [`NOISY_ARCSEC`] noise (seed 1): the
-/// default then assumes σ = 5″ (the star noise, as `three_axis` does), `auto` √(5² + σ_pn²).
-fn noisy() -> Result<Vec<(f64, [Tuned; TUNINGS])>, String> {
-    let one = |c: f64| -> Result<(f64, [Tuned; TUNINGS]), String> {
-        let mut s = setup(&Case { set: "noisy", nominal: c, timing: Timing::Exact })?;
-        for t in s.trackers.iter_mut() {
-            *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
-        }
-        let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
-        Ok((c, evaluate(&s, &data, NOISY_ARCSEC, None)?))
-    };
-    // One thread per cadence; the results in the order of the cadences.
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = NOISY_CADENCES.iter().map(|&c| scope.spawn(move || one(c))).collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().map_err(|_| "a simulation thread panicked".to_string())?)
-            .collect()
-    })
+/// The tunings at one of the [`NOISY_CADENCES`] with trackers of [`NOISY_ARCSEC`] noise (seed 1):
+/// the default then assumes σ = 5″ (the star noise, as `three_axis` does), `auto` √(5² + σ_pn²).
+/// `figure9_10`'s sweep runs these next to its own cases.
+pub fn noisy(c: f64) -> Result<[Tuned; TUNINGS], String> {
+    let mut s = setup(&Case { set: "noisy", nominal: c, timing: Timing::Exact })?;
+    for t in s.trackers.iter_mut() {
+        *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
+    }
+    let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
+    let problem =
+        data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
+    evaluate(&s, &problem, estimate3::perturbed_start(&data.truth_at_start), NOISY_ARCSEC, None)
 }
 
 /// Mean over trackers of the σ (arcsec) on each tracker's perturbed axis.
@@ -181,7 +174,12 @@ fn median_max(mut values: Vec<f64>) -> (f64, f64) {
 
 /// Writes `figure10_tuning.csv`, `figure10_tuning.svg` (set 1) and
 /// `figure10_tuning_detuning.svg` (the scan next to c = 1), prints the comparison.
-pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
+pub fn write(
+    options: &Options,
+    points: &[Point],
+    noisy: &[NoisyPoint],
+    report: &mut Report,
+) -> Result<(), String> {
     let tuned: Vec<(&Point, &[Tuned; TUNINGS])> =
         points.iter().filter_map(|p| p.tuned.as_ref().map(|t| (p, t))).collect();
     let mut header =
@@ -261,7 +259,7 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
     }
     fig.write_svg(&options.out.join("figure10_tuning_detuning.svg"))?;
 
-    println!(
+    say!(report, 
         "Figure 10 tunings — set 1 ({} cadences): |EKF std / analytic − 1| median / max; attitude error RMS / A \
          median / max; error / claimed σ median; residual std / assumed σ median; σ on the perturbed axis \
          (mean over trackers, arcsec) min … max",
@@ -277,29 +275,28 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
             set1.iter().map(|(_, t)| t[i].perturbed * AMPLITUDE_ARCSEC / t[i].sigma_arcsec).collect(),
         );
         let s: pseudonoise::Summary<f64> = set1.iter().map(|(_, t)| t[i].sigma_arcsec).collect();
-        println!(
+        say!(report, 
             "  {name:<10} std {dm:.4} / {dx:.4}   error {em:.4} / {ex:.4}   error/claimed {cm:.2}   \
              residual/σ {nm:.2}   σ {:.2} … {:.2}",
             s.min().unwrap_or(f64::NAN),
             s.max().unwrap_or(f64::NAN)
         );
     }
-    println!("  detuning scan next to c = 1: residual std / A (attitude error RMS / A)");
-    println!("  {:>8} {:>8} {:>7} {}", "δ", "beat_s", "BLS", NAMES.map(|n| format!("{n:>17}")).join(""));
+    say!(report, "  detuning scan next to c = 1: residual std / A (attitude error RMS / A)");
+    say!(report, "  {:>8} {:>8} {:>7} {}", "δ", "beat_s", "BLS", NAMES.map(|n| format!("{n:>17}")).join(""));
     for (p, t) in &scan {
         let cells: String = t.iter().map(|x| format!("{:>8.4} ({:.4})", x.perturbed, x.error)).collect();
-        println!("  {:>8.0e} {:>8.0} {:>7.4} {cells}", p.beat.detuning, p.beat.beat_period, p.bls.perturbed);
+        say!(report, "  {:>8.0e} {:>8.0} {:>7.4} {cells}", p.beat.detuning, p.beat.beat_period, p.bls.perturbed);
     }
-    println!(
+    say!(report, 
         "  trackers with {NOISY_ARCSEC}″ white noise: residual std / A (attitude error RMS / A, error / claimed σ)"
     );
-    let noisy = noisy()?;
-    for (c, t) in &noisy {
+    for (c, t) in noisy {
         let cells: String = t
             .iter()
             .map(|x| format!("{:>8.4} ({:.4}, {:.2})", x.perturbed, x.error, x.error / x.claimed))
             .collect();
-        println!("  c = {c:<5} {cells}");
+        say!(report, "  c = {c:<5} {cells}");
         let mut row = vec![
             "noisy-5arcsec".to_string(),
             plot::num(*c),
@@ -320,6 +317,6 @@ pub fn write(options: &Options, points: &[Point]) -> Result<(), String> {
         table.push(row)?;
     }
     table.write_csv(&options.out.join("figure10_tuning.csv"))?;
-    println!("  wrote figure10_tuning.csv/svg, figure10_tuning_detuning.svg in {}", options.out.display());
+    say!(report, "  wrote figure10_tuning.csv/svg, figure10_tuning_detuning.svg in {}", options.out.display());
     Ok(())
 }

@@ -6,7 +6,7 @@
 //! checked at a few grid points against a direct average of the interpolated line over 20 001
 //! measurement phases.
 
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use pseudonoise::analytic::interpolated_rms;
 
 /// Grid of the surface: φ0 ∈ [0°, 360°] and Δφ ∈ [360°, 720°], both in steps of 5°.
@@ -28,7 +28,7 @@ fn brute_force(phi0: f64, dphi: f64, n: usize) -> f64 {
 }
 
 /// Makes `figure4.csv` and `figure4.svg`.
-pub fn run(options: &Options) -> Result<(), String> {
+pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     let n = (360.0 / STEP_DEG) as usize + 1;
     let phi0s: Vec<f64> = (0..n).map(|i| i as f64 * STEP_DEG).collect();
     let dphis: Vec<f64> = (0..n).map(|i| 360.0 + i as f64 * STEP_DEG).collect();
@@ -73,10 +73,10 @@ pub fn run(options: &Options) -> Result<(), String> {
         size: (900, 640),
     }
     .write_svg(&options.out.join("figure4.svg"))?;
-    println!("Figure 4 — RMS about zero of the interpolated displacement, {n}×{n} grid (5° steps)");
-    println!("  minimum {:.4} at φ0 = {:.0}°, Δφ = {:.0}°", lo.0, lo.1, lo.2);
-    println!("  maximum {:.4} at φ0 = {:.0}°, Δφ = {:.0}°", hi.0, hi.1, hi.2);
-    println!("  closed form vs brute-force average at 5 points: max difference {worst:.1e}");
-    println!("  (over a whole cycle of φ0 the mean square is (2 + cos Δφ)/6: between 1/6 and 1/2)");
+    say!(report, "Figure 4 — RMS about zero of the interpolated displacement, {n}×{n} grid (5° steps)");
+    say!(report, "  minimum {:.4} at φ0 = {:.0}°, Δφ = {:.0}°", lo.0, lo.1, lo.2);
+    say!(report, "  maximum {:.4} at φ0 = {:.0}°, Δφ = {:.0}°", hi.0, hi.1, hi.2);
+    say!(report, "  closed form vs brute-force average at 5 points: max difference {worst:.1e}");
+    say!(report, "  (over a whole cycle of φ0 the mean square is (2 + cos Δφ)/6: between 1/6 and 1/2)");
     Ok(())
 }

@@ -10,7 +10,7 @@
 //!   gyro interval), first measurement at `t = 0`, as many measurements as span `--cycles`
 //!   vibration periods.
 
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use pseudonoise::analytic::incommensurate_std;
 use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, Statistics, residuals};
 
@@ -59,25 +59,6 @@ pub fn simulate(cadence: f64, cycles: f64) -> Result<Point, String> {
     })
 }
 
-/// Simulates every cadence, spread over the available cores, in the order given.
-fn sweep(cadences: &[f64], cycles: f64) -> Result<Vec<Point>, String> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
-    let chunk = cadences.len().div_ceil(threads).max(1);
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = cadences
-            .chunks(chunk)
-            .map(|part| {
-                scope.spawn(move || part.iter().map(|&c| simulate(c, cycles)).collect::<Result<Vec<_>, _>>())
-            })
-            .collect();
-        let mut out = Vec::with_capacity(cadences.len());
-        for h in handles {
-            out.extend(h.join().map_err(|_| "a simulation thread panicked".to_string())??);
-        }
-        Ok(out)
-    })
-}
-
 /// `true` when `2c` is a whole number: an exact rate-cadence resonance.
 fn is_half_integer(c: f64) -> bool {
     let twice = 2.0 * c;
@@ -120,9 +101,13 @@ fn nearest(points: &[Point], c: f64) -> &Point {
 }
 
 /// Makes `figure5.csv` and `figure5.svg` and prints the table and the curve's features.
-pub fn run(options: &Options) -> Result<(), String> {
-    let smooth = sweep(&sweep_cadences(options.points), options.cycles)?;
-    let resonant = sweep(&resonant_cadences(), options.cycles)?;
+pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
+    // One sweep over both sets; a point's work is proportional to its number of measurements,
+    // `cycles / (SENSOR_RATIO · c)`.
+    let smooth_cadences = sweep_cadences(options.points);
+    let all: Vec<f64> = smooth_cadences.iter().chain(&resonant_cadences()).copied().collect();
+    let mut smooth = crate::pool::map(&all, |&c| 1.0 / c, |&c| simulate(c, options.cycles))?;
+    let resonant = smooth.split_off(smooth_cadences.len());
     let total: u64 = smooth.iter().chain(&resonant).map(|p| 2 * p.interpolate.count).sum();
 
     let mut table = plot::Table::new(&[
@@ -197,16 +182,16 @@ pub fn run(options: &Options) -> Result<(), String> {
     .series(plot::Series::points("extrapolation, c = k/2, gyro phase 0", curve(&resonant, extrap)));
     figure.write_svg(&options.out.join("figure5.svg"))?;
 
-    println!(
+    say!(report, 
         "Figure 5 — pseudonoise std (units of the amplitude) vs rate cadence: {} cadences, {} cycles \
          each, sensor interval {SENSOR_RATIO:.6} × gyro interval, {total} residuals",
         smooth.len() + resonant.len(),
         options.cycles
     );
-    println!("{:>10}  {:>12}  {:>12}", "cadence", "interpolate", "extrapolate");
+    say!(report, "{:>10}  {:>12}  {:>12}", "cadence", "interpolate", "extrapolate");
     for target in [0.1, 0.2, 0.3, 0.4, 0.57, 0.7, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 5.0, 7.5, 10.0] {
         let p = nearest(&smooth, target);
-        println!("{:>10.4}  {:>12.4}  {:>12.4}", p.cadence, p.interpolate.std, p.extrapolate.std);
+        say!(report, "{:>10.4}  {:>12.4}  {:>12.4}", p.cadence, p.interpolate.std, p.extrapolate.std);
     }
     let (peak_c, peak) = smooth
         .iter()
@@ -221,20 +206,20 @@ pub fn run(options: &Options) -> Result<(), String> {
         .iter()
         .flat_map(|p| [p.interpolate.std, p.extrapolate.std])
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    println!(
+    say!(report, 
         "simulated vs closed form over the sweep: median |difference| {median:.4}, largest {:.4} at c = {:.4}",
         worst.0, worst.1
     );
-    println!("features (paper's values in brackets):");
-    println!(
+    say!(report, "features (paper's values in brackets):");
+    say!(report, 
         "  interpolation next to c = 1: {:.4} at c = {:.4}, {:.4} at c = {:.4}   [1]",
         below.interpolate.std, below.cadence, above.interpolate.std, above.cadence
     );
-    println!("  interpolation for 1 < c ≤ 10: between {ilo:.4} and {ihi:.4}   [≈0.8 and 1]");
-    println!("  extrapolation peak: {peak:.4} at c = {peak_c:.4}   [≈1.82 at 0.57]");
-    println!("  extrapolation for 1 < c ≤ 10: between {elo:.4} and {ehi:.4}   [1 and ≈1.7]");
-    println!("  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]");
-    println!(
+    say!(report, "  interpolation for 1 < c ≤ 10: between {ilo:.4} and {ihi:.4}   [≈0.8 and 1]");
+    say!(report, "  extrapolation peak: {peak:.4} at c = {peak_c:.4}   [≈1.82 at 0.57]");
+    say!(report, "  extrapolation for 1 < c ≤ 10: between {elo:.4} and {ehi:.4}   [1 and ≈1.7]");
+    say!(report, "  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]");
+    say!(report, 
         "  wrote {} and {}",
         options.out.join("figure5.csv").display(),
         options.out.join("figure5.svg").display()

@@ -10,7 +10,7 @@
 //! (the high-cadence slopes are the schemes' orders: `c²`, `c²`, `c⁴`, `c³`).
 
 use crate::figure5::SENSOR_RATIO;
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use pseudonoise::analytic::{MaxInterval, incommensurate_std, longest_interval};
 use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, residuals};
 
@@ -31,8 +31,8 @@ fn cadences() -> Vec<f64> {
         .collect()
 }
 
-/// Simulated std of every scheme at one cadence.
-fn simulate(cadence: f64, cycles: f64) -> Result<[f64; 4], String> {
+/// Simulated std of one scheme at one cadence.
+fn simulate(cadence: f64, mode: Propagation, cycles: f64) -> Result<f64, String> {
     let vibration = Sinusoid::unit(0.0).map_err(|e| e.to_string())?;
     let gyro = Gyro::ideal(Schedule::new(0.0, cadence).map_err(|e| format!("rate cadence: {e}"))?);
     let interval = SENSOR_RATIO * cadence;
@@ -41,38 +41,24 @@ fn simulate(cadence: f64, cycles: f64) -> Result<[f64; 4], String> {
     let start = 2.0 * cadence;
     let sensor = DisplacementSensor::exact(Schedule::new(start, interval).map_err(|e| e.to_string())?);
     let count = (cycles / interval).ceil().max(2.0) as u64;
-    let mut out = [0.0; 4];
-    for (slot, mode) in out.iter_mut().zip(SCHEMES) {
-        let summary = residuals(&vibration, &gyro, &sensor, mode, Span::first(count))
-            .map_err(|e| e.to_string())?
-            .summary();
-        *slot = summary.std().ok_or("no measurement")?;
-    }
-    Ok(out)
+    let summary =
+        residuals(&vibration, &gyro, &sensor, mode, Span::first(count)).map_err(|e| e.to_string())?.summary();
+    summary.std().ok_or_else(|| "no measurement".to_string())
 }
 
-/// Simulates every cadence on the available cores, in order.
+/// Simulates every scheme at every cadence on the available cores, in order: one job per cadence
+/// and scheme, the work of a job being its number of measurements (`∝ 1/c`), about three times
+/// as much per measurement for the higher-order schemes (no incremental path).
 fn sweep(cadences: &[f64], cycles: f64) -> Result<Vec<[f64; 4]>, String> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
-    let chunk = cadences.len().div_ceil(threads).max(1);
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = cadences
-            .chunks(chunk)
-            .map(|part| {
-                scope.spawn(move || part.iter().map(|&c| simulate(c, cycles)).collect::<Result<Vec<_>, _>>())
-            })
-            .collect();
-        let mut out = Vec::with_capacity(cadences.len());
-        for h in handles {
-            out.extend(h.join().map_err(|_| "a simulation thread panicked".to_string())??);
-        }
-        Ok(out)
-    })
+    let jobs: Vec<(f64, Propagation)> = cadences.iter().flat_map(|&c| SCHEMES.map(|m| (c, m))).collect();
+    let cost = |&(c, m): &(f64, Propagation)| if m.is_linear() { 1.0 / c } else { 3.0 / c };
+    let stds = crate::pool::map(&jobs, cost, |&(c, m)| simulate(c, m, cycles))?;
+    Ok(stds.chunks(SCHEMES.len()).map(|s| [s[0], s[1], s[2], s[3]]).collect())
 }
 
 /// Makes `figure5_schemes.csv`, `figure5_schemes.svg` and `figure5_schemes_budget.csv`, and
 /// prints the tables.
-pub fn run(options: &Options) -> Result<(), String> {
+pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     let cs = cadences();
     let simulated = sweep(&cs, options.cycles)?;
     let analytic = |c: f64, mode| incommensurate_std(c, mode).map_err(|e| e.to_string());
@@ -126,13 +112,13 @@ pub fn run(options: &Options) -> Result<(), String> {
     }
     figure.write_svg(&options.out.join("figure5_schemes.svg"))?;
 
-    println!(
+    say!(report, 
         "Figure 5 per scheme — pseudonoise std (units of the amplitude) vs rate cadence: {} cadences, \
          {} cycles each",
         cs.len(),
         options.cycles
     );
-    println!(
+    say!(report, 
         "{:>10}  {:>12}  {:>12}  {:>12}  {:>12}",
         "cadence", "linear-int", "linear-ext", "cubic-int", "quad-ext"
     );
@@ -141,17 +127,17 @@ pub fn run(options: &Options) -> Result<(), String> {
             .min_by(|&a, &b| (cs[a] / target).ln().abs().total_cmp(&(cs[b] / target).ln().abs()))
             .ok_or("no cadence")?;
         let s = simulated[i];
-        println!("{:>10.4}  {:>12.4e}  {:>12.4e}  {:>12.4e}  {:>12.4e}", cs[i], s[0], s[1], s[2], s[3]);
+        say!(report, "{:>10.4}  {:>12.4e}  {:>12.4e}  {:>12.4e}  {:>12.4e}", cs[i], s[0], s[1], s[2], s[3]);
     }
-    println!("simulated vs closed form: largest relative difference {worst:.2e}");
+    say!(report, "simulated vs closed form: largest relative difference {worst:.2e}");
 
     // The budget question: a 15 arcsec vibration (the paper's 10–20 arcsec) at 1 Hz; the longest
     // gyro interval keeping the incommensurate pseudonoise std within each budget.
     let arcsec = std::f64::consts::PI / 648_000.0;
     let tone = Sinusoid::new(15.0 * arcsec, 1.0, 0.0).map_err(|e| e.to_string())?;
     let mut budget_table = plot::Table::new(&["budget_arcsec", "scheme", "longest_interval_s"]);
-    println!("longest gyro interval (s) for a 15 arcsec, 1 Hz vibration:");
-    println!(
+    say!(report, "longest gyro interval (s) for a 15 arcsec, 1 Hz vibration:");
+    say!(report, 
         "{:>14}  {:>12}  {:>12}  {:>12}  {:>12}",
         "budget arcsec", "linear-int", "linear-ext", "cubic-int", "quad-ext"
     );
@@ -169,10 +155,10 @@ pub fn run(options: &Options) -> Result<(), String> {
                 MaxInterval::Unlimited => "unlimited".to_string(),
             });
         }
-        println!("{budget:>14}  {:>12}  {:>12}  {:>12}  {:>12}", cells[0], cells[1], cells[2], cells[3]);
+        say!(report, "{budget:>14}  {:>12}  {:>12}  {:>12}  {:>12}", cells[0], cells[1], cells[2], cells[3]);
     }
     budget_table.write_csv(&options.out.join("figure5_schemes_budget.csv"))?;
-    println!(
+    say!(report, 
         "  wrote {}, {} and {}",
         options.out.join("figure5_schemes.csv").display(),
         options.out.join("figure5_schemes.svg").display(),

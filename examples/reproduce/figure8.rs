@@ -6,7 +6,7 @@
 //! gyro sample 0 at phase φ, sensor incommensurate with the gyro (the Figure 5 sensor).
 
 use crate::figure5::SENSOR_RATIO;
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use pseudonoise::analytic::PhaseLaw;
 use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid, Span, residuals};
 
@@ -28,7 +28,7 @@ fn simulate(phase_deg: f64, mode: Propagation, cycles: f64) -> Result<f64, Strin
 }
 
 /// Makes `figure8.csv` and `figure8.svg`.
-pub fn run(options: &Options) -> Result<(), String> {
+pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     let modes = [Propagation::Interpolate, Propagation::Extrapolate];
     let mut laws = Vec::new();
     for mode in modes {
@@ -40,24 +40,10 @@ pub fn run(options: &Options) -> Result<(), String> {
             .collect()
     };
     let phases: Vec<f64> = (0..=36).map(|i| i as f64 * 10.0).collect();
-    let simulated: Vec<Vec<(f64, f64)>> = std::thread::scope(|s| {
-        let handles: Vec<_> = modes
-            .iter()
-            .map(|&mode| {
-                let phases = &phases;
-                s.spawn(move || {
-                    phases
-                        .iter()
-                        .map(|&p| simulate(p, mode, options.cycles).map(|std| (p, std)))
-                        .collect::<Result<Vec<_>, String>>()
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().map_err(|_| "a simulation thread panicked".to_string())?)
-            .collect::<Result<Vec<_>, String>>()
-    })?;
+    let jobs: Vec<(Propagation, f64)> = modes.iter().flat_map(|&m| phases.iter().map(move |&p| (m, p))).collect();
+    let stds = crate::pool::map(&jobs, |_| 1.0, |&(mode, p)| simulate(p, mode, options.cycles))?;
+    let simulated: Vec<Vec<(f64, f64)>> =
+        stds.chunks(phases.len()).map(|s| phases.iter().copied().zip(s.iter().copied()).collect()).collect();
 
     let mut table = plot::Table::new(&[
         "gyro_phase_deg",
@@ -94,11 +80,11 @@ pub fn run(options: &Options) -> Result<(), String> {
     .series(plot::Series::points("extrapolation, simulated", simulated[1].clone()))
     .write_svg(&options.out.join("figure8.svg"))?;
 
-    println!("Figure 8 — std at rate cadence 0.5 vs gyro phase ({} cycles per point)", options.cycles);
-    println!("{:>8}  {:>12}  {:>12}", "phase", "interpolate", "extrapolate");
+    say!(report, "Figure 8 — std at rate cadence 0.5 vs gyro phase ({} cycles per point)", options.cycles);
+    say!(report, "{:>8}  {:>12}  {:>12}", "phase", "interpolate", "extrapolate");
     for (i, &p) in phases.iter().enumerate().step_by(3) {
-        println!("{:>7.0}°  {:>12.4}  {:>12.4}", p, simulated[0][i].1, simulated[1][i].1);
+        say!(report, "{:>7.0}°  {:>12.4}  {:>12.4}", p, simulated[0][i].1, simulated[1][i].1);
     }
-    println!("  simulated vs closed form: max |difference| {worst:.4}");
+    say!(report, "  simulated vs closed form: max |difference| {worst:.4}");
     Ok(())
 }

@@ -26,10 +26,10 @@
 #[path = "../common/estimate3.rs"]
 pub mod estimate3;
 
-use crate::{Options, plot};
+use crate::{Options, Report, plot};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Verdict, Window};
-use pseudonoise::three_axis::StarResidual;
+use pseudonoise::three_axis::{ResidualSummary, StarResidual};
 use pseudonoise::three_axis::{
     Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker, paper_trackers, star_residuals,
 };
@@ -196,17 +196,6 @@ pub fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result
     Ok(r)
 }
 
-pub fn summaries(residuals: &[StarResidual<f64>]) -> [[Summary<f64>; 2]; 2] {
-    let mut out = [[Summary::new(); 2]; 2];
-    for r in residuals {
-        if let Some(s) = out.get_mut(r.observation.tracker) {
-            s[0].push(r.residual_arcsec.x);
-            s[1].push(r.residual_arcsec.y);
-        }
-    }
-    out
-}
-
 /// What [`simulate`] keeps of a point besides its statistics, for the windowed analysis: the
 /// BLS and EKF residuals and the EKF's attitude time constant about body x
 /// ([`ekf_time_constant`]).
@@ -226,8 +215,10 @@ fn windowed_case(case: &Case) -> bool {
 type Simulated = (Point, Option<Kept>);
 
 /// Simulates one point; with `keep`, also returns the BLS and EKF residuals and the EKF time
-/// constant. Both estimators share one `Problem` (the same data, so the same one
-/// `estimate3::residuals` would build twice).
+/// constant. Both estimators (and the tunings of `figure10_tuning`) share one `Problem` (the same
+/// data), and the statistics are the estimators' own (`BlsSolution::statistics`,
+/// `MekfOutput::pre_update_statistics`: the same residuals pushed in the same order as a loop
+/// over them would); residuals are kept only where [`windowed`] needs them.
 fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let s = setup(case)?;
     let period = s.motion.vibration().period();
@@ -238,20 +229,22 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let problem =
         data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
     let start = estimate3::perturbed_start(&data.truth_at_start);
-    let bls = estimate3::bls(noise)
-        .solve(&problem, start, Vector3::zeros())
-        .map_err(|e| format!("bls: {e}"))?
-        .residuals;
+    let sol = estimate3::bls(noise).solve(&problem, start, Vector3::zeros()).map_err(|e| format!("bls: {e}"))?;
+    let bls_stats = result(&focal_plane(&sol.statistics), &s.perturbed)?;
+    let bls = if keep { sol.residuals } else { Vec::new() };
     // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
     let f = estimate3::ekf(noise);
-    let run = estimate3::ekf_residuals(&data, Propagation::Interpolate, &f, &[[noise; 2]; 2])?;
+    let mut run = estimate3::ekf_run(&problem, start, &f, &[[noise; 2]; 2])?;
+    let ekf = std::mem::take(&mut run.residuals);
+    let ekf = if keep { ekf } else { Vec::new() };
     let tau = ekf_time_constant(&f, run.states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
+    let ekf_stats = result(&focal_plane(&run.statistics), &s.perturbed)?;
     let tuned = if crate::figure10_tuning::applies(case) {
-        Some(crate::figure10_tuning::evaluate(&s, &data, 0.0, Some(&run))?)
+        Some(crate::figure10_tuning::evaluate(&s, &problem, start, 0.0, Some(&run))?)
     } else {
         None
     };
-    let ekf = run.residuals;
+    drop(run);
     let mut none = [[Summary::new(); 2]; 2];
     for (t, n) in s.trackers.iter().zip(none.iter_mut()) {
         let est = GyroPropagated::exact(&s.motion, s.gyro, Propagation::Interpolate);
@@ -270,44 +263,69 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         cadence,
         interval,
         beat: beat(s.motion.vibration(), s.gyro.schedule())?,
-        bls: result(&summaries(&bls), &s.perturbed)?,
-        ekf: result(&summaries(&ekf), &s.perturbed)?,
+        bls: bls_stats,
+        ekf: ekf_stats,
         none: result(&none, &s.perturbed)?,
         tuned,
     };
     Ok((point, keep.then_some(Kept { bls, ekf, tau })))
 }
 
-/// Simulates every case on all available cores, each thread taking the next case not yet
-/// started (so long and short cases balance), and returns the results in the order given: the
-/// output does not depend on the number of threads or on which thread ran which case. The
-/// [`windowed_case`] points also keep their residuals.
-fn sweep(cases: &[Case]) -> Result<Vec<Simulated>, String> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
-    let next = AtomicUsize::new(0);
-    let mut slots: Vec<Option<Result<Simulated, String>>> = (0..cases.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut done = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(case) = cases.get(i) else { break done };
-                        done.push((i, simulate(case, windowed_case(case))));
-                    }
-                })
-            })
-            .collect();
-        for h in handles {
-            for (i, r) in h.join().map_err(|_| "a simulation thread panicked".to_string())? {
-                slots[i] = Some(r);
-            }
+/// The focal-plane `[x, y]` statistics of per-tracker residual summaries, for [`result`].
+pub fn focal_plane(statistics: &[ResidualSummary<f64>]) -> Vec<[Summary<f64>; 2]> {
+    statistics.iter().map(|s| s.focal_plane).collect()
+}
+
+/// One job of the sweep: a Figure 9/10 case, or one cadence of `figure10_tuning`'s comparison
+/// with noisy trackers (run here, so that the whole figure shares the sweep's threads).
+enum Job {
+    Case(Case),
+    Noisy(f64),
+}
+
+/// A noisy-tracker cadence of `figure10_tuning` and its tunings' results.
+pub type NoisyPoint = (f64, [crate::figure10_tuning::Tuned; crate::figure10_tuning::TUNINGS]);
+
+/// What a [`Job`] gives.
+enum Done {
+    Case(Simulated),
+    Noisy(NoisyPoint),
+}
+
+/// Relative work of a job, for the order the sweep starts them in (the outputs do not depend on
+/// it): 54 000 observations through BLS and EKF, plus the gyro samples (`∝ 1/c`), plus three
+/// more EKF runs where the tunings apply and four for the noisy-tracker cases.
+fn cost(job: &Job) -> f64 {
+    match job {
+        Job::Case(c) => {
+            let tuned = if crate::figure10_tuning::applies(c) { 1.5 } else { 0.0 };
+            1.0 + tuned + 0.2 / c.nominal
         }
-        Ok::<(), String>(())
+        Job::Noisy(c) => 3.0 + 0.2 / c,
+    }
+}
+
+/// Simulates every case and the noisy-tracker cadences on all available cores
+/// ([`crate::pool::map`]), the results in the order given, so the output does not depend on the
+/// number of threads. The [`windowed_case`] points also keep their residuals.
+fn sweep(cases: &[Case]) -> Result<(Vec<Simulated>, Vec<NoisyPoint>), String> {
+    let jobs: Vec<Job> = cases
+        .iter()
+        .map(|c| Job::Case(*c))
+        .chain(crate::figure10_tuning::NOISY_CADENCES.iter().map(|&c| Job::Noisy(c)))
+        .collect();
+    let done = crate::pool::map(&jobs, cost, |job| match job {
+        Job::Case(c) => simulate(c, windowed_case(c)).map(Done::Case),
+        Job::Noisy(c) => crate::figure10_tuning::noisy(*c).map(|t| Done::Noisy((*c, t))),
     })?;
-    slots.into_iter().map(|r| r.expect("every case was taken by a thread")).collect()
+    let (mut simulated, mut noisy) = (Vec::new(), Vec::new());
+    for d in done {
+        match d {
+            Done::Case(s) => simulated.push(s),
+            Done::Noisy(n) => noisy.push(n),
+        }
+    }
+    Ok((simulated, noisy))
 }
 
 /// The set-2 factors: 0.1 … 1 step 0.1 and 1.5 … 10 step 0.5 (computed from integers, so 0.5
@@ -383,11 +401,12 @@ fn ekf_time_constant(f: &pseudonoise::estimation::Mekf<f64>, p_xx: f64) -> f64 {
 }
 
 /// Makes `figure9.csv/svg`, `figure10.csv/svg` and the windowed files, prints tables.
-pub fn run(options: &Options) -> Result<(), String> {
+pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     let all = cases();
     let mut kept = Vec::new();
     let mut points = Vec::with_capacity(all.len());
-    for (p, k) in sweep(&all)? {
+    let (simulated, noisy) = sweep(&all)?;
+    for (p, k) in simulated {
         if let Some(k) = k {
             kept.push((p, k));
         }
@@ -468,10 +487,10 @@ pub fn run(options: &Options) -> Result<(), String> {
         .write_svg(&options.out.join(format!("{fig}.svg")))?;
     }
 
-    print_tables(&points);
-    windowed(options, &kept)?;
-    crate::figure10_tuning::write(options, &points)?;
-    println!(
+    print_tables(&points, report);
+    windowed(options, &kept, report)?;
+    crate::figure10_tuning::write(options, &points, &noisy, report)?;
+    say!(report, 
         "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv, figure10_windows_c1.svg, \
          figure10_windows_c05.svg in {}",
         options.out.display()
@@ -479,8 +498,8 @@ pub fn run(options: &Options) -> Result<(), String> {
     Ok(())
 }
 
-fn print_tables(points: &[Point]) {
-    println!(
+fn print_tables(points: &[Point], report: &mut Report) {
+    say!(report, 
         "Figures 9 and 10 — perturbed-axis residual std / amplitude ({} cadences, 3 h, 54 000 star \
          observations each; BLS post-fit, EKF pre-update after 200 s, none = gyro-propagated from truth)",
         points.len()
@@ -499,11 +518,11 @@ fn print_tables(points: &[Point]) {
     for set in ["set1", "set2-clock", "set2-exact", "detuning-scan"] {
         let (bm, bx) = dev(|p| p.bls.perturbed, set);
         let (em, ex) = dev(|p| p.ekf.perturbed, set);
-        println!(
+        say!(report, 
             "  {set:<11} |std/analytic − 1|: BLS median {bm:.4} max {bx:.4}; EKF median {em:.4} max {ex:.4}"
         );
     }
-    println!(
+    say!(report, 
         "{:>11} {:>8} {:>10} {:>5} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
         "set",
         "c_nom",
@@ -520,9 +539,9 @@ fn print_tables(points: &[Point]) {
     );
     let listed =
         |p: &&Point| p.case.set != "set1" || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02;
-    println!("  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
+    say!(report, "  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
     for p in points.iter().filter(listed) {
-        println!(
+        say!(report, 
             "{:>13} {:>8.5} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>6} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
             p.case.set,
             p.case.nominal,
@@ -540,7 +559,7 @@ fn print_tables(points: &[Point]) {
         );
     }
     let off: Vec<f64> = points.iter().flat_map(|p| [p.bls.offaxis, p.ekf.offaxis, p.none.offaxis]).collect();
-    println!(
+    say!(report, 
         "  off-axis std / perturbed std over all points and estimators: {:.2e} … {:.2e}",
         off.iter().copied().fold(f64::INFINITY, f64::min),
         off.iter().copied().fold(0.0, f64::max)
@@ -549,7 +568,7 @@ fn print_tables(points: &[Point]) {
 
 /// The windowed statistics at c = 1 and c = 0.5 on the 1 ms clock (observation 3), from the
 /// residuals the sweep kept for those points.
-fn windowed(options: &Options, kept: &[(Point, Kept)]) -> Result<(), String> {
+fn windowed(options: &Options, kept: &[(Point, Kept)], report: &mut Report) -> Result<(), String> {
     let mut table = plot::Table::new(&[
         "nominal_cadence",
         "window_centre_s",
@@ -619,7 +638,7 @@ fn windowed(options: &Options, kept: &[(Point, Kept)]) -> Result<(), String> {
         };
         let (bmin, bmax, bstd) = spread(&wb);
         let (emin, emax, estd) = spread(&we);
-        println!(
+        say!(report, 
             "  c = {c:.7} ({nominal} on the 1 ms clock), {what} in {WINDOW:.0} s windows, beat {:.0} s: \
              BLS {bmin:.3} … {bmax:.3} (spread {bstd:.3}), EKF {emin:.3} … {emax:.3} (spread {estd:.3}); \
              whole span BLS {:.4}, EKF {:.4}",
@@ -632,6 +651,6 @@ fn windowed(options: &Options, kept: &[(Point, Kept)]) -> Result<(), String> {
         .find(|(p, _)| p.case.nominal == 0.5)
         .map(|(_, k)| k.tau)
         .ok_or("the sweep has no point at c = 0.5 on the clock")?;
-    println!("  EKF attitude time constant about body x (P_xx / σ_v² at the end of the run): {tau:.2} s");
+    say!(report, "  EKF attitude time constant about body x (P_xx / σ_v² at the end of the run): {tau:.2} s");
     Ok(())
 }

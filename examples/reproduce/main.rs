@@ -3,15 +3,27 @@
 //! `cargo run --release --example reproduce -- ARGS`; the arguments, their units and defaults
 //! are [`USAGE`], which `--help` prints.
 //!
-//! Each figure is a module with a `run(&Options)` function that writes its CSV and SVG files into
-//! `--out` (default `figures/`, created if missing) and prints a short table; `main` runs them in
-//! turn and prints the total wall time. See `docs/reproduction.md` for what each figure shows and
+//! Each figure is a module with a `run(&Options, &mut Report)` function that writes its CSV and
+//! SVG files into `--out` (default `figures/`, created if missing) and puts a short table into its
+//! [`Report`]; `main` runs the figures side by side (each on its own thread, its sweep shared out
+//! by [`pool`]), prints their reports in the fixed order of [`FIGURES`] with each figure's own
+//! time, and then the total wall time. See `docs/reproduction.md` for what each figure shows and
 //! how it compares with the paper. Figure 10 under other EKF tunings (`figure10_tuning`) is made
 //! from the Figure 9 and 10 sweep (`docs/estimation.md`, "Pseudonoise-aware tuning").
 //!
 //! Bad input (anything [`args`] refuses, `--cycles` above 10⁶, `--points` outside 4 … 10⁵, an
 //! empty `--out`, or a directory that cannot be created or written) prints one line on stderr and
 //! exits with status 2 before anything is printed on stdout or written.
+
+/// Appends one line to a [`Report`], with `format!`'s arguments.
+macro_rules! say {
+    ($report:expr) => {
+        $report.line(format_args!(""))
+    };
+    ($report:expr, $($arg:tt)*) => {
+        $report.line(format_args!($($arg)*))
+    };
+}
 
 #[path = "../common/args.rs"]
 mod args;
@@ -24,6 +36,7 @@ mod figure5;
 mod figure5_schemes;
 mod figure8;
 mod figure9_10;
+mod pool;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -89,8 +102,20 @@ const MAX_CYCLES: f64 = 1e6;
 /// Largest `--points`: far finer than any plot resolves.
 const MAX_POINTS: u64 = 100_000;
 
+/// What a figure prints, collected while the figures run side by side and printed in order.
+#[derive(Debug, Default)]
+pub struct Report(String);
+
+impl Report {
+    /// Appends `text` and a line break.
+    pub fn line(&mut self, text: std::fmt::Arguments<'_>) {
+        self.0.push_str(&std::fmt::format(text));
+        self.0.push('\n');
+    }
+}
+
 /// A figure: its name and the function that makes it.
-type Figure = (&'static str, fn(&Options) -> Result<(), String>);
+type Figure = (&'static str, fn(&Options, &mut Report) -> Result<(), String>);
 
 const FIGURES: &[Figure] = &[
     ("figure 4", figure4::run),
@@ -112,12 +137,32 @@ fn main() {
         args::fail(format!("argument `--out`: cannot write into `{}`: {e}", options.out.display()));
     }
     let start = Instant::now();
-    for (name, run) in FIGURES {
-        let t = Instant::now();
-        if let Err(e) = run(&options) {
-            args::fail(format!("{name}: {e}"));
+    std::thread::scope(|scope| {
+        let options = &options;
+        let running: Vec<_> = FIGURES
+            .iter()
+            .map(|&(name, run)| {
+                let handle = scope.spawn(move || {
+                    let t = Instant::now();
+                    let mut report = Report::default();
+                    let result = run(options, &mut report);
+                    (result, report, t.elapsed().as_secs_f64())
+                });
+                (name, handle)
+            })
+            .collect();
+        // In the order of `FIGURES`, whichever finishes first: the output is that of a run of
+        // the figures one after the other, except for the times.
+        for (name, handle) in running {
+            let Ok((result, report, seconds)) = handle.join() else {
+                args::fail(format!("{name}: a figure's thread panicked"))
+            };
+            print!("{}", report.0);
+            if let Err(e) = result {
+                args::fail(format!("{name}: {e}"));
+            }
+            println!("{name}: done in {seconds:.2} s\n");
         }
-        println!("{name}: done in {:.2} s\n", t.elapsed().as_secs_f64());
-    }
+    });
     println!("total wall time: {:.2} s", start.elapsed().as_secs_f64());
 }
