@@ -12,7 +12,8 @@
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::Window;
 use pseudonoise::estimation::{
-    Bls, MeasurementNoise, Mekf, MekfState, Problem, ProcessNoise, SimulatedData, axis_noise,
+    Bls, EstimationError, MeasurementNoise, Mekf, MekfState, Problem, ProcessNoise, SimulatedData,
+    StreamingMekf, TrackerFrame, Update, axis_noise,
 };
 use pseudonoise::three_axis::{
     ARCSEC_PER_RAD, AttitudeMotion, Gyro3, ResidualSummary, SingleAxisOscillation, StarResidual, StarSensor,
@@ -275,4 +276,76 @@ pub fn residuals(
             Ok(out.pre_update.into_iter().filter(|r| from.le(r.observation.time)).collect())
         }
     }
+}
+
+/// [`ekf_run`] through the streaming filter (`StreamingMekf`) without holding every residual:
+/// the filter is fed as `Mekf::run_with_axis_noise` feeds it (the observations in time order,
+/// grouped by time tag, and before each group the gyro samples up to the one the mode needs),
+/// so the states and statistics are the batch run's, bit for bit; the statistics of the
+/// pre-update residuals at or after the convergence window are accumulated as they come, the
+/// residuals themselves are kept only with `keep`, and the post-update ones not at all (the
+/// batch run holds both, about 8.6 MB each for the paper's 54 000 observations).
+///
+/// The observations must be in time order, as `SimulatedData` builds them from trackers on
+/// one schedule.
+pub fn ekf_stream(
+    data: &Data,
+    mode: Propagation,
+    start: UnitQuaternion<f64>,
+    filter: &Mekf<f64>,
+    noise: &[[MeasurementNoise<f64>; 2]],
+    keep: bool,
+) -> Result<EkfRun, String> {
+    let sim = &data.simulated;
+    let e = |e: EstimationError| format!("ekf: {e}");
+    if noise.len() != sim.alignments().len() {
+        return Err(format!("ekf: {} noises for {} trackers", noise.len(), sim.alignments().len()));
+    }
+    let frames = sim
+        .alignments()
+        .iter()
+        .zip(noise)
+        .map(|(a, n)| TrackerFrame::with_axis_noise(*a, *n))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(e)?;
+    let (gyro, obs) = (sim.gyro(), sim.observations());
+    if obs.windows(2).any(|w| !w[0].time.le(w[1].time)) {
+        return Err("ekf: the observations are not in time order".into());
+    }
+    let first = obs.first().ok_or("ekf: no observation")?.time;
+    let from = first.offset(filter.convergence_window());
+    // The batch run checks (and so normalises) the start once before the filter does again.
+    let start = UnitQuaternion::new_normalize(start.into_inner());
+    let mut f = StreamingMekf::new(filter, mode, sim.gyro_epoch(), start, Vector3::zeros()).map_err(e)?;
+    let mut statistics = vec![ResidualSummary::new(); frames.len()];
+    let mut residuals = Vec::new();
+    let mut states = Vec::new();
+    let (mut fed, mut i) = (0, 0);
+    while let Some(o) = obs.get(i) {
+        let t = o.time;
+        let end = i + obs[i..].iter().take_while(|p| p.time.since(t) == 0.0).count();
+        // Every sample at or before `t`; interpolation also needs the one after it, if any.
+        let at_or_before = gyro.partition_point(|g| g.time.le(t));
+        let need = if mode.interpolates() { (at_or_before + 1).min(gyro.len()) } else { at_or_before };
+        while let Some(g) = gyro.get(fed).filter(|_| fed < need) {
+            f.propagate(*g).map_err(e)?;
+            fed += 1;
+        }
+        let counted = from.le(t);
+        let state = f
+            .update(&obs[i..end], &frames, |phase, r| {
+                if counted && phase == Update::Before {
+                    if let Some(s) = statistics.get_mut(r.observation.tracker) {
+                        s.push(r);
+                    }
+                    if keep {
+                        residuals.push(*r);
+                    }
+                }
+            })
+            .map_err(e)?;
+        states.push(state);
+        i = end;
+    }
+    Ok(EkfRun { residuals, statistics, states })
 }

@@ -30,7 +30,7 @@ use crate::figure9_10::{
 use crate::{Options, Report, plot};
 use pseudonoise::Propagation;
 use nalgebra::UnitQuaternion;
-use pseudonoise::estimation::{MeasurementNoise, Problem, ProcessNoise};
+use pseudonoise::estimation::{MeasurementNoise, ProcessNoise};
 use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion};
 
 /// Number of tunings compared.
@@ -87,13 +87,13 @@ pub struct Tuned {
     pub sigma_arcsec: f64,
 }
 
-/// Runs the tunings on one case's estimation problem from the attitude `initial`, the data
-/// simulated with trackers of `star_noise_arcsec` white noise; `default`, when given, is the
-/// default tuning's run (statistics of the pre-update residuals after the window, and states)
-/// from `figure9_10`, which is then not run again.
+/// Runs the tunings on one case's data from the attitude `initial` (`estimate3::ekf_stream`),
+/// the data simulated with trackers of `star_noise_arcsec` white noise; `default`, when given,
+/// is the default tuning's run (statistics of the pre-update residuals after the window, and
+/// states) from `figure9_10`, which is then not run again.
 pub fn evaluate(
     setup: &Setup,
-    problem: &Problem<'_, f64>,
+    data: &estimate3::Data,
     initial: UnitQuaternion<f64>,
     star_noise_arcsec: f64,
     default: Option<&EkfRun>,
@@ -115,7 +115,7 @@ pub fn evaluate(
         let run = match default {
             Some(run) if tuning == EkfTuning::default() => run,
             _ => {
-                own = estimate3::ekf_run(problem, initial, &filter, &noises)?;
+                own = estimate3::ekf_stream(data, Propagation::Interpolate, initial, &filter, &noises, false)?;
                 &own
             }
         };
@@ -155,9 +155,7 @@ pub fn noisy(c: f64) -> Result<[Tuned; TUNINGS], String> {
         *t = (*t).with_noise_arcsec(NOISY_ARCSEC, 1).map_err(|e| e.to_string())?;
     }
     let data = estimate3::collect(&s.motion, &s.gyro, &s.trackers, s.exposures)?;
-    let problem =
-        data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
-    evaluate(&s, &problem, estimate3::perturbed_start(&data.truth_at_start), NOISY_ARCSEC, None)
+    evaluate(&s, &data, estimate3::perturbed_start(&data.truth_at_start), NOISY_ARCSEC, None)
 }
 
 /// Mean over trackers of the σ (arcsec) on each tracker's perturbed axis.

@@ -197,11 +197,12 @@ pub fn result(summaries: &[[Summary<f64>; 2]], perturbed: &[usize; 2]) -> Result
 }
 
 /// What [`simulate`] keeps of a point besides its statistics, for the windowed analysis: the
-/// BLS and EKF residuals and the EKF's attitude time constant about body x
-/// ([`ekf_time_constant`]).
+/// [`windows`] of the BLS and EKF residuals (computed as soon as the residuals are there, so
+/// that the sweep does not hold them: about 17 MB per point) and the EKF's attitude time
+/// constant about body x ([`ekf_time_constant`]).
 struct Kept {
-    bls: Vec<StarResidual<f64>>,
-    ekf: Vec<StarResidual<f64>>,
+    bls: Vec<(f64, f64, f64)>,
+    ekf: Vec<(f64, f64, f64)>,
     tau: f64,
 }
 
@@ -215,10 +216,10 @@ fn windowed_case(case: &Case) -> bool {
 type Simulated = (Point, Option<Kept>);
 
 /// Simulates one point; with `keep`, also returns the BLS and EKF residuals and the EKF time
-/// constant. Both estimators (and the tunings of `figure10_tuning`) share one `Problem` (the same
-/// data), and the statistics are the estimators' own (`BlsSolution::statistics`,
-/// `MekfOutput::pre_update_statistics`: the same residuals pushed in the same order as a loop
-/// over them would); residuals are kept only where [`windowed`] needs them.
+/// constant. The statistics are the estimators' own (`BlsSolution::statistics`, and those
+/// `estimate3::ekf_stream` accumulates while the streaming filter runs: the same residuals pushed
+/// in the same order as a loop over them would); residuals are kept only where [`windowed`]
+/// needs them.
 fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let s = setup(case)?;
     let period = s.motion.vibration().period();
@@ -234,13 +235,12 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let bls = if keep { sol.residuals } else { Vec::new() };
     // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
     let f = estimate3::ekf(noise);
-    let mut run = estimate3::ekf_run(&problem, start, &f, &[[noise; 2]; 2])?;
+    let mut run = estimate3::ekf_stream(&data, Propagation::Interpolate, start, &f, &[[noise; 2]; 2], keep)?;
     let ekf = std::mem::take(&mut run.residuals);
-    let ekf = if keep { ekf } else { Vec::new() };
     let tau = ekf_time_constant(&f, run.states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
     let ekf_stats = result(&focal_plane(&run.statistics), &s.perturbed)?;
     let tuned = if crate::figure10_tuning::applies(case) {
-        Some(crate::figure10_tuning::evaluate(&s, &problem, start, 0.0, Some(&run))?)
+        Some(crate::figure10_tuning::evaluate(&s, &data, start, 0.0, Some(&run))?)
     } else {
         None
     };
@@ -268,7 +268,8 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         none: result(&none, &s.perturbed)?,
         tuned,
     };
-    Ok((point, keep.then_some(Kept { bls, ekf, tau })))
+    let kept = keep.then(|| Kept { bls: windows(&bls, &s.perturbed), ekf: windows(&ekf, &s.perturbed), tau });
+    Ok((point, kept))
 }
 
 /// The focal-plane `[x, y]` statistics of per-tracker residual summaries, for [`result`].
@@ -580,16 +581,12 @@ fn windowed(options: &Options, kept: &[(Point, Kept)], report: &mut Report) -> R
         "resonant_1d_std",
     ]);
     for nominal in [1.0, 0.5] {
-        let case = Case { set: "set2-clock", nominal, timing: Timing::Clock };
-        let (point, Kept { bls, ekf, .. }) = kept
+        let (point, Kept { bls: wb, ekf: we, .. }) = kept
             .iter()
-            .find(|(p, _)| p.case.set == case.set && p.case.nominal == nominal)
+            .find(|(p, _)| p.case.set == "set2-clock" && p.case.nominal == nominal)
             .ok_or_else(|| format!("the sweep has no point at c = {nominal} on the clock"))?;
-        let s = setup(&case)?;
         let (c, i, b) = (point.cadence, point.interval, point.beat);
-        let wb = windows(bls, &s.perturbed);
-        let we = windows(ekf, &s.perturbed);
-        for (x, y) in wb.iter().zip(&we).filter(|(x, y)| x.0 == y.0) {
+        for (x, y) in wb.iter().zip(we.iter()).filter(|(x, y)| x.0 == y.0) {
             let (rms, std) = resonant_1d(c, i, &b, x.0);
             table.push(vec![
                 plot::num(nominal),
