@@ -28,8 +28,8 @@ use crate::figure9_10::{
     result, setup,
 };
 use crate::{Options, Report, plot};
-use pseudonoise::Propagation;
 use nalgebra::UnitQuaternion;
+use pseudonoise::Propagation;
 use pseudonoise::estimation::{MeasurementNoise, ProcessNoise};
 use pseudonoise::three_axis::{ARCSEC_PER_RAD, AttitudeMotion};
 
@@ -115,7 +115,8 @@ pub fn evaluate(
         let run = match default {
             Some(run) if tuning == EkfTuning::default() => run,
             _ => {
-                own = estimate3::ekf_stream(data, Propagation::Interpolate, initial, &filter, &noises, false)?;
+                own =
+                    estimate3::ekf_stream(data, Propagation::Interpolate, initial, &filter, &noises, false)?;
                 &own
             }
         };
@@ -257,7 +258,8 @@ pub fn write(
     }
     fig.write_svg(&options.out.join("figure10_tuning_detuning.svg"))?;
 
-    say!(report, 
+    say!(
+        report,
         "Figure 10 tunings — set 1 ({} cadences): |EKF std / analytic − 1| median / max; attitude error RMS / A \
          median / max; error / claimed σ median; residual std / assumed σ median; σ on the perturbed axis \
          (mean over trackers, arcsec) min … max",
@@ -273,7 +275,8 @@ pub fn write(
             set1.iter().map(|(_, t)| t[i].perturbed * AMPLITUDE_ARCSEC / t[i].sigma_arcsec).collect(),
         );
         let s: pseudonoise::Summary<f64> = set1.iter().map(|(_, t)| t[i].sigma_arcsec).collect();
-        say!(report, 
+        say!(
+            report,
             "  {name:<10} std {dm:.4} / {dx:.4}   error {em:.4} / {ex:.4}   error/claimed {cm:.2}   \
              residual/σ {nm:.2}   σ {:.2} … {:.2}",
             s.min().unwrap_or(f64::NAN),
@@ -284,9 +287,16 @@ pub fn write(
     say!(report, "  {:>8} {:>8} {:>7} {}", "δ", "beat_s", "BLS", NAMES.map(|n| format!("{n:>17}")).join(""));
     for (p, t) in &scan {
         let cells: String = t.iter().map(|x| format!("{:>8.4} ({:.4})", x.perturbed, x.error)).collect();
-        say!(report, "  {:>8.0e} {:>8.0} {:>7.4} {cells}", p.beat.detuning, p.beat.beat_period, p.bls.perturbed);
+        say!(
+            report,
+            "  {:>8.0e} {:>8.0} {:>7.4} {cells}",
+            p.beat.detuning,
+            p.beat.beat_period,
+            p.bls.perturbed
+        );
     }
-    say!(report, 
+    say!(
+        report,
         "  trackers with {NOISY_ARCSEC}″ white noise: residual std / A (attitude error RMS / A, error / claimed σ)"
     );
     for (c, t) in noisy {
@@ -315,6 +325,10 @@ pub fn write(
         table.push(row)?;
     }
     table.write_csv(&options.out.join("figure10_tuning.csv"))?;
-    say!(report, "  wrote figure10_tuning.csv/svg, figure10_tuning_detuning.svg in {}", options.out.display());
+    say!(
+        report,
+        "  wrote figure10_tuning.csv/svg, figure10_tuning_detuning.svg in {}",
+        options.out.display()
+    );
     Ok(())
 }

@@ -182,7 +182,8 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     .series(plot::Series::points("extrapolation, c = k/2, gyro phase 0", curve(&resonant, extrap)));
     figure.write_svg(&options.out.join("figure5.svg"))?;
 
-    say!(report, 
+    say!(
+        report,
         "Figure 5 — pseudonoise std (units of the amplitude) vs rate cadence: {} cadences, {} cycles \
          each, sensor interval {SENSOR_RATIO:.6} × gyro interval, {total} residuals",
         smooth.len() + resonant.len(),
@@ -206,20 +207,30 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
         .iter()
         .flat_map(|p| [p.interpolate.std, p.extrapolate.std])
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    say!(report, 
+    say!(
+        report,
         "simulated vs closed form over the sweep: median |difference| {median:.4}, largest {:.4} at c = {:.4}",
-        worst.0, worst.1
+        worst.0,
+        worst.1
     );
     say!(report, "features (paper's values in brackets):");
-    say!(report, 
+    say!(
+        report,
         "  interpolation next to c = 1: {:.4} at c = {:.4}, {:.4} at c = {:.4}   [1]",
-        below.interpolate.std, below.cadence, above.interpolate.std, above.cadence
+        below.interpolate.std,
+        below.cadence,
+        above.interpolate.std,
+        above.cadence
     );
     say!(report, "  interpolation for 1 < c ≤ 10: between {ilo:.4} and {ihi:.4}   [≈0.8 and 1]");
     say!(report, "  extrapolation peak: {peak:.4} at c = {peak_c:.4}   [≈1.82 at 0.57]");
     say!(report, "  extrapolation for 1 < c ≤ 10: between {elo:.4} and {ehi:.4}   [1 and ≈1.7]");
-    say!(report, "  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]");
-    say!(report, 
+    say!(
+        report,
+        "  exact resonances c = k/2 (gyro phase 0), both modes: {rlo:.4} … {rhi:.4}   [1/√2 = 0.7071]"
+    );
+    say!(
+        report,
         "  wrote {} and {}",
         options.out.join("figure5.csv").display(),
         options.out.join("figure5.svg").display()

@@ -112,15 +112,21 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     }
     figure.write_svg(&options.out.join("figure5_schemes.svg"))?;
 
-    say!(report, 
+    say!(
+        report,
         "Figure 5 per scheme — pseudonoise std (units of the amplitude) vs rate cadence: {} cadences, \
          {} cycles each",
         cs.len(),
         options.cycles
     );
-    say!(report, 
+    say!(
+        report,
         "{:>10}  {:>12}  {:>12}  {:>12}  {:>12}",
-        "cadence", "linear-int", "linear-ext", "cubic-int", "quad-ext"
+        "cadence",
+        "linear-int",
+        "linear-ext",
+        "cubic-int",
+        "quad-ext"
     );
     for target in [0.01, 0.03, 0.1, 0.2, 0.3, 0.5, 1.0, 3.0, 10.0] {
         let i = (0..cs.len())
@@ -137,9 +143,14 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     let tone = Sinusoid::new(15.0 * arcsec, 1.0, 0.0).map_err(|e| e.to_string())?;
     let mut budget_table = plot::Table::new(&["budget_arcsec", "scheme", "longest_interval_s"]);
     say!(report, "longest gyro interval (s) for a 15 arcsec, 1 Hz vibration:");
-    say!(report, 
+    say!(
+        report,
         "{:>14}  {:>12}  {:>12}  {:>12}  {:>12}",
-        "budget arcsec", "linear-int", "linear-ext", "cubic-int", "quad-ext"
+        "budget arcsec",
+        "linear-int",
+        "linear-ext",
+        "cubic-int",
+        "quad-ext"
     );
     for budget in [0.01, 0.1, 1.0, 5.0] {
         let mut cells = Vec::new();
@@ -158,7 +169,8 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
         say!(report, "{budget:>14}  {:>12}  {:>12}  {:>12}  {:>12}", cells[0], cells[1], cells[2], cells[3]);
     }
     budget_table.write_csv(&options.out.join("figure5_schemes_budget.csv"))?;
-    say!(report, 
+    say!(
+        report,
         "  wrote {}, {} and {}",
         options.out.join("figure5_schemes.csv").display(),
         options.out.join("figure5_schemes.svg").display(),

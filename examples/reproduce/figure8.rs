@@ -40,7 +40,8 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
             .collect()
     };
     let phases: Vec<f64> = (0..=36).map(|i| i as f64 * 10.0).collect();
-    let jobs: Vec<(Propagation, f64)> = modes.iter().flat_map(|&m| phases.iter().map(move |&p| (m, p))).collect();
+    let jobs: Vec<(Propagation, f64)> =
+        modes.iter().flat_map(|&m| phases.iter().map(move |&p| (m, p))).collect();
     let stds = crate::pool::map(&jobs, |_| 1.0, |&(mode, p)| simulate(p, mode, options.cycles))?;
     let simulated: Vec<Vec<(f64, f64)>> =
         stds.chunks(phases.len()).map(|s| phases.iter().copied().zip(s.iter().copied()).collect()).collect();

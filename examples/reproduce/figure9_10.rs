@@ -29,10 +29,10 @@ pub mod estimate3;
 use crate::{Options, Report, plot};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use pseudonoise::analytic::{self, Verdict, Window};
-use pseudonoise::three_axis::{ResidualSummary, StarResidual};
 use pseudonoise::three_axis::{
     Gyro3, GyroPropagated, SingleAxisOscillation, StarTracker, paper_trackers, star_residuals,
 };
+use pseudonoise::three_axis::{ResidualSummary, StarResidual};
 use pseudonoise::{Propagation, Schedule, Sinusoid, Span, Summary};
 
 const ARCSEC: f64 = std::f64::consts::PI / 648_000.0;
@@ -230,7 +230,8 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let problem =
         data.simulated.problem(Propagation::Interpolate).map_err(|e| format!("estimation problem: {e}"))?;
     let start = estimate3::perturbed_start(&data.truth_at_start);
-    let sol = estimate3::bls(noise).solve(&problem, start, Vector3::zeros()).map_err(|e| format!("bls: {e}"))?;
+    let sol =
+        estimate3::bls(noise).solve(&problem, start, Vector3::zeros()).map_err(|e| format!("bls: {e}"))?;
     let bls_stats = result(&focal_plane(&sol.statistics), &s.perturbed)?;
     let bls = if keep { sol.residuals } else { Vec::new() };
     // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
@@ -491,7 +492,8 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
     print_tables(&points, report);
     windowed(options, &kept, report)?;
     crate::figure10_tuning::write(options, &points, &noisy, report)?;
-    say!(report, 
+    say!(
+        report,
         "  wrote figure9.csv/svg, figure10.csv/svg, figure10_windows.csv, figure10_windows_c1.svg, \
          figure10_windows_c05.svg in {}",
         options.out.display()
@@ -500,7 +502,8 @@ pub fn run(options: &Options, report: &mut Report) -> Result<(), String> {
 }
 
 fn print_tables(points: &[Point], report: &mut Report) {
-    say!(report, 
+    say!(
+        report,
         "Figures 9 and 10 — perturbed-axis residual std / amplitude ({} cadences, 3 h, 54 000 star \
          observations each; BLS post-fit, EKF pre-update after 200 s, none = gyro-propagated from truth)",
         points.len()
@@ -519,11 +522,13 @@ fn print_tables(points: &[Point], report: &mut Report) {
     for set in ["set1", "set2-clock", "set2-exact", "detuning-scan"] {
         let (bm, bx) = dev(|p| p.bls.perturbed, set);
         let (em, ex) = dev(|p| p.ekf.perturbed, set);
-        say!(report, 
+        say!(
+            report,
             "  {set:<11} |std/analytic − 1|: BLS median {bm:.4} max {bx:.4}; EKF median {em:.4} max {ex:.4}"
         );
     }
-    say!(report, 
+    say!(
+        report,
         "{:>11} {:>8} {:>10} {:>5} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}",
         "set",
         "c_nom",
@@ -542,7 +547,8 @@ fn print_tables(points: &[Point], report: &mut Report) {
         |p: &&Point| p.case.set != "set1" || (p.bls.perturbed / analytic_std(p.cadence) - 1.0).abs() > 0.02;
     say!(report, "  (set-1 points listed only where BLS is more than 2 % off the analytic curve)");
     for p in points.iter().filter(listed) {
-        say!(report, 
+        say!(
+            report,
             "{:>13} {:>8.5} {:>10.7} {:>5} {:>10.3e} {:>10.0} {:>6} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>9.2e} {:>9.2e}",
             p.case.set,
             p.case.nominal,
@@ -560,7 +566,8 @@ fn print_tables(points: &[Point], report: &mut Report) {
         );
     }
     let off: Vec<f64> = points.iter().flat_map(|p| [p.bls.offaxis, p.ekf.offaxis, p.none.offaxis]).collect();
-    say!(report, 
+    say!(
+        report,
         "  off-axis std / perturbed std over all points and estimators: {:.2e} … {:.2e}",
         off.iter().copied().fold(f64::INFINITY, f64::min),
         off.iter().copied().fold(0.0, f64::max)
@@ -635,11 +642,14 @@ fn windowed(options: &Options, kept: &[(Point, Kept)], report: &mut Report) -> R
         };
         let (bmin, bmax, bstd) = spread(&wb);
         let (emin, emax, estd) = spread(&we);
-        say!(report, 
+        say!(
+            report,
             "  c = {c:.7} ({nominal} on the 1 ms clock), {what} in {WINDOW:.0} s windows, beat {:.0} s: \
              BLS {bmin:.3} … {bmax:.3} (spread {bstd:.3}), EKF {emin:.3} … {emax:.3} (spread {estd:.3}); \
              whole span BLS {:.4}, EKF {:.4}",
-            b.beat_period, point.bls.perturbed, point.ekf.perturbed
+            b.beat_period,
+            point.bls.perturbed,
+            point.ekf.perturbed
         );
     }
     table.write_csv(&options.out.join("figure10_windows.csv"))?;
