@@ -288,9 +288,9 @@ enum Job {
 /// A noisy-tracker cadence of `figure10_tuning` and its tunings' results.
 pub type NoisyPoint = (f64, [crate::figure10_tuning::Tuned; crate::figure10_tuning::TUNINGS]);
 
-/// What a [`Job`] gives.
+/// What a [`Job`] gives (a case's result boxed: it is the larger by far).
 enum Done {
-    Case(Simulated),
+    Case(Box<Simulated>),
     Noisy(NoisyPoint),
 }
 
@@ -317,13 +317,13 @@ fn sweep(cases: &[Case]) -> Result<(Vec<Simulated>, Vec<NoisyPoint>), String> {
         .chain(crate::figure10_tuning::NOISY_CADENCES.iter().map(|&c| Job::Noisy(c)))
         .collect();
     let done = crate::pool::map(&jobs, cost, |job| match job {
-        Job::Case(c) => simulate(c, windowed_case(c)).map(Done::Case),
+        Job::Case(c) => simulate(c, windowed_case(c)).map(|s| Done::Case(Box::new(s))),
         Job::Noisy(c) => crate::figure10_tuning::noisy(*c).map(|t| Done::Noisy((*c, t))),
     })?;
     let (mut simulated, mut noisy) = (Vec::new(), Vec::new());
     for d in done {
         match d {
-            Done::Case(s) => simulated.push(s),
+            Done::Case(s) => simulated.push(*s),
             Done::Noisy(n) => noisy.push(n),
         }
     }
@@ -640,8 +640,8 @@ fn windowed(options: &Options, kept: &[(Point, Kept)], report: &mut Report) -> R
             let s: Summary<f64> = w.iter().map(pick_w).collect();
             (s.min().unwrap_or(f64::NAN), s.max().unwrap_or(f64::NAN), s.std().unwrap_or(f64::NAN))
         };
-        let (bmin, bmax, bstd) = spread(&wb);
-        let (emin, emax, estd) = spread(&we);
+        let (bmin, bmax, bstd) = spread(wb);
+        let (emin, emax, estd) = spread(we);
         say!(
             report,
             "  c = {c:.7} ({nominal} on the 1 ms clock), {what} in {WINDOW:.0} s windows, beat {:.0} s: \
