@@ -233,11 +233,15 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
     let sol =
         estimate3::bls(noise).solve(&problem, start, Vector3::zeros()).map_err(|e| format!("bls: {e}"))?;
     let bls_stats = result(&focal_plane(&sol.statistics), &s.perturbed)?;
-    let bls = if keep { sol.residuals } else { Vec::new() };
+    // The windows right away: the residuals (8.6 MB) are not held while the EKF runs.
+    let bls_windows = keep.then(|| windows(&sol.residuals, &s.perturbed));
+    drop(sol);
+    drop(problem);
     // The default tuning (`Mekf::run` is `run_with_axis_noise` with its one noise everywhere).
     let f = estimate3::ekf(noise);
     let mut run = estimate3::ekf_stream(&data, Propagation::Interpolate, start, &f, &[[noise; 2]; 2], keep)?;
-    let ekf = std::mem::take(&mut run.residuals);
+    let ekf_windows = keep.then(|| windows(&run.residuals, &s.perturbed));
+    run.residuals = Vec::new();
     let tau = ekf_time_constant(&f, run.states.last().map_or(f64::NAN, |s| s.covariance[(0, 0)]));
     let ekf_stats = result(&focal_plane(&run.statistics), &s.perturbed)?;
     let tuned = if crate::figure10_tuning::applies(case) {
@@ -269,7 +273,7 @@ fn simulate(case: &Case, keep: bool) -> Result<Simulated, String> {
         none: result(&none, &s.perturbed)?,
         tuned,
     };
-    let kept = keep.then(|| Kept { bls: windows(&bls, &s.perturbed), ekf: windows(&ekf, &s.perturbed), tau });
+    let kept = bls_windows.zip(ekf_windows).map(|(bls, ekf)| Kept { bls, ekf, tau });
     Ok((point, kept))
 }
 
