@@ -141,7 +141,12 @@ impl<T: Real> SimulatedData<T> {
         S: StarSensor<T>,
     {
         let (observations, alignments, range) = observe(motion, trackers, span)?;
-        let samples = gyro_indices(gyro.schedule(), range).map(|k| gyro.relative_sample(motion, k)).collect();
+        // `M(t_ref)` once, not once per sample: bit for bit `relative_sample` (one truth
+        // evaluation per sample instead of two).
+        let reference = gyro.reference_attitude(motion);
+        let samples = gyro_indices(gyro.schedule(), range)
+            .map(|k| gyro.sample_with_reference(motion, k, &reference))
+            .collect();
         Ok(Self { gyro: samples, observations, alignments, gyro_epoch: gyro.reference() })
     }
 
