@@ -10,6 +10,8 @@
 //!   cadences, for a vibration, a gyro, an optional sensor schedule and a data window;
 //!   [`predict_sensors`] and [`predict_unsampled`] for sensors with declared errors (delay,
 //!   bias, drift, white noise in closed form; quantization and undeclared sensors simulated).
+//! - [`Batch`]: [`predict`] for a sweep of gyro intervals against one tone, bit for bit, with
+//!   the shared set-up done once (into caller slices or a callback; no allocation).
 //! - [`incommensurate_std`] and its asymptotes: the smooth curve of the paper's Figure 5.
 //! - [`PhaseLaw`]: the phase-dependent statistics at the resonances that matter (`c = p/q`,
 //!   `q ∈ {1, 2}`, rate or sensor; the paper's Figure 8 is [`PhaseLaw::rate`]`(1, 2, mode)`).
@@ -39,6 +41,7 @@
 //! # Ok::<(), pseudonoise::analytic::AnalyticError>(())
 //! ```
 
+mod batch;
 mod closed_form;
 mod complex;
 mod error;
@@ -50,6 +53,7 @@ mod resonance;
 mod scheme;
 mod spectrum;
 
+pub use batch::{Batch, BatchError};
 pub use closed_form::{
     SERIES_SWITCH, delayed_incommensurate_std, high_cadence_asymptote, incommensurate_std,
     incommensurate_variance, interpolated_rms, low_cadence_limit, pseudonoise, scheme_pseudonoise,
