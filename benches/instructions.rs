@@ -11,7 +11,7 @@
 //! Without arguments (as `cargo bench` runs it) it lists the paths and exits.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use pseudonoise::analytic::{Window, predict};
+use pseudonoise::analytic::{Batch, Window, predict};
 use pseudonoise::estimation::{
     Bls, MeasurementNoise, Mekf, Problem, ProcessNoise, StreamingMekf, TrackerFrame,
 };
@@ -35,7 +35,7 @@ const EXPOSURES: u64 = 5400;
 const PREDICTIONS: u64 = 10_000;
 
 /// The hot paths, with the unit their count is divided by.
-const PATHS: [(&str, &str); 12] = [
+const PATHS: [(&str, &str); 13] = [
     ("1d/stream/interpolate", "residual"),
     ("1d/stream/extrapolate", "residual"),
     ("1d/summary/interpolate", "residual"),
@@ -48,6 +48,7 @@ const PATHS: [(&str, &str); 12] = [
     ("mekf/stream", "star-vector update"),
     ("mekf/run", "star-vector update"),
     ("analytic/predict", "prediction"),
+    ("analytic/batch", "prediction"),
 ];
 
 /// The truth without its single-tone capability (the general 3-axis path).
@@ -197,6 +198,20 @@ fn analytic(repeats: u64) -> (u64, f64) {
     (PREDICTIONS * repeats, acc)
 }
 
+/// The intervals of `analytic` through one `analytic::Batch` (the same predictions, bit for bit).
+fn analytic_batch(repeats: u64) -> (u64, f64) {
+    let v = Sinusoid::unit(0.3_f64).expect("valid tone");
+    let intervals: Vec<f64> = (0..PREDICTIONS)
+        .map(|k| (0.05 + 5.0 * (k as f64 + 0.5) / PREDICTIONS as f64) * v.period())
+        .collect();
+    let batch = Batch::new(&v, 0.0, None, Propagation::Interpolate).expect("valid set-up");
+    let mut acc = 0.0;
+    for _ in 0..repeats {
+        batch.predict_each(black_box(&intervals), |_, p| acc += p.std).expect("valid input");
+    }
+    (PREDICTIONS * repeats, acc)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     let [path, repeats] = args.as_slice() else {
@@ -221,6 +236,7 @@ fn main() {
         "3axis/general/interpolate" => three_axis(Propagation::Interpolate, true, repeats),
         "bls/solve" | "mekf/run" | "mekf/stream" => estimation(path, repeats),
         "analytic/predict" => analytic(repeats),
+        "analytic/batch" => analytic_batch(repeats),
         other => {
             eprintln!("unknown path {other:?}; run without arguments for the list");
             std::process::exit(2);

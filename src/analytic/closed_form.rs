@@ -85,11 +85,35 @@ fn horner<T: Real>(coefficients: &[f64], x: T) -> T {
     coefficients.iter().rev().fold(T::zero(), |acc, &c| acc * x + T::of(c))
 }
 
+/// `x.round()` (halves away from zero), bit for bit, without the library call the baseline
+/// x86-64 target makes for it: below `2⁵²` in magnitude the truncation through `i64` and the
+/// fraction `x − trunc x` are exact, and decide; larger magnitudes are integers already, and
+/// they, the infinities and NaN take `round` itself.
+#[inline]
+pub(crate) fn round_half_away<T: Real>(x: T) -> T {
+    let y = x.as_f64();
+    if !(y.abs() < 4_503_599_627_370_496.0) {
+        return x.round();
+    }
+    let t = y as i64 as f64;
+    let f = y - t;
+    let r = if f >= 0.5 {
+        t + 1.0
+    } else if f <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    };
+    // A zero keeps the sign of `x` (round(−0.3) = −0), as `round` does; `T::of` is exact (the
+    // integer is `x` itself beyond `T`'s integer range).
+    T::of(r.copysign(y))
+}
+
 /// `(θ, Δ)` with `Δ = 2πc` and `θ = 2π(c − round c) ∈ [−π, π]`, the same angle modulo 2π,
 /// reduced exactly (the subtraction of an integer from a float is exact) before multiplying.
 #[inline]
 pub(crate) fn reduced_angle<T: Real>(c: T) -> (T, T) {
-    let r = c - c.round();
+    let r = c - round_half_away(c);
     (r * T::two_pi(), c * T::two_pi())
 }
 
@@ -599,6 +623,28 @@ pub fn delayed_incommensurate_std<T: Real>(
 mod tests {
     use super::*;
     use crate::Propagation::{Extrapolate, Interpolate};
+
+    #[test]
+    fn round_half_away_is_round() {
+        // Against the library's `round` at the halves, their neighbours, zeros of both signs, the
+        // 2⁵² boundary and beyond, the non-finite values, and a spread of magnitudes.
+        let mut xs = vec![0.0_f64, -0.0, 0.5, -0.5, 1.5, -2.5, 0.49999999999999994, -0.49999999999999994];
+        xs.extend([4_503_599_627_370_495.5, 4_503_599_627_370_496.0, 9.1e15, -9.1e15, 1e300, -5e-324]);
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN_POSITIVE]);
+        for k in -2000..2000 {
+            let x = k as f64 * 0.25;
+            xs.extend([x, f64::from_bits(x.to_bits() + 1), f64::from_bits(x.to_bits().wrapping_sub(1))]);
+        }
+        for e in -60..70 {
+            xs.extend([1.37_f64 * 2f64.powi(e), -0.73 * 2f64.powi(e)]);
+        }
+        for x in xs {
+            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x:e}");
+            let y = x as f32;
+            assert_eq!(round_half_away(y).to_bits(), y.round().to_bits(), "{y:e}");
+        }
+        assert!(round_half_away(f64::NAN).is_nan());
+    }
 
     #[test]
     fn series_tables_match_their_formulas() {

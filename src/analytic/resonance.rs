@@ -1,6 +1,7 @@
 //! Resonance classification: the nearest resonance that matters, detuning, beat period, verdict
 //! (`docs/theory.md`, "Near resonance and the classifier").
 
+use super::closed_form::round_half_away;
 use super::error::AnalyticError;
 use crate::error::{self, Error};
 use crate::real::Real;
@@ -379,12 +380,15 @@ pub fn classify<T: Real>(cadence: T, interval: T, window: Window<T>) -> Result<R
 /// [`classify`] on validated input.
 #[inline]
 pub(crate) fn classify_unchecked<T: Real>(c: T, interval: T, span: Option<T>) -> Resonance<T> {
-    let twice = (c + c).round().max(T::one());
+    let twice = round_half_away(c + c).max(T::one());
     let n = twice.as_f64();
+    // `n` is a whole number ≥ 1: even when its last bit below 2⁵³ is clear, always above (the
+    // floats there are even integers); this is `n % 2.0 == 0.0` without `fmod`.
+    let even = n >= 9_007_199_254_740_992.0 || (n as u64) % 2 == 0;
     // `c + c` overflows only for cadences far beyond 2^53, which are whole numbers.
     let (p, q) = if !twice.finite() {
         (c.as_f64(), 1.0)
-    } else if n % 2.0 == 0.0 {
+    } else if even {
         (n / 2.0, 1.0)
     } else {
         (n, 2.0)
