@@ -10,6 +10,7 @@ cadences that are not resonant.
 """
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -48,7 +49,8 @@ def main():
     t_pn, r = best(lambda: pn.predict(c, mode=a.mode), a.repeat)
     plain = r["rate_kind"] == "none"
     rel = np.max(np.abs(r["std"][plain] / s_np[plain] - 1))
-    print(f"n = {a.n}, mode = {a.mode}, best of {a.repeat}")
+    load = " ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"n = {a.n}, mode = {a.mode}, best of {a.repeat}, load average {load}")
     print(f"numpy closed form (std only):          {t_np * 1e3:8.1f} ms  ({t_np / a.n * 1e9:6.1f} ns/cadence)")
     print(f"pseudonoise.predict (std, mean, kind): {t_pn * 1e3:8.1f} ms  ({t_pn / a.n * 1e9:6.1f} ns/cadence)")
     print(f"ratio predict/numpy: {t_pn / t_np:.2f}")

@@ -36,6 +36,8 @@ METHODS = ("closed_form", "enumeration", "simulation")
 
 _KIND_NAMES = np.array(KINDS)
 _METHOD_NAMES = np.array(METHODS)
+#: The native side writes the rate verdicts as this dtype (UCS-4 text, native byte order).
+_KIND_DTYPE = np.dtype("U5")
 
 
 def _scalar_float(name: str, value) -> float:
@@ -79,25 +81,39 @@ def predict(
         )
     shape = arr.shape
     flat = np.ascontiguousarray(arr, dtype=np.float64).reshape(-1)
-    cols = _native.predict_raw(flat.tobytes(), arr.ndim == 0, m, phase, sensor, sphase)
-    std, mean, kind, p, q, beat, skind, method = cols
+    n = flat.size
+    # One uint8 array holding every column (the layout of `_native.predict_raw`); the arrays are
+    # views of it, without a copy, writable.
+    buf = _native.predict_raw(flat.tobytes(), arr.ndim == 0, m, phase, sensor, sphase)
 
-    def f64(b):
-        # A bytearray: the array wraps it without a copy and is writable.
-        return np.frombuffer(b, dtype=np.float64).reshape(shape)
+    def column(dtype, offset, width):
+        return np.frombuffer(buf, dtype=dtype, count=n, offset=offset * n).reshape(shape), offset + width
 
-    def names(table, b):
-        return table[np.frombuffer(b, dtype=np.uint8)].reshape(shape)
-
+    std, at = column(np.float64, 0, 8)
+    mean, at = column(np.float64, at, 8)
+    p, at = column(np.float64, at, 8)
+    q, at = column(np.float64, at, 8)
+    beat, at = column(np.float64, at, 8)
+    kind, at = column(_KIND_DTYPE, at, 20)
+    if sensor is None:
+        # Without a sensor schedule both are the same for every element: read-only broadcast
+        # views of one string instead of n copies of it.
+        skind = np.broadcast_to(_KIND_NAMES[0], shape)
+        method = np.broadcast_to(_METHOD_NAMES[0], shape)
+    else:
+        codes, at = column(np.uint8, at, 1)
+        skind = _KIND_NAMES[codes]
+        codes, at = column(np.uint8, at, 1)
+        method = _METHOD_NAMES[codes]
     return {
-        "std": f64(std),
-        "mean": f64(mean),
-        "rate_kind": names(_KIND_NAMES, kind),
-        "rate_p": f64(p),
-        "rate_q": f64(q),
-        "rate_beat_period": f64(beat),
-        "sensor_kind": names(_KIND_NAMES, skind),
-        "method": names(_METHOD_NAMES, method),
+        "std": std,
+        "mean": mean,
+        "rate_kind": kind,
+        "rate_p": p,
+        "rate_q": q,
+        "rate_beat_period": beat,
+        "sensor_kind": skind,
+        "method": method,
     }
 
 

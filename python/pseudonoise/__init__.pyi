@@ -35,7 +35,7 @@ class Prediction(TypedDict):
     mean: npt.NDArray[np.float64]
     """Long-run mean, amplitudes (non-zero only at integer rate cadences)."""
     rate_kind: npt.NDArray[np.str_]
-    """Resonance verdict of the rate cadence: "none", "exact" (c = p/q, q ∈ {1, 2}, to 8 ulps)
+    """Resonance verdict of the rate cadence (dtype ``<U5``): "none", "exact" (c = p/q, q ∈ {1, 2}, to 8 ulps)
     or "near" (q·|c − p/q| ≤ 0.01: a beat period of at least 100 samples)."""
     rate_p: npt.NDArray[np.float64]
     """p of the nearest resonance p/q (NaN where rate_kind is "none")."""
@@ -45,10 +45,12 @@ class Prediction(TypedDict):
     """Beat period of the rate resonance, vibration periods: c / (q·|c − p/q|); inf at an exact
     resonance, NaN where rate_kind is "none"."""
     sensor_kind: npt.NDArray[np.str_]
-    """Resonance verdict of sensor_cadence ("none" without one)."""
+    """Resonance verdict of sensor_cadence ("none" without one: then a read-only broadcast view,
+    the same for every element)."""
     method: npt.NDArray[np.str_]
     """How the numbers were obtained: "closed_form", "enumeration" (both cadences rational: exact
-    enumeration over one joint period) or "simulation"."""
+    enumeration over one joint period) or "simulation" (without sensor_cadence always
+    "closed_form", a read-only broadcast view)."""
 
 def predict(
     rate_cadence: Union[float, npt.ArrayLike],
@@ -77,7 +79,8 @@ def predict(
         PseudonoiseError: a non-positive or non-finite cadence (naming the element), an unknown
             mode, a non-finite phase, a non-numeric input.
 
-    The loop runs in Rust without the GIL, split across the machine's cores for long arrays.
+    The loop runs in Rust (``analytic::Batch``) without the GIL, split across the machine's cores
+    for long arrays; the float columns and ``rate_kind`` are views of one buffer it fills.
     """
 
 class Simulation(TypedDict, total=False):

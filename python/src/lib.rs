@@ -1,18 +1,20 @@
 //! The native half of the Python package `pseudonoise` (`pseudonoise._native`).
 //!
-//! Arrays cross the boundary as `bytes` of native-endian `f64` (the Python half, in
-//! `pseudonoise/__init__.py`, turns numpy arrays into such bytes and the results back into numpy
-//! arrays), so the extension needs nothing but PyO3 and builds as one abi3 wheel. Every function
+//! Arrays come in as `bytes` of native-endian `f64` and go out as `bytearray`s, or (`predict`) as
+//! one uint8 numpy array that takes over the Rust buffer its worker threads filled (the `numpy`
+//! crate's `PyArray1::from_vec`, no copy); the Python half, in `pseudonoise/__init__.py`, turns
+//! them into typed numpy arrays without copying. The extension builds as one abi3 wheel. Every function
 //! here checks its input and returns a `PseudonoiseError` (a `ValueError`) carrying the Rust
 //! message; a panic inside the library is caught and reported the same way, so none reaches
 //! Python.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use numpy::PyArray1;
 use pseudonoise::analytic::{
-    self, MaxInterval, Method, Prediction, Resonance, Verdict, Window, predict_sensors, predict_unsampled,
+    self, Batch, BatchError, MaxInterval, Method, Prediction, Resonance, Verdict, Window,
 };
-use pseudonoise::{Declared, DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
+use pseudonoise::{DisplacementSensor, Gyro, Propagation, Schedule, Sinusoid};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -57,21 +59,6 @@ fn mode(name: &str) -> Result<Propagation, Failure> {
     })
 }
 
-/// Native-endian `f64`s from bytes (their length a multiple of 8).
-fn floats(name: &str, bytes: &[u8]) -> Result<Vec<f64>, Failure> {
-    if !bytes.len().is_multiple_of(8) {
-        return Err(format!("argument `{name}`: {} bytes are not a whole number of float64", bytes.len()));
-    }
-    Ok(bytes
-        .chunks_exact(8)
-        .map(|b| {
-            let mut a = [0u8; 8];
-            a.copy_from_slice(b);
-            f64::from_ne_bytes(a)
-        })
-        .collect())
-}
-
 /// A Python `bytearray` holding `values` as native-endian float64 (numpy wraps it without a copy,
 /// writable).
 fn float_array<'py>(py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyByteArray>> {
@@ -100,150 +87,204 @@ fn method_code(m: Method) -> u8 {
     }
 }
 
-/// The scalar settings of one `predict` call.
-#[derive(Clone, Copy)]
-struct Setup {
-    mode: Propagation,
-    rate_phase_deg: f64,
-    sensor: Option<(f64, f64)>,
+/// Elements converted from the input bytes and predicted at a time (a stack buffer).
+const BLOCK: usize = 256;
+
+/// Bytes per element of the rate verdict as numpy `U5`: five UCS-4 code points, native order.
+const KIND_WIDTH: usize = 20;
+
+/// `name` as numpy `U5` bytes: one UCS-4 code point per character, zero-padded.
+const fn u5(name: &[u8]) -> [u8; KIND_WIDTH] {
+    let mut out = [0u8; KIND_WIDTH];
+    let mut k = 0;
+    while k < name.len() {
+        let b = (name[k] as u32).to_ne_bytes();
+        let mut j = 0;
+        while j < 4 {
+            out[4 * k + j] = b[j];
+            j += 1;
+        }
+        k += 1;
+    }
+    out
 }
 
-/// One prediction, as the `predict` example computes it (`examples/predict.rs`, without
-/// `--count` and without sensor errors); `index` is the element's, for the message (`None` for a
-/// scalar input).
-fn predict_one(c: f64, index: Option<usize>, s: Setup) -> Result<Prediction<f64>, Failure> {
-    let schedule = Schedule::new(s.rate_phase_deg / 360.0, c).map_err(|e| match index {
-        Some(i) => format!("argument `rate_cadence[{i}]`: {e}"),
-        None => format!("argument `rate_cadence`: {e}"),
-    })?;
-    let gyro = Gyro::ideal(schedule).with_delay(0.0).map_err(|e| format!("gyro delay: {e}"))?;
-    match s.sensor {
-        Some((sc, sp)) => {
-            let v = Sinusoid::new(1.0, 1.0, 0.0).map_err(|e| format!("vibration: {e}"))?;
-            let schedule =
-                Schedule::new(sp / 360.0, sc).map_err(|e| format!("argument `sensor_cadence`: {e}"))?;
-            let sensor = DisplacementSensor::exact(schedule)
-                .with_bias(0.0)
-                .map_err(|e| format!("sensor bias: {e}"))?
-                .with_noise(0.0, 0)
-                .map_err(|e| format!("sensor noise: {e}"))?;
-            predict_sensors(&v, &gyro, &sensor, s.mode, Window::Unbounded).map_err(|e| e.to_string())
+/// The rate verdicts as numpy `U5` text, in the order of the codes (`pseudonoise.KINDS`).
+const KIND_TEXT: [[u8; KIND_WIDTH]; 3] = [u5(b"none"), u5(b"exact"), u5(b"near")];
+
+/// The output columns of a range of elements, each a byte slice of the one result buffer: five
+/// float64 columns (std, mean, rate_p, rate_q, rate_beat_period), the rate verdict as `U5`, and
+/// with a sensor the sensor verdict and the method as uint8 codes (empty slices without one).
+struct Out<'a> {
+    floats: [&'a mut [u8]; 5],
+    kind: &'a mut [u8],
+    sensor_kind: &'a mut [u8],
+    method: &'a mut [u8],
+}
+
+impl<'a> Out<'a> {
+    /// The columns of the whole buffer of `n` elements.
+    fn new(buf: &'a mut [u8], n: usize, sensor: bool) -> Self {
+        let (floats, rest) = buf.split_at_mut(40 * n);
+        let (kind, rest) = rest.split_at_mut(KIND_WIDTH * n);
+        let (sensor_kind, method) = rest.split_at_mut(if sensor { n } else { 0 });
+        let [a, b, c, d, e]: [&mut [u8]; 5] = {
+            let (a, r) = floats.split_at_mut(8 * n);
+            let (b, r) = r.split_at_mut(8 * n);
+            let (c, r) = r.split_at_mut(8 * n);
+            let (d, e) = r.split_at_mut(8 * n);
+            [a, b, c, d, e]
+        };
+        Out { floats: [a, b, c, d, e], kind, sensor_kind, method }
+    }
+
+    /// The columns of the first `m` elements and of the rest.
+    fn split(self, m: usize) -> (Out<'a>, Out<'a>) {
+        let Out { floats, kind, sensor_kind, method } = self;
+        let mut head: [&'a mut [u8]; 5] = Default::default();
+        let mut tail: [&'a mut [u8]; 5] = Default::default();
+        for (k, col) in floats.into_iter().enumerate() {
+            let (h, t) = col.split_at_mut(8 * m);
+            (head[k], tail[k]) = (h, t);
         }
-        None => {
-            let v = Sinusoid::unit(0.0).map_err(|e| format!("vibration: {e}"))?;
-            let declared = Declared::new(0.0, 0.0, 0.0, 0.0, None).map_err(|e| format!("sensor: {e}"))?;
-            predict_unsampled(&v, &gyro, declared, s.mode, Window::Unbounded).map_err(|e| e.to_string())
+        let (kh, kt) = kind.split_at_mut(KIND_WIDTH * m);
+        let (sh, st) = sensor_kind.split_at_mut(m.min(sensor_kind.len()));
+        let (mh, mt) = method.split_at_mut(m.min(method.len()));
+        (
+            Out { floats: head, kind: kh, sensor_kind: sh, method: mh },
+            Out { floats: tail, kind: kt, sensor_kind: st, method: mt },
+        )
+    }
+
+    /// Writes the first `m` elements of `block` as elements `first …` of the columns.
+    fn write(&mut self, first: usize, m: usize, block: &Block) {
+        for (col, values) in self.floats.iter_mut().zip(&block.floats) {
+            for (dst, v) in col[8 * first..8 * (first + m)].chunks_exact_mut(8).zip(values) {
+                dst.copy_from_slice(&v.to_ne_bytes());
+            }
+        }
+        self.kind[KIND_WIDTH * first..KIND_WIDTH * (first + m)]
+            .copy_from_slice(&block.kind[..KIND_WIDTH * m]);
+        if !self.method.is_empty() {
+            self.sensor_kind[first..first + m].copy_from_slice(&block.sensor_kind[..m]);
+            self.method[first..first + m].copy_from_slice(&block.method[..m]);
         }
     }
 }
 
-/// The columns of a vectorised `predict`.
-#[derive(Default)]
-struct Columns {
-    std: Vec<f64>,
-    mean: Vec<f64>,
-    rate_kind: Vec<u8>,
-    rate_p: Vec<f64>,
-    rate_q: Vec<f64>,
-    rate_beat: Vec<f64>,
-    sensor_kind: Vec<u8>,
-    method: Vec<u8>,
+/// The columns of `BLOCK` predictions, filled element by element and then written out column
+/// by column.
+struct Block {
+    floats: [[f64; BLOCK]; 5],
+    kind: [u8; KIND_WIDTH * BLOCK],
+    sensor_kind: [u8; BLOCK],
+    method: [u8; BLOCK],
 }
 
-impl Columns {
-    fn with_capacity(n: usize) -> Self {
-        Self {
-            std: Vec::with_capacity(n),
-            mean: Vec::with_capacity(n),
-            rate_kind: Vec::with_capacity(n),
-            rate_p: Vec::with_capacity(n),
-            rate_q: Vec::with_capacity(n),
-            rate_beat: Vec::with_capacity(n),
-            sensor_kind: Vec::with_capacity(n),
-            method: Vec::with_capacity(n),
+impl Block {
+    fn new() -> Self {
+        Block {
+            floats: [[0.0; BLOCK]; 5],
+            kind: [0; KIND_WIDTH * BLOCK],
+            sensor_kind: [0; BLOCK],
+            method: [0; BLOCK],
         }
     }
 
-    fn push(&mut self, p: &Prediction<f64>) {
-        self.std.push(p.std);
-        self.mean.push(p.mean);
-        self.method.push(method_code(p.method));
+    /// Stores element `i`'s prediction.
+    #[inline(always)]
+    fn put(&mut self, i: usize, p: &Prediction<f64>) {
         let rate = p.rate_resonance.filter(|r| r.verdict() != Verdict::None);
-        self.rate_kind.push(rate.map_or(0, |r| verdict_code(r.verdict())));
         let (pp, qq, beat) = match rate {
             // p and q as float64 (p reaches u64::MAX for cadences ≥ 2⁶⁴); the beat period is
             // infinite exactly at the resonance (the phase never drifts).
             Some(r) => (r.nearest().p as f64, r.nearest().q as f64, r.beat_period().unwrap_or(f64::INFINITY)),
             None => (f64::NAN, f64::NAN, f64::NAN),
         };
-        self.rate_p.push(pp);
-        self.rate_q.push(qq);
-        self.rate_beat.push(beat);
-        let sensor = p.sensor_resonance.map_or(0, |r: Resonance<f64>| verdict_code(r.verdict()));
-        self.sensor_kind.push(sensor);
-    }
-
-    fn append(&mut self, mut other: Columns) {
-        self.std.append(&mut other.std);
-        self.mean.append(&mut other.mean);
-        self.rate_kind.append(&mut other.rate_kind);
-        self.rate_p.append(&mut other.rate_p);
-        self.rate_q.append(&mut other.rate_q);
-        self.rate_beat.append(&mut other.rate_beat);
-        self.sensor_kind.append(&mut other.sensor_kind);
-        self.method.append(&mut other.method);
+        for (col, v) in self.floats.iter_mut().zip([p.std, p.mean, pp, qq, beat]) {
+            col[i] = v;
+        }
+        let verdict = rate.map_or(Verdict::None, |r| r.verdict());
+        self.kind[KIND_WIDTH * i..KIND_WIDTH * (i + 1)]
+            .copy_from_slice(&KIND_TEXT[usize::from(verdict_code(verdict))]);
+        self.sensor_kind[i] = p.sensor_resonance.map_or(0, |r: Resonance<f64>| verdict_code(r.verdict()));
+        self.method[i] = method_code(p.method);
     }
 }
 
-/// Predictions for a chunk of cadences starting at element `offset`; a failure names the element
-/// unless the input was a scalar.
-fn predict_chunk(cadences: &[f64], offset: usize, scalar: bool, s: Setup) -> Result<Columns, Failure> {
+/// Predicts the cadences held in `bytes` (native-endian float64; element `offset` first) into
+/// `out`; a failure names the element unless the input was a scalar.
+fn predict_part(
+    batch: &Batch<f64>,
+    bytes: &[u8],
+    offset: usize,
+    scalar: bool,
+    mut out: Out<'_>,
+) -> Result<(), Failure> {
     guarded(|| {
-        let mut out = Columns::with_capacity(cadences.len());
-        for (i, &c) in cadences.iter().enumerate() {
-            let p = predict_one(c, (!scalar).then_some(offset + i), s)?;
-            out.push(&p);
+        let mut cadences = [0.0_f64; BLOCK];
+        let mut block = Block::new();
+        for (b, chunk) in bytes.chunks(8 * BLOCK).enumerate() {
+            let m = chunk.len() / 8;
+            for (x, src) in cadences.iter_mut().zip(chunk.chunks_exact(8)) {
+                let mut a = [0u8; 8];
+                a.copy_from_slice(src);
+                *x = f64::from_ne_bytes(a);
+            }
+            let first = b * BLOCK;
+            let done = batch.predict_each(&cadences[..m], |i, p| block.put(i, &p));
+            // The elements before a failing one are written (and dropped with the buffer).
+            out.write(first, m, &block);
+            done.map_err(|e| match e {
+                BatchError::Element { source, .. } if scalar => format!("argument `rate_cadence`: {source}"),
+                BatchError::Element { index, source } => {
+                    format!("argument `rate_cadence[{}]`: {source}", offset + first + index)
+                }
+                other => format!("internal error in pseudonoise (please report it): {other}"),
+            })?;
         }
-        Ok(out)
+        Ok(())
     })
 }
 
 /// Below this many cadences one thread does the work (thread start-up would cost more).
 const PARALLEL_MIN: usize = 4096;
 
-/// `predict_chunk` over all cadences, split across the machine's cores for long inputs (the
-/// results do not depend on the split: each element is computed alone).
-fn predict_all(cadences: &[f64], scalar: bool, s: Setup) -> Result<Columns, Failure> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = cores.min(cadences.len() / PARALLEL_MIN).max(1);
+/// `predict_part` over all cadences, split across the machine's cores for long inputs (the
+/// results do not depend on the split: each element is computed alone). The first failing
+/// part's error is reported (parts in input order).
+fn predict_all(batch: &Batch<f64>, bytes: &[u8], scalar: bool, out: Out<'_>) -> Result<(), Failure> {
+    let n = bytes.len() / 8;
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let threads = cores.min(n / PARALLEL_MIN).max(1);
     if threads == 1 {
-        return predict_chunk(cadences, 0, scalar, s);
+        return predict_part(batch, bytes, 0, scalar, out);
     }
-    let size = cadences.len().div_ceil(threads);
-    let parts: Vec<Result<Columns, Failure>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = cadences
-            .chunks(size)
-            .enumerate()
-            .map(|(k, chunk)| scope.spawn(move || predict_chunk(chunk, k * size, scalar, s)))
-            .collect();
-        handles
+    let size = n.div_ceil(threads);
+    std::thread::scope(|scope| {
+        let mut handles = Vec::with_capacity(threads);
+        let mut rest = out;
+        for (k, part) in bytes.chunks(8 * size).enumerate() {
+            let (head, tail) = rest.split(part.len() / 8);
+            rest = tail;
+            handles.push(scope.spawn(move || predict_part(batch, part, k * size, scalar, head)));
+        }
+        let results: Vec<Result<(), Failure>> = handles
             .into_iter()
             .map(|h| {
                 h.join()
                     .unwrap_or_else(|_| Err("internal error in pseudonoise: a worker thread failed".into()))
             })
-            .collect()
-    });
-    let mut out = Columns::with_capacity(cadences.len());
-    for part in parts {
-        out.append(part?);
-    }
-    Ok(out)
+            .collect();
+        results.into_iter().collect()
+    })
 }
 
-/// The native `predict`: cadences as bytes of float64; returns the columns as bytearrays
-/// (`std`, `mean`, `rate_kind`, `rate_p`, `rate_q`, `rate_beat_period`, `sensor_kind`, `method`;
-/// the kinds and the method as uint8 codes, the rest float64).
+/// The native `predict`: cadences as bytes of float64; returns one uint8 numpy array holding, for the
+/// `n` elements in turn, the float64 columns `std`, `mean`, `rate_p`, `rate_q`,
+/// `rate_beat_period`, then `rate_kind` as numpy `U5` text, then (only with `sensor_cadence`)
+/// `sensor_kind` and `method` as uint8 codes (a uint8 numpy array). The predictions run without
+/// the GIL, written in place.
 #[pyfunction]
 #[pyo3(signature = (cadences, scalar, mode_name, rate_phase_deg, sensor_cadence, sensor_phase_deg))]
 fn predict_raw<'py>(
@@ -254,27 +295,37 @@ fn predict_raw<'py>(
     rate_phase_deg: f64,
     sensor_cadence: Option<f64>,
     sensor_phase_deg: f64,
-) -> PyResult<Vec<Bound<'py, PyByteArray>>> {
+) -> PyResult<Bound<'py, PyArray1<u8>>> {
     let m = mode(mode_name).map_err(raise)?;
     for (name, v) in [("rate_phase_deg", rate_phase_deg), ("sensor_phase_deg", sensor_phase_deg)] {
         if !v.is_finite() {
             return Err(raise(format!("argument `{name}` must be finite, got {v}")));
         }
     }
-    let cadences = floats("rate_cadence", cadences).map_err(raise)?;
-    let s = Setup { mode: m, rate_phase_deg, sensor: sensor_cadence.map(|c| (c, sensor_phase_deg)) };
+    if !cadences.len().is_multiple_of(8) {
+        let len = cadences.len();
+        return Err(raise(format!("argument `rate_cadence`: {len} bytes are not a whole number of float64")));
+    }
+    let sensor = match sensor_cadence {
+        Some(c) => Some(
+            Schedule::new(sensor_phase_deg / 360.0, c)
+                .map_err(|e| raise(format!("argument `sensor_cadence`: {e}")))?,
+        ),
+        None => None,
+    };
+    // Time in vibration periods: the gyro's first sample at phase `rate_phase_deg`.
+    let tone = Sinusoid::unit(0.0).map_err(|e| raise(format!("vibration: {e}")))?;
+    let batch = Batch::new(&tone, rate_phase_deg / 360.0, sensor.as_ref(), m)
+        .map_err(|e| raise(format!("argument `rate_phase_deg`: {e}")))?;
+    let n = cadences.len() / 8;
+    let width = 40 + KIND_WIDTH + if sensor.is_some() { 2 } else { 0 };
+    // Zeroed by `calloc`: fresh pages, touched first by the worker threads that fill them.
+    let mut buf = vec![0u8; width * n];
+    let out = Out::new(&mut buf, n, sensor.is_some());
     // The loop runs without the GIL: other Python threads go on meanwhile.
-    let cols = py.detach(|| predict_all(&cadences, scalar, s)).map_err(raise)?;
-    Ok(vec![
-        float_array(py, &cols.std)?,
-        float_array(py, &cols.mean)?,
-        PyByteArray::new(py, &cols.rate_kind),
-        float_array(py, &cols.rate_p)?,
-        float_array(py, &cols.rate_q)?,
-        float_array(py, &cols.rate_beat)?,
-        PyByteArray::new(py, &cols.sensor_kind),
-        PyByteArray::new(py, &cols.method),
-    ])
+    py.detach(|| predict_all(&batch, cadences, scalar, out)).map_err(raise)?;
+    // The numpy array takes the vector over (no copy).
+    Ok(PyArray1::from_vec(py, buf))
 }
 
 /// `analytic::classify(cadence, interval, window)`: `(kind code, p, q, detuning, beat period)`,

@@ -261,7 +261,9 @@ def test_gil_is_released_during_a_long_call():
     # whole span is the loop that must run without the GIL.
     from pseudonoise import _native
 
-    data = np.linspace(0.01, 10.0, 2_000_000).tobytes()
+    # Long enough that the call lasts well beyond the interpreter's 5 ms switch interval on an
+    # idle machine (about 25 ns per cadence on two cores).
+    data = np.linspace(0.01, 10.0, 5_000_000).tobytes()
     span = {}
 
     def work():
@@ -280,11 +282,39 @@ def test_gil_is_released_during_a_long_call():
     # With the GIL held for the native loop this thread could not run for its whole length: the
     # longest gap between its ticks would be about `duration` (checked: a build without the
     # release fails here). Released, it keeps ticking; the gaps left are the interpreter's switch
-    # interval (5 ms) while the worker converts the results.
+    # interval (5 ms) around the call.
     assert duration > 0.05, duration
     assert len(inside) > 100
     longest_gap = np.max(np.diff(np.concatenate([[span["t0"]], inside, [span["t1"]]])))
     assert longest_gap < 0.5 * duration, (longest_gap, duration)
+
+
+def test_an_error_in_a_later_thread_names_its_element():
+    # Long inputs are split across threads; the index in the message is the element's in the
+    # whole input, and the first bad element (in input order) is the one reported.
+    c = np.linspace(0.01, 5.0, 20_001)
+    c[15_000] = -1.0
+    with pytest.raises(pn.PseudonoiseError, match=r"rate_cadence\[15000\]"):
+        pn.predict(c, mode="interpolate")
+    c[3_000] = np.inf
+    with pytest.raises(pn.PseudonoiseError, match=r"rate_cadence\[3000\]"):
+        pn.predict(c, mode="interpolate")
+
+
+def test_string_columns():
+    c = np.array([0.3, 1.0, 1.501, 2.5])
+    r = pn.predict(c, mode="interpolate")
+    assert r["rate_kind"].dtype == np.dtype("U5")
+    assert list(r["rate_kind"]) == ["none", "exact", "near", "exact"]
+    assert list(r["rate_kind"] == "exact") == [False, True, False, True]
+    # Without a sensor cadence these two are the same for every element: read-only views.
+    assert list(r["sensor_kind"]) == ["none"] * 4 and list(r["method"]) == ["closed_form"] * 4
+    assert not r["method"].flags.writeable and r["method"].shape == (4,)
+    # With one they vary per element (the enumeration where both cadences are rational).
+    s = pn.predict(np.array([0.5, 0.5 * np.sqrt(2)]), mode="interpolate", sensor_cadence=0.0731)
+    assert list(s["method"]) == ["enumeration", "closed_form"]
+    assert list(s["sensor_kind"]) == ["none", "none"]
+    assert list(pn.predict(1.0, mode="interpolate", sensor_cadence=0.5)["sensor_kind"].reshape(-1)) == ["exact"]
 
 
 def test_result_arrays_are_writable_and_independent():
