@@ -10,7 +10,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pseudonoise::analytic::{
     self, Batch, BatchError, MaxInterval, Method, Prediction, Resonance, Verdict, Window,
 };
@@ -319,13 +319,18 @@ fn predict_raw<'py>(
         .map_err(|e| raise(format!("argument `rate_phase_deg`: {e}")))?;
     let n = cadences.len() / 8;
     let width = 40 + KIND_WIDTH + if sensor.is_some() { 2 } else { 0 };
-    // Zeroed by `calloc`: fresh pages, touched first by the worker threads that fill them.
-    let mut buf = vec![0u8; width * n];
-    let out = Out::new(&mut buf, n, sensor.is_some());
-    // The loop runs without the GIL: other Python threads go on meanwhile.
-    py.detach(|| predict_all(&batch, cadences, scalar, out)).map_err(raise)?;
-    // The numpy array takes the vector over (no copy).
-    Ok(PyArray1::from_vec(py, buf))
+    // numpy's own zeroed allocation (`calloc`, and huge pages for large arrays where the kernel
+    // offers them: far fewer page faults than 4 KiB pages), filled in place.
+    let array = PyArray1::<u8>::zeros(py, width * n, false);
+    {
+        let mut guard = array.readwrite();
+        let buf = guard.as_slice_mut().map_err(|e| raise(format!("internal error in pseudonoise: {e}")))?;
+        let out = Out::new(buf, n, sensor.is_some());
+        // The array is not yet visible to Python: the loop runs without the GIL (other Python
+        // threads go on meanwhile) and writes into it.
+        py.detach(|| predict_all(&batch, cadences, scalar, out)).map_err(raise)?;
+    }
+    Ok(array)
 }
 
 /// `analytic::classify(cadence, interval, window)`: `(kind code, p, q, detuning, beat period)`,
