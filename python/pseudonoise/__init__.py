@@ -84,7 +84,7 @@ def predict(
     n = flat.size
     # One uint8 array holding every column (the layout of `_native.predict_raw`); the arrays are
     # views of it, without a copy, writable.
-    buf = _native.predict_raw(flat.tobytes(), arr.ndim == 0, m, phase, sensor, sphase)
+    buf = _native.predict_raw(flat, arr.ndim == 0, m, phase, sensor, sphase)
 
     def column(dtype, offset, width):
         return np.frombuffer(buf, dtype=dtype, count=n, offset=offset * n).reshape(shape), offset + width

@@ -1,16 +1,16 @@
 //! The native half of the Python package `pseudonoise` (`pseudonoise._native`).
 //!
-//! Arrays come in as `bytes` of native-endian `f64` and go out as `bytearray`s, or (`predict`) as
-//! one uint8 numpy array that takes over the Rust buffer its worker threads filled (the `numpy`
-//! crate's `PyArray1::from_vec`, no copy); the Python half, in `pseudonoise/__init__.py`, turns
-//! them into typed numpy arrays without copying. The extension builds as one abi3 wheel. Every function
+//! Arrays come in as `bytes` of native-endian `f64` and go out as `bytearray`s, or, for
+//! `predict`, come in as a float64 numpy array read in place and go out as one uint8 numpy array
+//! its worker threads filled in place (the `numpy` crate); the Python half, in
+//! `pseudonoise/__init__.py`, turns them into typed numpy arrays without copying. The extension builds as one abi3 wheel. Every function
 //! here checks its input and returns a `PseudonoiseError` (a `ValueError`) carrying the Rust
 //! message; a panic inside the library is caught and reported the same way, so none reaches
 //! Python.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pseudonoise::analytic::{
     self, Batch, BatchError, MaxInterval, Method, Prediction, Resonance, Verdict, Window,
 };
@@ -212,27 +212,21 @@ impl Block {
     }
 }
 
-/// Predicts the cadences held in `bytes` (native-endian float64; element `offset` first) into
-/// `out`; a failure names the element unless the input was a scalar.
+/// Predicts `cadences` (element `offset` of the input first) into `out`; a failure names the
+/// element unless the input was a scalar.
 fn predict_part(
     batch: &Batch<f64>,
-    bytes: &[u8],
+    cadences: &[f64],
     offset: usize,
     scalar: bool,
     mut out: Out<'_>,
 ) -> Result<(), Failure> {
     guarded(|| {
-        let mut cadences = [0.0_f64; BLOCK];
         let mut block = Block::new();
-        for (b, chunk) in bytes.chunks(8 * BLOCK).enumerate() {
-            let m = chunk.len() / 8;
-            for (x, src) in cadences.iter_mut().zip(chunk.chunks_exact(8)) {
-                let mut a = [0u8; 8];
-                a.copy_from_slice(src);
-                *x = f64::from_ne_bytes(a);
-            }
+        for (b, chunk) in cadences.chunks(BLOCK).enumerate() {
+            let m = chunk.len();
             let first = b * BLOCK;
-            let done = batch.predict_each(&cadences[..m], |i, p| block.put(i, &p));
+            let done = batch.predict_each(chunk, |i, p| block.put(i, &p));
             // The elements before a failing one are written (and dropped with the buffer).
             out.write(first, m, &block);
             done.map_err(|e| match e {
@@ -253,19 +247,19 @@ const PARALLEL_MIN: usize = 4096;
 /// `predict_part` over all cadences, split across the machine's cores for long inputs (the
 /// results do not depend on the split: each element is computed alone). The first failing
 /// part's error is reported (parts in input order).
-fn predict_all(batch: &Batch<f64>, bytes: &[u8], scalar: bool, out: Out<'_>) -> Result<(), Failure> {
-    let n = bytes.len() / 8;
+fn predict_all(batch: &Batch<f64>, cadences: &[f64], scalar: bool, out: Out<'_>) -> Result<(), Failure> {
+    let n = cadences.len();
     let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
     let threads = cores.min(n / PARALLEL_MIN).max(1);
     if threads == 1 {
-        return predict_part(batch, bytes, 0, scalar, out);
+        return predict_part(batch, cadences, 0, scalar, out);
     }
     let size = n.div_ceil(threads);
     std::thread::scope(|scope| {
         let mut handles = Vec::with_capacity(threads);
         let mut rest = out;
-        for (k, part) in bytes.chunks(8 * size).enumerate() {
-            let (head, tail) = rest.split(part.len() / 8);
+        for (k, part) in cadences.chunks(size).enumerate() {
+            let (head, tail) = rest.split(part.len());
             rest = tail;
             handles.push(scope.spawn(move || predict_part(batch, part, k * size, scalar, head)));
         }
@@ -280,7 +274,8 @@ fn predict_all(batch: &Batch<f64>, bytes: &[u8], scalar: bool, out: Out<'_>) -> 
     })
 }
 
-/// The native `predict`: cadences as bytes of float64; returns one uint8 numpy array holding, for the
+/// The native `predict`: cadences as a contiguous 1-D float64 numpy array (read in place);
+/// returns one uint8 numpy array holding, for the
 /// `n` elements in turn, the float64 columns `std`, `mean`, `rate_p`, `rate_q`,
 /// `rate_beat_period`, then `rate_kind` as numpy `U5` text, then (only with `sensor_cadence`)
 /// `sensor_kind` and `method` as uint8 codes (a uint8 numpy array). The predictions run without
@@ -289,7 +284,7 @@ fn predict_all(batch: &Batch<f64>, bytes: &[u8], scalar: bool, out: Out<'_>) -> 
 #[pyo3(signature = (cadences, scalar, mode_name, rate_phase_deg, sensor_cadence, sensor_phase_deg))]
 fn predict_raw<'py>(
     py: Python<'py>,
-    cadences: &[u8],
+    cadences: PyReadonlyArray1<'py, f64>,
     scalar: bool,
     mode_name: &str,
     rate_phase_deg: f64,
@@ -302,10 +297,7 @@ fn predict_raw<'py>(
             return Err(raise(format!("argument `{name}` must be finite, got {v}")));
         }
     }
-    if !cadences.len().is_multiple_of(8) {
-        let len = cadences.len();
-        return Err(raise(format!("argument `rate_cadence`: {len} bytes are not a whole number of float64")));
-    }
+    let cadences = cadences.as_slice().map_err(|e| raise(format!("argument `rate_cadence`: {e}")))?;
     let sensor = match sensor_cadence {
         Some(c) => Some(
             Schedule::new(sensor_phase_deg / 360.0, c)
@@ -317,7 +309,7 @@ fn predict_raw<'py>(
     let tone = Sinusoid::unit(0.0).map_err(|e| raise(format!("vibration: {e}")))?;
     let batch = Batch::new(&tone, rate_phase_deg / 360.0, sensor.as_ref(), m)
         .map_err(|e| raise(format!("argument `rate_phase_deg`: {e}")))?;
-    let n = cadences.len() / 8;
+    let n = cadences.len();
     let width = 40 + KIND_WIDTH + if sensor.is_some() { 2 } else { 0 };
     // numpy's own zeroed allocation (`calloc`, and huge pages for large arrays where the kernel
     // offers them: far fewer page faults than 4 KiB pages), filled in place.

@@ -263,7 +263,7 @@ def test_gil_is_released_during_a_long_call():
 
     # Long enough that the call lasts well beyond the interpreter's 5 ms switch interval on an
     # idle machine (about 25 ns per cadence on two cores).
-    data = np.linspace(0.01, 10.0, 5_000_000).tobytes()
+    data = np.linspace(0.01, 10.0, 5_000_000)
     span = {}
 
     def work():
