@@ -312,7 +312,10 @@ fn predict_raw<'py>(
     let n = cadences.len();
     let width = 40 + KIND_WIDTH + if sensor.is_some() { 2 } else { 0 };
     // numpy's own zeroed allocation (`calloc`, and huge pages for large arrays where the kernel
-    // offers them: far fewer page faults than 4 KiB pages), filled in place.
+    // offers them), filled in place. Against a Rust vector handed over with `from_vec` (4 KiB
+    // pages): a seventeenth of the page faults, 10 % less CPU time and 20–30 % less wall time per
+    // call in steady state, but a first call that may wait for the kernel to compact memory
+    // into huge pages (as every large numpy allocation may): docs/performance.md.
     let array = PyArray1::<u8>::zeros(py, width * n, false);
     {
         let mut guard = array.readwrite();
