@@ -37,7 +37,8 @@ fn bench(c: &mut Criterion) {
     // A sweep of 1000 gyro intervals (cadences 0.05 … 5.05, most incommensurate, some near or
     // at resonances): one `predict` call per interval against one `Batch` over all of them, in
     // the same run (the ratio is what to read on a loaded machine).
-    let intervals: Vec<f64> = (0..1000).map(|k| (0.05 + 5.0 * (k as f64 + 0.5) / 1000.0) * v.period()).collect();
+    let intervals: Vec<f64> =
+        (0..1000).map(|k| (0.05 + 5.0 * (k as f64 + 0.5) / 1000.0) * v.period()).collect();
     for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
         group.bench_function(BenchmarkId::new("batch/per_call", mode.name()), |b| {
             b.iter(|| {
@@ -54,7 +55,9 @@ fn bench(c: &mut Criterion) {
         let (mut std, mut mean, mut verdict) = (vec![0.0; n], vec![0.0; n], vec![Verdict::None; n]);
         group.bench_function(BenchmarkId::new("batch/batch", mode.name()), |b| {
             b.iter(|| {
-                batch.predict_into(black_box(&intervals), &mut std, &mut mean, &mut verdict).expect("valid input");
+                batch
+                    .predict_into(black_box(&intervals), &mut std, &mut mean, &mut verdict)
+                    .expect("valid input");
                 std[n / 2]
             })
         });

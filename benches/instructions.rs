@@ -201,9 +201,8 @@ fn analytic(repeats: u64) -> (u64, f64) {
 /// The intervals of `analytic` through one `analytic::Batch` (the same predictions, bit for bit).
 fn analytic_batch(repeats: u64) -> (u64, f64) {
     let v = Sinusoid::unit(0.3_f64).expect("valid tone");
-    let intervals: Vec<f64> = (0..PREDICTIONS)
-        .map(|k| (0.05 + 5.0 * (k as f64 + 0.5) / PREDICTIONS as f64) * v.period())
-        .collect();
+    let intervals: Vec<f64> =
+        (0..PREDICTIONS).map(|k| (0.05 + 5.0 * (k as f64 + 0.5) / PREDICTIONS as f64) * v.period()).collect();
     let batch = Batch::new(&v, 0.0, None, Propagation::Interpolate).expect("valid set-up");
     let mut acc = 0.0;
     for _ in 0..repeats {

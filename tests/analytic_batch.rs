@@ -3,9 +3,7 @@
 //! half-integer resonances, near ones, the extremes of the float range), and against the
 //! resonance laws of `docs/theory.md` §3.
 
-use pseudonoise::analytic::{
-    AnalyticError, Batch, BatchError, Method, Prediction, Verdict, Window, predict,
-};
+use pseudonoise::analytic::{AnalyticError, Batch, BatchError, Method, Prediction, Verdict, Window, predict};
 use pseudonoise::{Error, Propagation, Schedule, Sinusoid};
 
 const MODES: [Propagation; 4] = Propagation::ALL;
@@ -91,7 +89,11 @@ fn batch_is_predict_bit_for_bit_without_a_sensor() {
                     .predict_each(&intervals, |i, got| {
                         let gyro = Schedule::new(start, intervals[i]).unwrap();
                         let want = predict(tone, &gyro, None, mode, Window::Unbounded).unwrap();
-                        assert!(same(&got, &want), "{mode:?} start {start} h {}: {got:?} vs {want:?}", intervals[i]);
+                        assert!(
+                            same(&got, &want),
+                            "{mode:?} start {start} h {}: {got:?} vs {want:?}",
+                            intervals[i]
+                        );
                         verdicts[got.rate_resonance.unwrap().verdict() as usize] += 1;
                         assert_eq!(i, seen);
                         seen += 1;
@@ -198,7 +200,10 @@ fn a_bad_interval_is_named_by_its_index() {
         let got = batch.predict_each(&[f64::NAN], |_, _| ());
         assert!(matches!(
             got,
-            Err(BatchError::Element { index: 0, source: AnalyticError::Model(Error::NonFinite { parameter: "interval", .. }) })
+            Err(BatchError::Element {
+                index: 0,
+                source: AnalyticError::Model(Error::NonFinite { parameter: "interval", .. })
+            })
         ));
     }
     assert!(Batch::new(&tone, f64::INFINITY, None, Propagation::Interpolate).is_err());
@@ -218,14 +223,18 @@ fn mismatched_slices_are_refused_untouched() {
 #[test]
 fn f32_batches_match_f32_predictions() {
     let tone = Sinusoid::new(1.0_f32, 1.0, 0.0).unwrap();
-    let intervals: Vec<f32> = cadences().iter().map(|&c| c as f32).filter(|c| *c > 0.0 && c.is_finite()).collect();
+    let intervals: Vec<f32> =
+        cadences().iter().map(|&c| c as f32).filter(|c| *c > 0.0 && c.is_finite()).collect();
     for mode in MODES {
         let batch = Batch::new(&tone, 0.2, None, mode).unwrap();
         batch
             .predict_each(&intervals, |i, got| {
                 let gyro = Schedule::new(0.2_f32, intervals[i]).unwrap();
                 let want = predict(&tone, &gyro, None, mode, Window::Unbounded).unwrap();
-                assert_eq!((got.std.to_bits(), got.mean.to_bits()), (want.std.to_bits(), want.mean.to_bits()));
+                assert_eq!(
+                    (got.std.to_bits(), got.mean.to_bits()),
+                    (want.std.to_bits(), want.mean.to_bits())
+                );
                 assert_eq!((got.rate_resonance, got.method), (want.rate_resonance, want.method));
             })
             .unwrap();
