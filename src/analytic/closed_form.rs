@@ -92,7 +92,7 @@ fn horner<T: Real>(coefficients: &[f64], x: T) -> T {
 #[inline]
 pub(crate) fn round_half_away<T: Real>(x: T) -> T {
     let y = x.as_f64();
-    if !(y.abs() < 4_503_599_627_370_496.0) {
+    if y.is_nan() || y.abs() >= 4_503_599_627_370_496.0 {
         return x.round();
     }
     let t = y as i64 as f64;

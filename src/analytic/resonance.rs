@@ -384,7 +384,7 @@ pub(crate) fn classify_unchecked<T: Real>(c: T, interval: T, span: Option<T>) ->
     let n = twice.as_f64();
     // `n` is a whole number ≥ 1: even when its last bit below 2⁵³ is clear, always above (the
     // floats there are even integers); this is `n % 2.0 == 0.0` without `fmod`.
-    let even = n >= 9_007_199_254_740_992.0 || (n as u64) % 2 == 0;
+    let even = n >= 9_007_199_254_740_992.0 || (n as u64).is_multiple_of(2);
     // `c + c` overflows only for cadences far beyond 2^53, which are whole numbers.
     let (p, q) = if !twice.finite() {
         (c.as_f64(), 1.0)
