@@ -164,6 +164,20 @@ impl<T: Real> Batch<T> {
     /// # Errors
     /// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] (wrapped) naming `interval`;
     /// those of [`predict`].
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::analytic::{Batch, Method, Window, predict};
+    /// use pseudonoise::{Propagation, Schedule, Sinusoid};
+    /// let tone = Sinusoid::new(1e-5_f64, 3.0, 0.2)?;
+    /// let batch = Batch::new(&tone, 0.05, None, Propagation::Extrapolate)?;
+    /// let p = batch.predict(0.1)?; // cadence 0.3
+    /// let gyro = Schedule::new(0.05, 0.1)?;
+    /// assert_eq!(p, predict(&tone, &gyro, None, Propagation::Extrapolate, Window::Unbounded)?);
+    /// assert_eq!(p.method, Method::Incommensurate);
+    /// assert!(batch.predict(0.0).is_err());
+    /// # Ok::<(), pseudonoise::analytic::AnalyticError>(())
+    /// ```
     pub fn predict(&self, interval: T) -> Result<Prediction<T>, AnalyticError> {
         match self.sensor {
             Some(_) => self.general(interval),
@@ -227,6 +241,22 @@ impl<T: Real> Batch<T> {
     /// # Errors
     /// [`BatchError::Length`] when a slice's length differs from `intervals`' (nothing is
     /// written); [`BatchError::Element`] as [`Batch::predict_each`].
+    ///
+    /// # Example
+    /// ```
+    /// use pseudonoise::analytic::{Batch, BatchError, Verdict};
+    /// use pseudonoise::{Propagation, Sinusoid};
+    /// let batch = Batch::new(&Sinusoid::unit(0.0_f64)?, 0.0, None, Propagation::Interpolate)?;
+    /// let cadences = [0.37, 1.0, 2.5];
+    /// let (mut std, mut mean, mut verdict) = ([0.0; 3], [0.0; 3], [Verdict::None; 3]);
+    /// batch.predict_into(&cadences, &mut std, &mut mean, &mut verdict)?;
+    /// assert_eq!(verdict, [Verdict::None, Verdict::Exact, Verdict::Exact]);
+    /// // Cadence 1 with the samples at phase 0: mean −sin 0 = 0, std 1/√2.
+    /// assert!((std[1] - 0.5_f64.sqrt()).abs() < 1e-15 && mean[1] == 0.0);
+    /// let short = batch.predict_into(&cadences, &mut std[..2], &mut mean, &mut verdict);
+    /// assert_eq!(short, Err(BatchError::Length { column: "std", len: 2, expected: 3 }));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn predict_into(
         &self,
         intervals: &[T],
