@@ -3,7 +3,7 @@
 
 use super::error::EstimationError;
 use super::problem::{Problem, summarize};
-use super::stream::{MekfState, StreamingMekf, TrackerFrame, Update};
+use super::stream::{MekfState, StreamingMekf, TrackerFrame};
 use super::tuning::{MeasurementNoise, Mekf};
 use crate::error::Error;
 use crate::real::Real;
@@ -246,11 +246,9 @@ impl<T: Real> Mekf<T> {
                 fed += 1;
             }
             let observations = problem.order[e.start..e.end].iter().map(|&i| &problem.observations[i]);
-            let (pre, post) = (&mut out.pre_update, &mut out.post_update);
-            let state = filter.update(observations, &frames, |phase, r| match phase {
-                Update::Before => pre.push(*r),
-                Update::After => post.push(*r),
-            })?;
+            // The problem has validated the observations: the step without their checks.
+            let state =
+                filter.update_validated(e.time, observations, &frames, &mut out.pre_update, &mut out.post_update)?;
             out.states.push(state);
         }
         let from = Some(problem.first_time().offset(self.window));

@@ -2,7 +2,9 @@
 //! for a real-time loop. Fixed-size state, no allocation, `no_std` without `alloc`.
 
 use super::error::EstimationError;
-use super::math::{bias_sensitivity, corrected_rotation, focal_plane, scalar_update, unit_quaternion};
+use super::math::{
+    angle_difference, bias_sensitivity, corrected_rotation, focal_plane, scalar_update, unit_quaternion,
+};
 use super::tuning::{MeasurementNoise, Mekf};
 use crate::error::{self, Error};
 use crate::propagation::Propagation;
@@ -201,6 +203,15 @@ impl<T: Real> TrackerFrame<T> {
         let (r, h) = focal_plane(&o.measured, &v);
         (r, [s.tr_mul(&h[0]), s.tr_mul(&h[1])], v)
     }
+
+    /// [`Self::measure`]'s residuals and predicted direction without the Jacobian rows (the
+    /// same operations, so the same values bit for bit).
+    #[inline]
+    pub(crate) fn residuals(&self, o: &StarObservation<T>, c: &Matrix3<T>) -> ([T; 2], Vector3<T>) {
+        let v = self.alignment * (c * o.reference.into_inner());
+        let m = &o.measured;
+        ([angle_difference(m.x, m.z, v.x, v.z), angle_difference(m.y, m.z, v.y, v.z)], v)
+    }
 }
 
 /// The time and gyro bracket of the last update: where the next propagation starts.
@@ -292,6 +303,46 @@ pub struct StreamingMekf<T: Real> {
     bias: Vector3<T>,
     covariance: Matrix6<T>,
     updates: u64,
+}
+
+/// Pre-update residuals [`StreamingMekf::update`] keeps from its first pass without allocating
+/// (beyond, they are measured again after the update).
+const KEPT: usize = 32;
+
+/// Checks the observations of one update (finite, of a known tracker, in front of it, one time
+/// tag) as [`Problem::new`](super::Problem::new) does; returns their time and the smallest
+/// measurement variance of their trackers.
+fn validated<'o, T: Real + 'o, I: Iterator<Item = &'o StarObservation<T>>>(
+    observations: I,
+    trackers: &[TrackerFrame<T>],
+) -> Result<(Time<T>, T), EstimationError> {
+    let mut time = None;
+    let mut smallest_variance = T::of(f64::INFINITY);
+    for (i, o) in observations.enumerate() {
+        let finite = |v: &Vector3<T>| v.iter().all(|x| x.finite());
+        if !(o.time.value().finite() && finite(&o.measured) && finite(&o.reference)) {
+            return Err(EstimationError::NonFiniteData { what: "star observation", index: i });
+        }
+        let Some(frame) = trackers.get(o.tracker) else {
+            return Err(EstimationError::UnknownTracker { index: i, tracker: o.tracker, trackers: trackers.len() });
+        };
+        if o.measured.z <= T::zero() {
+            return Err(EstimationError::BehindTracker { index: i, z: o.measured.z.as_f64() });
+        }
+        let t = *time.get_or_insert(o.time);
+        if o.time.since(t) != T::zero() {
+            return Err(EstimationError::MixedTimes {
+                index: i,
+                time: o.time.value().as_f64(),
+                expected: t.value().as_f64(),
+            });
+        }
+        smallest_variance = smallest_variance.min(frame.variance[0]).min(frame.variance[1]);
+    }
+    match time {
+        Some(t) => Ok((t, smallest_variance)),
+        None => Err(EstimationError::NoObservations),
+    }
 }
 
 /// Checks a covariance of `(δθ, δb)`: finite, symmetric to a few ulps of its largest entry, and
@@ -594,36 +645,102 @@ impl<T: Real> StreamingMekf<T> {
         F: FnMut(Update, &StarResidual<T>),
     {
         let observations = observations.into_iter();
-        let mut time = None;
-        let mut smallest_variance = T::of(f64::INFINITY);
-        for (i, o) in observations.clone().enumerate() {
-            let finite = |v: &Vector3<T>| v.iter().all(|x| x.finite());
-            if !(o.time.value().finite() && finite(&o.measured) && finite(&o.reference)) {
-                return Err(EstimationError::NonFiniteData { what: "star observation", index: i });
-            }
-            let Some(frame) = trackers.get(o.tracker) else {
-                return Err(EstimationError::UnknownTracker {
-                    index: i,
-                    tracker: o.tracker,
-                    trackers: trackers.len(),
-                });
+        let (t, smallest_variance) = validated(observations.clone(), trackers)?;
+        // The pre-update residuals are those of the first pass's measurements: kept here for the
+        // first `KEPT` observations (no allocation), measured again after the update beyond.
+        let mut kept = [([T::zero(); 2], Vector3::zeros()); KEPT];
+        let mut count = 0;
+        let (state, before) =
+            self.step(t, smallest_variance, observations.clone(), trackers, |n, _, res, v| {
+                if let Some(slot) = kept.get_mut(n) {
+                    *slot = (res, *v);
+                    count = n + 1;
+                }
+            })?;
+        for (n, o) in observations.clone().enumerate() {
+            let (res, v) = match kept.get(n) {
+                Some(k) if n < count => *k,
+                _ => {
+                    let (res, v) = trackers[o.tracker].residuals(o, &before);
+                    (res, v)
+                }
             };
-            if o.measured.z <= T::zero() {
-                return Err(EstimationError::BehindTracker { index: i, z: o.measured.z.as_f64() });
-            }
-            let t = *time.get_or_insert(o.time);
-            if o.time.since(t) != T::zero() {
-                return Err(EstimationError::MixedTimes {
-                    index: i,
-                    time: o.time.value().as_f64(),
-                    expected: t.value().as_f64(),
-                });
-            }
-            smallest_variance = smallest_variance.min(frame.variance[0]).min(frame.variance[1]);
+            residual(Update::Before, &record(o, res, &v));
         }
-        let Some(t) = time else {
-            return Err(EstimationError::NoObservations);
+        let after = state.attitude.to_rotation_matrix().into_inner();
+        for o in observations {
+            let (res, v) = trackers[o.tracker].residuals(o, &after);
+            residual(Update::After, &record(o, res, &v));
+        }
+        Ok(state)
+    }
+
+    /// [`StreamingMekf::update`] for observations a [`Problem`](super::Problem) has validated
+    /// (finite, in front of their tracker, of a tracker in `trackers`, all at time `t`): the
+    /// same step, bit for bit, without checking the observations again; the residuals are
+    /// appended to `pre` and `post`. On error the filter and both vectors are unchanged.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn update_validated<'o, I>(
+        &mut self,
+        t: Time<T>,
+        observations: I,
+        trackers: &[TrackerFrame<T>],
+        pre: &mut alloc::vec::Vec<StarResidual<T>>,
+        post: &mut alloc::vec::Vec<StarResidual<T>>,
+    ) -> Result<MekfState<T>, EstimationError>
+    where
+        T: 'o,
+        I: Iterator<Item = &'o StarObservation<T>> + Clone,
+    {
+        let smallest_variance = observations.clone().fold(T::of(f64::INFINITY), |a, o| {
+            let v = &trackers[o.tracker].variance;
+            a.min(v[0]).min(v[1])
+        });
+        let start = pre.len();
+        // The first pass measures every observation at the prior attitude: its residuals are the
+        // pre-update ones, recorded as they come (and dropped again if the update fails).
+        let result = self.step(t, smallest_variance, observations.clone(), trackers, |_, o, res, v| {
+            pre.push(record(o, res, v));
+        });
+        let (state, before) = match result {
+            Ok(done) => done,
+            Err(e) => {
+                pre.truncate(start);
+                return Err(e);
+            }
         };
+        if pre.len() == start {
+            // No first pass (an update with zero passes): measure at the prior attitude.
+            for o in observations.clone() {
+                let (res, v) = trackers[o.tracker].residuals(o, &before);
+                pre.push(record(o, res, &v));
+            }
+        }
+        let after = state.attitude.to_rotation_matrix().into_inner();
+        for o in observations {
+            let (res, v) = trackers[o.tracker].residuals(o, &after);
+            post.push(record(o, res, &v));
+        }
+        Ok(state)
+    }
+
+    /// The update at `t` for observations already validated: propagation, the update passes,
+    /// the reset. `first(n, o, residuals, v)` receives each observation's first-pass measurement
+    /// at the prior attitude (its pre-update residuals and predicted direction). Returns the new
+    /// state and the prior attitude matrix; on error the filter is unchanged.
+    fn step<'o, I, K>(
+        &mut self,
+        t: Time<T>,
+        smallest_variance: T,
+        observations: I,
+        trackers: &[TrackerFrame<T>],
+        mut first: K,
+    ) -> Result<(MekfState<T>, Matrix3<T>), EstimationError>
+    where
+        T: 'o,
+        I: Iterator<Item = &'o StarObservation<T>> + Clone,
+        K: FnMut(usize, &StarObservation<T>, [T; 2], &Vector3<T>),
+    {
         if let Some(an) = &self.anchor
             && t.since(an.time) <= T::zero()
         {
@@ -658,9 +775,12 @@ impl<T: Real> StreamingMekf<T> {
             let d = Vector3::new(x[0], x[1], x[2]);
             p = prior;
             x = Vector6::zeros();
-            for o in observations.clone() {
+            for (n, o) in observations.clone().enumerate() {
                 let frame = &trackers[o.tracker];
-                let (res, h, _) = frame.measure(o, &c);
+                let (res, h, v) = frame.measure(o, &c);
+                if pass == 0 {
+                    first(n, o, res, &v);
+                }
                 for a in 0..2 {
                     scalar_update(&mut p, &mut x, &h[a], res[a] + h[a].dot(&d), frame.variance[a]);
                 }
@@ -678,14 +798,7 @@ impl<T: Real> StreamingMekf<T> {
         self.covariance = p;
         self.anchor = Some(Anchor { time: t, s0, s1, u });
         self.updates += 1;
-        let after = attitude_post.to_rotation_matrix().into_inner();
-        for (phase, c) in [(Update::Before, &before), (Update::After, &after)] {
-            for o in observations.clone() {
-                let (res, _, v) = trackers[o.tracker].measure(o, c);
-                residual(phase, &record(o, res, &v));
-            }
-        }
-        Ok(MekfState { time: t, attitude: attitude_post, bias: bias_post, covariance: p })
+        Ok((MekfState { time: t, attitude: attitude_post, bias: bias_post, covariance: p }, before))
     }
 
     /// The estimate at `t` (not before the last update), with its covariance, as the next
