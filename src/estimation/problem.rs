@@ -559,8 +559,19 @@ impl<'p, 'a, T: Real> Corrections<'p, 'a, T> {
         propagate_rotation(&s0, &s1, e.time)
     }
 
-    /// [`Problem::bias_sensitivity`] at epoch `e` (built with `jacobians`).
+    /// [`Self::rotation`] and [`Self::bias_sensitivity`] at epoch `e` (built with
+    /// `jacobians`), each of the two gyro samples looked up once: the same values.
     #[inline]
+    pub(crate) fn rotation_and_sensitivity(&mut self, e: &Epoch<T>) -> (UnitQuaternion<T>, Matrix3<T>) {
+        let a = self.get(e.k0);
+        let b = self.get(e.k1);
+        let rotation = propagate_rotation(&a.sample, &b.sample, e.time);
+        (rotation, a.jacobian * (a.tau * (T::one() - e.u)) + b.jacobian * (b.tau * e.u))
+    }
+
+    /// [`Problem::bias_sensitivity`] at epoch `e` (built with `jacobians`); the BLS takes it
+    /// with the rotation, [`Self::rotation_and_sensitivity`].
+    #[cfg(test)]
     pub(crate) fn bias_sensitivity(&mut self, e: &Epoch<T>) -> Matrix3<T> {
         let a = self.get(e.k0);
         let b = self.get(e.k1);
@@ -679,6 +690,11 @@ mod tests {
         for e in &p.epochs {
             assert_eq!(cache.rotation(e), p.rotation(e, &bias));
             assert_eq!(cache.bias_sensitivity(e), p.bias_sensitivity(e, &bias));
+        }
+        // The combined lookup the BLS uses gives the same pair.
+        let mut combined = Corrections::new(&p, bias, true);
+        for e in &p.epochs {
+            assert_eq!(combined.rotation_and_sensitivity(e), (p.rotation(e, &bias), p.bias_sensitivity(e, &bias)));
         }
         assert_eq!(p.epochs.len(), 50);
     }

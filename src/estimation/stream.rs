@@ -788,7 +788,9 @@ impl<T: Real> StreamingMekf<T> {
         }
         let attitude_post = UnitQuaternion::from_scaled_axis(Vector3::new(x[0], x[1], x[2])) * attitude;
         let bias_post = self.bias + Vector3::new(x[3], x[4], x[5]);
-        let finite = attitude_post.coords.iter().chain(bias_post.iter()).chain(p.iter()).all(|x| x.finite());
+        // Every value checked (no early exit), so the loop is plain arithmetic.
+        let all_finite = |v: &[T]| v.iter().fold(true, |a, x| a & x.finite());
+        let finite = all_finite(attitude_post.coords.as_slice()) & all_finite(bias_post.as_slice()) & all_finite(p.as_slice());
         if !finite {
             return Err(EstimationError::Diverged { time: t.value().as_f64() });
         }
