@@ -247,8 +247,13 @@ impl<T: Real> Mekf<T> {
             }
             let observations = problem.order[e.start..e.end].iter().map(|&i| &problem.observations[i]);
             // The problem has validated the observations: the step without their checks.
-            let state =
-                filter.update_validated(e.time, observations, &frames, &mut out.pre_update, &mut out.post_update)?;
+            let state = filter.update_validated(
+                e.time,
+                observations,
+                &frames,
+                &mut out.pre_update,
+                &mut out.post_update,
+            )?;
             out.states.push(state);
         }
         let from = Some(problem.first_time().offset(self.window));

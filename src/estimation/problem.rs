@@ -694,7 +694,10 @@ mod tests {
         // The combined lookup the BLS uses gives the same pair.
         let mut combined = Corrections::new(&p, bias, true);
         for e in &p.epochs {
-            assert_eq!(combined.rotation_and_sensitivity(e), (p.rotation(e, &bias), p.bias_sensitivity(e, &bias)));
+            assert_eq!(
+                combined.rotation_and_sensitivity(e),
+                (p.rotation(e, &bias), p.bias_sensitivity(e, &bias))
+            );
         }
         assert_eq!(p.epochs.len(), 50);
     }

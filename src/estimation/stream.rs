@@ -324,7 +324,11 @@ fn validated<'o, T: Real + 'o, I: Iterator<Item = &'o StarObservation<T>>>(
             return Err(EstimationError::NonFiniteData { what: "star observation", index: i });
         }
         let Some(frame) = trackers.get(o.tracker) else {
-            return Err(EstimationError::UnknownTracker { index: i, tracker: o.tracker, trackers: trackers.len() });
+            return Err(EstimationError::UnknownTracker {
+                index: i,
+                tracker: o.tracker,
+                trackers: trackers.len(),
+            });
         };
         if o.measured.z <= T::zero() {
             return Err(EstimationError::BehindTracker { index: i, z: o.measured.z.as_f64() });
@@ -790,7 +794,9 @@ impl<T: Real> StreamingMekf<T> {
         let bias_post = self.bias + Vector3::new(x[3], x[4], x[5]);
         // Every value checked (no early exit), so the loop is plain arithmetic.
         let all_finite = |v: &[T]| v.iter().fold(true, |a, x| a & x.finite());
-        let finite = all_finite(attitude_post.coords.as_slice()) & all_finite(bias_post.as_slice()) & all_finite(p.as_slice());
+        let finite = all_finite(attitude_post.coords.as_slice())
+            & all_finite(bias_post.as_slice())
+            & all_finite(p.as_slice());
         if !finite {
             return Err(EstimationError::Diverged { time: t.value().as_f64() });
         }
