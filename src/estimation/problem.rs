@@ -531,7 +531,7 @@ impl<'p, 'a, T: Real> Corrections<'p, 'a, T> {
         Self { problem, bias, jacobians, slots: [None, None] }
     }
 
-    #[inline]
+    #[inline(always)]
     fn get(&mut self, k: usize) -> Corrected<T> {
         for c in self.slots.iter().flatten() {
             if c.k == k {

@@ -192,7 +192,7 @@ impl<T: Real> TrackerFrame<T> {
 
     /// Residuals (rad) and body-frame Jacobian rows of one observation given the attitude
     /// matrix `C` (GCI → body) at its time, and the predicted tracker-frame direction.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn measure(
         &self,
         o: &StarObservation<T>,
@@ -206,7 +206,7 @@ impl<T: Real> TrackerFrame<T> {
 
     /// [`Self::measure`]'s residuals and predicted direction without the Jacobian rows (the
     /// same operations, so the same values bit for bit).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn residuals(&self, o: &StarObservation<T>, c: &Matrix3<T>) -> ([T; 2], Vector3<T>) {
         let v = self.alignment * (c * o.reference.into_inner());
         let m = &o.measured;
