@@ -2,7 +2,7 @@
 //! reproduces the filter of 0.2.0 bit for bit; a real-time loop written here against the public
 //! step API gives the same numbers; errors leave the filter unchanged.
 
-use nalgebra::{Matrix6, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix6, Unit, UnitQuaternion, Vector2, Vector3};
 use pseudonoise::estimation::{
     EstimationError, MeasurementNoise, Mekf, MekfOutput, MekfState, ProcessNoise, SimulatedData,
     StreamingMekf, TrackerFrame, Update, summarize,
@@ -335,4 +335,52 @@ fn per_axis_noise_enters_the_update_as_the_kalman_gain_says() {
     assert!((p[(0, 0)] / posterior(sy * sy) - 1.0).abs() < 1e-12, "about x: {}", p[(0, 0)]);
     // The boresight star says nothing about the rotation about the boresight.
     assert_eq!(p[(2, 2)], s0 * s0);
+}
+
+#[test]
+fn pre_update_residuals_beyond_the_kept_ones_are_the_same_numbers() {
+    // `update` keeps the first pass's residuals of the first 32 observations of an exposure and
+    // measures the rest again after the update. An exposure of 40 stars whose last 8 repeat the
+    // first 8 exactly: both ways must give each repeated star the same pre-update residual, bit
+    // for bit (same observation, same prior attitude, same operations).
+    let tuning = Mekf::new(MeasurementNoise::new(1.0).unwrap(), ProcessNoise::default());
+    let frames = [TrackerFrame::new(UnitQuaternion::identity(), tuning.noise()).unwrap()];
+    // 20″ about x and −10″ about y off the truth (identity): residuals of tens of arcseconds.
+    let start = UnitQuaternion::from_scaled_axis(Vector3::new(1e-4, -5e-5, 0.0));
+    let mut f =
+        StreamingMekf::new(&tuning, Propagation::Interpolate, Time::new(0.0), start, Vector3::zeros())
+            .unwrap();
+    f.propagate(at_rest(0)).unwrap();
+    f.propagate(at_rest(1)).unwrap();
+    let mut obs: Vec<StarObservation<f64>> = (0..32)
+        .map(|n| {
+            let (x, y) = (0.002 * (n % 8) as f64 - 0.007, 0.003 * (n / 8) as f64 - 0.005);
+            let d = Unit::new_normalize(Vector3::new(x, y, 1.0));
+            StarObservation { time: Time::new(0.5), tracker: 0, star: n, measured: d, reference: d }
+        })
+        .collect();
+    obs.extend_from_within(..8);
+    let prior = f.predict(Time::new(0.5)).unwrap().attitude;
+    let mut before = Vec::new();
+    f.update(&obs, &frames, |phase, r| {
+        if phase == Update::Before {
+            before.push(r.residual_arcsec);
+        }
+    })
+    .unwrap();
+    assert_eq!(before.len(), 40);
+    for k in 0..8 {
+        assert_eq!(before[32 + k], before[k], "star {k}");
+    }
+    // And they are the residuals against the prior: measured minus predicted focal-plane angles
+    // (atan2 of the predicted direction; the filter's difference formula agrees to rounding,
+    // far below 1e-9″ at these tens of arcseconds).
+    for (o, r) in obs.iter().zip(&before) {
+        let v = prior * o.reference.into_inner();
+        let m = o.measured;
+        let expected = Vector2::new(m.x.atan2(m.z) - v.x.atan2(v.z), m.y.atan2(m.z) - v.y.atan2(v.z))
+            * pseudonoise::three_axis::ARCSEC_PER_RAD;
+        assert!((r - expected).amax() < 1e-9, "{r} vs {expected}");
+    }
+    assert!(before.iter().any(|r| r.amax() > 5.0), "the prior is off: residuals of arcseconds");
 }

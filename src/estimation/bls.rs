@@ -2,15 +2,14 @@
 //! star observations over a span, by Gauss–Newton on the rotation group.
 
 use super::error::EstimationError;
-use super::problem::{Corrections, Epoch, Problem, focal_plane};
+use super::problem::{Corrections, Epoch, Problem, focal_plane, summarize};
 use super::tuning::MeasurementNoise;
 use crate::error::{self, Error};
 use crate::real::Real;
-use crate::stats::Summary;
 use crate::three_axis::{ResidualSummary, StarResidual};
 use crate::time::Time;
 use alloc::vec::Vec;
-use nalgebra::{Cholesky, Matrix3, Matrix6, SymmetricEigen, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Cholesky, Matrix3, Matrix6, SMatrix, SymmetricEigen, UnitQuaternion, Vector3, Vector6};
 
 /// Batch least-squares estimator settings (validated at construction).
 ///
@@ -475,25 +474,26 @@ impl<T: Real> Bls<T> {
     }
 
     /// Accumulates `N = Σ JᵀJ` and `y = Σ Jᵀr` (unweighted; σ is common to all measurements),
-    /// and pushes each observation's residual to `sink` when given (with its two focal-plane
-    /// values, arcsec, to the sink's per-tracker lists for the statistics).
+    /// and pushes each observation's residual to `sink` when given.
     ///
     /// Per epoch the information is gathered in body error-angle coordinates `δ(t)` (3×3), then
-    /// mapped once to the parameters with `δ(t) = Φ(t) φ + (G(t) − Φ(t) G(t_e)) δb`; `N` is
-    /// accumulated as its upper blocks and mirrored at the end, so it is exactly symmetric.
+    /// mapped once to the parameters with `δ(t) = Φ(t) φ + (G(t) − Φ(t) G(t_e)) δb`.
+    ///
+    /// The arithmetic is that of 0.3.0 operation for operation: `tests/three_axis_ekf_tuning.rs`
+    /// pins the BLS's output byte for byte (a normal matrix accumulated as mirrored upper blocks
+    /// moved the last digits of the residual means).
     fn normal_equations(
         &self,
         problem: &Problem<'_, T>,
         epoch: &Epoch<T>,
         attitude: &UnitQuaternion<T>,
         bias: &Vector3<T>,
-        mut sink: Option<&mut Sink<T>>,
+        mut sink: Option<&mut Vec<StarResidual<T>>>,
     ) -> (Matrix6<T>, Vector6<T>) {
         let re_inv = problem.rotation(epoch, bias).inverse();
         let ge = if self.bias { problem.bias_sensitivity(epoch, bias) } else { Matrix3::zeros() };
-        // The blocks of N (attitude–attitude, attitude–bias, bias–bias) and of y.
-        let (mut naa, mut nab, mut nbb) = (Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros());
-        let (mut ya, mut yb) = (Vector3::zeros(), Vector3::zeros());
+        let mut n = Matrix6::zeros();
+        let mut y = Vector6::zeros();
         // Per tracker: S_j·C, and the information gathered in tracker coordinates (upper triangle
         // n00 n01 n02 n11 n12 n22, then y0 y1 y2), mapped to body coordinates once per time.
         let trackers = problem.trackers();
@@ -517,11 +517,7 @@ impl<T: Real> Bls<T> {
                 let v = sc[o.tracker] * o.reference.into_inner();
                 let (r, h) = focal_plane(&o.measured, &v);
                 if let Some(out) = sink.as_deref_mut() {
-                    let record = problem.record(i, r, &v);
-                    let [x, y] = &mut out.axes[o.tracker];
-                    x.push(record.residual_arcsec.x);
-                    y.push(record.residual_arcsec.y);
-                    out.residuals.push(record);
+                    out.push(problem.record(i, r, &v));
                 }
                 let a = &mut acc[o.tracker];
                 for (h, r) in h.iter().zip(r) {
@@ -541,34 +537,20 @@ impl<T: Real> Bls<T> {
             for (a, s) in acc.iter_mut().zip(&problem.alignments) {
                 if a[0] + a[3] + a[5] > T::zero() {
                     let nt = Matrix3::new(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5]);
-                    nd += s.tr_mul(&(nt * s));
+                    nd += s.transpose() * nt * s;
                     yd += s.tr_mul(&Vector3::new(a[6], a[7], a[8]));
                     *a = [T::zero(); 9];
                 }
             }
-            let nd_phi = nd * phi;
-            add_upper_tr_mul(&mut naa, &phi, &nd_phi);
-            ya += phi.tr_mul(&yd);
+            let mut m = SMatrix::<T, 3, 6>::zeros();
+            m.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
             if self.bias {
-                let b = gt - phi * ge;
-                let nd_b = nd * b;
-                nab += phi.tr_mul(&nd_b);
-                add_upper_tr_mul(&mut nbb, &b, &nd_b);
-                yb += b.tr_mul(&yd);
+                m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gt - phi * ge));
             }
+            let nm = nd * m;
+            n += m.transpose() * nm;
+            y += m.transpose() * yd;
         }
-        let mut n = Matrix6::zeros();
-        n.fixed_view_mut::<3, 3>(0, 0).copy_from(&naa);
-        n.fixed_view_mut::<3, 3>(0, 3).copy_from(&nab);
-        n.fixed_view_mut::<3, 3>(3, 3).copy_from(&nbb);
-        for i in 0..6 {
-            for j in 0..i {
-                n[(i, j)] = n[(j, i)];
-            }
-        }
-        let mut y = Vector6::zeros();
-        y.fixed_rows_mut::<3>(0).copy_from(&ya);
-        y.fixed_rows_mut::<3>(3).copy_from(&yb);
         (n, y)
     }
 
@@ -620,15 +602,8 @@ impl<T: Real> Bls<T> {
         parameters: usize,
         condition: T,
     ) -> Result<BlsSolution<T>, EstimationError> {
-        let mut per_tracker = alloc::vec![0_usize; problem.trackers()];
-        for o in problem.observations {
-            per_tracker[o.tracker] += 1;
-        }
-        let mut sink = Sink {
-            residuals: Vec::with_capacity(problem.observation_count()),
-            axes: per_tracker.iter().map(|&n| [Vec::with_capacity(n), Vec::with_capacity(n)]).collect(),
-        };
-        let (n, _) = self.normal_equations(problem, epoch, &attitude, &bias, Some(&mut sink));
+        let mut residuals = Vec::with_capacity(problem.observation_count());
+        let (n, _) = self.normal_equations(problem, epoch, &attitude, &bias, Some(&mut residuals));
         let sigma2 = self.noise.sigma_rad() * self.noise.sigma_rad();
         let mut covariance = Matrix6::zeros();
         let sub = nalgebra::DMatrix::<T>::from_fn(parameters, parameters, |i, j| n[(i, j)]);
@@ -643,18 +618,7 @@ impl<T: Real> Bls<T> {
                 covariance[(i, j)] = inv[(i, j)] * sigma2;
             }
         }
-        // Each tracker's values in one list per axis: the block path of `Summary::of` over a
-        // slice (the same statistics as `summarize`, to rounding).
-        let statistics = sink
-            .axes
-            .iter()
-            .map(|[x, y]| {
-                let mut s = ResidualSummary::new();
-                s.focal_plane = [Summary::of(x.iter().copied()), Summary::of(y.iter().copied())];
-                s
-            })
-            .collect();
-        let residuals = sink.residuals;
+        let statistics = summarize(&residuals, problem.trackers(), None);
         Ok(BlsSolution {
             epoch: epoch.time,
             attitude,
@@ -666,24 +630,6 @@ impl<T: Real> Bls<T> {
             residuals,
             statistics,
         })
-    }
-}
-
-/// What the final pass of [`Bls::solve`] collects: the post-fit residuals in time order, and per
-/// tracker the values of each focal-plane axis (arcsec) for the statistics.
-struct Sink<T: Real> {
-    residuals: Vec<StarResidual<T>>,
-    axes: Vec<[Vec<T>; 2]>,
-}
-
-/// Adds the upper triangle (`i ≤ j`) of `aᵀ b` to `n` (`aᵀ b` symmetric: `b = N a`, `N`
-/// symmetric); the lower triangle of `n` is not used.
-#[inline]
-fn add_upper_tr_mul<T: Real>(n: &mut Matrix3<T>, a: &Matrix3<T>, b: &Matrix3<T>) {
-    for j in 0..3 {
-        for i in 0..=j {
-            n[(i, j)] += a.column(i).dot(&b.column(j));
-        }
     }
 }
 

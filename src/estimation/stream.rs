@@ -664,10 +664,7 @@ impl<T: Real> StreamingMekf<T> {
         for (n, o) in observations.clone().enumerate() {
             let (res, v) = match kept.get(n) {
                 Some(k) if n < count => *k,
-                _ => {
-                    let (res, v) = trackers[o.tracker].residuals(o, &before);
-                    (res, v)
-                }
+                _ => trackers[o.tracker].residuals(o, &before),
             };
             residual(Update::Before, &record(o, res, &v));
         }
