@@ -478,6 +478,10 @@ impl<T: Real> Bls<T> {
     ///
     /// Per epoch the information is gathered in body error-angle coordinates `δ(t)` (3×3), then
     /// mapped once to the parameters with `δ(t) = Φ(t) φ + (G(t) − Φ(t) G(t_e)) δb`.
+    ///
+    /// The arithmetic is that of 0.3.0 operation for operation: `tests/three_axis_ekf_tuning.rs`
+    /// pins the BLS's output byte for byte (a normal matrix accumulated as mirrored upper blocks
+    /// moved the last digits of the residual means).
     fn normal_equations(
         &self,
         problem: &Problem<'_, T>,
@@ -497,7 +501,12 @@ impl<T: Real> Bls<T> {
         let mut acc = alloc::vec![[T::zero(); 9]; trackers];
         let mut corrections = Corrections::new(problem, *bias, self.bias);
         for e in &problem.epochs {
-            let phi_q = corrections.rotation(e) * re_inv;
+            let (rotation, gt) = if self.bias {
+                corrections.rotation_and_sensitivity(e)
+            } else {
+                (corrections.rotation(e), Matrix3::zeros())
+            };
+            let phi_q = rotation * re_inv;
             let phi = phi_q.to_rotation_matrix().into_inner();
             let c = (phi_q * attitude).to_rotation_matrix().into_inner();
             for (scj, s) in sc.iter_mut().zip(&problem.alignments) {
@@ -536,7 +545,6 @@ impl<T: Real> Bls<T> {
             let mut m = SMatrix::<T, 3, 6>::zeros();
             m.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
             if self.bias {
-                let gt = corrections.bias_sensitivity(e);
                 m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gt - phi * ge));
             }
             let nm = nd * m;
