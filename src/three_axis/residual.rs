@@ -528,6 +528,36 @@ impl<T: Real> SingleTone<T> {
         })
     }
 
+    /// The gyro pair `(k₀, k₀ + 1)` that [`Schedule::sample_indices`] selects at `time`, with
+    /// the two samples' tags: the same indices, with each tag computed once (the general
+    /// route evaluates the tags of `k₀` and `k₀ + 1` in the search, again for the
+    /// interpolation's end-of-schedule test and again for eq. 4; each is an error-free
+    /// double-double product). When the float guess `⌊(t − start)/interval⌋` brackets `time` (it
+    /// does but for indices beyond 2⁵³ or pathological input, where the search would move it),
+    /// the search's first step accepts it as is; otherwise the general search decides.
+    #[inline]
+    fn gyro_pair(&self, time: Time<T>) -> (i64, Time<T>, Time<T>) {
+        let gs = &self.gyro_schedule;
+        let guess = (time.since(Time::new(gs.start())) / gs.interval()).floor().as_f64();
+        // Far inside the i64 range, so that `k ± 1` cannot overflow and the conversion is the
+        // one `last_tag_at_or_before` makes.
+        if guess.abs() < 4.0e18 {
+            let k = guess as i64;
+            let (tk, tk1) = (gs.tag(k), gs.tag(k + 1));
+            if tk.le(time) && !tk1.le(time) {
+                match self.mode {
+                    // At a sample's own tag at the end of a bounded schedule interpolation
+                    // takes the previous pair: left to the general route below.
+                    Propagation::Interpolate if tk != time || gs.contains(k + 1) => return (k, tk, tk1),
+                    Propagation::Extrapolate => return (k - 1, gs.tag(k - 1), tk),
+                    _ => {}
+                }
+            }
+        }
+        let (k0, k1) = gs.sample_indices(self.mode, time);
+        (k0, gs.tag(k0), gs.tag(k1))
+    }
+
     /// Exposure `j` of a tracker on `schedule` (the schedule this state was built for), the
     /// estimated attitude at its tag and the attitude error in arcseconds.
     #[inline]
@@ -535,12 +565,9 @@ impl<T: Real> SingleTone<T> {
         let amplitude = self.truth.tone.amplitude();
         let time = schedule.tag(j);
         let theta = amplitude * self.exposures.at(j).0;
-        let gs = &self.gyro_schedule;
-        let (k0, _) = gs.sample_indices(self.mode, time);
-        let k1 = k0.saturating_add(1);
+        let (k0, t0, t1) = self.gyro_pair(time);
         let th0 = amplitude * self.gyro.at(k0).0;
         let th1 = amplitude * self.gyro.next_sin();
-        let (t0, t1) = (gs.tag(k0), gs.tag(k1));
         let (dt, a, b) = (t1.since(t0), time.since(t0), time.since(t1));
         let d = th1 - th0;
         let theta_hat = if a.abs() <= b.abs() { th0 + d * (a / dt) } else { th1 + d * (b / dt) };
@@ -1221,6 +1248,42 @@ mod tests {
                 let d = fast_vs_general(&m, stars, g, mode, 1_000_000);
                 std::println!("{mode:?}: largest difference {d:e} rad");
                 assert!(d <= 1e-12, "{mode:?}: {d:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn gyro_pair_is_sample_indices() {
+        // The fast path's pair search against `Schedule::sample_indices` and `Schedule::tag`
+        // (the general route): same indices and tags at times between tags, on tags (the
+        // interpolation's end-of-schedule case included), far from the origin, on quantized
+        // and clock-driven schedules and for tags whose float guess is off by one.
+        let v = Sinusoid::new(1e-4, 0.37, 0.2).unwrap();
+        let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).unwrap();
+        let truth = m.single_tone_oscillation(Token).unwrap();
+        let schedules = [
+            Schedule::new(0.0, 0.25).unwrap(),
+            Schedule::new(0.01, 0.3).unwrap().with_count(40).unwrap(),
+            Schedule::new(-3.0, 0.77).unwrap().with_tag_resolution(0.1).unwrap(),
+            Schedule::on_clock(1e7, 0.477, 1e-3).unwrap(),
+            Schedule::new(1e7, 0.1).unwrap().with_tag_resolution(1e-4).unwrap(),
+        ];
+        for gs in schedules {
+            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+                let fast = SingleTone {
+                    truth,
+                    gyro_schedule: gs,
+                    mode,
+                    exposures: GridTone::new(v, gs),
+                    gyro: GridTone::new(v, gs),
+                };
+                let mut times: alloc::vec::Vec<Time<f64>> =
+                    (2..40).map(|k| gs.tag(k)).chain((2..40).map(|k| gs.time(k))).collect();
+                times.extend((0..400).map(|i| Time::on_grid(gs.start(), gs.interval() / 10.3, 20 + i)));
+                for t in times {
+                    let (k0, k1) = gs.sample_indices(mode, t);
+                    assert_eq!(fast.gyro_pair(t), (k0, gs.tag(k0), gs.tag(k1)), "{gs:?} {mode:?} {t:?}");
+                }
             }
         }
     }

@@ -425,7 +425,7 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
         Observations {
             stars: self.catalog.as_ref(),
             next: 0,
-            to_tracker: self.alignment * exposure.attitude,
+            to_tracker: (self.alignment * exposure.attitude).to_rotation_matrix().into_inner(),
             time: exposure.time,
             index: exposure.index,
             cos_half_fov: self.cos_half_fov,
@@ -736,7 +736,9 @@ where
 pub struct Observations<'a, T: Real> {
     stars: &'a [Unit<Vector3<T>>],
     next: usize,
-    to_tracker: UnitQuaternion<T>,
+    /// `A · M(t)`, GCI → tracker, as a rotation matrix: built once per exposure, then one
+    /// matrix–vector product per star instead of a quaternion rotation.
+    to_tracker: Matrix3<T>,
     time: Time<T>,
     index: i64,
     cos_half_fov: T,
@@ -759,14 +761,10 @@ impl<T: Real> Iterator for Observations<'_, T> {
                 continue;
             }
             let measured = if self.noise == T::zero() {
-                // What `Unit::new_normalize` computes, reusing the norm.
-                Unit::new_unchecked(v / norm)
+                // Normalised with one reciprocal of the norm (instead of three divisions).
+                Unit::new_unchecked(v * (T::one() / norm))
             } else {
-                let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
-                let a = focal_plane_angles(&v);
-                let na = noise::standard_normal::<T>(self.seed, stream, self.index);
-                let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
-                from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
+                self.noisy(&v, star)
             };
             return Some(StarObservation {
                 time: self.time,
@@ -781,6 +779,21 @@ impl<T: Real> Iterator for Observations<'_, T> {
 
     fn size_hint(&self) -> (usize, Option<usize>) {
         (0, Some(self.stars.len() - self.next))
+    }
+}
+
+impl<T: Real> Observations<'_, T> {
+    /// The noisy measured direction of catalog star `star`, seen along `v` (any positive scale):
+    /// its focal-plane angles plus this tracker's seeded white noise. Out of line, so that the
+    /// noise-free loop of [`Iterator::next`] stays small enough to be inlined into the residual
+    /// streams.
+    #[inline(never)]
+    fn noisy(&self, v: &Vector3<T>, star: usize) -> Unit<Vector3<T>> {
+        let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
+        let a = focal_plane_angles(v);
+        let na = noise::standard_normal::<T>(self.seed, stream, self.index);
+        let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
+        from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
     }
 }
 
