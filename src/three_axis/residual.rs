@@ -387,12 +387,40 @@ pub struct StarResidual<T: Real> {
 /// the two directions' projections (the argument of `(z_m + i x_m)·conj(z_p + i x_p)`), which
 /// avoids cancelling two large angles and halves the `atan2` calls. Equal to the plain difference
 /// whenever both directions are in front of the tracker (`z > 0`), wrapped to `(−π, π]` otherwise.
+/// Either direction may have any positive scale (the angles do not depend on it).
+///
+/// When both components take [`small_atan2`]'s series (the usual case), both ratios come from
+/// one division, `1/(x₁x₂)`, instead of two.
 #[inline]
 fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T> {
-    Vector2::new(
-        small_atan2(m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x),
-        small_atan2(m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y),
-    )
+    let (y1, x1) = (m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x);
+    let (y2, x2) = (m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y);
+    match small_ratios(y1, x1, y2, x2) {
+        Some((r1, r2)) => Vector2::new(small_atan_series(r1), small_atan_series(r2)),
+        None => Vector2::new(small_atan2(y1, x1), small_atan2(y2, x2)),
+    }
+}
+
+/// `(y₁/x₁, y₂/x₂)` from one division, when both pairs are in [`small_atan2`]'s series range
+/// (`x > 0`, `|y| ≤ x/1024`) and `x₁, x₂ ≥ 2⁻²⁰` (so that `x₁x₂` is far from underflow and
+/// its reciprocal from overflow, in `f32` too); `None` otherwise. Each ratio carries four
+/// roundings instead of one, at most 2.5 ulps.
+#[inline]
+fn small_ratios<T: Real>(y1: T, x1: T, y2: T, x2: T) -> Option<(T, T)> {
+    let (limit, floor) = (T::of(1.0 / 1024.0), T::of(1.0 / 1_048_576.0));
+    if x1 >= floor && x2 >= floor && y1.abs() <= x1 * limit && y2.abs() <= x2 * limit {
+        let d = T::one() / (x1 * x2);
+        Some((y1 * x2 * d, y2 * x1 * d))
+    } else {
+        None
+    }
+}
+
+/// `atan r ≈ r − r³/3 + r⁵/5` for `|r| ≤ 2⁻¹⁰` (see [`small_atan2`]).
+#[inline(always)]
+fn small_atan_series<T: Real>(r: T) -> T {
+    let r2 = r * r;
+    r + r * r2 * (r2 * T::of(0.2) - T::of(1.0 / 3.0))
 }
 
 /// `atan2(y, x)`, by its Taylor series `r − r³/3 + r⁵/5` (`r = y/x`) when `x > 0` and
@@ -403,9 +431,7 @@ fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T>
 #[inline]
 pub(crate) fn small_atan2<T: Real>(y: T, x: T) -> T {
     if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) {
-        let r = y / x;
-        let r2 = r * r;
-        r + r * r2 * (r2 * T::of(0.2) - T::of(1.0 / 3.0))
+        small_atan_series(y / x)
     } else {
         y.atan2(x)
     }
@@ -804,9 +830,12 @@ impl<T: Real, O> Current<T, O> {
     #[inline(always)]
     fn residual(&self, observation: StarObservation<T>) -> StarResidual<T> {
         let v = self.to_tracker * observation.reference.into_inner();
-        // A rotated unit vector: renormalise away the rounding, one division.
+        // The angles do not depend on the scale of `v` (a rotated unit vector, of norm 1 to
+        // rounding), so they are taken from `v` directly, and the normalised direction is only
+        // computed for the field: a consumer that does not read it (`sum`, `summary` through
+        // `fold`) does not pay its square root and division.
+        let residual = focal_plane_difference(&observation.measured, &v);
         let predicted = Unit::new_unchecked(v * (T::one() / v.norm()));
-        let residual = focal_plane_difference(&observation.measured, &predicted);
         StarResidual {
             observation,
             exposure: Some(self.exposure),
@@ -1029,6 +1058,47 @@ mod tests {
         }
         assert_eq!(small_atan2(1.0_f64, -1.0), 1.0_f64.atan2(-1.0));
         assert_eq!(small_atan2(0.0_f64, -1.0), core::f64::consts::PI);
+    }
+
+    #[test]
+    fn one_division_difference_agrees_with_atan2() {
+        // Pairs of directions up to ~1.2e-3 rad apart around several lines of sight in front of
+        // the tracker (both components in the series range, one of them, or neither), the
+        // predicted one scaled by a few ulps as a rotated unit vector is: each component within
+        // 4 ulps of libm's atan2 of the complex product's parts (a relative bound, so that
+        // residuals of micro-radians are checked at their own scale; an absolute 1e-300 for
+        // exact zeros).
+        let eps = f64::EPSILON;
+        let bases = [
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::new(0.03, -0.02, 1.0),
+            Vector3::new(-0.5, 0.4, 0.8),
+            Vector3::new(0.9, 0.1, 0.05),
+        ];
+        let mut series = 0;
+        for b in &bases {
+            let b = b.normalize();
+            for i in 0..400 {
+                let a = (i as f64 - 200.0) * 6e-6;
+                let c = ((i * 37 % 400) as f64 - 200.0) * 6e-6;
+                let m = (b + Vector3::new(a, c, -0.5 * a)).normalize();
+                let scale = 1.0 + ((i % 7) as f64 - 3.0) * eps;
+                let p = b * scale;
+                let d = focal_plane_difference(&m, &p);
+                let want = Vector2::new(
+                    (m.x * p.z - m.z * p.x).atan2(m.z * p.z + m.x * p.x),
+                    (m.y * p.z - m.z * p.y).atan2(m.z * p.z + m.y * p.y),
+                );
+                for k in 0..2 {
+                    assert!((d[k] - want[k]).abs() <= 4.0 * eps * want[k].abs() + 1e-300, "{m} {p}: {d} vs {want}");
+                }
+                let (y1, x1) = (m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x);
+                let (y2, x2) = (m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y);
+                series += usize::from(small_ratios(y1, x1, y2, x2).is_some());
+            }
+        }
+        // Both routes were taken.
+        assert!(series > 0 && series < 1600, "{series}");
     }
 
     #[test]
