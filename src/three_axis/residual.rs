@@ -2,7 +2,7 @@
 
 use super::data::{GyroSample3, StarObservation};
 use super::error::{self, ThreeAxisError};
-use super::motion::{AttitudeMotion, SingleToneOscillation};
+use super::motion::{AttitudeMotion, SingleToneOscillation, small_sin_cos};
 use super::propagation::{propagate_rotation, propagate_rotation_stencil, small_scaled_axis};
 use super::tracker::{Exposure, StarSensor, arcsec_per_rad};
 use crate::error::Error;
@@ -430,11 +430,7 @@ fn small_atan_series<T: Real>(r: T) -> T {
 /// a libm call (about half of the stream's time before this change, `docs/performance.md`).
 #[inline]
 pub(crate) fn small_atan2<T: Real>(y: T, x: T) -> T {
-    if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) {
-        small_atan_series(y / x)
-    } else {
-        y.atan2(x)
-    }
+    if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) { small_atan_series(y / x) } else { y.atan2(x) }
 }
 
 /// Steps of a [`GridTone`] recurrence between exact re-anchorings. Each rotation adds a few ulps
@@ -513,12 +509,11 @@ impl<T: Real> GridTone<T> {
 /// `f64` or wider. Every rotation is then about the one axis, so the whole exposure is computed
 /// from angles: θ at the exposure and at the two gyro samples from [`GridTone`] recurrences,
 /// the propagated angle θ̂ by eq. 4 (from the nearer sample, as [`propagate_rotation`]), the
-/// attitudes `M_osc(θ)·M_base`, `M_osc(θ̂)·M_base` as [`SingleAxisOscillation`] forms them, and
-/// the attitude error `(θ − θ̂)·axis`: no quaternion logarithm or exponential, one true-attitude
-/// formula per exposure instead of three phase reductions and `sin` calls. Equal to the general
-/// path to rounding.
-///
-/// [`SingleAxisOscillation`]: super::SingleAxisOscillation
+/// GCI → tracker matrices `A·M_osc(θ)·M_base`, `A·M_osc(θ̂)·M_base` by Rodrigues' formula from
+/// three per-stream matrices ([`SingleTone::to_tracker`]; the observations are taken through
+/// the first, [`StarSensor::stars_through`]), and the attitude error `(θ − θ̂)·axis`: no
+/// quaternion logarithm, exponential or product, no phase reduction or `sin` call per exposure.
+/// Equal to the general path to rounding.
 #[derive(Clone, Copy, Debug)]
 struct SingleTone<T: Real> {
     truth: SingleToneOscillation<T>,
@@ -526,10 +521,20 @@ struct SingleTone<T: Real> {
     mode: Propagation,
     exposures: GridTone<T>,
     gyro: GridTone<T>,
+    /// `A · M_osc(θ) · M_base = P + sin θ · Q + (1 − cos θ) · R` (Rodrigues' formula for the
+    /// passive turn by θ about the body axis `a`, `M_osc(θ) = I − sin θ [a]× + (1 − cos θ)
+    /// [a]×²`): `[P, Q, R] = [A·B, −A·[a]×·B, A·[a]×²·B]`, `A` the tracker's alignment and `B`
+    /// the base attitude as matrices, computed once per stream.
+    to_tracker: [Matrix3<T>; 3],
 }
 
 impl<T: Real> SingleTone<T> {
-    fn new<M, E>(motion: &M, estimate: &E, schedule: &Schedule<T>) -> Option<Self>
+    fn new<M, E>(
+        motion: &M,
+        estimate: &E,
+        schedule: &Schedule<T>,
+        alignment: &UnitQuaternion<T>,
+    ) -> Option<Self>
     where
         M: AttitudeMotion<T>,
         E: AttitudeEstimate<T>,
@@ -545,13 +550,31 @@ impl<T: Real> SingleTone<T> {
         if sampled != truth || !mode.is_linear() {
             return None;
         }
+        let (a, b) =
+            (alignment.to_rotation_matrix().into_inner(), truth.base.to_rotation_matrix().into_inner());
+        let cross = truth.axis.cross_matrix();
+        let to_tracker = [a * b, -(a * cross * b), a * (cross * cross) * b];
         Some(Self {
             truth,
             gyro_schedule,
             mode,
             exposures: GridTone::new(truth.tone, *schedule),
             gyro: GridTone::new(truth.tone, gyro_schedule),
+            to_tracker,
         })
+    }
+
+    /// `A · M_osc(θ) · M_base` (GCI → tracker at the angle θ) from the per-stream matrices, with
+    /// `sin θ = 2 sin(θ/2) cos(θ/2)` and `1 − cos θ = 2 sin²(θ/2)` (no cancellation), the
+    /// half-angle (sin, cos) by [`small_sin_cos`] as in the truth's quaternion: 18
+    /// multiplications and 18 additions instead of two quaternion products and a quaternion →
+    /// matrix conversion.
+    #[inline]
+    fn to_tracker(&self, theta: T) -> Matrix3<T> {
+        let (s, c) = small_sin_cos(theta * T::of(0.5));
+        let two_s = s + s;
+        let [p, q, r] = &self.to_tracker;
+        p + q * (two_s * c) + r * (two_s * s)
     }
 
     /// The gyro pair `(k₀, k₀ + 1)` that [`Schedule::sample_indices`] selects at `time`, with
@@ -584,10 +607,10 @@ impl<T: Real> SingleTone<T> {
         (k0, gs.tag(k0), gs.tag(k1))
     }
 
-    /// Exposure `j` of a tracker on `schedule` (the schedule this state was built for), the
-    /// estimated attitude at its tag and the attitude error in arcseconds.
+    /// The time tag of exposure `j` of a tracker on `schedule` (the schedule this state was
+    /// built for), the true angle θ at its instant and the propagated angle θ̂ at its tag.
     #[inline]
-    fn exposure(&mut self, schedule: &Schedule<T>, j: i64) -> (Exposure<T>, UnitQuaternion<T>, Vector3<T>) {
+    fn angles(&mut self, schedule: &Schedule<T>, j: i64) -> (Time<T>, T, T) {
         let amplitude = self.truth.tone.amplitude();
         let time = schedule.tag(j);
         let theta = amplitude * self.exposures.at(j).0;
@@ -597,9 +620,7 @@ impl<T: Real> SingleTone<T> {
         let (dt, a, b) = (t1.since(t0), time.since(t0), time.since(t1));
         let d = th1 - th0;
         let theta_hat = if a.abs() <= b.abs() { th0 + d * (a / dt) } else { th1 + d * (b / dt) };
-        let exposure = Exposure { index: j, time, attitude: self.truth.attitude_at_angle(theta) };
-        let error = self.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
-        (exposure, self.truth.attitude_at_angle(theta_hat), error)
+        (time, theta, theta_hat)
     }
 }
 
@@ -696,7 +717,7 @@ where
     let (first, last) = span.resolve(schedule)?;
     estimate.check_coverage(schedule.tag(first), schedule.tag(last))?;
     let single_tone = if tracker.samples_truth_exactly(Token) {
-        SingleTone::new(&motion, &estimate, schedule)
+        SingleTone::new(&motion, &estimate, schedule, tracker.alignment())
     } else {
         None
     };
@@ -755,8 +776,22 @@ where
         } else {
             self.next += 1;
         }
-        let (exposure, estimated, error) = match self.single_tone.as_mut() {
-            Some(fast) => fast.exposure(self.tracker.schedule(), j),
+        let (observations, to_tracker, error) = match self.single_tone.as_mut() {
+            Some(fast) => {
+                let (time, theta, theta_hat) = fast.angles(self.tracker.schedule(), j);
+                let error = fast.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
+                let seen = fast.to_tracker(theta);
+                let observations = match self.tracker.stars_through(j, time, &seen, Token) {
+                    Some(o) => o,
+                    // Not reached for the crate's trackers (the only ones that qualify).
+                    None => self.tracker.stars(&Exposure {
+                        index: j,
+                        time,
+                        attitude: fast.truth.attitude_at_angle(theta),
+                    }),
+                };
+                (observations, fast.to_tracker(theta_hat), error)
+            }
             None => {
                 let exposure = self.tracker.expose(&self.motion, j);
                 let estimated = self.estimate.attitude(exposure.time);
@@ -767,15 +802,11 @@ where
                     self.motion.attitude(self.tracker.schedule().time(j))
                 };
                 let error = -small_scaled_axis(&(truth * estimated.inverse())) * arcsec_per_rad::<T>();
-                (exposure, estimated, error)
+                let to_tracker = (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner();
+                (self.tracker.stars(&exposure), to_tracker, error)
             }
         };
-        self.current = Some(Current {
-            observations: self.tracker.stars(&exposure),
-            exposure: j,
-            to_tracker: (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner(),
-            attitude_error_arcsec: error,
-        });
+        self.current = Some(Current { observations, exposure: j, to_tracker, attitude_error_arcsec: error });
         true
     }
 }
@@ -1090,7 +1121,10 @@ mod tests {
                     (m.y * p.z - m.z * p.y).atan2(m.z * p.z + m.y * p.y),
                 );
                 for k in 0..2 {
-                    assert!((d[k] - want[k]).abs() <= 4.0 * eps * want[k].abs() + 1e-300, "{m} {p}: {d} vs {want}");
+                    assert!(
+                        (d[k] - want[k]).abs() <= 4.0 * eps * want[k].abs() + 1e-300,
+                        "{m} {p}: {d} vs {want}"
+                    );
                 }
                 let (y1, x1) = (m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x);
                 let (y2, x2) = (m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y);
@@ -1330,7 +1364,6 @@ mod tests {
         // and clock-driven schedules and for tags whose float guess is off by one.
         let v = Sinusoid::new(1e-4, 0.37, 0.2).unwrap();
         let m = SingleAxisOscillation::new(UnitQuaternion::identity(), Vector3::x(), v).unwrap();
-        let truth = m.single_tone_oscillation(Token).unwrap();
         let schedules = [
             Schedule::new(0.0, 0.25).unwrap(),
             Schedule::new(0.01, 0.3).unwrap().with_count(40).unwrap(),
@@ -1340,13 +1373,14 @@ mod tests {
         ];
         for gs in schedules {
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-                let fast = SingleTone {
-                    truth,
-                    gyro_schedule: gs,
-                    mode,
-                    exposures: GridTone::new(v, gs),
-                    gyro: GridTone::new(v, gs),
-                };
+                let identity = UnitQuaternion::identity();
+                let fast = SingleTone::new(
+                    &m,
+                    &GyroPropagated::exact(&m, Gyro3::ideal(gs).with_reference(0.0).unwrap(), mode),
+                    &gs,
+                    &identity,
+                )
+                .unwrap();
                 let mut times: alloc::vec::Vec<Time<f64>> =
                     (2..40).map(|k| gs.tag(k)).chain((2..40).map(|k| gs.time(k))).collect();
                 times.extend((0..400).map(|i| Time::on_grid(gs.start(), gs.interval() / 10.3, 20 + i)));
