@@ -573,8 +573,9 @@ impl<T: Real> SingleTone<T> {
     fn to_tracker(&self, theta: T) -> Matrix3<T> {
         let (s, c) = small_sin_cos(theta * T::of(0.5));
         let two_s = s + s;
+        let (sin, versine) = (two_s * c, two_s * s);
         let [p, q, r] = &self.to_tracker;
-        p + q * (two_s * c) + r * (two_s * s)
+        p.zip_zip_map(q, r, |p, q, r| p + q * sin + r * versine)
     }
 
     /// The gyro pair `(k₀, k₀ + 1)` that [`Schedule::sample_indices`] selects at `time`, with
@@ -587,11 +588,14 @@ impl<T: Real> SingleTone<T> {
     #[inline]
     fn gyro_pair(&self, time: Time<T>) -> (i64, Time<T>, Time<T>) {
         let gs = &self.gyro_schedule;
-        let guess = (time.since(Time::new(gs.start())) / gs.interval()).floor().as_f64();
-        // Far inside the i64 range, so that `k ± 1` cannot overflow and the conversion is the
-        // one `last_tag_at_or_before` makes.
-        if guess.abs() < 4.0e18 {
-            let k = guess as i64;
+        let x = (time.since(Time::new(gs.start())) / gs.interval()).as_f64();
+        // Far inside the i64 range, so that `k ± 1` cannot overflow; there `⌊x⌋` is the
+        // truncation, less one when that is above `x` (exact: a truncated float converts to and
+        // from i64 exactly), the index `last_tag_at_or_before` starts from, without a libm
+        // `floor` call.
+        if x.abs() < 4.0e18 {
+            let t = x as i64;
+            let k = if (t as f64) > x { t - 1 } else { t };
             let (tk, tk1) = (gs.tag(k), gs.tag(k + 1));
             if tk.le(time) && !tk1.le(time) {
                 match self.mode {
@@ -766,9 +770,17 @@ where
     }
 
     /// Starts the next exposure, `false` when the span is exhausted.
+    #[inline]
     fn advance(&mut self) -> bool {
+        self.current = self.next_exposure();
+        self.current.is_some()
+    }
+
+    /// The state of the next exposure, `None` when the span is exhausted.
+    #[inline]
+    fn next_exposure(&mut self) -> Option<Current<T, S::Stars<'a>>> {
         if self.done {
-            return false;
+            return None;
         }
         let j = self.next;
         if j == self.last {
@@ -806,8 +818,7 @@ where
                 (self.tracker.stars(&exposure), to_tracker, error)
             }
         };
-        self.current = Some(Current { observations, exposure: j, to_tracker, attitude_error_arcsec: error });
-        true
+        Some(Current { observations, exposure: j, to_tracker, attitude_error_arcsec: error })
     }
 }
 
@@ -843,16 +854,19 @@ where
         F: FnMut(B, StarResidual<T>) -> B,
     {
         let mut acc = init;
-        loop {
-            if let Some(cur) = self.current.as_mut() {
-                while let Some(observation) = cur.observations.next() {
-                    acc = f(acc, cur.residual(observation));
-                }
+        // The exposure under way (after calls of `next`), then each further exposure's state as
+        // a local: not stored into `self`, so it stays in registers and on the stack.
+        let mut current = match self.current.take() {
+            Some(cur) => Some(cur),
+            None => self.next_exposure(),
+        };
+        while let Some(cur) = current.as_mut() {
+            while let Some(observation) = cur.observations.next() {
+                acc = f(acc, cur.residual(observation));
             }
-            if !self.advance() {
-                return acc;
-            }
+            current = self.next_exposure();
         }
+        acc
     }
 }
 
@@ -1452,6 +1466,14 @@ mod tests {
                 v
             });
             assert_eq!(by_next, by_fold);
+            // `fold` after some `next` calls: the rest of the exposure under way, then the others.
+            let mut started = fast();
+            let mut resumed: alloc::vec::Vec<_> = started.by_ref().take(7).collect();
+            resumed = started.fold(resumed, |mut v, r| {
+                v.push(r);
+                v
+            });
+            assert_eq!(by_next, resumed);
             let mut pushed = ResidualSummary::new();
             // A `for` loop calls `next`.
             for r in fast() {
