@@ -777,7 +777,7 @@ where
     }
 
     /// The state of the next exposure, `None` when the span is exhausted.
-    #[inline]
+    #[inline(always)]
     fn next_exposure(&mut self) -> Option<Current<T, S::Stars<'a>>> {
         if self.done {
             return None;
@@ -854,17 +854,17 @@ where
         F: FnMut(B, StarResidual<T>) -> B,
     {
         let mut acc = init;
-        // The exposure under way (after calls of `next`), then each further exposure's state as
-        // a local: not stored into `self`, so it stays in registers and on the stack.
-        let mut current = match self.current.take() {
-            Some(cur) => Some(cur),
-            None => self.next_exposure(),
-        };
-        while let Some(cur) = current.as_mut() {
+        // The rest of the exposure under way (after calls of `next`), then each further
+        // exposure's state as a fresh local, never stored into `self` (no copies of it).
+        if let Some(mut cur) = self.current.take() {
             while let Some(observation) = cur.observations.next() {
                 acc = f(acc, cur.residual(observation));
             }
-            current = self.next_exposure();
+        }
+        while let Some(mut cur) = self.next_exposure() {
+            while let Some(observation) = cur.observations.next() {
+                acc = f(acc, cur.residual(observation));
+            }
         }
         acc
     }
