@@ -24,7 +24,6 @@ use pseudonoise::{
 use std::hint::black_box;
 
 #[path = "../tests/common/star_data.rs"]
-#[allow(dead_code)]
 mod star_data;
 
 /// 1-D residuals per repeat (`benches/residuals.rs` uses the same configuration).

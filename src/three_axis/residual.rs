@@ -510,7 +510,7 @@ impl<T: Real> GridTone<T> {
 /// from angles: θ at the exposure and at the two gyro samples from [`GridTone`] recurrences,
 /// the propagated angle θ̂ by eq. 4 (from the nearer sample, as [`propagate_rotation`]), the
 /// GCI → tracker matrices `A·M_osc(θ)·M_base`, `A·M_osc(θ̂)·M_base` by Rodrigues' formula from
-/// three per-stream matrices ([`SingleTone::to_tracker`]; the observations are taken through
+/// three per-stream matrices ([`SingleTone::tracker_matrix`]; the observations are taken through
 /// the first, [`StarSensor::stars_through`]), and the attitude error `(θ − θ̂)·axis`: no
 /// quaternion logarithm, exponential or product, no phase reduction or `sin` call per exposure.
 /// Equal to the general path to rounding.
@@ -570,7 +570,7 @@ impl<T: Real> SingleTone<T> {
     /// multiplications and 18 additions instead of two quaternion products and a quaternion →
     /// matrix conversion.
     #[inline]
-    fn to_tracker(&self, theta: T) -> Matrix3<T> {
+    fn tracker_matrix(&self, theta: T) -> Matrix3<T> {
         let (s, c) = small_sin_cos(theta * T::of(0.5));
         let two_s = s + s;
         let (sin, versine) = (two_s * c, two_s * s);
@@ -792,7 +792,7 @@ where
             Some(fast) => {
                 let (time, theta, theta_hat) = fast.angles(self.tracker.schedule(), j);
                 let error = fast.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
-                let seen = fast.to_tracker(theta);
+                let seen = fast.tracker_matrix(theta);
                 let observations = match self.tracker.stars_through(j, time, &seen, Token) {
                     Some(o) => o,
                     // Not reached for the crate's trackers (the only ones that qualify).
@@ -802,7 +802,7 @@ where
                         attitude: fast.truth.attitude_at_angle(theta),
                     }),
                 };
-                (observations, fast.to_tracker(theta_hat), error)
+                (observations, fast.tracker_matrix(theta_hat), error)
             }
             None => {
                 let exposure = self.tracker.expose(&self.motion, j);
