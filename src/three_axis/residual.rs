@@ -509,11 +509,13 @@ impl<T: Real> GridTone<T> {
 /// `f64` or wider. Every rotation is then about the one axis, so the whole exposure is computed
 /// from angles: θ at the exposure and at the two gyro samples from [`GridTone`] recurrences,
 /// the propagated angle θ̂ by eq. 4 (from the nearer sample, as [`propagate_rotation`]), the
-/// GCI → tracker matrices `A·M_osc(θ)·M_base`, `A·M_osc(θ̂)·M_base` by Rodrigues' formula from
-/// three per-stream matrices ([`SingleTone::tracker_matrix`]; the observations are taken through
-/// the first, [`StarSensor::stars_through`]), and the attitude error `(θ − θ̂)·axis`: no
-/// quaternion logarithm, exponential or product, no phase reduction or `sin` call per exposure.
-/// Equal to the general path to rounding.
+/// true attitude `M_osc(θ)·M_base` as [`SingleAxisOscillation`] forms it (what the tracker
+/// sees), the estimated GCI → tracker matrix `A·M_osc(θ̂)·M_base` by Rodrigues' formula from
+/// three per-stream matrices ([`SingleTone::tracker_matrix`]), and the attitude error
+/// `(θ − θ̂)·axis`: no quaternion logarithm or exponential, no phase reduction or `sin` call per
+/// exposure. Equal to the general path to rounding.
+///
+/// [`SingleAxisOscillation`]: super::SingleAxisOscillation
 #[derive(Clone, Copy, Debug)]
 struct SingleTone<T: Real> {
     truth: SingleToneOscillation<T>,
@@ -792,16 +794,10 @@ where
             Some(fast) => {
                 let (time, theta, theta_hat) = fast.angles(self.tracker.schedule(), j);
                 let error = fast.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
-                let seen = fast.tracker_matrix(theta);
-                let observations = match self.tracker.stars_through(j, time, &seen, Token) {
-                    Some(o) => o,
-                    // Not reached for the crate's trackers (the only ones that qualify).
-                    None => self.tracker.stars(&Exposure {
-                        index: j,
-                        time,
-                        attitude: fast.truth.attitude_at_angle(theta),
-                    }),
-                };
+                // The tracker sees the truth's quaternion, as on the general path, so that its
+                // observations are those `StarTracker::observations` gives for that attitude.
+                let exposure = Exposure { index: j, time, attitude: fast.truth.attitude_at_angle(theta) };
+                let observations = self.tracker.stars(&exposure);
                 (observations, fast.tracker_matrix(theta_hat), error)
             }
             None => {

@@ -422,20 +422,12 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarTracker<T, C> {
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
     pub fn observations<'a>(&'a self, exposure: &Exposure<T>) -> Observations<'a, T> {
-        let to_tracker = (self.alignment * exposure.attitude).to_rotation_matrix().into_inner();
-        self.observations_through(exposure.index, exposure.time, to_tracker)
-    }
-
-    /// The observations of exposure `index` at `time` seen through the GCI → tracker rotation
-    /// matrix `to_tracker` (`A · M(t)`).
-    #[inline]
-    fn observations_through(&self, index: i64, time: Time<T>, to_tracker: Matrix3<T>) -> Observations<'_, T> {
         Observations {
             stars: self.catalog.as_ref(),
             next: 0,
-            to_tracker,
-            time,
-            index,
+            to_tracker: self.alignment * exposure.attitude,
+            time: exposure.time,
+            index: exposure.index,
             cos_half_fov: self.cos_half_fov,
             noise: self.noise,
             seed: self.seed,
@@ -546,25 +538,6 @@ pub trait StarSensor<T: Real>: Sampled<T> {
     /// # Ok::<(), pseudonoise::three_axis::ThreeAxisError>(())
     /// ```
     fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Self::Stars<'a>;
-
-    /// Crate-private fast-path switch: for a crate tracker whose exposures are the truth
-    /// ([`Sampled::samples_truth_exactly`]), `Some` of the observations of exposure `index` at
-    /// `time` seen through the GCI → tracker matrix `to_tracker` (`A · M(t)`, which the caller
-    /// computed from the true attitude without forming the quaternion); `None` otherwise.
-    /// Cannot be overridden outside the crate (its argument type cannot be named there).
-    #[doc(hidden)]
-    #[allow(private_interfaces)]
-    #[inline]
-    fn stars_through(
-        &self,
-        index: i64,
-        time: Time<T>,
-        to_tracker: &Matrix3<T>,
-        _: Token,
-    ) -> Option<Self::Stars<'_>> {
-        let _ = (index, time, to_tracker);
-        None
-    }
 }
 
 impl<T: Real, S: StarSensor<T> + ?Sized> StarSensor<T> for &S {
@@ -587,17 +560,6 @@ impl<T: Real, S: StarSensor<T> + ?Sized> StarSensor<T> for &S {
     #[inline]
     fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Self::Stars<'a> {
         (**self).stars(exposure)
-    }
-    #[allow(private_interfaces)]
-    #[inline]
-    fn stars_through(
-        &self,
-        index: i64,
-        time: Time<T>,
-        to_tracker: &Matrix3<T>,
-        token: Token,
-    ) -> Option<Self::Stars<'_>> {
-        (**self).stars_through(index, time, to_tracker, token)
     }
 }
 
@@ -638,17 +600,6 @@ impl<T: Real, C: AsRef<[Unit<Vector3<T>>]>> StarSensor<T> for StarTracker<T, C> 
     #[inline]
     fn stars<'a>(&'a self, exposure: &Exposure<T>) -> Observations<'a, T> {
         self.observations(exposure)
-    }
-    #[allow(private_interfaces)]
-    #[inline]
-    fn stars_through(
-        &self,
-        index: i64,
-        time: Time<T>,
-        to_tracker: &Matrix3<T>,
-        _: Token,
-    ) -> Option<Observations<'_, T>> {
-        Some(self.observations_through(index, time, *to_tracker))
     }
 }
 
@@ -785,9 +736,7 @@ where
 pub struct Observations<'a, T: Real> {
     stars: &'a [Unit<Vector3<T>>],
     next: usize,
-    /// `A · M(t)`, GCI → tracker, as a rotation matrix: built once per exposure, then one
-    /// matrix–vector product per star instead of a quaternion rotation.
-    to_tracker: Matrix3<T>,
+    to_tracker: UnitQuaternion<T>,
     time: Time<T>,
     index: i64,
     cos_half_fov: T,
@@ -810,8 +759,8 @@ impl<T: Real> Iterator for Observations<'_, T> {
                 continue;
             }
             let measured = if self.noise == T::zero() {
-                // Normalised with one reciprocal of the norm (instead of three divisions).
-                Unit::new_unchecked(v * (T::one() / norm))
+                // What `Unit::new_normalize` computes, reusing the norm.
+                Unit::new_unchecked(v / norm)
             } else {
                 self.noisy(&v, star)
             };
