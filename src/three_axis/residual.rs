@@ -2,7 +2,7 @@
 
 use super::data::{GyroSample3, StarObservation};
 use super::error::{self, ThreeAxisError};
-use super::motion::{AttitudeMotion, SingleToneOscillation, small_sin_cos};
+use super::motion::{AttitudeMotion, SingleToneOscillation};
 use super::propagation::{propagate_rotation, propagate_rotation_stencil, small_scaled_axis};
 use super::tracker::{Exposure, StarSensor, arcsec_per_rad};
 use crate::error::Error;
@@ -387,40 +387,12 @@ pub struct StarResidual<T: Real> {
 /// the two directions' projections (the argument of `(z_m + i x_m)·conj(z_p + i x_p)`), which
 /// avoids cancelling two large angles and halves the `atan2` calls. Equal to the plain difference
 /// whenever both directions are in front of the tracker (`z > 0`), wrapped to `(−π, π]` otherwise.
-/// Either direction may have any positive scale (the angles do not depend on it).
-///
-/// When both components take [`small_atan2`]'s series (the usual case), both ratios come from
-/// one division, `1/(x₁x₂)`, instead of two.
 #[inline]
 fn focal_plane_difference<T: Real>(m: &Vector3<T>, p: &Vector3<T>) -> Vector2<T> {
-    let (y1, x1) = (m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x);
-    let (y2, x2) = (m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y);
-    match small_ratios(y1, x1, y2, x2) {
-        Some((r1, r2)) => Vector2::new(small_atan_series(r1), small_atan_series(r2)),
-        None => Vector2::new(small_atan2(y1, x1), small_atan2(y2, x2)),
-    }
-}
-
-/// `(y₁/x₁, y₂/x₂)` from one division, when both pairs are in [`small_atan2`]'s series range
-/// (`x > 0`, `|y| ≤ x/1024`) and `x₁, x₂ ≥ 2⁻²⁰` (so that `x₁x₂` is far from underflow and
-/// its reciprocal from overflow, in `f32` too); `None` otherwise. Each ratio carries four
-/// roundings instead of one, at most 2.5 ulps.
-#[inline]
-fn small_ratios<T: Real>(y1: T, x1: T, y2: T, x2: T) -> Option<(T, T)> {
-    let (limit, floor) = (T::of(1.0 / 1024.0), T::of(1.0 / 1_048_576.0));
-    if x1 >= floor && x2 >= floor && y1.abs() <= x1 * limit && y2.abs() <= x2 * limit {
-        let d = T::one() / (x1 * x2);
-        Some((y1 * x2 * d, y2 * x1 * d))
-    } else {
-        None
-    }
-}
-
-/// `atan r ≈ r − r³/3 + r⁵/5` for `|r| ≤ 2⁻¹⁰` (see [`small_atan2`]).
-#[inline(always)]
-fn small_atan_series<T: Real>(r: T) -> T {
-    let r2 = r * r;
-    r + r * r2 * (r2 * T::of(0.2) - T::of(1.0 / 3.0))
+    Vector2::new(
+        small_atan2(m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x),
+        small_atan2(m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y),
+    )
 }
 
 /// `atan2(y, x)`, by its Taylor series `r − r³/3 + r⁵/5` (`r = y/x`) when `x > 0` and
@@ -430,7 +402,13 @@ fn small_atan_series<T: Real>(r: T) -> T {
 /// a libm call (about half of the stream's time before this change, `docs/performance.md`).
 #[inline]
 pub(crate) fn small_atan2<T: Real>(y: T, x: T) -> T {
-    if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) { small_atan_series(y / x) } else { y.atan2(x) }
+    if x > T::zero() && y.abs() <= x * T::of(1.0 / 1024.0) {
+        let r = y / x;
+        let r2 = r * r;
+        r + r * r2 * (r2 * T::of(0.2) - T::of(1.0 / 3.0))
+    } else {
+        y.atan2(x)
+    }
 }
 
 /// Steps of a [`GridTone`] recurrence between exact re-anchorings. Each rotation adds a few ulps
@@ -509,11 +487,10 @@ impl<T: Real> GridTone<T> {
 /// `f64` or wider. Every rotation is then about the one axis, so the whole exposure is computed
 /// from angles: θ at the exposure and at the two gyro samples from [`GridTone`] recurrences,
 /// the propagated angle θ̂ by eq. 4 (from the nearer sample, as [`propagate_rotation`]), the
-/// true attitude `M_osc(θ)·M_base` as [`SingleAxisOscillation`] forms it (what the tracker
-/// sees), the estimated GCI → tracker matrix `A·M_osc(θ̂)·M_base` by Rodrigues' formula from
-/// three per-stream matrices ([`SingleTone::tracker_matrix`]), and the attitude error
-/// `(θ − θ̂)·axis`: no quaternion logarithm or exponential, no phase reduction or `sin` call per
-/// exposure. Equal to the general path to rounding.
+/// attitudes `M_osc(θ)·M_base`, `M_osc(θ̂)·M_base` as [`SingleAxisOscillation`] forms them, and
+/// the attitude error `(θ − θ̂)·axis`: no quaternion logarithm or exponential, one true-attitude
+/// formula per exposure instead of three phase reductions and `sin` calls. Equal to the general
+/// path to rounding.
 ///
 /// [`SingleAxisOscillation`]: super::SingleAxisOscillation
 #[derive(Clone, Copy, Debug)]
@@ -523,20 +500,10 @@ struct SingleTone<T: Real> {
     mode: Propagation,
     exposures: GridTone<T>,
     gyro: GridTone<T>,
-    /// `A · M_osc(θ) · M_base = P + sin θ · Q + (1 − cos θ) · R` (Rodrigues' formula for the
-    /// passive turn by θ about the body axis `a`, `M_osc(θ) = I − sin θ [a]× + (1 − cos θ)
-    /// [a]×²`): `[P, Q, R] = [A·B, −A·[a]×·B, A·[a]×²·B]`, `A` the tracker's alignment and `B`
-    /// the base attitude as matrices, computed once per stream.
-    to_tracker: [Matrix3<T>; 3],
 }
 
 impl<T: Real> SingleTone<T> {
-    fn new<M, E>(
-        motion: &M,
-        estimate: &E,
-        schedule: &Schedule<T>,
-        alignment: &UnitQuaternion<T>,
-    ) -> Option<Self>
+    fn new<M, E>(motion: &M, estimate: &E, schedule: &Schedule<T>) -> Option<Self>
     where
         M: AttitudeMotion<T>,
         E: AttitudeEstimate<T>,
@@ -552,32 +519,13 @@ impl<T: Real> SingleTone<T> {
         if sampled != truth || !mode.is_linear() {
             return None;
         }
-        let (a, b) =
-            (alignment.to_rotation_matrix().into_inner(), truth.base.to_rotation_matrix().into_inner());
-        let cross = truth.axis.cross_matrix();
-        let to_tracker = [a * b, -(a * cross * b), a * (cross * cross) * b];
         Some(Self {
             truth,
             gyro_schedule,
             mode,
             exposures: GridTone::new(truth.tone, *schedule),
             gyro: GridTone::new(truth.tone, gyro_schedule),
-            to_tracker,
         })
-    }
-
-    /// `A · M_osc(θ) · M_base` (GCI → tracker at the angle θ) from the per-stream matrices, with
-    /// `sin θ = 2 sin(θ/2) cos(θ/2)` and `1 − cos θ = 2 sin²(θ/2)` (no cancellation), the
-    /// half-angle (sin, cos) by [`small_sin_cos`] as in the truth's quaternion: 18
-    /// multiplications and 18 additions instead of two quaternion products and a quaternion →
-    /// matrix conversion.
-    #[inline]
-    fn tracker_matrix(&self, theta: T) -> Matrix3<T> {
-        let (s, c) = small_sin_cos(theta * T::of(0.5));
-        let two_s = s + s;
-        let (sin, versine) = (two_s * c, two_s * s);
-        let [p, q, r] = &self.to_tracker;
-        p.zip_zip_map(q, r, |p, q, r| p + q * sin + r * versine)
     }
 
     /// The gyro pair `(k₀, k₀ + 1)` that [`Schedule::sample_indices`] selects at `time`, with
@@ -613,10 +561,10 @@ impl<T: Real> SingleTone<T> {
         (k0, gs.tag(k0), gs.tag(k1))
     }
 
-    /// The time tag of exposure `j` of a tracker on `schedule` (the schedule this state was
-    /// built for), the true angle θ at its instant and the propagated angle θ̂ at its tag.
+    /// Exposure `j` of a tracker on `schedule` (the schedule this state was built for), the
+    /// estimated attitude at its tag and the attitude error in arcseconds.
     #[inline]
-    fn angles(&mut self, schedule: &Schedule<T>, j: i64) -> (Time<T>, T, T) {
+    fn exposure(&mut self, schedule: &Schedule<T>, j: i64) -> (Exposure<T>, UnitQuaternion<T>, Vector3<T>) {
         let amplitude = self.truth.tone.amplitude();
         let time = schedule.tag(j);
         let theta = amplitude * self.exposures.at(j).0;
@@ -626,7 +574,9 @@ impl<T: Real> SingleTone<T> {
         let (dt, a, b) = (t1.since(t0), time.since(t0), time.since(t1));
         let d = th1 - th0;
         let theta_hat = if a.abs() <= b.abs() { th0 + d * (a / dt) } else { th1 + d * (b / dt) };
-        (time, theta, theta_hat)
+        let exposure = Exposure { index: j, time, attitude: self.truth.attitude_at_angle(theta) };
+        let error = self.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
+        (exposure, self.truth.attitude_at_angle(theta_hat), error)
     }
 }
 
@@ -723,7 +673,7 @@ where
     let (first, last) = span.resolve(schedule)?;
     estimate.check_coverage(schedule.tag(first), schedule.tag(last))?;
     let single_tone = if tracker.samples_truth_exactly(Token) {
-        SingleTone::new(&motion, &estimate, schedule, tracker.alignment())
+        SingleTone::new(&motion, &estimate, schedule)
     } else {
         None
     };
@@ -790,16 +740,8 @@ where
         } else {
             self.next += 1;
         }
-        let (observations, to_tracker, error) = match self.single_tone.as_mut() {
-            Some(fast) => {
-                let (time, theta, theta_hat) = fast.angles(self.tracker.schedule(), j);
-                let error = fast.truth.axis.as_ref() * ((theta - theta_hat) * arcsec_per_rad::<T>());
-                // The tracker sees the truth's quaternion, as on the general path, so that its
-                // observations are those `StarTracker::observations` gives for that attitude.
-                let exposure = Exposure { index: j, time, attitude: fast.truth.attitude_at_angle(theta) };
-                let observations = self.tracker.stars(&exposure);
-                (observations, fast.tracker_matrix(theta_hat), error)
-            }
+        let (exposure, estimated, error) = match self.single_tone.as_mut() {
+            Some(fast) => fast.exposure(self.tracker.schedule(), j),
             None => {
                 let exposure = self.tracker.expose(&self.motion, j);
                 let estimated = self.estimate.attitude(exposure.time);
@@ -810,11 +752,15 @@ where
                     self.motion.attitude(self.tracker.schedule().time(j))
                 };
                 let error = -small_scaled_axis(&(truth * estimated.inverse())) * arcsec_per_rad::<T>();
-                let to_tracker = (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner();
-                (self.tracker.stars(&exposure), to_tracker, error)
+                (exposure, estimated, error)
             }
         };
-        Some(Current { observations, exposure: j, to_tracker, attitude_error_arcsec: error })
+        Some(Current {
+            observations: self.tracker.stars(&exposure),
+            exposure: j,
+            to_tracker: (self.tracker.alignment() * estimated).to_rotation_matrix().into_inner(),
+            attitude_error_arcsec: error,
+        })
     }
 }
 
@@ -871,12 +817,9 @@ impl<T: Real, O> Current<T, O> {
     #[inline(always)]
     fn residual(&self, observation: StarObservation<T>) -> StarResidual<T> {
         let v = self.to_tracker * observation.reference.into_inner();
-        // The angles do not depend on the scale of `v` (a rotated unit vector, of norm 1 to
-        // rounding), so they are taken from `v` directly, and the normalised direction is only
-        // computed for the field: a consumer that does not read it (`sum`, `summary` through
-        // `fold`) does not pay its square root and division.
-        let residual = focal_plane_difference(&observation.measured, &v);
+        // A rotated unit vector: renormalise away the rounding, one division.
         let predicted = Unit::new_unchecked(v * (T::one() / v.norm()));
+        let residual = focal_plane_difference(&observation.measured, &predicted);
         StarResidual {
             observation,
             exposure: Some(self.exposure),
@@ -1099,50 +1042,6 @@ mod tests {
         }
         assert_eq!(small_atan2(1.0_f64, -1.0), 1.0_f64.atan2(-1.0));
         assert_eq!(small_atan2(0.0_f64, -1.0), core::f64::consts::PI);
-    }
-
-    #[test]
-    fn one_division_difference_agrees_with_atan2() {
-        // Pairs of directions up to ~1.2e-3 rad apart around several lines of sight in front of
-        // the tracker (both components in the series range, one of them, or neither), the
-        // predicted one scaled by a few ulps as a rotated unit vector is: each component within
-        // 4 ulps of libm's atan2 of the complex product's parts (a relative bound, so that
-        // residuals of micro-radians are checked at their own scale; an absolute 1e-300 for
-        // exact zeros).
-        let eps = f64::EPSILON;
-        let bases = [
-            Vector3::new(0.0, 0.0, 1.0),
-            Vector3::new(0.03, -0.02, 1.0),
-            Vector3::new(-0.5, 0.4, 0.8),
-            Vector3::new(0.9, 0.1, 0.05),
-        ];
-        let mut series = 0;
-        for b in &bases {
-            let b = b.normalize();
-            for i in 0..400 {
-                let a = (i as f64 - 200.0) * 6e-6;
-                let c = ((i * 37 % 400) as f64 - 200.0) * 6e-6;
-                let m = (b + Vector3::new(a, c, -0.5 * a)).normalize();
-                let scale = 1.0 + ((i % 7) as f64 - 3.0) * eps;
-                let p = b * scale;
-                let d = focal_plane_difference(&m, &p);
-                let want = Vector2::new(
-                    (m.x * p.z - m.z * p.x).atan2(m.z * p.z + m.x * p.x),
-                    (m.y * p.z - m.z * p.y).atan2(m.z * p.z + m.y * p.y),
-                );
-                for k in 0..2 {
-                    assert!(
-                        (d[k] - want[k]).abs() <= 4.0 * eps * want[k].abs() + 1e-300,
-                        "{m} {p}: {d} vs {want}"
-                    );
-                }
-                let (y1, x1) = (m.x * p.z - m.z * p.x, m.z * p.z + m.x * p.x);
-                let (y2, x2) = (m.y * p.z - m.z * p.y, m.z * p.z + m.y * p.y);
-                series += usize::from(small_ratios(y1, x1, y2, x2).is_some());
-            }
-        }
-        // Both routes were taken.
-        assert!(series > 0 && series < 1600, "{series}");
     }
 
     #[test]
@@ -1383,12 +1282,10 @@ mod tests {
         ];
         for gs in schedules {
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
-                let identity = UnitQuaternion::identity();
                 let fast = SingleTone::new(
                     &m,
                     &GyroPropagated::exact(&m, Gyro3::ideal(gs).with_reference(0.0).unwrap(), mode),
                     &gs,
-                    &identity,
                 )
                 .unwrap();
                 let mut times: alloc::vec::Vec<Time<f64>> =
