@@ -762,11 +762,7 @@ impl<T: Real> Iterator for Observations<'_, T> {
                 // What `Unit::new_normalize` computes, reusing the norm.
                 Unit::new_unchecked(v / norm)
             } else {
-                let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
-                let a = focal_plane_angles(&v);
-                let na = noise::standard_normal::<T>(self.seed, stream, self.index);
-                let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
-                from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
+                self.noisy(&v, star)
             };
             return Some(StarObservation {
                 time: self.time,
@@ -781,6 +777,21 @@ impl<T: Real> Iterator for Observations<'_, T> {
 
     fn size_hint(&self) -> (usize, Option<usize>) {
         (0, Some(self.stars.len() - self.next))
+    }
+}
+
+impl<T: Real> Observations<'_, T> {
+    /// The noisy measured direction of catalog star `star`, seen along `v` (any positive scale):
+    /// its focal-plane angles plus this tracker's seeded white noise. Out of line, so that the
+    /// noise-free loop of [`Iterator::next`] stays small enough to be inlined into the residual
+    /// streams.
+    #[inline(never)]
+    fn noisy(&self, v: &Vector3<T>, star: usize) -> Unit<Vector3<T>> {
+        let stream = (TRACKER_STREAM ^ ((self.id as u64) << 32)).wrapping_add(2 * star as u64);
+        let a = focal_plane_angles(v);
+        let na = noise::standard_normal::<T>(self.seed, stream, self.index);
+        let nb = noise::standard_normal::<T>(self.seed, stream + 1, self.index);
+        from_focal_plane_angles(a.x + self.noise * na, a.y + self.noise * nb)
     }
 }
 
