@@ -40,9 +40,11 @@ const EXPOSURES: u64 = 5400;
 const PREDICTIONS: u64 = 10_000;
 
 /// The hot paths, with the unit their count is divided by.
-const PATHS: [(&str, &str); 14] = [
+const PATHS: [(&str, &str); 16] = [
     ("1d/stream/interpolate", "residual"),
     ("1d/stream/extrapolate", "residual"),
+    ("1d/stream/cubic_interpolate", "residual"),
+    ("1d/stream/quadratic_extrapolate", "residual"),
     ("1d/summary/interpolate", "residual"),
     ("1d/summary/extrapolate", "residual"),
     ("summary_of/block", "value"),
@@ -234,6 +236,8 @@ fn main() {
     let (units, acc) = match path.as_str() {
         "1d/stream/interpolate" => one_d(Propagation::Interpolate, false, repeats),
         "1d/stream/extrapolate" => one_d(Propagation::Extrapolate, false, repeats),
+        "1d/stream/cubic_interpolate" => one_d(Propagation::CubicInterpolate, false, repeats),
+        "1d/stream/quadratic_extrapolate" => one_d(Propagation::QuadraticExtrapolate, false, repeats),
         "1d/summary/interpolate" => one_d(Propagation::Interpolate, true, repeats),
         "1d/summary/extrapolate" => one_d(Propagation::Extrapolate, true, repeats),
         "summary_of/block" => summary_of(repeats),

@@ -78,6 +78,20 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The higher-order schemes (Figure 5's per-scheme curves), named with underscores.
+    for (name, mode) in [
+        ("cubic_interpolate", Propagation::CubicInterpolate),
+        ("quadratic_extrapolate", Propagation::QuadraticExtrapolate),
+    ] {
+        group.bench_with_input(BenchmarkId::new("stream", name), &mode, |b, &mode| {
+            b.iter(|| {
+                residuals(&v, &gyro, &sensor, mode, Span::first(N))
+                    .expect("valid span")
+                    .map(|r| r.pseudonoise)
+                    .sum::<f64>()
+            })
+        });
+    }
     group.finish();
 
     let mut group = c.benchmark_group("residuals_1d/parallel");

@@ -1,7 +1,7 @@
 //! The streaming pseudonoise generator of the 1-D model.
 
 use crate::error::Error;
-use crate::propagation::{Propagation, propagate, propagate_stencil};
+use crate::propagation::{Propagation, lagrange_weights, propagate, propagate_stencil};
 use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
 use crate::stats::{Block, Summary};
@@ -291,11 +291,15 @@ fn steps<T: Real>(tone: &Sinusoid<T>, interval: T) -> ((T, T), (T, T)) {
 /// measurement's offset from the older gyro sample kept by additions. Every [`REANCHOR`] steps,
 /// and whenever a measurement comes within a guard band of a gyro tag (where the choice of gyro
 /// samples must be decided exactly), the state is rebuilt from the exact formulas.
+///
+/// The two linear schemes hold eq. 4's line (`g0`, `slope`); the higher-order schemes hold the
+/// angles of their stencil of `len` samples `k0 … k0 + len − 1` (`g`), shifted by one sample per
+/// gyro tag crossed, and evaluate the Lagrange polynomial at each step.
 #[derive(Clone, Copy, Debug)]
 struct Fast<T> {
     tone: Sinusoid<T>,
     sensor: Rotor<T>,
-    /// The newer gyro sample in use, `k0 + 1`.
+    /// The newest gyro sample in use, `k0 + len − 1`.
     gyro: Phasor<T>,
     /// (sin, cos) of one and of two steps' phase advance of the sensor; of one step of the gyro.
     sensor_steps: ((T, T), (T, T)),
@@ -305,15 +309,24 @@ struct Fast<T> {
     /// Gyro interval (s) and its inverse.
     dt: T,
     inv_dt: T,
-    /// `t_j − tag(k0)` for the current measurement, `k0` the older gyro sample in use (s).
+    /// `t_j − tag(k0)` for the current measurement, `k0` the oldest gyro sample in use (s).
     a: T,
-    /// The pair `(k0, k0 + 1)` stays the one chosen while `a < limit` (`dt` when interpolating,
-    /// `2·dt` when extrapolating). Within `guard` of `limit` (1e-9 of a gyro interval, far above
-    /// the rounding of `a`) the exact path decides: `a` must stay below `below`, and a step that
-    /// crosses one tag must land in `[above, next)`, where the next pair is safe.
+    /// The stencil `k0 …` stays the one chosen while `a < limit`, `limit = (offset + 1)·dt`
+    /// with `offset` the scheme's [`Propagation::position_offset`] (`dt` when interpolating,
+    /// `2·dt` when extrapolating or interpolating cubically, `3·dt` for quadratic
+    /// extrapolation). Within `guard` of `limit` (1e-9 of a gyro interval, far above the
+    /// rounding of `a`) the exact path decides: `a` must stay below `below`, and a step that
+    /// crosses one tag must land in `[above, next)`, where the next stencil is safe.
     below: T,
     above: T,
     next: T,
+    /// `limit − dt − guard`: an exact step of a higher-order scheme whose `a` lies below it
+    /// used a stencil moved inside a bounded schedule, which the steps cannot continue.
+    low: T,
+    /// Number of stencil samples: 2 for the linear schemes, 4 (cubic), 3 (quadratic).
+    len: usize,
+    /// The higher-order schemes: the angles of the stencil samples `k0 …` (oldest first).
+    g: [T; 4],
     /// The amplitude; the gyro angle at `k0` and the slope of eq. 4's line from it (rad/s). The
     /// recurrences run at unit amplitude and every angle is scaled once, as the direct formulas
     /// do, so the residuals stay linear in the amplitude to a few ulps.
@@ -337,9 +350,8 @@ impl<T: Real> Fast<T> {
         G: RateSensor<T>,
         S: AttitudeSensor<T>,
     {
-        // Double precision or better: in f32 the recurrence's rounding would show. The
-        // higher-order schemes always take the direct path.
-        if T::epsilon().as_f64() > 2.3e-16 || !mode.is_linear() {
+        // Double precision or better: in f32 the recurrence's rounding would show.
+        if T::epsilon().as_f64() > 2.3e-16 {
             return None;
         }
         let tone = match vibration.tones() {
@@ -360,8 +372,18 @@ impl<T: Real> Fast<T> {
         if !(T::one() / dt).finite() || !(tone.amplitude() * T::of(2.0) / dt).finite() {
             return None;
         }
+        // The higher-order polynomials weigh angle differences of up to 2A by weights of up to
+        // 3 in magnitude (quadratic extrapolation at u = 3): 16A finite keeps every term finite;
+        // beyond it the exact path evaluates them.
+        if !mode.is_linear() && !(tone.amplitude() * T::of(16.0)).finite() {
+            return None;
+        }
         let zero = T::zero();
-        let limit = if mode == Propagation::Interpolate { dt } else { dt + dt };
+        let limit = match mode {
+            Propagation::Interpolate => dt,
+            Propagation::Extrapolate | Propagation::CubicInterpolate => dt + dt,
+            Propagation::QuadraticExtrapolate => dt * T::of(3.0),
+        };
         let guard = dt * T::of(1e-9);
         Some(Self {
             tone,
@@ -376,6 +398,9 @@ impl<T: Real> Fast<T> {
             below: limit - guard,
             above: limit + guard,
             next: limit + dt - guard,
+            low: limit - dt - guard,
+            len: mode.stencil_len(),
+            g: [zero; 4],
             amp: tone.amplitude(),
             g0: zero,
             slope: zero,
@@ -394,8 +419,8 @@ impl<T: Real> Fast<T> {
         self.slope = (g1 - self.g0) * self.inv_dt;
     }
 
-    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair starts at `k0`;
-    /// returns the unit-amplitude sine of the sensor phase at `j`.
+    /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair (or stencil)
+    /// starts at `k0`; returns the unit-amplitude sine of the sensor phase at `j`.
     #[inline]
     fn anchor(&mut self, ss: &Schedule<T>, gs: &Schedule<T>, j: i64, t: Time<T>, k0: i64) -> T {
         let ((s1, c1), step2) = self.sensor_steps;
@@ -409,9 +434,73 @@ impl<T: Real> Fast<T> {
         self.gyro = Phasor { s: s0, c: c0 };
         self.gyro.rotate(self.gyro_step);
         self.a = t.since(gs.tag(k0));
-        self.load_gyro(s0);
         self.left = REANCHOR;
+        if self.len == 2 {
+            self.load_gyro(s0);
+        } else {
+            // The stencil's angles, each scaled once as the gyro's own samples are; the phasor
+            // rotated on to the newest sample.
+            self.g = [self.amp * s0, self.amp * self.gyro.s, T::zero(), T::zero()];
+            for i in 2..self.len {
+                self.gyro.rotate(self.gyro_step);
+                self.g[i] = self.amp * self.gyro.s;
+            }
+            // A stencil moved inside a bounded schedule (a measurement on a tag at its end) is
+            // not the one the steps track: the next measurement is re-anchored (and, away from
+            // the tags, falls to the exact path, which decides its stencil).
+            if !(self.a >= self.low && self.a < self.above) {
+                self.left = 0;
+            }
+        }
         sj
+    }
+
+    /// The expected displacement at the current state: eq. 4's line from the older sample, or
+    /// the higher-order scheme's polynomial ([`Fast::polynomial`]).
+    #[inline]
+    fn expected(&self) -> T {
+        match self.len {
+            2 => self.g0 + self.slope * self.a,
+            4 => self.polynomial::<4>(),
+            _ => self.polynomial::<3>(),
+        }
+    }
+
+    /// The Lagrange polynomial through the `N` stencil angles `g` at the measurement, as
+    /// [`propagate_stencil`] writes it: relative to the stencil sample nearest the measurement
+    /// (the first of two equally near), `θ_near + Σ_{j≠near} w_j·(θ_j − θ_near)` summed in `j`
+    /// order (the near sample's own term, `w·0`, is left out). On a uniform grid the weights
+    /// `Π_{l≠j} (t − t_l)/(t_j − t_l)` are those of the integer nodes at `u = a/dt`,
+    /// `Π_{l≠j} (u − l) / Π_{l≠j} (j − l)` ([`lagrange_weights`], the analytic side's formula):
+    /// the same polynomial, the weights rounded differently (a few ulps, like `a` itself).
+    /// `N = 3` extrapolates (`u ∈ [2, 3)`, the nearest sample is the newest), `N = 4`
+    /// interpolates (`u ∈ [1, 2)`, nearest sample 1 or 2).
+    #[inline(always)]
+    fn polynomial<const N: usize>(&self) -> T {
+        let u = self.a * self.inv_dt;
+        let w = lagrange_weights(N, u);
+        let g = self.g;
+        if N == 3 {
+            let near = g[2];
+            let mut value = T::zero();
+            value += w[0] * (g[0] - near);
+            value += w[1] * (g[1] - near);
+            near + value
+        } else if (u - T::one()).abs() <= (u - T::of(2.0)).abs() {
+            let near = g[1];
+            let mut value = T::zero();
+            value += w[0] * (g[0] - near);
+            value += w[2] * (g[2] - near);
+            value += w[3] * (g[3] - near);
+            near + value
+        } else {
+            let near = g[2];
+            let mut value = T::zero();
+            value += w[0] * (g[0] - near);
+            value += w[1] * (g[1] - near);
+            value += w[3] * (g[3] - near);
+            near + value
+        }
     }
 
     /// Measurement `j` (time `t`) when the re-anchoring budget is spent: the state rebuilt from
@@ -437,7 +526,7 @@ impl<T: Real> Fast<T> {
             return None;
         }
         let sj = self.anchor(ss, gs, j, t, k0);
-        Some((self.amp * sj, self.g0 + self.slope * self.a))
+        Some((self.amp * sj, self.expected()))
     }
 
     /// Measured and expected displacement of the next measurement, or `None` when it must be
@@ -447,7 +536,11 @@ impl<T: Real> Fast<T> {
         if self.left == 0 {
             return None;
         }
-        let r = self.step_unbudgeted();
+        let r = match self.len {
+            2 => self.step_unbudgeted(),
+            4 => self.step_stencil::<4>(),
+            _ => self.step_stencil::<3>(),
+        };
         if r.is_some() {
             self.left -= 1;
         }
@@ -477,6 +570,74 @@ impl<T: Real> Fast<T> {
         // Eq. 4's straight line through the pair, from the older sample: `propagate` evaluates
         // the same line from the nearer sample, which differs by rounding only.
         Some((measured, self.g0 + self.slope * self.a))
+    }
+
+    /// [`Fast::step_unbudgeted`] for a higher-order scheme of `N` stencil samples: the same
+    /// guard-band rules, and on a gyro tag crossed the stencil shifts by one sample, the newest
+    /// one rotated on from the previous newest.
+    #[inline(always)]
+    fn step_stencil<const N: usize>(&mut self) -> Option<(T, T)> {
+        let a = self.a + self.ds;
+        if a >= self.below {
+            if a > self.above && a < self.next {
+                self.gyro.rotate(self.gyro_step);
+                self.k0 += 1;
+                self.a = a - self.dt;
+                for i in 1..N {
+                    self.g[i - 1] = self.g[i];
+                }
+                self.g[N - 1] = self.amp * self.gyro.s;
+            } else {
+                return None;
+            }
+        } else {
+            self.a = a;
+        }
+        let measured = self.amp * self.sensor.s0;
+        self.sensor.advance();
+        Some((measured, self.polynomial::<N>()))
+    }
+
+    /// [`Fast::run`] for the higher-order schemes: the steps of [`Fast::step_stencil`] (the
+    /// same operations as `next`'s, so the same bits) on a local copy of the state.
+    #[inline(never)]
+    fn run_stencil<B, F>(&mut self, run: u64, acc: B, f: F) -> (B, u64)
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        if self.len == 4 { self.kernel_stencil::<4, B, F>(run, acc, f) } else { self.kernel_stencil::<3, B, F>(run, acc, f) }
+    }
+
+    /// [`Fast::run_copy`] for the higher-order schemes.
+    #[inline(never)]
+    fn run_copy_stencil<B: Copy, F>(&mut self, run: u64, acc: &mut B, f: F) -> u64
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        let (out, taken) = if self.len == 4 {
+            self.kernel_stencil::<4, B, F>(run, *acc, f)
+        } else {
+            self.kernel_stencil::<3, B, F>(run, *acc, f)
+        };
+        *acc = out;
+        taken
+    }
+
+    /// The loop of [`Fast::run_stencil`] and [`Fast::run_copy_stencil`].
+    #[inline(always)]
+    fn kernel_stencil<const N: usize, B, F>(&mut self, run: u64, mut acc: B, mut f: F) -> (B, u64)
+    where
+        F: FnMut(B, u64, T, T) -> B,
+    {
+        let mut state = *self;
+        let mut taken = 0_u64;
+        while taken < run {
+            let Some((measured, expected)) = state.step_stencil::<N>() else { break };
+            acc = f(acc, taken, measured, expected);
+            taken += 1;
+        }
+        *self = state;
+        (acc, taken)
     }
 
     /// Up to `run` incremental steps, feeding `f(acc, i, measured, expected)` for the `i`-th
@@ -815,18 +976,28 @@ where
                 let remaining = self.last.abs_diff(first).saturating_add(1);
                 let run = remaining.min(u64::from(fast.left)).min(u64::from(len - block.n));
                 let (fast_before, block_before) = (fast, block);
-                let mut taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                let uncounted = |mut b: Block<T>, _, measured, expected| {
                     b.push_uncounted(measured - expected);
                     b
-                });
+                };
+                let mut taken = if fast.len == 2 {
+                    fast.run_copy(run, &mut block, uncounted)
+                } else {
+                    fast.run_copy_stencil(run, &mut block, uncounted)
+                };
                 if !block.sum_is_finite() {
                     // A non-finite value, or an overflow, in this run (or before it): the same
                     // steps again from the same state, counting the non-finite values.
                     (fast, block) = (fast_before, block_before);
-                    taken = fast.run_copy(run, &mut block, |mut b, _, measured, expected| {
+                    let counted = |mut b: Block<T>, _, measured, expected| {
                         b.push(measured - expected);
                         b
-                    });
+                    };
+                    taken = if fast.len == 2 {
+                        fast.run_copy(run, &mut block, counted)
+                    } else {
+                        fast.run_copy_stencil(run, &mut block, counted)
+                    };
                 }
                 // `taken ≤ run ≤ left`.
                 fast.left -= u32::try_from(taken).expect("a run is at most `left` steps");
@@ -944,6 +1115,9 @@ where
             let (first, n) = self.gyro.schedule().stencil(self.mode, m.time);
             let stencil = self.stencil(first, n);
             let expected = propagate_stencil(&stencil[..n], m.time);
+            if let Some(fast) = self.fast.as_mut() {
+                fast.anchor(self.sensor.schedule(), self.gyro.schedule(), j, m.time, first);
+            }
             return Residual {
                 index: j,
                 time: m.time,
@@ -1054,8 +1228,8 @@ where
                 let taken;
                 // One loop per grid formula, so that the choice is not made per residual.
                 macro_rules! run_with {
-                    ($grid:path) => {
-                        fast.run(run, acc, |acc, i, measured, expected| {
+                    ($grid:path) => {{
+                        let step = |acc, i: u64, measured, expected| {
                             // ≤ last, so no overflow.
                             let j = first.wrapping_add(i as i64);
                             let time = $grid(ss.start(), ss.interval(), j);
@@ -1069,8 +1243,9 @@ where
                                     pseudonoise: measured - expected,
                                 },
                             )
-                        })
-                    };
+                        };
+                        if fast.len == 2 { fast.run(run, acc, step) } else { fast.run_stencil(run, acc, step) }
+                    }};
                 }
                 (acc, taken) = if in_range {
                     run_with!(Time::on_grid_in_range)
@@ -1257,6 +1432,48 @@ mod tests {
         assert!(worst < 2e-13 * 2.5, "worst {worst:e}");
     }
 
+    /// [`incremental_matches_direct_over_long_span`] for the higher-order schemes: the stencil's
+    /// angles by the gyro recurrence, shifted per gyro tag crossed, and the Lagrange weights of
+    /// the tracked offset, against the direct path (exact phase reduction and `sin` per sample,
+    /// the stencil chosen by `Schedule::stencil`, weights on the tags by `propagate_stencil`).
+    /// Same cases, same span, same start 10⁷ periods in, same 1e-12 bound of the amplitude: the
+    /// angles carry the same few-ulp recurrence error as the linear schemes', the weights are
+    /// O(1) (|w| ≤ 3), and the offset's rounding moves the polynomial by its slope (≤ a few
+    /// A·2π per gyro interval) times ≲ 1e-15 of an interval.
+    #[test]
+    fn incremental_matches_direct_over_long_span_higher_order() {
+        let v = Sinusoid::new(2.5_f64, 1.3, 0.7).unwrap();
+        let t0 = 1e7 / 1.3;
+        let cases = [
+            (0.37, 0.0731),
+            (0.2, 0.05),
+            (0.4, 0.1),
+            (1.0 / 1.3, 0.0311),
+            (0.5 / 1.3, 0.0173),
+            (0.05, 0.37),
+            (3.7, 0.0011),
+        ];
+        let mut worst = 0.0_f64;
+        for (gi, si) in cases {
+            let g = Gyro::ideal(Schedule::new(t0 + 0.01, gi).unwrap());
+            let exact = DisplacementSensor::exact(Schedule::new(t0 + 0.01 + 3.0 * gi, si).unwrap());
+            for mode in [Propagation::CubicInterpolate, Propagation::QuadraticExtrapolate] {
+                let fast = residuals(&v, &g, &exact, mode, Span::first(200_000)).unwrap();
+                assert!(fast.fast.is_some());
+                let direct = residuals(&v, &g, Direct(&exact), mode, Span::first(200_000)).unwrap();
+                assert!(direct.fast.is_none());
+                for (f, d) in fast.zip(direct) {
+                    assert_eq!((f.index, f.time), (d.index, d.time));
+                    let err = (f.measured - d.measured).abs().max((f.expected - d.expected).abs());
+                    worst = worst.max(err);
+                    assert!(err < 1e-12 * 2.5, "{gi} {si} {mode:?} j={}: {err:e}", f.index);
+                }
+            }
+        }
+        assert!(worst > 0.0, "the incremental path was not exercised");
+        eprintln!("higher-order worst {worst:e}");
+    }
+
     /// `fold` (behind `sum`, `for_each`, `summary`) runs the incremental steps on local copies of
     /// the state; it must yield exactly what repeated `next` calls yield.
     #[test]
@@ -1265,7 +1482,7 @@ mod tests {
         for (gi, si) in [(0.37, 0.0731), (0.2, 0.05), (0.05, 0.37)] {
             let g = Gyro::ideal(Schedule::new(0.01, gi).unwrap());
             let s = DisplacementSensor::exact(Schedule::new(0.8, si).unwrap());
-            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+            for mode in Propagation::ALL {
                 for n in [1, 2, 255, 256, 257, 10_000] {
                     let mut by_next = Vec::new();
                     // A `for` loop calls `next` (not `fold`).
@@ -1296,7 +1513,7 @@ mod tests {
         for (gi, si) in [(0.37, 0.0731), (0.2, 0.05), (3.7, 0.0011)] {
             let g = Gyro::ideal(Schedule::new(0.01, gi).unwrap());
             let s = DisplacementSensor::exact(Schedule::new(0.8, si).unwrap());
-            for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
+            for mode in Propagation::ALL {
                 for (n, skip) in
                     [(1, 0), (2, 0), (255, 0), (256, 0), (257, 0), (513, 0), (20_000, 0), (20_000, 77)]
                 {
