@@ -1462,16 +1462,35 @@ mod tests {
                 assert!(fast.fast.is_some());
                 let direct = residuals(&v, &g, Direct(&exact), mode, Span::first(200_000)).unwrap();
                 assert!(direct.fast.is_none());
+                let mut case_worst = 0.0_f64;
                 for (f, d) in fast.zip(direct) {
                     assert_eq!((f.index, f.time), (d.index, d.time));
                     let err = (f.measured - d.measured).abs().max((f.expected - d.expected).abs());
                     worst = worst.max(err);
+                    case_worst = case_worst.max(err);
                     assert!(err < 1e-12 * 2.5, "{gi} {si} {mode:?} j={}: {err:e}", f.index);
                 }
+                // The steps taken incrementally (an exact or re-anchored step leaves `left` at
+                // `REANCHOR`): all but the re-anchorings and the measurements on gyro tags
+                // (every 4th in the case 0.4 / 0.1) while the sensor is the faster; none when
+                // each measurement crosses several gyro tags (0.05 / 0.37).
+                let mut it = residuals(&v, &g, &exact, mode, Span::first(200_000)).unwrap();
+                let mut incremental = 0;
+                while it.next().is_some() {
+                    if it.fast.is_some_and(|f| f.left > 0 && f.left < REANCHOR) {
+                        incremental += 1;
+                    }
+                }
+                assert!(si > gi || incremental >= 150_000, "{gi} {si} {mode:?}: {incremental}");
+                assert!(case_worst > 0.0 || incremental == 0);
             }
         }
         assert!(worst > 0.0, "the incremental path was not exercised");
-        eprintln!("higher-order worst {worst:e}");
+        // Measured: 1.16e-12 (absolute, A = 2.5: 4.6e-13 of the amplitude), quadratic
+        // extrapolation at 0.37 / 0.0731; the cubic scheme's worst is 2.8e-13. Extrapolating
+        // to u ∈ [2, 3) the polynomial's slope is about 3× the linear schemes', and so is the
+        // effect of the offset's rounding.
+        assert!(worst < 6e-13 * 2.5, "worst {worst:e}");
     }
 
     /// `fold` (behind `sum`, `for_each`, `summary`) runs the incremental steps on local copies of
