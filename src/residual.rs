@@ -163,8 +163,11 @@ pub struct Residual<T> {
 /// bare [`Schedule`]: a user's sensor always takes the direct path, `docs/design.md`), both
 /// schedules have exact tags and `T` has at least `f64` precision, the sinusoid is evaluated by
 /// rotation recurrences re-anchored to the exact phase every 512 measurements and next to every
-/// gyro tag, a few flops per residual instead of a `sin` (`docs/performance.md`). Values differ
-/// from the direct formulas by rounding only (≤ 3.6e-13 of the amplitude in the crate's tests),
+/// gyro tag, a few flops per residual instead of a `sin` (`docs/performance.md`), for every
+/// [`Propagation`] scheme (the higher-order ones evaluate their Lagrange weights per
+/// measurement, and take the direct path for amplitudes beyond `f64::MAX / 16`). Values differ
+/// from the direct formulas by rounding only (≤ 1.5e-13 of the amplitude in the crate's tests
+/// for the linear schemes, ≤ 4.7e-13 for the higher-order ones),
 /// and may differ at that level between spans that start at different measurements. Consume the
 /// stream with `fold`-based adapters (`sum`, `for_each`, `fold`, [`Residuals::summary`],
 /// [`Summary::of`]) for full speed; `next` (and so `for` loops and `collect` into a `Vec`) is
@@ -320,21 +323,20 @@ struct Fast<T> {
     below: T,
     above: T,
     next: T,
-    /// `limit − dt − guard`: an exact step of a higher-order scheme whose `a` lies below it
-    /// used a stencil moved inside a bounded schedule, which the steps cannot continue.
-    low: T,
-    /// Number of stencil samples: 2 for the linear schemes, 4 (cubic), 3 (quadratic).
-    len: usize,
-    /// The higher-order schemes: the angles of the stencil samples `k0 …` (oldest first).
-    g: [T; 4],
-    /// The amplitude; the gyro angle at `k0` and the slope of eq. 4's line from it (rad/s). The
-    /// recurrences run at unit amplitude and every angle is scaled once, as the direct formulas
-    /// do, so the residuals stay linear in the amplitude to a few ulps.
+
+    /// The amplitude. The recurrences run at unit amplitude and every angle is scaled once, as
+    /// the direct formulas do, so the residuals stay linear in the amplitude to a few ulps.
     amp: T,
-    g0: T,
-    slope: T,
+    /// The linear schemes: `[θ(k0), slope of eq. 4's line from it (rad/s), unused, unused]`;
+    /// the higher-order schemes: the angles of the stencil samples `k0 …` (oldest first). One
+    /// array for both keeps the state at 256 bytes, which the runs copy a few times per block
+    /// (a larger state took libc's slower `memcpy` path: +0.6 instructions per residual in
+    /// `1d/summary/*`).
+    g: [T; 4],
     /// Steps left before the next exact re-anchoring; 0 forces one.
     left: u32,
+    /// Number of stencil samples: 2 for the linear schemes, 4 (cubic), 3 (quadratic).
+    len: u8,
     /// The older gyro sample in use (its index), so that a re-anchoring away from gyro tags
     /// needs no search.
     k0: i64,
@@ -398,12 +400,9 @@ impl<T: Real> Fast<T> {
             below: limit - guard,
             above: limit + guard,
             next: limit + dt - guard,
-            low: limit - dt - guard,
-            len: mode.stencil_len(),
+            len: mode.stencil_len() as u8,
             g: [zero; 4],
             amp: tone.amplitude(),
-            g0: zero,
-            slope: zero,
             left: 0,
             k0: 0,
             anchored: false,
@@ -414,9 +413,9 @@ impl<T: Real> Fast<T> {
     /// `k0 + 1` (`self.gyro`).
     #[inline(always)]
     fn load_gyro(&mut self, s0: T) {
-        self.g0 = self.amp * s0;
+        self.g[0] = self.amp * s0;
         let g1 = self.amp * self.gyro.s;
-        self.slope = (g1 - self.g0) * self.inv_dt;
+        self.g[1] = (g1 - self.g[0]) * self.inv_dt;
     }
 
     /// Rebuilds the state at measurement `j` (time `t`) whose exact gyro pair (or stencil)
@@ -441,14 +440,15 @@ impl<T: Real> Fast<T> {
             // The stencil's angles, each scaled once as the gyro's own samples are; the phasor
             // rotated on to the newest sample.
             self.g = [self.amp * s0, self.amp * self.gyro.s, T::zero(), T::zero()];
-            for i in 2..self.len {
+            for i in 2..usize::from(self.len) {
                 self.gyro.rotate(self.gyro_step);
                 self.g[i] = self.amp * self.gyro.s;
             }
             // A stencil moved inside a bounded schedule (a measurement on a tag at its end) is
             // not the one the steps track: the next measurement is re-anchored (and, away from
             // the tags, falls to the exact path, which decides its stencil).
-            if !(self.a >= self.low && self.a < self.above) {
+            // (`below − dt` is the start of the window, less the guard.)
+            if !(self.a >= self.below - self.dt && self.a < self.above) {
                 self.left = 0;
             }
         }
@@ -460,7 +460,7 @@ impl<T: Real> Fast<T> {
     #[inline]
     fn expected(&self) -> T {
         match self.len {
-            2 => self.g0 + self.slope * self.a,
+            2 => self.g[0] + self.g[1] * self.a,
             4 => self.polynomial::<4>(),
             _ => self.polynomial::<3>(),
         }
@@ -536,11 +536,7 @@ impl<T: Real> Fast<T> {
         if self.left == 0 {
             return None;
         }
-        let r = match self.len {
-            2 => self.step_unbudgeted(),
-            4 => self.step_stencil::<4>(),
-            _ => self.step_stencil::<3>(),
-        };
+        let r = if self.len == 2 { self.step_unbudgeted() } else { self.step_higher_order() };
         if r.is_some() {
             self.left -= 1;
         }
@@ -569,7 +565,7 @@ impl<T: Real> Fast<T> {
         self.sensor.advance();
         // Eq. 4's straight line through the pair, from the older sample: `propagate` evaluates
         // the same line from the nearer sample, which differs by rounding only.
-        Some((measured, self.g0 + self.slope * self.a))
+        Some((measured, self.g[0] + self.g[1] * self.a))
     }
 
     /// [`Fast::step_unbudgeted`] for a higher-order scheme of `N` stencil samples: the same
@@ -596,6 +592,13 @@ impl<T: Real> Fast<T> {
         let measured = self.amp * self.sensor.s0;
         self.sensor.advance();
         Some((measured, self.polynomial::<N>()))
+    }
+
+    /// [`Fast::step_stencil`] for either higher-order scheme; out of line, so that `next` of
+    /// the linear schemes stays as small as it was.
+    #[inline(never)]
+    fn step_higher_order(&mut self) -> Option<(T, T)> {
+        if self.len == 4 { self.step_stencil::<4>() } else { self.step_stencil::<3>() }
     }
 
     /// [`Fast::run`] for the higher-order schemes: the steps of [`Fast::step_stencil`] (the
@@ -689,7 +692,7 @@ impl<T: Real> Fast<T> {
         let (mut gs, mut gc) = (self.gyro.s, self.gyro.c);
         let mut k0 = self.k0;
         let amp = self.amp;
-        let (mut a, mut g0, mut slope) = (self.a, self.g0, self.slope);
+        let (mut a, mut g0, mut slope) = (self.a, self.g[0], self.g[1]);
         let mut taken = 0_u64;
         // One step on lane `$l`; leaves the loop with the number of lanes of the current pair
         // already consumed when the exact path must decide (the state as it was before it).
@@ -747,7 +750,7 @@ impl<T: Real> Fast<T> {
         }
         self.gyro = Phasor { s: gs, c: gc };
         self.k0 = k0;
-        (self.a, self.g0, self.slope) = (a, g0, slope);
+        (self.a, self.g[0], self.g[1]) = (a, g0, slope);
         (acc, taken)
     }
 }
