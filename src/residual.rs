@@ -608,7 +608,11 @@ impl<T: Real> Fast<T> {
     where
         F: FnMut(B, u64, T, T) -> B,
     {
-        if self.len == 4 { self.kernel_stencil::<4, B, F>(run, acc, f) } else { self.kernel_stencil::<3, B, F>(run, acc, f) }
+        if self.len == 4 {
+            self.kernel_stencil::<4, B, F>(run, acc, f)
+        } else {
+            self.kernel_stencil::<3, B, F>(run, acc, f)
+        }
     }
 
     /// [`Fast::run_copy`] for the higher-order schemes.
@@ -1247,7 +1251,11 @@ where
                                 },
                             )
                         };
-                        if fast.len == 2 { fast.run(run, acc, step) } else { fast.run_stencil(run, acc, step) }
+                        if fast.len == 2 {
+                            fast.run(run, acc, step)
+                        } else {
+                            fast.run_stencil(run, acc, step)
+                        }
                     }};
                 }
                 (acc, taken) = if in_range {
