@@ -295,7 +295,7 @@ fn steps<T: Real>(tone: &Sinusoid<T>, interval: T) -> ((T, T), (T, T)) {
 /// and whenever a measurement comes within a guard band of a gyro tag (where the choice of gyro
 /// samples must be decided exactly), the state is rebuilt from the exact formulas.
 ///
-/// The two linear schemes hold eq. 4's line (`g0`, `slope`); the higher-order schemes hold the
+/// The two linear schemes hold eq. 4's line (angle and slope in `g`); the higher-order schemes hold the
 /// angles of their stencil of `len` samples `k0 … k0 + len − 1` (`g`), shifted by one sample per
 /// gyro tag crossed, and evaluate the Lagrange polynomial at each step.
 #[derive(Clone, Copy, Debug)]
@@ -323,7 +323,6 @@ struct Fast<T> {
     below: T,
     above: T,
     next: T,
-
     /// The amplitude. The recurrences run at unit amplitude and every angle is scaled once, as
     /// the direct formulas do, so the residuals stay linear in the amplitude to a few ulps.
     amp: T,
@@ -470,7 +469,7 @@ impl<T: Real> Fast<T> {
     /// [`propagate_stencil`] writes it: relative to the stencil sample nearest the measurement
     /// (the first of two equally near), `θ_near + Σ_{j≠near} w_j·(θ_j − θ_near)` summed in `j`
     /// order (the near sample's own term, `w·0`, is left out). On a uniform grid the weights
-    /// `Π_{l≠j} (t − t_l)/(t_j − t_l)` are those of the integer nodes at `u = a/dt`,
+    /// `Π_{l≠j} (t − t_l)/(t_j − t_l)` are those of the integer nodes at `u = a·(1/dt)`,
     /// `Π_{l≠j} (u − l) / Π_{l≠j} (j − l)` ([`lagrange_weights`], the analytic side's formula):
     /// the same polynomial, the weights rounded differently (a few ulps, like `a` itself).
     /// `N = 3` extrapolates (`u ∈ [2, 3)`, the nearest sample is the newest), `N = 4`
