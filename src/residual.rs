@@ -5,7 +5,7 @@ use crate::propagation::{Propagation, lagrange_weights, propagate, propagate_ste
 use crate::real::Real;
 use crate::sensor::{AttitudeSensor, GyroSample, RateSensor, Schedule, Token};
 use crate::stats::{Block, Summary};
-use crate::time::Time;
+use crate::time::{Time, two_sum};
 use crate::vibration::{Sinusoid, Vibration};
 use core::marker::PhantomData;
 
@@ -167,7 +167,7 @@ pub struct Residual<T> {
 /// [`Propagation`] scheme (the higher-order ones evaluate their Lagrange weights per
 /// measurement, and take the direct path for amplitudes beyond `f64::MAX / 16`). Values differ
 /// from the direct formulas by rounding only (≤ 1.5e-13 of the amplitude in the crate's tests
-/// for the linear schemes, ≤ 4.7e-13 for the higher-order ones),
+/// for the linear schemes, ≤ 6.5e-14 for the higher-order ones),
 /// and may differ at that level between spans that start at different measurements. Consume the
 /// stream with `fold`-based adapters (`sum`, `for_each`, `fold`, [`Residuals::summary`],
 /// [`Summary::of`]) for full speed; `next` (and so `for` loops and `collect` into a `Vec`) is
@@ -216,6 +216,13 @@ pub struct Residuals<T, V, G, S> {
 /// ulps of error to (sin, cos); 512 steps keep it below 2e-13 of the amplitude in `f64`
 /// (measured by the `incremental_matches_direct_over_long_span` test).
 const REANCHOR: u32 = 512;
+
+/// [`REANCHOR`] for the higher-order schemes. Their polynomials, extrapolating to `u ∈ [2, 3)`,
+/// carry the drift of the gyro recurrence (a few ulps of phase per gyro tag crossed) about
+/// three times more steeply than the linear schemes' line: over 512 steps quadratic
+/// extrapolation strayed up to 2.9e-15 of a 0.05-rad tone from `propagate_stencil` on the exact
+/// samples (`tests/schemes.rs`, `three_axis_reduces_to_1d`, which allows 1e-15).
+const REANCHOR_STENCIL: u32 = 128;
 
 /// `(sin, cos)` of `2π·x` for `x` in cycles, reduced to `[−½, ½]` first (as the crate's
 /// direct evaluation does).
@@ -297,7 +304,9 @@ fn steps<T: Real>(tone: &Sinusoid<T>, interval: T) -> ((T, T), (T, T)) {
 ///
 /// The two linear schemes hold eq. 4's line (angle and slope in `g`); the higher-order schemes hold the
 /// angles of their stencil of `len` samples `k0 … k0 + len − 1` (`g`), shifted by one sample per
-/// gyro tag crossed, and evaluate the Lagrange polynomial at each step.
+/// gyro tag crossed, and evaluate the Lagrange polynomial at each step. The recurrences run at
+/// unit amplitude and every angle is scaled once by the tone's amplitude, as the direct formulas
+/// do, so the residuals stay linear in the amplitude to a few ulps.
 #[derive(Clone, Copy, Debug)]
 struct Fast<T> {
     tone: Sinusoid<T>,
@@ -323,9 +332,11 @@ struct Fast<T> {
     below: T,
     above: T,
     next: T,
-    /// The amplitude. The recurrences run at unit amplitude and every angle is scaled once, as
-    /// the direct formulas do, so the residuals stay linear in the amplitude to a few ulps.
-    amp: T,
+    /// The higher-order schemes: the rounding errors of the additions and subtractions that
+    /// keep `a`, summed (`two_sum`), so that the offset at which their polynomial is evaluated
+    /// does not drift over a run (a repeated addition of the same `ds` rounds the same way;
+    /// uncompensated, quadratic extrapolation drifted by 1e-14 of 0.05 rad in 500 steps).
+    a_lo: T,
     /// The linear schemes: `[θ(k0), slope of eq. 4's line from it (rad/s), unused, unused]`;
     /// the higher-order schemes: the angles of the stencil samples `k0 …` (oldest first). One
     /// array for both keeps the state at 256 bytes, which the runs copy a few times per block
@@ -401,7 +412,7 @@ impl<T: Real> Fast<T> {
             next: limit + dt - guard,
             len: mode.stencil_len() as u8,
             g: [zero; 4],
-            amp: tone.amplitude(),
+            a_lo: zero,
             left: 0,
             k0: 0,
             anchored: false,
@@ -412,8 +423,8 @@ impl<T: Real> Fast<T> {
     /// `k0 + 1` (`self.gyro`).
     #[inline(always)]
     fn load_gyro(&mut self, s0: T) {
-        self.g[0] = self.amp * s0;
-        let g1 = self.amp * self.gyro.s;
+        self.g[0] = self.tone.amplitude() * s0;
+        let g1 = self.tone.amplitude() * self.gyro.s;
         self.g[1] = (g1 - self.g[0]) * self.inv_dt;
     }
 
@@ -432,16 +443,17 @@ impl<T: Real> Fast<T> {
         self.gyro = Phasor { s: s0, c: c0 };
         self.gyro.rotate(self.gyro_step);
         self.a = t.since(gs.tag(k0));
-        self.left = REANCHOR;
+        self.a_lo = T::zero();
+        self.left = if self.len == 2 { REANCHOR } else { REANCHOR_STENCIL };
         if self.len == 2 {
             self.load_gyro(s0);
         } else {
             // The stencil's angles, each scaled once as the gyro's own samples are; the phasor
             // rotated on to the newest sample.
-            self.g = [self.amp * s0, self.amp * self.gyro.s, T::zero(), T::zero()];
+            self.g = [self.tone.amplitude() * s0, self.tone.amplitude() * self.gyro.s, T::zero(), T::zero()];
             for i in 2..usize::from(self.len) {
                 self.gyro.rotate(self.gyro_step);
-                self.g[i] = self.amp * self.gyro.s;
+                self.g[i] = self.tone.amplitude() * self.gyro.s;
             }
             // A stencil moved inside a bounded schedule (a measurement on a tag at its end) is
             // not the one the steps track: the next measurement is re-anchored (and, away from
@@ -469,14 +481,14 @@ impl<T: Real> Fast<T> {
     /// [`propagate_stencil`] writes it: relative to the stencil sample nearest the measurement
     /// (the first of two equally near), `θ_near + Σ_{j≠near} w_j·(θ_j − θ_near)` summed in `j`
     /// order (the near sample's own term, `w·0`, is left out). On a uniform grid the weights
-    /// `Π_{l≠j} (t − t_l)/(t_j − t_l)` are those of the integer nodes at `u = a·(1/dt)`,
+    /// `Π_{l≠j} (t − t_l)/(t_j − t_l)` are those of the integer nodes at `u = (a + a_lo)·(1/dt)`,
     /// `Π_{l≠j} (u − l) / Π_{l≠j} (j − l)` ([`lagrange_weights`], the analytic side's formula):
     /// the same polynomial, the weights rounded differently (a few ulps, like `a` itself).
     /// `N = 3` extrapolates (`u ∈ [2, 3)`, the nearest sample is the newest), `N = 4`
     /// interpolates (`u ∈ [1, 2)`, nearest sample 1 or 2).
     #[inline(always)]
     fn polynomial<const N: usize>(&self) -> T {
-        let u = self.a * self.inv_dt;
+        let u = (self.a + self.a_lo) * self.inv_dt;
         let w = lagrange_weights(N, u);
         let g = self.g;
         if N == 3 {
@@ -525,7 +537,7 @@ impl<T: Real> Fast<T> {
             return None;
         }
         let sj = self.anchor(ss, gs, j, t, k0);
-        Some((self.amp * sj, self.expected()))
+        Some((self.tone.amplitude() * sj, self.expected()))
     }
 
     /// Measured and expected displacement of the next measurement, or `None` when it must be
@@ -560,7 +572,7 @@ impl<T: Real> Fast<T> {
         } else {
             self.a = a;
         }
-        let measured = self.amp * self.sensor.s0;
+        let measured = self.tone.amplitude() * self.sensor.s0;
         self.sensor.advance();
         // Eq. 4's straight line through the pair, from the older sample: `propagate` evaluates
         // the same line from the nearer sample, which differs by rounding only.
@@ -572,23 +584,26 @@ impl<T: Real> Fast<T> {
     /// one rotated on from the previous newest.
     #[inline(always)]
     fn step_stencil<const N: usize>(&mut self) -> Option<(T, T)> {
-        let a = self.a + self.ds;
+        let (a, e) = two_sum(self.a, self.ds);
         if a >= self.below {
             if a > self.above && a < self.next {
                 self.gyro.rotate(self.gyro_step);
                 self.k0 += 1;
-                self.a = a - self.dt;
+                let (shifted, e2) = two_sum(a, -self.dt);
+                self.a = shifted;
+                self.a_lo += e + e2;
                 for i in 1..N {
                     self.g[i - 1] = self.g[i];
                 }
-                self.g[N - 1] = self.amp * self.gyro.s;
+                self.g[N - 1] = self.tone.amplitude() * self.gyro.s;
             } else {
                 return None;
             }
         } else {
             self.a = a;
+            self.a_lo += e;
         }
-        let measured = self.amp * self.sensor.s0;
+        let measured = self.tone.amplitude() * self.sensor.s0;
         self.sensor.advance();
         Some((measured, self.polynomial::<N>()))
     }
@@ -694,7 +709,7 @@ impl<T: Real> Fast<T> {
         let mut c = [self.sensor.c0, self.sensor.c1];
         let (mut gs, mut gc) = (self.gyro.s, self.gyro.c);
         let mut k0 = self.k0;
-        let amp = self.amp;
+        let amp = self.tone.amplitude();
         let (mut a, mut g0, mut slope) = (self.a, self.g[0], self.g[1]);
         let mut taken = 0_u64;
         // One step on lane `$l`; leaves the loop with the number of lanes of the current pair
@@ -1481,13 +1496,13 @@ mod tests {
                     assert!(err < 1e-12 * 2.5, "{gi} {si} {mode:?} j={}: {err:e}", f.index);
                 }
                 // The steps taken incrementally (an exact or re-anchored step leaves `left` at
-                // `REANCHOR`): all but the re-anchorings and the measurements on gyro tags
+                // `REANCHOR_STENCIL`): all but the re-anchorings and the measurements on gyro tags
                 // (every 4th in the case 0.4 / 0.1) while the sensor is the faster; none when
                 // each measurement crosses several gyro tags (0.05 / 0.37).
                 let mut it = residuals(&v, &g, &exact, mode, Span::first(200_000)).unwrap();
                 let mut incremental = 0;
                 while it.next().is_some() {
-                    if it.fast.is_some_and(|f| f.left > 0 && f.left < REANCHOR) {
+                    if it.fast.is_some_and(|f| f.left > 0 && f.left < REANCHOR_STENCIL) {
                         incremental += 1;
                     }
                 }
@@ -1496,11 +1511,11 @@ mod tests {
             }
         }
         assert!(worst > 0.0, "the incremental path was not exercised");
-        // Measured: 1.16e-12 (absolute, A = 2.5: 4.6e-13 of the amplitude), quadratic
-        // extrapolation at 0.37 / 0.0731; the cubic scheme's worst is 2.8e-13. Extrapolating
-        // to u ∈ [2, 3) the polynomial's slope is about 3× the linear schemes', and so is the
-        // effect of the offset's rounding.
-        assert!(worst < 6e-13 * 2.5, "worst {worst:e}");
+        // Measured: 1.55e-13 (absolute, A = 2.5: 6.2e-14 of the amplitude) with the offset
+        // compensated and 128-step runs; 1.16e-12 before either (512-step runs, `a` by plain
+        // additions: quadratic extrapolation at 0.37 / 0.0731, whose polynomial at u ∈ [2, 3)
+        // is about 3× steeper than the linear schemes' line).
+        assert!(worst < 1e-13 * 2.5, "worst {worst:e}");
     }
 
     /// `fold` (behind `sum`, `for_each`, `summary`) runs the incremental steps on local copies of
