@@ -488,6 +488,7 @@ impl<T: Real> Declared<T> {
     /// assert_eq!(Declared::new(-1.0_f64, 0.0, 0.0, 0.0, None), Err(Error::Negative { parameter: "delay", value: -1.0 }));
     /// # Ok::<(), Error>(())
     /// ```
+    #[inline]
     pub fn new(delay: T, bias: T, rate_bias: T, noise: T, quantum: Option<T>) -> Result<Self, Error> {
         Ok(Self {
             delay: error::non_negative("delay", delay)?,
