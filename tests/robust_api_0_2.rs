@@ -1304,9 +1304,16 @@ fn estimation_case(
             );
         }
     };
+    // The exposures the span can hold: a time span of length `l` holds at most ⌊l/ti⌋ + 1 tags of
+    // the tracker grid (one more allowed for a tag within rounding of either end). (A fixed 40 was
+    // wrong for long spans of short intervals: a fresh random draw found 0..22.75 s at 0.5 s, 46
+    // exposures.)
     let exposures = match span {
         Span::Indices { count, .. } => count,
-        Span::Times { .. } => 40,
+        Span::Times { start, end } => {
+            let l = (end - start) / ti;
+            if l.is_finite() && l >= 0.0 { (l.floor() as u64).saturating_add(2) } else { 0 }
+        }
     };
     let mode = if interpolate { Propagation::Interpolate } else { Propagation::Extrapolate };
     // The data set is owned: it holds every exposure's stars and every gyro sample over the span,
@@ -1479,4 +1486,12 @@ proptest! {
         let text = format!("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}", 1 + y % 9999, 1 + mo % 12, 1 + d % 28, h % 24, mi % 60, (s.abs() % 60.0).floor() as u64);
         prop_assert!(text.parse::<Epoch>().is_ok(), "{text:?}");
     }
+}
+
+/// Found by a fresh random draw of `estimation_data_and_estimates` (2026-12-16): a time span of
+/// 22.75 s at 0.5 s between exposures holds 46 exposures, more than the fixed 40 the check assumed.
+#[test]
+fn estimation_case_long_time_span() {
+    let span = Span::Times { start: 0.0, end: 22.752_891_930_589_38 };
+    estimation_case(0.0, 0.5, 0.0, 0.05, 0.0, 0.0, span, false).expect("the data set's invariants hold");
 }
