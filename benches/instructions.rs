@@ -69,10 +69,17 @@ impl AttitudeMotion<f64> for General<'_> {
     }
 }
 
-fn one_d(mode: Propagation, summary: bool, repeats: u64) -> (u64, f64) {
+/// The 1-D configuration of `benches/residuals.rs`: a unit tone of 0.3 Hz, an ideal gyro every
+/// 0.37 s, an exact sensor every 0.0731 s.
+fn one_d_config() -> (Sinusoid<f64>, Gyro<f64>, DisplacementSensor<f64>) {
     let v = Sinusoid::unit(0.3_f64).expect("valid tone");
     let gyro = Gyro::ideal(Schedule::new(0.0, 0.37).expect("valid schedule"));
     let sensor = DisplacementSensor::exact(Schedule::new(0.01, 0.0731).expect("valid schedule"));
+    (v, gyro, sensor)
+}
+
+fn one_d(mode: Propagation, summary: bool, repeats: u64) -> (u64, f64) {
+    let (v, gyro, sensor) = one_d_config();
     let mut acc = 0.0;
     for _ in 0..repeats {
         let r = residuals(black_box(&v), &gyro, &sensor, mode, Span::first(N_1D)).expect("valid span");
@@ -82,9 +89,7 @@ fn one_d(mode: Propagation, summary: bool, repeats: u64) -> (u64, f64) {
 }
 
 fn long_run(chunks: bool, repeats: u64) -> (u64, f64) {
-    let v = Sinusoid::unit(0.3_f64).expect("valid tone");
-    let gyro = Gyro::ideal(Schedule::new(0.0, 0.37).expect("valid schedule"));
-    let sensor = DisplacementSensor::exact(Schedule::new(0.01, 0.0731).expect("valid schedule"));
+    let (v, gyro, sensor) = one_d_config();
     let mut acc = 0.0;
     for _ in 0..repeats {
         let r = residuals(black_box(&v), &gyro, &sensor, Propagation::Extrapolate, Span::first(N_LONG))
@@ -96,9 +101,7 @@ fn long_run(chunks: bool, repeats: u64) -> (u64, f64) {
 }
 
 fn summary_of(repeats: u64) -> (u64, f64) {
-    let v = Sinusoid::unit(0.3_f64).expect("valid tone");
-    let gyro = Gyro::ideal(Schedule::new(0.0, 0.37).expect("valid schedule"));
-    let sensor = DisplacementSensor::exact(Schedule::new(0.01, 0.0731).expect("valid schedule"));
+    let (v, gyro, sensor) = one_d_config();
     let values: Vec<f64> = residuals(&v, &gyro, &sensor, Propagation::Interpolate, Span::first(N_1D))
         .expect("valid span")
         .map(|r| r.pseudonoise)

@@ -1407,6 +1407,19 @@ mod tests {
         }
     }
 
+    /// (gyro interval, sensor interval) of the long-span accuracy tests: incommensurate, sensor
+    /// faster and slower, on gyro tags, the resonances; the last keeps one gyro pair for ~3400
+    /// measurements, more than a re-anchoring run.
+    const LONG_SPAN_CASES: [(f64, f64); 7] = [
+        (0.37, 0.0731),
+        (0.2, 0.05),
+        (0.4, 0.1),
+        (1.0 / 1.3, 0.0311),
+        (0.5 / 1.3, 0.0173),
+        (0.05, 0.37),
+        (3.7, 0.0011),
+    ];
+
     /// The incremental path (rotation recurrences, re-anchored every 512 steps) against the
     /// direct path (one exact phase reduction and `sin` per value) over 2·10⁵ measurements per
     /// case, starting 10⁷ periods into the vibration. Cases: incommensurate cadences, sensor
@@ -1421,18 +1434,8 @@ mod tests {
     fn incremental_matches_direct_over_long_span() {
         let v = Sinusoid::new(2.5_f64, 1.3, 0.7).unwrap();
         let t0 = 1e7 / 1.3;
-        // The last case keeps one gyro pair for ~3400 measurements, more than a re-anchoring run.
-        let cases = [
-            (0.37, 0.0731),
-            (0.2, 0.05),
-            (0.4, 0.1),
-            (1.0 / 1.3, 0.0311),
-            (0.5 / 1.3, 0.0173),
-            (0.05, 0.37),
-            (3.7, 0.0011),
-        ];
         let mut worst = 0.0_f64;
-        for (gi, si) in cases {
+        for (gi, si) in LONG_SPAN_CASES {
             let g = Gyro::ideal(Schedule::new(t0 + 0.01, gi).unwrap());
             let exact = DisplacementSensor::exact(Schedule::new(t0 + 0.01 + 2.0 * gi, si).unwrap());
             for mode in [Propagation::Interpolate, Propagation::Extrapolate] {
@@ -1469,17 +1472,8 @@ mod tests {
     fn incremental_matches_direct_over_long_span_higher_order() {
         let v = Sinusoid::new(2.5_f64, 1.3, 0.7).unwrap();
         let t0 = 1e7 / 1.3;
-        let cases = [
-            (0.37, 0.0731),
-            (0.2, 0.05),
-            (0.4, 0.1),
-            (1.0 / 1.3, 0.0311),
-            (0.5 / 1.3, 0.0173),
-            (0.05, 0.37),
-            (3.7, 0.0011),
-        ];
         let mut worst = 0.0_f64;
-        for (gi, si) in cases {
+        for (gi, si) in LONG_SPAN_CASES {
             let g = Gyro::ideal(Schedule::new(t0 + 0.01, gi).unwrap());
             let exact = DisplacementSensor::exact(Schedule::new(t0 + 0.01 + 3.0 * gi, si).unwrap());
             for mode in [Propagation::CubicInterpolate, Propagation::QuadraticExtrapolate] {

@@ -122,16 +122,7 @@ impl<T: Real> Block<T> {
     /// Adds a value to a non-empty block.
     #[inline(always)]
     pub(crate) fn push(&mut self, x: T) {
-        let d = x - self.shift;
-        self.s1 += d;
-        self.s2 += d * d;
-        if x < self.min {
-            self.min = x;
-        }
-        if x > self.max {
-            self.max = x;
-        }
-        self.n += 1;
+        self.push_uncounted(x);
         // Branch-free: a compare and an integer add, off the sums' floating-point dependency
         // chains (a float flag such as `Σ(x − x)` would lengthen one; a call would spill the
         // block to memory).

@@ -7,7 +7,7 @@ use pseudonoise::three_axis::StarResidual;
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
 
-use crate::{Failure, float_array, floats};
+use crate::{Failure, float_array, floats, words};
 
 /// Rows of `K` float64 from the bytes of a C-ordered N×K array.
 pub(crate) fn rows<const K: usize>(name: &str, bytes: &[u8]) -> Result<Vec<[f64; K]>, Failure> {
@@ -27,17 +27,7 @@ pub(crate) fn rows<const K: usize>(name: &str, bytes: &[u8]) -> Result<Vec<[f64;
 
 /// Native-endian int64s from bytes.
 pub(crate) fn ints(name: &str, bytes: &[u8]) -> Result<Vec<i64>, Failure> {
-    if !bytes.len().is_multiple_of(8) {
-        return Err(format!("argument `{name}`: {} bytes are not a whole number of int64", bytes.len()));
-    }
-    Ok(bytes
-        .chunks_exact(8)
-        .map(|b| {
-            let mut a = [0u8; 8];
-            a.copy_from_slice(b);
-            i64::from_ne_bytes(a)
-        })
-        .collect())
+    words(name, "int64", bytes, i64::from_ne_bytes)
 }
 
 /// Non-negative ids (tracker, star) from int64s.

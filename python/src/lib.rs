@@ -65,19 +65,25 @@ fn mode(name: &str) -> Result<Propagation, Failure> {
     })
 }
 
-/// Native-endian `f64`s from bytes (their length a multiple of 8).
-fn floats(name: &str, bytes: &[u8]) -> Result<Vec<f64>, Failure> {
+/// Native-endian 8-byte values from bytes (their length a multiple of 8), `kind` naming the
+/// numpy type in the message.
+fn words<T>(name: &str, kind: &str, bytes: &[u8], from: fn([u8; 8]) -> T) -> Result<Vec<T>, Failure> {
     if !bytes.len().is_multiple_of(8) {
-        return Err(format!("argument `{name}`: {} bytes are not a whole number of float64", bytes.len()));
+        return Err(format!("argument `{name}`: {} bytes are not a whole number of {kind}", bytes.len()));
     }
     Ok(bytes
         .chunks_exact(8)
         .map(|b| {
             let mut a = [0u8; 8];
             a.copy_from_slice(b);
-            f64::from_ne_bytes(a)
+            from(a)
         })
         .collect())
+}
+
+/// Native-endian `f64`s from bytes (their length a multiple of 8).
+fn floats(name: &str, bytes: &[u8]) -> Result<Vec<f64>, Failure> {
+    words(name, "float64", bytes, f64::from_ne_bytes)
 }
 
 /// A Python `bytearray` holding `values` as native-endian float64 (numpy wraps it without a copy,
